@@ -1,0 +1,379 @@
+//! A Velodyne VLP-16 by ray casting: 16 beams, 1800 columns, each column
+//! fired at its own time in the sweep with the ego and the traffic where they
+//! are then. Range noise, dropouts and porous canopies are drawn from
+//! generators keyed by (scene seed, episode seed, frame, ray), so a scan does
+//! not depend on the number of threads.
+
+use std::f64::consts::PI;
+
+use glam::Vec3;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::rng::KeyedRng;
+use crate::road::{wrap_angle, Road};
+use crate::shapes::{Class, Primitive, RayHit, Shape};
+use crate::traffic::TrafficVehicle;
+use crate::vehicle::Pose2;
+
+/// The sensor's physical parameters. Defaults follow the VLP-16 datasheet;
+/// they are the same for every scene and agent unless a scene overrides them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct LidarConfig {
+    pub rings: usize,
+    pub columns: usize,
+    /// Elevation of the top and bottom beams (deg).
+    pub fov_up_deg: f64,
+    pub fov_down_deg: f64,
+    /// Sweep period (s): 10 Hz.
+    pub period: f64,
+    pub max_range: f64,
+    /// Returns closer than this are not reported (the sensor's own blind zone).
+    pub min_range: f64,
+    /// Gaussian range noise (m). The datasheet's "+-3 cm typical accuracy",
+    /// read as a 2-sigma bound: sigma = 1.5 cm.
+    pub range_noise_sigma: f64,
+    /// Probability that a return is lost (dark or specular surfaces, ...).
+    pub dropout_probability: f64,
+    /// Sensor height above the ground, on the ego's rear axle (m).
+    pub mount_height: f64,
+}
+
+impl Default for LidarConfig {
+    fn default() -> Self {
+        Self {
+            rings: 16,
+            columns: 1800,
+            fov_up_deg: 15.0,
+            fov_down_deg: -15.0,
+            period: 0.1,
+            max_range: 100.0,
+            min_range: 1.0,
+            range_noise_sigma: 0.015,
+            dropout_probability: 0.01,
+            mount_height: 1.75,
+        }
+    }
+}
+
+impl LidarConfig {
+    /// Elevation of ring `r` (rad); ring 0 is the top beam.
+    pub fn elevation(&self, ring: usize) -> f64 {
+        let step = (self.fov_up_deg - self.fov_down_deg) / (self.rings - 1) as f64;
+        (self.fov_up_deg - step * ring as f64).to_radians()
+    }
+
+    /// Azimuth atan2(y, x) of column `c`'s centre in the sensor frame (rad):
+    /// column 0 looks backwards from the left, 900 straight ahead, and
+    /// columns 0..899 cover the left half (DESIGN.md's range-image layout).
+    pub fn azimuth(&self, column: usize) -> f64 {
+        PI * (1.0 - (2 * column + 1) as f64 / self.columns as f64)
+    }
+
+    /// The column that sees azimuth `az` (rad), clamped to the image:
+    /// c = floor(0.5 (phi / pi + 1) w) with phi = -az.
+    pub fn column_of(&self, az: f64) -> usize {
+        let c = (0.5 * (-az / PI + 1.0) * self.columns as f64).floor();
+        c.clamp(0.0, (self.columns - 1) as f64) as usize
+    }
+
+    /// Firing time of column `c` after the sweep's start (s). The head spins
+    /// clockwise seen from above, so column order is firing order.
+    pub fn column_time(&self, column: usize) -> f64 {
+        self.period * column as f64 / self.columns as f64
+    }
+
+    pub fn rays(&self) -> usize {
+        self.rings * self.columns
+    }
+}
+
+/// Ground-truth sensor pose when one column fired.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct SensorPose {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub yaw: f64,
+}
+
+/// One organised sweep, row-major: index = ring * columns + column.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scan {
+    pub frame: u64,
+    /// Simulation time at the sweep's start (s).
+    pub stamp: f64,
+    pub rings: usize,
+    pub columns: usize,
+    /// Measured range (m); 0 where there is no return.
+    pub range: Vec<f32>,
+    /// Point in the sensor frame at its column's firing time (m); zero
+    /// where there is no return.
+    pub points: Vec<[f32; 3]>,
+    pub class: Vec<Class>,
+    /// Firing time of each column after `stamp` (s).
+    pub column_time: Vec<f32>,
+    /// Ground-truth sensor pose at each column's firing time.
+    pub column_pose: Vec<SensorPose>,
+}
+
+impl Scan {
+    pub fn index(&self, ring: usize, column: usize) -> usize {
+        ring * self.columns + column
+    }
+    pub fn ring_of(&self, i: usize) -> usize {
+        i / self.columns
+    }
+    pub fn column_of(&self, i: usize) -> usize {
+        i % self.columns
+    }
+    pub fn has_return(&self, i: usize) -> bool {
+        self.range[i] > 0.0
+    }
+    pub fn returns(&self) -> usize {
+        self.range.iter().filter(|r| **r > 0.0).count()
+    }
+    /// A point in world coordinates, through its column's ground-truth pose.
+    pub fn world_point(&self, i: usize) -> [f64; 3] {
+        let p = self.points[i];
+        let q = self.column_pose[self.column_of(i)];
+        let (s, c) = q.yaw.sin_cos();
+        let (x, y) = (p[0] as f64, p[1] as f64);
+        [q.x + c * x - s * y, q.y + s * x + c * y, q.z + p[2] as f64]
+    }
+}
+
+/// What a sweep needs from the world.
+pub struct SweepInput<'a> {
+    pub statics: &'a [Primitive],
+    pub traffic: &'a [TrafficVehicle],
+    pub road: &'a Road,
+    /// Ego rear-axle poses at equal time steps over the sweep, start and end
+    /// included.
+    pub ego_path: &'a [Pose2],
+    /// Time at the sweep's start (s).
+    pub t0: f64,
+    pub frame: u64,
+    /// (scene seed, episode seed): with frame and ray, the noise key.
+    pub seeds: [u64; 2],
+}
+
+#[derive(Clone, Copy, Default)]
+struct Ray {
+    range: f32,
+    point: [f32; 3],
+    class: Class,
+}
+
+impl Default for Class {
+    fn default() -> Self {
+        Class::None
+    }
+}
+
+/// Candidate primitives per column (compressed rows): `items[starts[c]..starts[c + 1]]`.
+struct ColumnBins {
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Lidar {
+    pub config: LidarConfig,
+    /// Per ring: (cos elevation, sin elevation).
+    elev: Vec<(f32, f32)>,
+    /// Per column: (cos azimuth, sin azimuth).
+    azim: Vec<(f32, f32)>,
+}
+
+impl Lidar {
+    pub fn new(config: LidarConfig) -> Self {
+        let elev = (0..config.rings).map(|r| { let e = config.elevation(r) as f32; (e.cos(), e.sin()) }).collect();
+        let azim = (0..config.columns).map(|c| { let a = config.azimuth(c) as f32; (a.cos(), a.sin()) }).collect();
+        Self { config, elev, azim }
+    }
+
+    /// Sensor pose at sweep fraction `u` in [0, 1].
+    fn sensor_pose(&self, path: &[Pose2], u: f64) -> SensorPose {
+        let n = path.len() - 1;
+        let x = (u * n as f64).clamp(0.0, n as f64);
+        let i = (x.floor() as usize).min(n.saturating_sub(1));
+        let p = if n == 0 { path[0] } else { path[i].lerp(&path[i + 1], x - i as f64) };
+        SensorPose { x: p.x, y: p.y, z: self.config.mount_height, yaw: p.yaw }
+    }
+
+    /// Which primitives each column can see: every primitive's bounding
+    /// circle, widened by the sensor's motion over the sweep, is projected to
+    /// an azimuth interval from the sweep's start pose.
+    fn bin(&self, input: &SweepInput, shapes: &[(Shape, Class)], movers: &[(Shape, f32)]) -> ColumnBins {
+        let cfg = &self.config;
+        let path = input.ego_path;
+        let o = path[0];
+        let travel = path.iter().map(|p| (p.x - o.x).hypot(p.y - o.y)).fold(0.0, f64::max) + 0.05;
+        let turn = path.iter().map(|p| wrap_angle(p.yaw - o.yaw).abs()).fold(0.0, f64::max);
+        let w = cfg.columns as i64;
+        let col_width = 2.0 * PI / w as f64;
+        let mut spans: Vec<(u32, i64, i64)> = Vec::with_capacity(shapes.len() + movers.len());
+        let bounds = shapes.iter().map(|(s, _)| (s.bounds(), 0.0))
+            .chain(movers.iter().map(|(s, extra)| (s.bounds(), *extra as f64)));
+        for (i, ((c, r, _z), extra)) in bounds.enumerate() {
+            let (dx, dy) = (c[0] as f64 - o.x, c[1] as f64 - o.y);
+            let dist = dx.hypot(dy);
+            let reach = r as f64 + extra + travel;
+            if dist - reach > cfg.max_range {
+                continue;
+            }
+            if dist <= reach + 0.1 {
+                spans.push((i as u32, 0, w - 1));
+                continue;
+            }
+            let az = wrap_angle(dy.atan2(dx) - o.yaw);
+            let half = (reach / dist).min(1.0).asin() + turn + col_width;
+            if half >= PI {
+                spans.push((i as u32, 0, w - 1));
+                continue;
+            }
+            // Columns increase as azimuth decreases.
+            let to_col = |a: f64| (1.0 - a / PI) * w as f64 / 2.0 - 0.5;
+            let lo = to_col(az + half).floor() as i64;
+            let hi = to_col(az - half).ceil() as i64;
+            spans.push((i as u32, lo, hi));
+        }
+        let mut counts = vec![0u32; cfg.columns + 1];
+        let each = |lo: i64, hi: i64, f: &mut dyn FnMut(usize)| {
+            if hi - lo + 1 >= w {
+                (0..w as usize).for_each(|c| f(c));
+            } else {
+                (lo..=hi).for_each(|c| f(c.rem_euclid(w) as usize));
+            }
+        };
+        for &(_, lo, hi) in &spans {
+            each(lo, hi, &mut |c| counts[c + 1] += 1);
+        }
+        for c in 0..cfg.columns {
+            counts[c + 1] += counts[c];
+        }
+        let mut fill = counts.clone();
+        let mut items = vec![0u32; counts[cfg.columns] as usize];
+        for &(i, lo, hi) in &spans {
+            each(lo, hi, &mut |c| {
+                items[fill[c] as usize] = i;
+                fill[c] += 1;
+            });
+        }
+        ColumnBins { starts: counts, items }
+    }
+
+    /// Casts one full sweep.
+    pub fn sweep(&self, input: &SweepInput) -> Scan {
+        let cfg = &self.config;
+        let statics: Vec<(Shape, Class)> = input.statics.iter().map(|p| (p.shape, p.class)).collect();
+        let t_mid = input.t0 + cfg.period / 2.0;
+        let movers: Vec<(Shape, f32)> = input.traffic.iter()
+            .map(|v| (v.shape(input.road, t_mid), (v.max_speed() * cfg.period / 2.0 + 0.05) as f32))
+            .collect();
+        let bins = self.bin(input, &statics, &movers);
+        let n_static = statics.len() as u32;
+
+        let columns: Vec<(SensorPose, [Ray; 16])> = (0..cfg.columns).into_par_iter().map(|c| {
+            let dt = cfg.column_time(c);
+            let pose = self.sensor_pose(input.ego_path, dt / cfg.period);
+            let t = input.t0 + dt;
+            let cands = &bins.items[bins.starts[c] as usize..bins.starts[c + 1] as usize];
+            // Traffic where it is when this column fires.
+            let shape_of = |k: u32| -> (Shape, Class) {
+                if k < n_static {
+                    statics[k as usize]
+                } else {
+                    (input.traffic[(k - n_static) as usize].shape(input.road, t), Class::Vehicle)
+                }
+            };
+            let local: Vec<(Shape, Class)> = cands.iter().map(|&k| shape_of(k)).collect();
+            let origin = Vec3::new(pose.x as f32, pose.y as f32, pose.z as f32);
+            let (ys, yc) = (pose.yaw as f32).sin_cos();
+            let (ac, as_) = self.azim[c];
+            let mut rays = [Ray::default(); 16];
+            for (r, ray) in rays.iter_mut().enumerate().take(cfg.rings) {
+                let (ec, es) = self.elev[r];
+                let dir_s = Vec3::new(ec * ac, ec * as_, es);
+                let dir = Vec3::new(yc * dir_s.x - ys * dir_s.y, ys * dir_s.x + yc * dir_s.y, dir_s.z);
+                let ray_index = (r * cfg.columns + c) as u64;
+                let mut rng = KeyedRng::new(&[input.seeds[0], input.seeds[1], input.frame, ray_index]);
+                if let Some((t_hit, class)) = cast_ray(&local, origin, dir, cfg.max_range as f32 * 1.2, &mut rng) {
+                    if rng.uniform() < cfg.dropout_probability {
+                        continue;
+                    }
+                    let range = t_hit as f64 + cfg.range_noise_sigma * rng.normal();
+                    if range < cfg.min_range || range > cfg.max_range {
+                        continue;
+                    }
+                    let range = range as f32;
+                    *ray = Ray { range, point: (dir_s * range).to_array(), class };
+                }
+            }
+            (pose, rays)
+        }).collect();
+
+        let n = cfg.rays();
+        let mut scan = Scan {
+            frame: input.frame,
+            stamp: input.t0,
+            rings: cfg.rings,
+            columns: cfg.columns,
+            range: vec![0.0; n],
+            points: vec![[0.0; 3]; n],
+            class: vec![Class::None; n],
+            column_time: (0..cfg.columns).map(|c| cfg.column_time(c) as f32).collect(),
+            column_pose: Vec::with_capacity(cfg.columns),
+        };
+        for (c, (pose, rays)) in columns.into_iter().enumerate() {
+            scan.column_pose.push(pose);
+            for (r, ray) in rays.iter().enumerate().take(cfg.rings) {
+                let i = r * cfg.columns + c;
+                scan.range[i] = ray.range;
+                scan.points[i] = ray.point;
+                scan.class[i] = ray.class;
+            }
+        }
+        scan
+    }
+}
+
+/// The first return along one ray: the nearest solid surface (the ground
+/// plane z = 0 included), unless a canopy in front of it stops the beam
+/// first. Canopies are tried nearest first, each with its own draw.
+#[inline]
+fn cast_ray(cands: &[(Shape, Class)], o: Vec3, dir: Vec3, t_max: f32, rng: &mut KeyedRng) -> Option<(f32, Class)> {
+    let mut best = (t_max, Class::None);
+    if dir.z < 0.0 {
+        let t = -o.z / dir.z;
+        if t < best.0 {
+            best = (t, Class::Ground);
+        }
+    }
+    let mut porous: [(f32, f32, f32); 8] = [(0.0, 0.0, 0.0); 8];
+    let mut n_porous = 0;
+    for (shape, class) in cands {
+        match shape.cast(o, dir, best.0) {
+            Some(RayHit::Solid(t)) => best = (t, *class),
+            Some(RayHit::Porous { enter, exit, density }) if n_porous < porous.len() => {
+                porous[n_porous] = (enter, exit, density);
+                n_porous += 1;
+            }
+            _ => {}
+        }
+    }
+    let porous = &mut porous[..n_porous];
+    porous.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for &(enter, exit, density) in porous.iter() {
+        if enter >= best.0 {
+            break;
+        }
+        // Beer-Lambert: free path l with P(l < x) = 1 - exp(-density x).
+        let l = -(1.0 - rng.uniform() as f32).ln() / density;
+        if enter + l < exit.min(best.0) {
+            return Some((enter + l, Class::Canopy));
+        }
+    }
+    (best.1 != Class::None).then_some(best)
+}

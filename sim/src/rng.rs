@@ -1,0 +1,78 @@
+//! Counter-based randomness: every random number is a pure function of its
+//! key (scene seed, episode seed, frame, ray, ...), so results never depend on
+//! the number of threads or on scheduling.
+
+/// SplitMix64 finaliser: a fast, well-mixed 64-bit hash.
+#[inline]
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// A tiny deterministic generator seeded from a key of several integers.
+#[derive(Clone, Debug)]
+pub struct KeyedRng {
+    state: u64,
+}
+
+impl KeyedRng {
+    pub fn new(key: &[u64]) -> Self {
+        let mut state = 0x5EED_D12B_E4C8_0001;
+        for &k in key {
+            state = mix(state ^ k);
+        }
+        Self { state }
+    }
+
+    #[inline]
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        mix(self.state)
+    }
+
+    /// Uniform in [0, 1).
+    #[inline]
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+
+    /// Standard normal (Box-Muller).
+    #[inline]
+    pub fn normal(&mut self) -> f64 {
+        let u1 = 1.0 - self.uniform(); // (0, 1]
+        let u2 = self.uniform();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_key_same_stream_and_keys_differ() {
+        let a: Vec<u64> = (0..4).map(|_| 0).scan(KeyedRng::new(&[1, 2, 3]), |r, _| Some(r.next_u64())).collect();
+        let b: Vec<u64> = (0..4).map(|_| 0).scan(KeyedRng::new(&[1, 2, 3]), |r, _| Some(r.next_u64())).collect();
+        let c = KeyedRng::new(&[1, 2, 4]).next_u64();
+        assert_eq!(a, b);
+        assert_ne!(a[0], c);
+    }
+
+    #[test]
+    fn normal_has_unit_variance() {
+        let mut r = KeyedRng::new(&[7]);
+        let n = 20_000;
+        let xs: Vec<f64> = (0..n).map(|_| r.normal()).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+        assert!(mean.abs() < 0.03, "mean {mean}");
+        assert!((var - 1.0).abs() < 0.05, "var {var}");
+    }
+}

@@ -1,0 +1,190 @@
+//! The primitives the world is made of, each with a semantic class, and
+//! their exact ray intersections. Every object in a scene is built from
+//! upright boxes (yawed about z), vertical cylinders and porous spheres
+//! (canopies) over the ground plane z = 0.
+
+use glam::Vec3;
+use serde::Serialize;
+
+/// Semantic class of a lidar return; `None` marks no return.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[repr(u8)]
+pub enum Class {
+    None = 0,
+    Ground = 1,
+    Sidewalk = 2,
+    Pole = 3,
+    Trunk = 4,
+    Canopy = 5,
+    Wall = 6,
+    Building = 7,
+    Platform = 8,
+    Sign = 9,
+    Vehicle = 10,
+}
+
+impl Class {
+    pub const ALL: [Class; 11] = [
+        Class::None, Class::Ground, Class::Sidewalk, Class::Pole, Class::Trunk, Class::Canopy,
+        Class::Wall, Class::Building, Class::Platform, Class::Sign, Class::Vehicle,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            Class::None => "none",
+            Class::Ground => "ground",
+            Class::Sidewalk => "sidewalk",
+            Class::Pole => "pole",
+            Class::Trunk => "trunk",
+            Class::Canopy => "canopy",
+            Class::Wall => "wall",
+            Class::Building => "building",
+            Class::Platform => "platform",
+            Class::Sign => "sign",
+            Class::Vehicle => "vehicle",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    /// Upright box: centre, half extents in its own frame, yaw about z (rad).
+    Cuboid { center: Vec3, half: Vec3, yaw: f32 },
+    /// Vertical cylinder standing on `base` (its bottom centre).
+    Cylinder { base: Vec3, radius: f32, height: f32 },
+    /// Porous sphere: a ray inside it returns after a Beer-Lambert distributed
+    /// depth, P(hit within l) = 1 - exp(-density l), or passes through.
+    Canopy { center: Vec3, radius: f32, density: f32 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Primitive {
+    pub shape: Shape,
+    pub class: Class,
+}
+
+/// What a ray meets in one primitive.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RayHit {
+    /// A solid surface at this distance.
+    Solid(f32),
+    /// A porous volume between these distances.
+    Porous { enter: f32, exit: f32, density: f32 },
+}
+
+impl Shape {
+    /// Bounding circle in the xy plane (centre, radius) and z range.
+    pub fn bounds(&self) -> ([f32; 2], f32, [f32; 2]) {
+        match *self {
+            Shape::Cuboid { center, half, .. } => (
+                [center.x, center.y],
+                half.x.hypot(half.y),
+                [center.z - half.z, center.z + half.z],
+            ),
+            Shape::Cylinder { base, radius, height } => ([base.x, base.y], radius, [base.z, base.z + height]),
+            Shape::Canopy { center, radius, .. } => {
+                ([center.x, center.y], radius, [center.z - radius, center.z + radius])
+            }
+        }
+    }
+
+    /// The first intersection of the ray `o + t dir` (`dir` unit) with t in
+    /// (0, t_max), if any.
+    #[inline]
+    pub fn cast(&self, o: Vec3, dir: Vec3, t_max: f32) -> Option<RayHit> {
+        match *self {
+            Shape::Cuboid { center, half, yaw } => {
+                let (s, c) = yaw.sin_cos();
+                let p = o - center;
+                // Into the box frame: rotate by -yaw.
+                let lo = Vec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z);
+                let ld = Vec3::new(c * dir.x + s * dir.y, -s * dir.x + c * dir.y, dir.z);
+                let inv = ld.recip();
+                let t1 = (-half - lo) * inv;
+                let t2 = (half - lo) * inv;
+                let t_enter = t1.min(t2).max_element();
+                let t_exit = t1.max(t2).min_element();
+                (t_enter <= t_exit && t_enter > 0.0 && t_enter < t_max).then_some(RayHit::Solid(t_enter))
+            }
+            Shape::Cylinder { base, radius, height } => {
+                let (px, py) = (o.x - base.x, o.y - base.y);
+                let top = base.z + height;
+                let mut best = f32::INFINITY;
+                let a = dir.x * dir.x + dir.y * dir.y;
+                if a > 1e-12 {
+                    let b = px * dir.x + py * dir.y;
+                    let cc = px * px + py * py - radius * radius;
+                    let disc = b * b - a * cc;
+                    if disc >= 0.0 && cc > 0.0 {
+                        let t = (-b - disc.sqrt()) / a;
+                        let z = o.z + t * dir.z;
+                        if t > 0.0 && z >= base.z && z <= top {
+                            best = t;
+                        }
+                    }
+                }
+                // Top cap, for rays coming down on it.
+                if dir.z < 0.0 && o.z > top {
+                    let t = (top - o.z) / dir.z;
+                    let (x, y) = (px + t * dir.x, py + t * dir.y);
+                    if x * x + y * y <= radius * radius {
+                        best = best.min(t);
+                    }
+                }
+                (best < t_max).then_some(RayHit::Solid(best))
+            }
+            Shape::Canopy { center, radius, density } => {
+                let p = o - center;
+                let b = p.dot(dir);
+                let cc = p.length_squared() - radius * radius;
+                let disc = b * b - cc;
+                if disc <= 0.0 {
+                    return None;
+                }
+                let sq = disc.sqrt();
+                let enter = (-b - sq).max(0.0);
+                let exit = -b + sq;
+                (exit > 0.0 && enter < t_max).then_some(RayHit::Porous { enter, exit, density })
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn yawed_box_is_hit_on_its_face() {
+        let b = Shape::Cuboid { center: Vec3::new(10.0, 0.0, 1.0), half: Vec3::new(1.0, 2.0, 1.0), yaw: std::f32::consts::FRAC_PI_2 };
+        // Yawed 90 degrees: its 2 m half extent now lies along x.
+        let hit = b.cast(Vec3::new(0.0, 0.0, 1.0), Vec3::X, 100.0);
+        assert_eq!(hit, Some(RayHit::Solid(8.0)));
+        assert_eq!(b.cast(Vec3::new(0.0, 1.5, 1.0), Vec3::X, 100.0), None);
+        assert_eq!(b.cast(Vec3::new(0.0, 0.0, 1.0), -Vec3::X, 100.0), None);
+    }
+
+    #[test]
+    fn cylinder_side_and_cap() {
+        let c = Shape::Cylinder { base: Vec3::new(5.0, 0.0, 0.0), radius: 0.5, height: 2.0 };
+        match c.cast(Vec3::new(0.0, 0.0, 1.0), Vec3::X, 100.0) {
+            Some(RayHit::Solid(t)) => assert!((t - 4.5).abs() < 1e-5),
+            h => panic!("{h:?}"),
+        }
+        assert_eq!(c.cast(Vec3::new(0.0, 0.0, 2.5), Vec3::X, 100.0), None);
+        match c.cast(Vec3::new(5.0, 0.0, 4.0), -Vec3::Z, 100.0) {
+            Some(RayHit::Solid(t)) => assert!((t - 2.0).abs() < 1e-5),
+            h => panic!("{h:?}"),
+        }
+    }
+
+    #[test]
+    fn canopy_chord() {
+        let s = Shape::Canopy { center: Vec3::new(10.0, 0.0, 0.0), radius: 2.0, density: 1.0 };
+        match s.cast(Vec3::ZERO, Vec3::X, 100.0) {
+            Some(RayHit::Porous { enter, exit, .. }) => {
+                assert!((enter - 8.0).abs() < 1e-5 && (exit - 12.0).abs() < 1e-5)
+            }
+            h => panic!("{h:?}"),
+        }
+    }
+}

@@ -1,0 +1,154 @@
+//! The ego vehicle: a kinematic bicycle model about the rear axle, with
+//! steering, steering-rate and acceleration limits, stepped with sub-steps.
+
+use serde::Serialize;
+
+use crate::road::wrap_angle;
+
+/// A planar pose: position (m) and yaw (rad).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Pose2 {
+    pub x: f64,
+    pub y: f64,
+    pub yaw: f64,
+}
+
+impl Pose2 {
+    /// Linear interpolation, yaw along the short way.
+    pub fn lerp(&self, o: &Pose2, u: f64) -> Pose2 {
+        Pose2 {
+            x: self.x + (o.x - self.x) * u,
+            y: self.y + (o.y - self.y) * u,
+            yaw: self.yaw + wrap_angle(o.yaw - self.yaw) * u,
+        }
+    }
+}
+
+/// What an agent commands: longitudinal acceleration (m/s^2) and the
+/// front-wheel steering angle it wants (rad). The vehicle applies its limits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Control {
+    pub accel: f64,
+    pub steer: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct VehicleParams {
+    pub wheelbase: f64,
+    pub length: f64,
+    pub width: f64,
+    pub height: f64,
+    /// Rear axle to the car's geometric centre, forward (m).
+    pub rear_axle_to_center: f64,
+    pub max_steer: f64,
+    /// rad/s
+    pub max_steer_rate: f64,
+    pub max_accel: f64,
+    /// Braking limit, positive (m/s^2).
+    pub max_decel: f64,
+    pub max_speed: f64,
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        // A compact car (about a VW Golf): 2.6 m wheelbase, 35 deg lock.
+        Self {
+            wheelbase: 2.6,
+            length: 4.3,
+            width: 1.8,
+            height: 1.5,
+            rear_axle_to_center: 1.3,
+            max_steer: 35f64.to_radians(),
+            max_steer_rate: 60f64.to_radians(),
+            max_accel: 2.5,
+            max_decel: 6.0,
+            max_speed: 15.0,
+        }
+    }
+}
+
+/// Ground-truth state of the ego: rear-axle pose, speed, wheel angle.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct VehicleState {
+    pub pose: Pose2,
+    pub speed: f64,
+    pub steer: f64,
+    pub accel: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Vehicle {
+    pub params: VehicleParams,
+    pub state: VehicleState,
+}
+
+impl Vehicle {
+    pub fn new(params: VehicleParams, pose: Pose2, speed: f64) -> Self {
+        Self { params, state: VehicleState { pose, speed, steer: 0.0, accel: 0.0 } }
+    }
+
+    /// Advances `dt` seconds in `substeps` equal steps under `control`;
+    /// returns the pose after each sub-step, the start pose first.
+    pub fn step(&mut self, control: Control, dt: f64, substeps: usize) -> Vec<Pose2> {
+        let p = self.params;
+        let h = dt / substeps as f64;
+        let accel = if control.accel.is_finite() { control.accel.clamp(-p.max_decel, p.max_accel) } else { 0.0 };
+        let steer_goal = if control.steer.is_finite() { control.steer.clamp(-p.max_steer, p.max_steer) } else { 0.0 };
+        let mut path = Vec::with_capacity(substeps + 1);
+        path.push(self.state.pose);
+        let s = &mut self.state;
+        for _ in 0..substeps {
+            let max_delta = p.max_steer_rate * h;
+            s.steer += (steer_goal - s.steer).clamp(-max_delta, max_delta);
+            let v0 = s.speed;
+            s.speed = (s.speed + accel * h).clamp(0.0, p.max_speed);
+            s.accel = (s.speed - v0) / h;
+            // Midpoint integration of the rear-axle bicycle model.
+            let v = 0.5 * (v0 + s.speed);
+            let yaw_rate = v * s.steer.tan() / p.wheelbase;
+            let yaw_mid = s.pose.yaw + 0.5 * yaw_rate * h;
+            s.pose.x += v * yaw_mid.cos() * h;
+            s.pose.y += v * yaw_mid.sin() * h;
+            s.pose.yaw = wrap_angle(s.pose.yaw + yaw_rate * h);
+            path.push(s.pose);
+        }
+        path
+    }
+
+    /// Geometric centre of the car body.
+    pub fn center(&self) -> Pose2 {
+        let q = self.state.pose;
+        let r = self.params.rear_axle_to_center;
+        Pose2 { x: q.x + r * q.yaw.cos(), y: q.y + r * q.yaw.sin(), yaw: q.yaw }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constant_steer_drives_a_circle_of_the_bicycle_radius() {
+        let mut v = Vehicle::new(VehicleParams::default(), Pose2::default(), 3.0);
+        let steer = 0.2;
+        v.state.steer = steer;
+        let radius = v.params.wheelbase / f64::tan(steer);
+        for _ in 0..100 {
+            v.step(Control { accel: 0.0, steer }, 0.1, 10);
+        }
+        // The circle's centre is at (0, R).
+        let p = v.state.pose;
+        let r = p.x.hypot(p.y - radius);
+        assert!((r - radius).abs() < 1e-3, "r {r} vs {radius}");
+    }
+
+    #[test]
+    fn limits_hold() {
+        let mut v = Vehicle::new(VehicleParams::default(), Pose2::default(), 0.0);
+        v.step(Control { accel: 100.0, steer: 1.0 }, 0.1, 10);
+        assert!((v.state.speed - 0.25).abs() < 1e-9);
+        assert!((v.state.steer - 6f64.to_radians()).abs() < 1e-9);
+        v.step(Control { accel: f64::NAN, steer: f64::NAN }, 0.1, 10);
+        assert!(v.state.speed.is_finite() && v.state.steer.is_finite());
+    }
+}
