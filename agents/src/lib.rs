@@ -1,1 +1,68 @@
-pub fn x(){}
+//! Agents drive the ego: an observation in, a control and telemetry out.
+//! Agents never touch files, rerun or the CLI; what they want shown goes in
+//! their `Telemetry`, and the harness logs it.
+
+pub mod stanley;
+
+use sim::{Control, Road, Scan, TrafficState, VehicleParams, VehicleState};
+
+pub use stanley::Stanley;
+
+/// The ego's ground-truth state, also in the road's Frenet frame.
+#[derive(Clone, Copy, Debug)]
+pub struct EgoObservation {
+    pub state: VehicleState,
+    /// Rear axle's arc length and lateral offset (m).
+    pub s: f64,
+    pub d: f64,
+    /// Road heading minus ego heading at s (rad).
+    pub heading_error: f64,
+}
+
+/// Everything an agent sees at one frame. Control uses ground truth, as in
+/// the paper; the drift is measured on the odometry that runs beside it.
+pub struct Observation<'a> {
+    /// Simulation time (s) and the control period (s).
+    pub time: f64,
+    pub dt: f64,
+    pub scan: &'a Scan,
+    pub ego: EgoObservation,
+    pub vehicle: &'a VehicleParams,
+    pub traffic: &'a [TrafficState],
+    pub road: &'a Road,
+    /// Desired speed (m/s) and the lane the scene starts the ego in.
+    pub v_des: f64,
+    pub lane_d: f64,
+}
+
+/// What an agent wants shown beside the drive: named scalars and named
+/// polylines in world coordinates (planned paths, feature points, ...).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Telemetry {
+    pub scalars: Vec<(&'static str, f64)>,
+    pub paths: Vec<(&'static str, Vec<[f64; 3]>)>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Action {
+    pub control: Control,
+    pub telemetry: Telemetry,
+}
+
+/// A driving policy. Stateful: `reset` starts a new episode.
+pub trait Agent: Send {
+    fn name(&self) -> &'static str;
+    fn reset(&mut self);
+    fn act(&mut self, obs: &Observation) -> Action;
+}
+
+/// The agents this build knows, by their command-line names.
+pub const AGENT_NAMES: &[&str] = &["vc"];
+
+/// Builds an agent by name.
+pub fn by_name(name: &str) -> Option<Box<dyn Agent>> {
+    match name {
+        "vc" => Some(Box::new(Stanley::default())),
+        _ => None,
+    }
+}

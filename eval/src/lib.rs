@@ -1,1 +1,9 @@
-pub fn x(){}
+//! drbench: episodes, metrics, reports, benchmarks and the command line,
+//! on top of the `sim` world and the `agents`.
+
+pub mod bench;
+pub mod episode;
+pub mod output;
+pub mod recording;
+pub mod run;
+pub mod summary;

@@ -1,1 +1,135 @@
-fn main(){}
+//! The `drbench` command line.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+use drbench::{bench, run};
+
+#[derive(Parser)]
+#[command(name = "drbench", version, about = "Simulator and benchmark harness for drift-aware lidar navigation")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every (scene, agent, seed) episode and write the summary.
+    Run {
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+        /// Comma-separated agents.
+        #[arg(long, value_delimiter = ',', default_value = "vc")]
+        agents: Vec<String>,
+        /// Seeds per (scene, agent): 0..N.
+        #[arg(long, default_value_t = 1)]
+        seeds: u64,
+        /// Output directory [default: results/runs/<UTC timestamp>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads [default: all cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Write an episode.rrd per episode for the rerun viewer.
+        #[arg(long)]
+        rerun: bool,
+        /// With --rerun, log the lidar points every N frames.
+        #[arg(long, default_value_t = 2)]
+        rerun_scan_every: u64,
+        /// Run only the K-th of N parts of the episode list (1-based).
+        #[arg(long, value_parser = run::parse_shard)]
+        shard: Option<(usize, usize)>,
+    },
+    /// Check scene files without running them.
+    Validate {
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+    },
+    /// Rebuild (and merge) the summary from finished episodes.
+    Report {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Where to write the summary [default: the first DIR].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Benchmarks: medians on this machine.
+    Bench {
+        #[command(subcommand)]
+        what: BenchCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Time per VLP-16 sweep, ours against rapier's query pipeline.
+    Lidar {
+        #[arg(long, default_value = "scenes/poles_platforms_dense_vs_trees.yaml")]
+        scene: PathBuf,
+        #[arg(long, default_value_t = 30)]
+        scans: usize,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    match real_main() {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn real_main() -> Result<ExitCode> {
+    match Cli::parse().command {
+        Command::Run { scenes, agents, seeds, out, jobs, rerun, rerun_scan_every, shard } => {
+            let out = out.unwrap_or_else(run::default_out_dir);
+            let opts = run::RunOptions {
+                scenes, agents, seeds, out: out.clone(), jobs, rerun, rerun_scan_every, shard,
+                show_progress: true,
+            };
+            let report = run::run(&opts)?;
+            println!("{}", report.summary.markdown());
+            let sim: Vec<f64> = report.timings.iter().map(|(_, t)| t.sim_ms_mean).collect();
+            let agent: Vec<f64> = report.timings.iter().map(|(_, t)| t.agent_ms_mean).collect();
+            let avg = |v: &[f64]| if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 };
+            println!(
+                "{} episodes run, {} already finished; {:.1} s wall; per frame: simulator {:.1} ms, agent {:.2} ms (means)",
+                report.ran, report.skipped, report.wall_s, avg(&sim), avg(&agent)
+            );
+            println!("results in {}", out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Validate { scenes } => {
+            let mut bad = 0;
+            for path in &scenes {
+                match sim::Scene::load(path) {
+                    Ok(s) => {
+                        let n = sim::layout::static_primitives(&s).len();
+                        println!("ok {}: road {:.0} m, run {:.0} m, {} primitives, {} traffic", path.display(), s.road.length(), s.spec.ego.run_length, n, s.spec.traffic.len());
+                    }
+                    Err(e) => {
+                        eprintln!("{e}");
+                        bad += 1;
+                    }
+                }
+            }
+            Ok(if bad == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+        }
+        Command::Report { dirs, out } => {
+            let out = out.unwrap_or_else(|| dirs[0].clone());
+            let summary = run::report(&dirs, &out)?;
+            println!("{}", summary.markdown());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { what: BenchCommand::Lidar { scene, scans, json } } => {
+            bench::print(&bench::lidar(&scene, scans.max(1))?, json);
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}

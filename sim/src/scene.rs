@@ -48,6 +48,8 @@ pub struct RoadSpec {
     pub curb_height: f64,
     #[serde(default = "d_sidewalk")]
     pub sidewalk_width: f64,
+    /// `- straight: 40` or `- arc: { radius: 60, angle_deg: 45 }`.
+    #[serde(with = "serde_yaml::with::singleton_map_recursive")]
     pub pieces: Vec<PieceSpec>,
 }
 fn d_width() -> f64 { 7.0 }

@@ -156,7 +156,8 @@ impl World {
         self.traffic.iter().map(|v| v.state(&self.scene.road, self.time)).collect()
     }
 
-    fn sweep(&self, path: &[Pose2], t0: f64, frame: u64) -> Scan {
+    /// Casts the sweep taken while the ego followed `path` from `t0`.
+    pub fn sweep(&self, path: &[Pose2], t0: f64, frame: u64) -> Scan {
         self.lidar.sweep(&SweepInput {
             statics: &self.statics,
             traffic: &self.traffic,

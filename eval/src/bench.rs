@@ -1,0 +1,78 @@
+//! `drbench bench`: medians on this machine, on all cores and on one.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+use serde_json::json;
+use sim::{Control, Scene, World};
+
+/// Median of the wall times (ms) of `runs` calls after `warmup` calls.
+pub fn median_ms(warmup: usize, runs: usize, mut f: impl FnMut()) -> f64 {
+    for _ in 0..warmup {
+        f();
+    }
+    let mut t: Vec<f64> = (0..runs).map(|_| {
+        let s = Instant::now();
+        f();
+        s.elapsed().as_secs_f64() * 1e3
+    }).collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+/// The VLP-16 sweep (ours) against the same rays through rapier's query
+/// pipeline, on a scene of scenes/, with the ego driving at v_des.
+pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> {
+    let scene = Scene::load(scene_path)?;
+    let mut world = World::new(&scene, 0);
+    // Drive 20 m in, so the sensor sees the scene rather than its start.
+    while world.ego_frenet().0 < scene.spec.ego.start_s + 20.0 {
+        let v = world.ego.state.speed;
+        world.step(Control { accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0), steer: 0.0 });
+    }
+    let p = world.ego.state.pose;
+    let dt = world.period();
+    let v = world.ego.state.speed;
+    let moved = sim::Pose2 { x: p.x + v * dt * p.yaw.cos(), y: p.y + v * dt * p.yaw.sin(), yaw: p.yaw };
+    let path = [p, moved];
+    let rays = world.lidar.config.rays() as f64;
+    let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut rows = Vec::new();
+    for threads in [threads_all, 1] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        let ours = pool.install(|| median_ms(3, scans, || { std::hint::black_box(world.sweep(&path, world.time, 1)); }));
+        let rapier = pool.install(|| median_ms(3, scans, || { std::hint::black_box(world.rapier_sweep()); }));
+        for (name, ms) in [("lidar", ours), ("lidar_rapier_query_pipeline", rapier)] {
+            rows.push(json!({
+                "bench": name,
+                "threads": threads,
+                "median_ms": (ms * 1000.0).round() / 1000.0,
+                "rays_per_s": (rays / (ms / 1e3)).round(),
+                "scene": scene.name,
+                "primitives": world.statics.len(),
+            }));
+        }
+    }
+    Ok(rows)
+}
+
+/// Prints rows as JSON lines or as a table.
+pub fn print(rows: &[serde_json::Value], as_json: bool) {
+    if as_json {
+        for r in rows {
+            println!("{r}");
+        }
+        return;
+    }
+    println!("{:<30} {:>7} {:>10} {:>14}", "bench", "threads", "median_ms", "rays_per_s");
+    for r in rows {
+        println!(
+            "{:<30} {:>7} {:>10.3} {:>14}",
+            r["bench"].as_str().unwrap_or(""),
+            r["threads"],
+            r["median_ms"].as_f64().unwrap_or(f64::NAN),
+            r.get("rays_per_s").map_or("-".to_string(), |v| format!("{:.3e}", v.as_f64().unwrap_or(0.0))),
+        );
+    }
+}

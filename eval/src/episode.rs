@@ -1,0 +1,262 @@
+//! One episode: a scene, an agent and a seed, driven until the run length is
+//! covered (or the time limit, or a collision when the scene says so).
+
+use std::time::Instant;
+
+use agents::{Agent, EgoObservation, Observation, Telemetry};
+use serde::{Deserialize, Serialize};
+use sim::road::wrap_angle;
+use sim::{Scan, Scene, World};
+
+use crate::recording::Recorder;
+
+/// Identifies an episode: what `drbench run` iterates over.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct EpisodeKey {
+    pub scene: String,
+    pub agent: String,
+    pub seed: u64,
+}
+
+impl EpisodeKey {
+    /// Directory of the episode's outputs below the run's directory.
+    pub fn dir_name(&self) -> String {
+        format!("{}/{}-seed{}", self.scene, self.agent, self.seed)
+    }
+}
+
+/// The deterministic outcome of an episode (`metrics.json`): the same
+/// inputs and seeds give the same bytes, whatever the thread count.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeMetrics {
+    pub scene: String,
+    pub agent: String,
+    pub seed: u64,
+    /// Hash of the scene file's bytes and the drbench version that ran it,
+    /// to tell a stale episode on resume.
+    pub scene_hash: String,
+    pub drbench_version: String,
+    /// The run length was covered.
+    pub finished: bool,
+    pub frames: u64,
+    pub sim_time_s: f64,
+    /// Simulated time to cover the run length, if it was covered.
+    pub time_to_finish_s: Option<f64>,
+    pub run_length_m: f64,
+    /// Distance covered along the road (m).
+    pub progress_m: f64,
+    /// DRL: distance actually driven to cover the run length (m): the
+    /// control cost. Up to the cut if the episode did not finish.
+    pub drl_m: f64,
+    /// Collision events (onsets of contact with anything solid).
+    pub collisions: u32,
+    pub collision_classes: Vec<String>,
+    /// Smallest distance from the ego's body to a traffic vehicle (m).
+    pub min_traffic_clearance_m: Option<f64>,
+    /// Times the body's footprint left the carriageway, and time off it (s).
+    pub road_departures: u32,
+    pub time_off_road_s: f64,
+    pub mean_speed_mps: f64,
+    pub max_abs_d_m: f64,
+}
+
+/// Wall-clock cost per frame (`timing.json`): not reproducible, so kept
+/// apart from the metrics.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct EpisodeTiming {
+    /// Simulator (vehicle, traffic, rapier, lidar sweep) per frame, ms.
+    pub sim_ms_median: f64,
+    pub sim_ms_mean: f64,
+    pub agent_ms_median: f64,
+    pub agent_ms_mean: f64,
+    pub wall_s: f64,
+}
+
+/// One ground-truth pose of the sensor (TUM: t x y z qx qy qz qw).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StampedPose {
+    pub t: f64,
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub yaw: f64,
+}
+
+pub struct EpisodeOutput {
+    pub metrics: EpisodeMetrics,
+    pub groundtruth: Vec<StampedPose>,
+    pub timing: EpisodeTiming,
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+}
+
+fn mean(v: &[f64]) -> f64 {
+    if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 }
+}
+
+/// Signed lateral offsets of the body's four corners.
+fn footprint_d(world: &World) -> [f64; 4] {
+    let c = world.ego.center();
+    let (hl, hw) = (world.ego.params.length / 2.0, world.ego.params.width / 2.0);
+    let (s, co) = c.yaw.sin_cos();
+    [(hl, hw), (hl, -hw), (-hl, hw), (-hl, -hw)].map(|(a, b)| {
+        world.scene.road.to_frenet(c.x + co * a - s * b, c.y + s * a + co * b).1
+    })
+}
+
+/// Runs one episode. `on_frame` is called after every frame (progress).
+pub fn run_episode(
+    scene: &Scene,
+    agent: &mut dyn Agent,
+    seed: u64,
+    mut recorder: Option<&mut Recorder>,
+    on_frame: &dyn Fn(),
+) -> EpisodeOutput {
+    let wall = Instant::now();
+    let mut world = World::new(scene, seed);
+    agent.reset();
+    let ego_spec = &scene.spec.ego;
+    let lane_d = ego_spec.d.unwrap_or_else(|| scene.road.lane_center(ego_spec.lane));
+    let half_width = scene.road.width / 2.0;
+    let mount = world.lidar.config.mount_height;
+    let (s_start, _) = world.ego_frenet();
+    if let Some(r) = recorder.as_deref_mut() {
+        r.log_scene(&world);
+    }
+
+    let sensor_pose = |w: &World| {
+        let p = w.ego.state.pose;
+        StampedPose { t: w.time, x: p.x, y: p.y, z: mount, yaw: p.yaw }
+    };
+    let mut groundtruth = vec![sensor_pose(&world)];
+    let mut scan: Scan = world.initial_scan();
+    let (mut sim_ms, mut agent_ms) = (Vec::new(), Vec::new());
+    let (mut drl, mut progress) = (0.0, 0.0);
+    let mut time_to_finish = None;
+    let (mut collisions, mut in_contact, mut classes) = (0u32, false, Vec::<String>::new());
+    let mut min_clearance: Option<f64> = None;
+    let (mut departures, mut off_road, mut time_off_road) = (0u32, false, 0.0);
+    let mut max_abs_d: f64 = 0.0;
+    let time_limit = ego_spec.time_limit();
+
+    loop {
+        let traffic = world.traffic_states();
+        let state = world.ego_state();
+        let (s, d) = world.ego_frenet();
+        let obs = Observation {
+            time: world.time,
+            dt: world.period(),
+            scan: &scan,
+            ego: EgoObservation { state, s, d, heading_error: wrap_angle(scene.road.center(s).heading - state.pose.yaw) },
+            vehicle: &world.ego.params,
+            traffic: &traffic,
+            road: &scene.road,
+            v_des: ego_spec.v_des,
+            lane_d,
+        };
+        let t = Instant::now();
+        let action = agent.act(&obs);
+        agent_ms.push(t.elapsed().as_secs_f64() * 1e3);
+        if let Some(r) = recorder.as_deref_mut() {
+            r.log_frame(&world, &scan, &action.telemetry);
+        }
+
+        let before = world.ego.state.pose;
+        let t = Instant::now();
+        let (next_scan, events) = world.step(action.control);
+        sim_ms.push(t.elapsed().as_secs_f64() * 1e3);
+        scan = next_scan;
+        let after = world.ego.state.pose;
+        let step_len = (after.x - before.x).hypot(after.y - before.y);
+        let (s_now, d_now) = world.ego_frenet();
+        let new_progress = s_now - s_start;
+        max_abs_d = max_abs_d.max(d_now.abs());
+
+        // Contacts and clearance at the end of the step.
+        let hit = !events.contacts.is_empty();
+        if hit && !in_contact {
+            collisions += 1;
+            for c in &events.contacts {
+                let name = c.name().to_string();
+                if !classes.contains(&name) {
+                    classes.push(name);
+                }
+            }
+        }
+        in_contact = hit;
+        if let Some(c) = events.traffic_clearance {
+            min_clearance = Some(min_clearance.map_or(c, |m| m.min(c)));
+        }
+        let off = footprint_d(&world).iter().any(|d| d.abs() > half_width);
+        if off && !off_road {
+            departures += 1;
+        }
+        off_road = off;
+        if off {
+            time_off_road += world.period();
+        }
+
+        groundtruth.push(sensor_pose(&world));
+        on_frame();
+        if new_progress >= ego_spec.run_length {
+            // Count only the part of the last step up to the finish line.
+            let frac = ((ego_spec.run_length - progress) / (new_progress - progress).max(1e-9)).clamp(0.0, 1.0);
+            drl += frac * step_len;
+            progress = ego_spec.run_length;
+            time_to_finish = Some(world.time - world.period() * (1.0 - frac));
+            break;
+        }
+        drl += step_len;
+        progress = new_progress;
+        if world.time >= time_limit - 1e-9 || (hit && ego_spec.stop_on_collision) {
+            break;
+        }
+    }
+    if let Some(r) = recorder.as_deref_mut() {
+        r.log_frame(&world, &scan, &Telemetry::default());
+    }
+
+    let sim_time = world.time;
+    let metrics = EpisodeMetrics {
+        scene: scene.name.clone(),
+        agent: agent.name().to_string(),
+        seed,
+        scene_hash: format!("{:016x}", scene.content_hash),
+        drbench_version: env!("CARGO_PKG_VERSION").to_string(),
+        finished: time_to_finish.is_some(),
+        frames: world.frame,
+        sim_time_s: round(sim_time, 3),
+        time_to_finish_s: time_to_finish.map(|t| round(t, 3)),
+        run_length_m: ego_spec.run_length,
+        progress_m: round(progress, 4),
+        drl_m: round(drl, 4),
+        collisions,
+        collision_classes: classes,
+        min_traffic_clearance_m: min_clearance.map(|c| round(c, 4)),
+        road_departures: departures,
+        time_off_road_s: round(time_off_road, 3),
+        mean_speed_mps: round(if sim_time > 0.0 { drl / time_to_finish.unwrap_or(sim_time) } else { 0.0 }, 4),
+        max_abs_d_m: round(max_abs_d, 4),
+    };
+    let timing = EpisodeTiming {
+        sim_ms_median: median(&mut sim_ms.clone()),
+        sim_ms_mean: mean(&sim_ms),
+        agent_ms_median: median(&mut agent_ms.clone()),
+        agent_ms_mean: mean(&agent_ms),
+        wall_s: wall.elapsed().as_secs_f64(),
+    };
+    EpisodeOutput { metrics, groundtruth, timing }
+}
+
+/// Rounds to `digits` decimals, so printed metrics do not carry float noise.
+pub fn round(v: f64, digits: i32) -> f64 {
+    let k = 10f64.powi(digits);
+    (v * k).round() / k
+}

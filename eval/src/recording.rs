@@ -1,0 +1,160 @@
+//! The rerun log of an episode (`episode.rrd`, rerun 0.36): the scene's
+//! geometry, the lidar points coloured by class, the ego's path and the
+//! agent's telemetry, on one `sim_time` timeline.
+
+use std::path::{Path, PathBuf};
+
+use agents::Telemetry;
+use anyhow::{Context, Result};
+use rerun::{RecordingStream, RecordingStreamBuilder};
+use sim::{Class, Scan, Shape, World};
+
+/// rerun colour of each semantic class.
+fn class_color(c: Class) -> [u8; 3] {
+    match c {
+        Class::None => [0, 0, 0],
+        Class::Ground => [120, 120, 120],
+        Class::Sidewalk => [180, 170, 150],
+        Class::Pole => [250, 200, 40],
+        Class::Trunk => [140, 90, 40],
+        Class::Canopy => [60, 180, 60],
+        Class::Wall => [90, 120, 220],
+        Class::Building => [160, 100, 200],
+        Class::Platform => [240, 120, 40],
+        Class::Sign => [240, 60, 60],
+        Class::Vehicle => [40, 220, 220],
+    }
+}
+
+pub struct Recorder {
+    rec: RecordingStream,
+    tmp: PathBuf,
+    path: PathBuf,
+    /// Log the lidar points every this many frames (they dominate the file).
+    scan_every: u64,
+    ego_path: Vec<[f32; 3]>,
+}
+
+impl Recorder {
+    /// Starts a log that lands at `path` when `finish` is called.
+    pub fn create(path: &Path, scan_every: u64) -> Result<Recorder> {
+        let tmp = crate::output::temp_path(path);
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir)?;
+        }
+        let rec = RecordingStreamBuilder::new("drbench")
+            .save(&tmp)
+            .with_context(|| format!("cannot start the rerun log {}", tmp.display()))?;
+        Ok(Recorder { rec, tmp, path: path.into(), scan_every: scan_every.max(1), ego_path: Vec::new() })
+    }
+
+    /// Flushes and moves the log into place.
+    pub fn finish(self) -> Result<()> {
+        self.rec.flush_blocking().context("cannot flush the rerun log")?;
+        drop(self.rec);
+        std::fs::rename(&self.tmp, &self.path)
+            .with_context(|| format!("cannot move the rerun log to {}", self.path.display()))
+    }
+
+    /// Static geometry: every primitive, by class, and the road's centreline.
+    pub fn log_scene(&mut self, world: &World) {
+        let rec = &self.rec;
+        let context: Vec<(u16, &str, rerun::Rgba32)> = Class::ALL.iter()
+            .map(|&c| { let [r, g, b] = class_color(c); (c as u16, c.name(), rerun::Rgba32::from_rgb(r, g, b)) })
+            .collect();
+        let _ = rec.log_static("world", &rerun::AnnotationContext::new(context));
+        let _ = rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP());
+        let (mut boxes, mut cylinders, mut canopies) = (Vec::new(), Vec::new(), Vec::new());
+        for p in &world.statics {
+            match p.shape {
+                Shape::Cuboid { center, half, yaw } => boxes.push((center, half, yaw, p.class)),
+                Shape::Cylinder { base, radius, height } => cylinders.push((base, radius, height, p.class)),
+                Shape::Canopy { center, radius, .. } => canopies.push((center, radius)),
+            }
+        }
+        let _ = rec.log_static(
+            "world/scene/boxes",
+            &rerun::Boxes3D::from_centers_and_half_sizes(
+                boxes.iter().map(|b| b.0.to_array()),
+                boxes.iter().map(|b| b.1.to_array()),
+            )
+            .with_quaternions(boxes.iter().map(|b| {
+                let q = glam::Quat::from_rotation_z(b.2);
+                rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])
+            }))
+            .with_class_ids(boxes.iter().map(|b| b.3 as u16)),
+        );
+        let _ = rec.log_static(
+            "world/scene/cylinders",
+            &rerun::Cylinders3D::from_lengths_and_radii(cylinders.iter().map(|c| c.2), cylinders.iter().map(|c| c.1))
+                .with_centers(cylinders.iter().map(|c| [c.0.x, c.0.y, c.0.z + c.2 / 2.0]))
+                .with_class_ids(cylinders.iter().map(|c| c.3 as u16)),
+        );
+        let _ = rec.log_static(
+            "world/scene/canopies",
+            &rerun::Ellipsoids3D::from_centers_and_radii(canopies.iter().map(|c| c.0.to_array()), canopies.iter().map(|c| c.1))
+                .with_class_ids(canopies.iter().map(|_| Class::Canopy as u16)),
+        );
+        let road = &world.scene.road;
+        let centre: Vec<[f32; 3]> = road.sample(0.0, road.length(), 1.0).iter().map(|(_, c)| [c.x as f32, c.y as f32, 0.02]).collect();
+        let _ = rec.log_static("world/road/centreline", &rerun::LineStrips3D::new([centre]));
+    }
+
+    /// One frame: the ego, the traffic, the scan (every `scan_every` frames),
+    /// the agent's telemetry.
+    pub fn log_frame(&mut self, world: &World, scan: &Scan, telemetry: &Telemetry) {
+        let rec = &self.rec;
+        rec.set_duration_secs("sim_time", world.time);
+        let ego = world.ego.center();
+        let p = world.ego.params;
+        let pose = world.ego.state.pose;
+        self.ego_path.push([pose.x as f32, pose.y as f32, 0.05]);
+        let q = glam::Quat::from_rotation_z(ego.yaw as f32);
+        let _ = rec.log(
+            "world/ego/body",
+            &rerun::Boxes3D::from_centers_and_half_sizes(
+                [[ego.x as f32, ego.y as f32, (p.height / 2.0) as f32]],
+                [[(p.length / 2.0) as f32, (p.width / 2.0) as f32, (p.height / 2.0) as f32]],
+            )
+            .with_quaternions([rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])])
+            .with_colors([rerun::Color::from_rgb(255, 255, 255)]),
+        );
+        let _ = rec.log("world/ego/groundtruth_path", &rerun::LineStrips3D::new([self.ego_path.clone()]).with_colors([rerun::Color::from_rgb(255, 255, 255)]));
+        let traffic = world.traffic_states();
+        if !traffic.is_empty() {
+            let _ = rec.log(
+                "world/traffic",
+                &rerun::Boxes3D::from_centers_and_half_sizes(
+                    traffic.iter().map(|t| [t.pose.x as f32, t.pose.y as f32, (t.height / 2.0) as f32]),
+                    traffic.iter().map(|t| [(t.length / 2.0) as f32, (t.width / 2.0) as f32, (t.height / 2.0) as f32]),
+                )
+                .with_quaternions(traffic.iter().map(|t| {
+                    let q = glam::Quat::from_rotation_z(t.pose.yaw as f32);
+                    rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])
+                }))
+                .with_class_ids(traffic.iter().map(|_| Class::Vehicle as u16)),
+            );
+        }
+        if world.frame % self.scan_every == 0 {
+            let idx: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.has_return(i)).collect();
+            let _ = rec.log(
+                "world/lidar",
+                &rerun::Points3D::new(idx.iter().map(|&i| scan.world_point(i).map(|v| v as f32)))
+                    .with_class_ids(idx.iter().map(|&i| scan.class[i] as u16))
+                    .with_radii([0.04]),
+            );
+        }
+        let st = world.ego.state;
+        let (_, d) = world.ego_frenet();
+        let _ = rec.log("ego/speed_mps", &rerun::Scalars::single(st.speed));
+        let _ = rec.log("ego/d_m", &rerun::Scalars::single(d));
+        let _ = rec.log("ego/steer_rad", &rerun::Scalars::single(st.steer));
+        for (name, v) in &telemetry.scalars {
+            let _ = rec.log(format!("agent/{name}"), &rerun::Scalars::single(*v));
+        }
+        for (name, path) in &telemetry.paths {
+            let strip: Vec<[f32; 3]> = path.iter().map(|p| p.map(|v| v as f32)).collect();
+            let _ = rec.log(format!("world/agent/{name}"), &rerun::LineStrips3D::new([strip]));
+        }
+    }
+}
