@@ -36,7 +36,7 @@ enum Command {
         #[arg(long)]
         rerun: bool,
         /// With --rerun, log the lidar points every N frames.
-        #[arg(long, default_value_t = 2)]
+        #[arg(long, default_value_t = 5)]
         rerun_scan_every: u64,
         /// Run only the K-th of N parts of the episode list (1-based).
         #[arg(long, value_parser = run::parse_shard)]

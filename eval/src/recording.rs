@@ -119,7 +119,13 @@ impl Recorder {
             .with_quaternions([rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])])
             .with_colors([rerun::Color::from_rgb(255, 255, 255)]),
         );
-        let _ = rec.log("world/ego/groundtruth_path", &rerun::LineStrips3D::new([self.ego_path.clone()]).with_colors([rerun::Color::from_rgb(255, 255, 255)]));
+        // The path so far, once a second (logging it every frame is quadratic).
+        if world.frame % 10 == 0 {
+            let _ = rec.log(
+                "world/ego/groundtruth_path",
+                &rerun::LineStrips3D::new([self.ego_path.clone()]).with_colors([rerun::Color::from_rgb(255, 255, 255)]),
+            );
+        }
         let traffic = world.traffic_states();
         if !traffic.is_empty() {
             let _ = rec.log(
