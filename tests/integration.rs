@@ -1,1 +1,223 @@
+//! End-to-end tests of the drbench binary and of behaviour across crates.
 
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+use agents::{Action, Agent, Observation};
+use drbench::episode::run_episode;
+use sim::{Control, Scene};
+
+const BIN: &str = env!("CARGO_BIN_EXE_drbench");
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn test_scene(name: &str) -> PathBuf {
+    root().join("tests/scenes").join(name)
+}
+
+fn tmp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("drbench-test-{}-{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn drbench(args: &[&str]) -> Output {
+    let out = Command::new(BIN).args(args).current_dir(root()).output().expect("run drbench");
+    out
+}
+
+fn ok(out: &Output) -> String {
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(out.status.success(), "drbench failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    stdout
+}
+
+/// Every file below `dir`, relative path -> bytes, leaving out wall-clock timings.
+fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.file_name().unwrap() != "timing.json" {
+                out.push((p.strip_prefix(dir).unwrap().display().to_string(), fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn same_seed_gives_the_same_bytes_on_one_and_two_threads() {
+    let scene = test_scene("short_poles.yaml");
+    let (a, b) = (tmp_dir("jobs1"), tmp_dir("jobs2"));
+    for (dir, jobs) in [(&a, "1"), (&b, "2")] {
+        ok(&drbench(&["run", scene.to_str().unwrap(), "--seeds", "2", "--jobs", jobs, "--out", dir.to_str().unwrap()]));
+    }
+    let (ta, tb) = (tree(&a), tree(&b));
+    let names: Vec<&str> = ta.iter().map(|(n, _)| n.as_str()).collect();
+    for want in ["short_poles/vc-seed0/metrics.json", "short_poles/vc-seed1/groundtruth.tum", "summary.md", "summary.csv", "summary.json"] {
+        assert!(names.contains(&want), "{want} missing: {names:?}");
+    }
+    assert_eq!(ta.len(), tb.len());
+    for ((na, ba), (nb, bb)) in ta.iter().zip(&tb) {
+        assert_eq!(na, nb);
+        assert!(ba == bb, "{na} differs between --jobs 1 and --jobs 2");
+    }
+}
+
+#[test]
+fn an_interrupted_run_resumes_without_redoing_finished_episodes() {
+    let out = tmp_dir("resume");
+    let scenes = [test_scene("short_poles.yaml"), test_scene("short_curve.yaml")];
+    let args = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = vec!["run".into()];
+        v.extend(scenes.iter().map(|s| s.display().to_string()));
+        v.extend(["--seeds", "4", "--jobs", "1", "--out"].map(String::from));
+        v.push(out.display().to_string());
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let mut child = Command::new(BIN).args(args(&[])).current_dir(root())
+        .stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn().unwrap();
+    // Interrupt as soon as the first episode is complete.
+    let first = out.join("short_curve/vc-seed0/metrics.json");
+    let start = Instant::now();
+    while !first.exists() {
+        assert!(start.elapsed() < Duration::from_secs(120), "no episode finished");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let finished: Vec<PathBuf> = tree(&out).into_iter().map(|(n, _)| out.join(n)).filter(|p| p.ends_with("metrics.json")).collect();
+    assert!(!finished.is_empty() && finished.len() < 8, "{} episodes finished before the kill", finished.len());
+    let stamps: Vec<_> = finished.iter().map(|p| fs::metadata(p).unwrap().modified().unwrap()).collect();
+
+    let stdout = ok(&Command::new(BIN).args(args(&[])).current_dir(root()).output().unwrap());
+    assert!(stdout.contains(&format!("{} episodes run, {} already finished", 8 - finished.len(), finished.len())), "{stdout}");
+    for (p, t) in finished.iter().zip(stamps) {
+        assert_eq!(fs::metadata(p).unwrap().modified().unwrap(), t, "{} was redone", p.display());
+    }
+    let csv = fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 8, "{csv}");
+    // No temporary file is left behind.
+    assert!(tree(&out).iter().all(|(n, _)| !n.ends_with(".tmp")));
+}
+
+#[test]
+fn shards_merge_into_the_summary_of_the_whole_run() {
+    let scene = test_scene("short_poles.yaml");
+    let s = scene.to_str().unwrap();
+    let (whole, s1, s2, merged) = (tmp_dir("whole"), tmp_dir("shard1"), tmp_dir("shard2"), tmp_dir("merged"));
+    ok(&drbench(&["run", s, "--seeds", "3", "--out", whole.to_str().unwrap()]));
+    ok(&drbench(&["run", s, "--seeds", "3", "--shard", "1/2", "--out", s1.to_str().unwrap()]));
+    ok(&drbench(&["run", s, "--seeds", "3", "--shard", "2/2", "--out", s2.to_str().unwrap()]));
+    assert_eq!(fs::read_to_string(s1.join("summary.csv")).unwrap().lines().count(), 1 + 2);
+    assert_eq!(fs::read_to_string(s2.join("summary.csv")).unwrap().lines().count(), 1 + 1);
+    ok(&drbench(&["report", s1.to_str().unwrap(), s2.to_str().unwrap(), "--out", merged.to_str().unwrap()]));
+    for f in ["summary.md", "summary.csv", "summary.json"] {
+        assert_eq!(fs::read(whole.join(f)).unwrap(), fs::read(merged.join(f)).unwrap(), "{f}");
+    }
+    // And the report rebuilt in place equals the one the run wrote.
+    let before = fs::read(whole.join("summary.json")).unwrap();
+    ok(&drbench(&["report", whole.to_str().unwrap()]));
+    assert_eq!(before, fs::read(whole.join("summary.json")).unwrap());
+    let bad = drbench(&["run", s, "--shard", "3/2", "--out", merged.to_str().unwrap()]);
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("1 <= K <= N"));
+}
+
+#[test]
+fn rerun_log_is_written_and_readable() {
+    let out = tmp_dir("rerun");
+    ok(&drbench(&["run", test_scene("short_poles.yaml").to_str().unwrap(), "--rerun", "--out", out.to_str().unwrap()]));
+    let rrd = out.join("short_poles/vc-seed0/episode.rrd");
+    let bytes = fs::read(&rrd).unwrap();
+    assert_eq!(&bytes[..4], b"RRF2", "not an rrd file");
+    assert!(bytes.len() > 100_000, "only {} bytes", bytes.len());
+    // With the rerun CLI of the same version installed (.ci/run installs
+    // it), the viewer's own loader must accept the file.
+    if let Ok(v) = Command::new("rerun").args(["rrd", "verify", rrd.to_str().unwrap()]).output() {
+        assert!(v.status.success(), "rerun rrd verify: {}{}", String::from_utf8_lossy(&v.stdout), String::from_utf8_lossy(&v.stderr));
+    } else if std::env::var_os("CI").is_some() {
+        panic!("the rerun CLI is not installed");
+    }
+}
+
+#[test]
+fn validate_refuses_a_bad_scene_with_a_clear_message() {
+    let dir = tmp_dir("validate");
+    let bad = dir.join("bad.yaml");
+    let text = fs::read_to_string(test_scene("short_poles.yaml")).unwrap().replace("offset: 7.8", "offset: 2.0");
+    fs::write(&bad, text).unwrap();
+    let out = drbench(&["validate", test_scene("short_curve.yaml").to_str().unwrap(), bad.to_str().unwrap()]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.yaml") && err.contains("objects[0]") && err.contains("stands on the road"), "{err}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("ok "));
+    // `run` refuses it before running anything, and writes nothing.
+    let run_dir = dir.join("run");
+    let out = drbench(&["run", bad.to_str().unwrap(), "--out", run_dir.to_str().unwrap()]);
+    assert!(!out.status.success() && !run_dir.exists());
+    let out = drbench(&["run", test_scene("short_poles.yaml").to_str().unwrap(), "--agents", "nope", "--out", run_dir.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown agent `nope`"));
+}
+
+/// Signed lateral error of the ground-truth path against the lane centre,
+/// after the first `settle` metres.
+fn lane_errors(scene: &Scene, poses: &[drbench::episode::StampedPose], settle: f64) -> Vec<f64> {
+    let lane = scene.road.lane_center(scene.spec.ego.lane);
+    poses.iter().filter_map(|p| {
+        let (s, d) = scene.road.to_frenet(p.x, p.y);
+        (s > scene.spec.ego.start_s + settle).then_some(d - lane)
+    }).collect()
+}
+
+#[test]
+fn stanley_holds_the_lane_centre_on_straight_and_curved_roads() {
+    for (name, tol) in [("short_poles.yaml", 0.05), ("short_curve.yaml", 0.15)] {
+        let scene = Scene::load(&test_scene(name)).unwrap();
+        let mut agent = agents::by_name("vc").unwrap();
+        let out = run_episode(&scene, agent.as_mut(), 0, None, &|| {});
+        assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0, "{name}: {:?}", out.metrics);
+        let errs = lane_errors(&scene, &out.groundtruth, 5.0);
+        let worst = errs.iter().fold(0.0f64, |a, e| a.max(e.abs()));
+        assert!(worst < tol, "{name}: lateral error up to {worst} m");
+        assert!((out.metrics.mean_speed_mps - 3.0).abs() < 0.2, "{name}: speed {}", out.metrics.mean_speed_mps);
+    }
+}
+
+/// Drives straight at 3 m/s whatever is ahead.
+struct Rammer;
+impl Agent for Rammer {
+    fn name(&self) -> &'static str {
+        "rammer"
+    }
+    fn reset(&mut self) {}
+    fn act(&mut self, obs: &Observation) -> Action {
+        Action { control: Control { accel: 3.0 - obs.ego.state.speed, steer: 0.0 }, ..Default::default() }
+    }
+}
+
+#[test]
+fn collisions_are_detected_and_vc_keeps_its_distance() {
+    let scene = Scene::load(&test_scene("parked_car.yaml")).unwrap();
+    let out = run_episode(&scene, &mut Rammer, 0, None, &|| {});
+    assert_eq!(out.metrics.collisions, 1, "{:?}", out.metrics);
+    assert_eq!(out.metrics.collision_classes, vec!["vehicle".to_string()]);
+    assert_eq!(out.metrics.min_traffic_clearance_m, Some(0.0));
+    // The baseline stops behind the parked car instead, and runs out of time.
+    let mut vc = agents::by_name("vc").unwrap();
+    let out = run_episode(&scene, vc.as_mut(), 0, None, &|| {});
+    assert_eq!(out.metrics.collisions, 0);
+    assert!(!out.metrics.finished && out.metrics.sim_time_s >= 25.0 - 1e-9);
+    let gap = out.metrics.min_traffic_clearance_m.unwrap();
+    assert!(gap > 1.0 && gap < 6.0, "stopped {gap} m behind");
+}

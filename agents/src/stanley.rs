@@ -7,6 +7,7 @@ use sim::Control;
 
 use crate::{Action, Agent, Observation, Telemetry};
 
+
 #[derive(Clone, Debug)]
 pub struct Stanley {
     /// Cross-track gain (1/s) and softening speed (m/s) of the Stanley law.
@@ -41,12 +42,11 @@ impl Stanley {
         let l = obs.vehicle.wheelbase;
         let (fx, fy) = (p.x + l * p.yaw.cos(), p.y + l * p.yaw.sin());
         let (s_f, d_f) = obs.road.to_frenet(fx, fy);
-        let c = obs.road.center(s_f);
-        // At offset d the path's curvature is k / (1 - k d).
-        let kappa = c.curvature / (1.0 - c.curvature * d_ref);
-        let heading_error = wrap_angle(c.heading - p.yaw);
+        // No curvature feed-forward: measured at the front axle, the heading
+        // error of a car on a circle is already the steering it needs.
+        let heading_error = wrap_angle(obs.road.center(s_f).heading - p.yaw);
         let cross = d_f - d_ref;
-        heading_error + (-self.k * cross).atan2(self.k_soft + st.speed) + (l * kappa).atan()
+        heading_error + (-self.k * cross).atan2(self.k_soft + st.speed)
     }
 }
 
