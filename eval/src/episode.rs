@@ -94,11 +94,19 @@ fn median(v: &mut [f64]) -> f64 {
     }
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 fn mean(v: &[f64]) -> f64 {
-    if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 }
+    if v.is_empty() {
+        0.0
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
 }
 
 /// Signed lateral offsets of the body's four corners.
@@ -107,7 +115,11 @@ fn footprint_d(world: &World) -> [f64; 4] {
     let (hl, hw) = (world.ego.params.length / 2.0, world.ego.params.width / 2.0);
     let (s, co) = c.yaw.sin_cos();
     [(hl, hw), (hl, -hw), (-hl, hw), (-hl, -hw)].map(|(a, b)| {
-        world.scene.road.to_frenet(c.x + co * a - s * b, c.y + s * a + co * b).1
+        world
+            .scene
+            .road
+            .to_frenet(c.x + co * a - s * b, c.y + s * a + co * b)
+            .1
     })
 }
 
@@ -123,7 +135,9 @@ pub fn run_episode(
     let mut world = World::new(scene, seed);
     agent.reset();
     let ego_spec = &scene.spec.ego;
-    let lane_d = ego_spec.d.unwrap_or_else(|| scene.road.lane_center(ego_spec.lane));
+    let lane_d = ego_spec
+        .d
+        .unwrap_or_else(|| scene.road.lane_center(ego_spec.lane));
     let half_width = scene.road.width / 2.0;
     let mount = world.lidar.config.mount_height;
     let (s_start, _) = world.ego_frenet();
@@ -133,7 +147,13 @@ pub fn run_episode(
 
     let sensor_pose = |w: &World| {
         let p = w.ego.state.pose;
-        StampedPose { t: w.time, x: p.x, y: p.y, z: mount, yaw: p.yaw }
+        StampedPose {
+            t: w.time,
+            x: p.x,
+            y: p.y,
+            z: mount,
+            yaw: p.yaw,
+        }
     };
     let mut groundtruth = vec![sensor_pose(&world)];
     let mut scan: Scan = world.initial_scan();
@@ -154,7 +174,12 @@ pub fn run_episode(
             time: world.time,
             dt: world.period(),
             scan: &scan,
-            ego: EgoObservation { state, s, d, heading_error: wrap_angle(scene.road.center(s).heading - state.pose.yaw) },
+            ego: EgoObservation {
+                state,
+                s,
+                d,
+                heading_error: wrap_angle(scene.road.center(s).heading - state.pose.yaw),
+            },
             vehicle: &world.ego.params,
             traffic: &traffic,
             road: &scene.road,
@@ -207,7 +232,8 @@ pub fn run_episode(
         on_frame();
         if new_progress >= ego_spec.run_length {
             // Count only the part of the last step up to the finish line.
-            let frac = ((ego_spec.run_length - progress) / (new_progress - progress).max(1e-9)).clamp(0.0, 1.0);
+            let frac = ((ego_spec.run_length - progress) / (new_progress - progress).max(1e-9))
+                .clamp(0.0, 1.0);
             drl += frac * step_len;
             progress = ego_spec.run_length;
             time_to_finish = Some(world.time - world.period() * (1.0 - frac));
@@ -219,7 +245,7 @@ pub fn run_episode(
             break;
         }
     }
-    if let Some(r) = recorder.as_deref_mut() {
+    if let Some(r) = recorder {
         r.log_frame(&world, &scan, &Telemetry::default());
     }
 
@@ -242,7 +268,14 @@ pub fn run_episode(
         min_traffic_clearance_m: min_clearance.map(|c| round(c, 4)),
         road_departures: departures,
         time_off_road_s: round(time_off_road, 3),
-        mean_speed_mps: round(if sim_time > 0.0 { drl / time_to_finish.unwrap_or(sim_time) } else { 0.0 }, 4),
+        mean_speed_mps: round(
+            if sim_time > 0.0 {
+                drl / time_to_finish.unwrap_or(sim_time)
+            } else {
+                0.0
+            },
+            4,
+        ),
         max_abs_d_m: round(max_abs_d, 4),
     };
     let timing = EpisodeTiming {
@@ -252,7 +285,11 @@ pub fn run_episode(
         agent_ms_mean: mean(&agent_ms),
         wall_s: wall.elapsed().as_secs_f64(),
     };
-    EpisodeOutput { metrics, groundtruth, timing }
+    EpisodeOutput {
+        metrics,
+        groundtruth,
+        timing,
+    }
 }
 
 /// Rounds to `digits` decimals, so printed metrics do not carry float noise.

@@ -8,7 +8,11 @@ use clap::{Parser, Subcommand};
 use drbench::{bench, run};
 
 #[derive(Parser)]
-#[command(name = "drbench", version, about = "Simulator and benchmark harness for drift-aware lidar navigation")]
+#[command(
+    name = "drbench",
+    version,
+    about = "Simulator and benchmark harness for drift-aware lidar navigation"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -87,17 +91,43 @@ fn main() -> ExitCode {
 
 fn real_main() -> Result<ExitCode> {
     match Cli::parse().command {
-        Command::Run { scenes, agents, seeds, out, jobs, rerun, rerun_scan_every, shard } => {
+        Command::Run {
+            scenes,
+            agents,
+            seeds,
+            out,
+            jobs,
+            rerun,
+            rerun_scan_every,
+            shard,
+        } => {
             let out = out.unwrap_or_else(run::default_out_dir);
             let opts = run::RunOptions {
-                scenes, agents, seeds, out: out.clone(), jobs, rerun, rerun_scan_every, shard,
+                scenes,
+                agents,
+                seeds,
+                out: out.clone(),
+                jobs,
+                rerun,
+                rerun_scan_every,
+                shard,
                 show_progress: true,
             };
             let report = run::run(&opts)?;
             println!("{}", report.summary.markdown());
             let sim: Vec<f64> = report.timings.iter().map(|(_, t)| t.sim_ms_mean).collect();
-            let agent: Vec<f64> = report.timings.iter().map(|(_, t)| t.agent_ms_mean).collect();
-            let avg = |v: &[f64]| if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 };
+            let agent: Vec<f64> = report
+                .timings
+                .iter()
+                .map(|(_, t)| t.agent_ms_mean)
+                .collect();
+            let avg = |v: &[f64]| {
+                if v.is_empty() {
+                    0.0
+                } else {
+                    v.iter().sum::<f64>() / v.len() as f64
+                }
+            };
             println!(
                 "{} episodes run, {} already finished; {:.1} s wall; per frame: simulator {:.1} ms, agent {:.2} ms (means)",
                 report.ran, report.skipped, report.wall_s, avg(&sim), avg(&agent)
@@ -111,7 +141,14 @@ fn real_main() -> Result<ExitCode> {
                 match sim::Scene::load(path) {
                     Ok(s) => {
                         let n = sim::layout::static_primitives(&s).len();
-                        println!("ok {}: road {:.0} m, run {:.0} m, {} primitives, {} traffic", path.display(), s.road.length(), s.spec.ego.run_length, n, s.spec.traffic.len());
+                        println!(
+                            "ok {}: road {:.0} m, run {:.0} m, {} primitives, {} traffic",
+                            path.display(),
+                            s.road.length(),
+                            s.spec.ego.run_length,
+                            n,
+                            s.spec.traffic.len()
+                        );
                     }
                     Err(e) => {
                         eprintln!("{e}");
@@ -119,7 +156,11 @@ fn real_main() -> Result<ExitCode> {
                     }
                 }
             }
-            Ok(if bad == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+            Ok(if bad == 0 {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            })
         }
         Command::Report { dirs, out } => {
             let out = out.unwrap_or_else(|| dirs[0].clone());
@@ -127,7 +168,9 @@ fn real_main() -> Result<ExitCode> {
             println!("{}", summary.markdown());
             Ok(ExitCode::SUCCESS)
         }
-        Command::Bench { what: BenchCommand::Lidar { scene, scans, json } } => {
+        Command::Bench {
+            what: BenchCommand::Lidar { scene, scans, json },
+        } => {
             bench::print(&bench::lidar(&scene, scans.max(1))?, json);
             Ok(ExitCode::SUCCESS)
         }

@@ -16,15 +16,22 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let tmp = temp_path(path);
-    let mut f = fs::File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
-    f.write_all(bytes).and_then(|_| f.sync_all()).with_context(|| format!("cannot write {}", tmp.display()))?;
+    let mut f =
+        fs::File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
+    f.write_all(bytes)
+        .and_then(|_| f.sync_all())
+        .with_context(|| format!("cannot write {}", tmp.display()))?;
     drop(f);
-    fs::rename(&tmp, path).with_context(|| format!("cannot move {} to {}", tmp.display(), path.display()))
+    fs::rename(&tmp, path)
+        .with_context(|| format!("cannot move {} to {}", tmp.display(), path.display()))
 }
 
 /// The temporary name a file is written under before its rename.
 pub fn temp_path(path: &Path) -> PathBuf {
-    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".tmp");
     path.with_file_name(name)
 }
@@ -34,7 +41,11 @@ pub fn tum(poses: &[StampedPose]) -> String {
     let mut out = String::with_capacity(poses.len() * 80);
     for p in poses {
         let (qz, qw) = ((p.yaw / 2.0).sin(), (p.yaw / 2.0).cos());
-        let _ = writeln!(out, "{:.3} {:.6} {:.6} {:.6} 0 0 {:.9} {:.9}", p.t, p.x, p.y, p.z, qz, qw);
+        let _ = writeln!(
+            out,
+            "{:.3} {:.6} {:.6} {:.6} 0 0 {:.9} {:.9}",
+            p.t, p.x, p.y, p.z, qz, qw
+        );
     }
     out
 }
@@ -60,14 +71,16 @@ pub fn finished_metrics(dir: &Path, scene_hash: &str) -> Option<EpisodeMetrics> 
 /// Every finished episode below a run directory (scene/agent-seedK/metrics.json).
 pub fn collect_metrics(run_dir: &Path) -> Result<Vec<EpisodeMetrics>> {
     let mut out = Vec::new();
-    let scenes = fs::read_dir(run_dir).with_context(|| format!("cannot read the run directory {}", run_dir.display()))?;
+    let scenes = fs::read_dir(run_dir)
+        .with_context(|| format!("cannot read the run directory {}", run_dir.display()))?;
     for scene in scenes.flatten().filter(|e| e.path().is_dir()) {
         for ep in fs::read_dir(scene.path())?.flatten() {
             let path = ep.path().join(METRICS);
             if !path.is_file() {
                 continue;
             }
-            let text = fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
+            let text = fs::read_to_string(&path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
             let m: EpisodeMetrics = serde_json::from_str(&text)
                 .with_context(|| format!("{}: not a drbench metrics file", path.display()))?;
             out.push(m);

@@ -45,12 +45,20 @@ impl Recorder {
         let rec = RecordingStreamBuilder::new("drbench")
             .save(&tmp)
             .with_context(|| format!("cannot start the rerun log {}", tmp.display()))?;
-        Ok(Recorder { rec, tmp, path: path.into(), scan_every: scan_every.max(1), ego_path: Vec::new() })
+        Ok(Recorder {
+            rec,
+            tmp,
+            path: path.into(),
+            scan_every: scan_every.max(1),
+            ego_path: Vec::new(),
+        })
     }
 
     /// Flushes and moves the log into place.
     pub fn finish(self) -> Result<()> {
-        self.rec.flush_blocking().context("cannot flush the rerun log")?;
+        self.rec
+            .flush_blocking()
+            .context("cannot flush the rerun log")?;
         drop(self.rec);
         std::fs::rename(&self.tmp, &self.path)
             .with_context(|| format!("cannot move the rerun log to {}", self.path.display()))
@@ -59,8 +67,12 @@ impl Recorder {
     /// Static geometry: every primitive, by class, and the road's centreline.
     pub fn log_scene(&mut self, world: &World) {
         let rec = &self.rec;
-        let context: Vec<(u16, &str, rerun::Rgba32)> = Class::ALL.iter()
-            .map(|&c| { let [r, g, b] = class_color(c); (c as u16, c.name(), rerun::Rgba32::from_rgb(r, g, b)) })
+        let context: Vec<(u16, &str, rerun::Rgba32)> = Class::ALL
+            .iter()
+            .map(|&c| {
+                let [r, g, b] = class_color(c);
+                (c as u16, c.name(), rerun::Rgba32::from_rgb(r, g, b))
+            })
             .collect();
         let _ = rec.log_static("world", &rerun::AnnotationContext::new(context));
         let _ = rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP());
@@ -68,7 +80,11 @@ impl Recorder {
         for p in &world.statics {
             match p.shape {
                 Shape::Cuboid { center, half, yaw } => boxes.push((center, half, yaw, p.class)),
-                Shape::Cylinder { base, radius, height } => cylinders.push((base, radius, height, p.class)),
+                Shape::Cylinder {
+                    base,
+                    radius,
+                    height,
+                } => cylinders.push((base, radius, height, p.class)),
                 Shape::Canopy { center, radius, .. } => canopies.push((center, radius)),
             }
         }
@@ -86,17 +102,27 @@ impl Recorder {
         );
         let _ = rec.log_static(
             "world/scene/cylinders",
-            &rerun::Cylinders3D::from_lengths_and_radii(cylinders.iter().map(|c| c.2), cylinders.iter().map(|c| c.1))
-                .with_centers(cylinders.iter().map(|c| [c.0.x, c.0.y, c.0.z + c.2 / 2.0]))
-                .with_class_ids(cylinders.iter().map(|c| c.3 as u16)),
+            &rerun::Cylinders3D::from_lengths_and_radii(
+                cylinders.iter().map(|c| c.2),
+                cylinders.iter().map(|c| c.1),
+            )
+            .with_centers(cylinders.iter().map(|c| [c.0.x, c.0.y, c.0.z + c.2 / 2.0]))
+            .with_class_ids(cylinders.iter().map(|c| c.3 as u16)),
         );
         let _ = rec.log_static(
             "world/scene/canopies",
-            &rerun::Ellipsoids3D::from_centers_and_radii(canopies.iter().map(|c| c.0.to_array()), canopies.iter().map(|c| c.1))
-                .with_class_ids(canopies.iter().map(|_| Class::Canopy as u16)),
+            &rerun::Ellipsoids3D::from_centers_and_radii(
+                canopies.iter().map(|c| c.0.to_array()),
+                canopies.iter().map(|c| c.1),
+            )
+            .with_class_ids(canopies.iter().map(|_| Class::Canopy as u16)),
         );
         let road = &world.scene.road;
-        let centre: Vec<[f32; 3]> = road.sample(0.0, road.length(), 1.0).iter().map(|(_, c)| [c.x as f32, c.y as f32, 0.02]).collect();
+        let centre: Vec<[f32; 3]> = road
+            .sample(0.0, road.length(), 1.0)
+            .iter()
+            .map(|(_, c)| [c.x as f32, c.y as f32, 0.02])
+            .collect();
         let _ = rec.log_static("world/road/centreline", &rerun::LineStrips3D::new([centre]));
     }
 
@@ -114,16 +140,21 @@ impl Recorder {
             "world/ego/body",
             &rerun::Boxes3D::from_centers_and_half_sizes(
                 [[ego.x as f32, ego.y as f32, (p.height / 2.0) as f32]],
-                [[(p.length / 2.0) as f32, (p.width / 2.0) as f32, (p.height / 2.0) as f32]],
+                [[
+                    (p.length / 2.0) as f32,
+                    (p.width / 2.0) as f32,
+                    (p.height / 2.0) as f32,
+                ]],
             )
             .with_quaternions([rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])])
             .with_colors([rerun::Color::from_rgb(255, 255, 255)]),
         );
         // The path so far, once a second (logging it every frame is quadratic).
-        if world.frame % 10 == 0 {
+        if world.frame.is_multiple_of(10) {
             let _ = rec.log(
                 "world/ego/groundtruth_path",
-                &rerun::LineStrips3D::new([self.ego_path.clone()]).with_colors([rerun::Color::from_rgb(255, 255, 255)]),
+                &rerun::LineStrips3D::new([self.ego_path.clone()])
+                    .with_colors([rerun::Color::from_rgb(255, 255, 255)]),
             );
         }
         let traffic = world.traffic_states();
@@ -131,8 +162,16 @@ impl Recorder {
             let _ = rec.log(
                 "world/traffic",
                 &rerun::Boxes3D::from_centers_and_half_sizes(
-                    traffic.iter().map(|t| [t.pose.x as f32, t.pose.y as f32, (t.height / 2.0) as f32]),
-                    traffic.iter().map(|t| [(t.length / 2.0) as f32, (t.width / 2.0) as f32, (t.height / 2.0) as f32]),
+                    traffic
+                        .iter()
+                        .map(|t| [t.pose.x as f32, t.pose.y as f32, (t.height / 2.0) as f32]),
+                    traffic.iter().map(|t| {
+                        [
+                            (t.length / 2.0) as f32,
+                            (t.width / 2.0) as f32,
+                            (t.height / 2.0) as f32,
+                        ]
+                    }),
                 )
                 .with_quaternions(traffic.iter().map(|t| {
                     let q = glam::Quat::from_rotation_z(t.pose.yaw as f32);
@@ -141,8 +180,10 @@ impl Recorder {
                 .with_class_ids(traffic.iter().map(|_| Class::Vehicle as u16)),
             );
         }
-        if world.frame % self.scan_every == 0 {
-            let idx: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.has_return(i)).collect();
+        if world.frame.is_multiple_of(self.scan_every) {
+            let idx: Vec<usize> = (0..scan.range.len())
+                .filter(|&i| scan.has_return(i))
+                .collect();
             let _ = rec.log(
                 "world/lidar",
                 &rerun::Points3D::new(idx.iter().map(|&i| scan.world_point(i).map(|v| v as f32)))
@@ -160,7 +201,10 @@ impl Recorder {
         }
         for (name, path) in &telemetry.paths {
             let strip: Vec<[f32; 3]> = path.iter().map(|p| p.map(|v| v as f32)).collect();
-            let _ = rec.log(format!("world/agent/{name}"), &rerun::LineStrips3D::new([strip]));
+            let _ = rec.log(
+                format!("world/agent/{name}"),
+                &rerun::LineStrips3D::new([strip]),
+            );
         }
     }
 }

@@ -12,11 +12,17 @@ use crate::road::{Piece, Road};
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error("{file}: cannot read the scene: {source}")]
-    Io { file: PathBuf, source: std::io::Error },
+    Io {
+        file: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{file}: {message}")]
     Parse { file: PathBuf, message: String },
     #[error("{file}: invalid scene:\n{}", problems.iter().map(|(f, p)| format!("  - {f}: {p}")).collect::<Vec<_>>().join("\n"))]
-    Invalid { file: PathBuf, problems: Vec<(String, String)> },
+    Invalid {
+        file: PathBuf,
+        problems: Vec<(String, String)>,
+    },
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -52,10 +58,18 @@ pub struct RoadSpec {
     #[serde(with = "serde_yaml::with::singleton_map_recursive")]
     pub pieces: Vec<PieceSpec>,
 }
-fn d_width() -> f64 { 7.0 }
-fn d_lanes() -> u32 { 2 }
-fn d_curb() -> f64 { 0.15 }
-fn d_sidewalk() -> f64 { 3.0 }
+fn d_width() -> f64 {
+    7.0
+}
+fn d_lanes() -> u32 {
+    2
+}
+fn d_curb() -> f64 {
+    0.15
+}
+fn d_sidewalk() -> f64 {
+    3.0
+}
 
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
@@ -86,12 +100,17 @@ pub struct EgoSpec {
     #[serde(default)]
     pub stop_on_collision: bool,
 }
-fn d_start_s() -> f64 { 5.0 }
-fn d_vdes() -> f64 { 3.0 }
+fn d_start_s() -> f64 {
+    5.0
+}
+fn d_vdes() -> f64 {
+    3.0
+}
 
 impl EgoSpec {
     pub fn time_limit(&self) -> f64 {
-        self.time_limit.unwrap_or(3.0 * self.run_length / self.v_des + 20.0)
+        self.time_limit
+            .unwrap_or(3.0 * self.run_length / self.v_des + 20.0)
     }
 }
 
@@ -161,8 +180,12 @@ pub struct PoleSpec {
     #[serde(default = "d_pole_h")]
     pub height: f64,
 }
-fn d_pole_r() -> f64 { 0.12 }
-fn d_pole_h() -> f64 { 6.0 }
+fn d_pole_r() -> f64 {
+    0.12
+}
+fn d_pole_h() -> f64 {
+    6.0
+}
 
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -178,10 +201,18 @@ pub struct TreeSpec {
     #[serde(default = "d_foliage")]
     pub foliage_density: f64,
 }
-fn d_trunk_r() -> f64 { 0.2 }
-fn d_trunk_h() -> f64 { 2.2 }
-fn d_canopy_r() -> f64 { 2.0 }
-fn d_foliage() -> f64 { 0.8 }
+fn d_trunk_r() -> f64 {
+    0.2
+}
+fn d_trunk_h() -> f64 {
+    2.2
+}
+fn d_canopy_r() -> f64 {
+    2.0
+}
+fn d_foliage() -> f64 {
+    0.8
+}
 
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -196,8 +227,12 @@ pub struct WallSpec {
     #[serde(default)]
     pub recesses: Option<Relief>,
 }
-fn d_wall_h() -> f64 { 3.0 }
-fn d_wall_t() -> f64 { 0.3 }
+fn d_wall_h() -> f64 {
+    3.0
+}
+fn d_wall_t() -> f64 {
+    0.3
+}
 
 /// Pillars standing out of a wall, or recesses (doors, bays) set into it.
 #[derive(Clone, Copy, Debug, Deserialize)]
@@ -209,8 +244,12 @@ pub struct Relief {
     #[serde(default = "d_relief_d")]
     pub depth: f64,
 }
-fn d_relief_w() -> f64 { 0.5 }
-fn d_relief_d() -> f64 { 0.3 }
+fn d_relief_w() -> f64 {
+    0.5
+}
+fn d_relief_d() -> f64 {
+    0.3
+}
 
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -221,8 +260,12 @@ pub struct BuildingSpec {
     #[serde(default = "d_bld_h")]
     pub height: f64,
 }
-fn d_bld_depth() -> f64 { 10.0 }
-fn d_bld_h() -> f64 { 9.0 }
+fn d_bld_depth() -> f64 {
+    10.0
+}
+fn d_bld_h() -> f64 {
+    9.0
+}
 
 /// A bus stop: raised floor, posts, back panel and roof.
 #[derive(Clone, Copy, Debug, Deserialize)]
@@ -235,9 +278,15 @@ pub struct PlatformSpec {
     #[serde(default = "d_plat_h")]
     pub height: f64,
 }
-fn d_plat_l() -> f64 { 6.0 }
-fn d_plat_d() -> f64 { 2.0 }
-fn d_plat_h() -> f64 { 2.6 }
+fn d_plat_l() -> f64 {
+    6.0
+}
+fn d_plat_d() -> f64 {
+    2.0
+}
+fn d_plat_h() -> f64 {
+    2.6
+}
 
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -247,8 +296,12 @@ pub struct SignSpec {
     #[serde(default = "d_sign_w")]
     pub width: f64,
 }
-fn d_sign_h() -> f64 { 2.6 }
-fn d_sign_w() -> f64 { 0.8 }
+fn d_sign_h() -> f64 {
+    2.6
+}
+fn d_sign_w() -> f64 {
+    0.8
+}
 
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -277,9 +330,15 @@ pub struct TrafficSpec {
     #[serde(default = "d_car_h")]
     pub height: f64,
 }
-fn d_car_l() -> f64 { 4.5 }
-fn d_car_w() -> f64 { 1.9 }
-fn d_car_h() -> f64 { 1.6 }
+fn d_car_l() -> f64 {
+    4.5
+}
+fn d_car_w() -> f64 {
+    1.9
+}
+fn d_car_h() -> f64 {
+    1.6
+}
 
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -312,16 +371,24 @@ pub struct Scene {
 
 impl Scene {
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { file: path.into(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            file: path.into(),
+            source,
+        })?;
         Self::from_yaml(&text, path)
     }
 
     pub fn from_yaml(text: &str, path: &Path) -> Result<Scene, SceneError> {
-        let spec: SceneSpec = serde_yaml::from_str(text)
-            .map_err(|e| SceneError::Parse { file: path.into(), message: e.to_string() })?;
+        let spec: SceneSpec = serde_yaml::from_str(text).map_err(|e| SceneError::Parse {
+            file: path.into(),
+            message: e.to_string(),
+        })?;
         let problems = validate(&spec);
         if !problems.is_empty() {
-            return Err(SceneError::Invalid { file: path.into(), problems });
+            return Err(SceneError::Invalid {
+                file: path.into(),
+                problems,
+            });
         }
         let r = &spec.road;
         let pieces = r.pieces.iter().map(|p| match *p {
@@ -331,7 +398,13 @@ impl Scene {
                 length: radius * angle_deg.abs().to_radians(),
             },
         });
-        let road = Road::new(pieces.collect(), r.width, r.lanes, r.curb_height, r.sidewalk_width);
+        let road = Road::new(
+            pieces.collect(),
+            r.width,
+            r.lanes,
+            r.curb_height,
+            r.sidewalk_width,
+        );
         let o = spec.sensor;
         let d = LidarConfig::default();
         let lidar = LidarConfig {
@@ -343,14 +416,25 @@ impl Scene {
             ..d
         };
         let name = spec.name.clone().unwrap_or_else(|| {
-            path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into())
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scene".into())
         });
-        Ok(Scene { name, file: path.into(), content_hash: fnv1a(text.as_bytes()), spec, road, lidar })
+        Ok(Scene {
+            name,
+            file: path.into(),
+            content_hash: fnv1a(text.as_bytes()),
+            spec,
+            road,
+            lidar,
+        })
     }
 }
 
 pub fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    })
 }
 
 /// Collects every problem of a parsed scene: (field path, problem).
@@ -385,7 +469,9 @@ impl Checker {
 }
 
 fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
-    let mut c = Checker { problems: Vec::new() };
+    let mut c = Checker {
+        problems: Vec::new(),
+    };
     let r = &spec.road;
     c.positive("road.width".into(), r.width);
     c.non_negative("road.curb_height".into(), r.curb_height);
@@ -408,7 +494,10 @@ fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
                 if c.finite(format!("road.pieces[{i}].arc.angle_deg"), angle_deg)
                     && (angle_deg == 0.0 || angle_deg.abs() > 180.0)
                 {
-                    c.fail(format!("road.pieces[{i}].arc.angle_deg"), format!("must be in [-180, 180] and not 0, got {angle_deg}"));
+                    c.fail(
+                        format!("road.pieces[{i}].arc.angle_deg"),
+                        format!("must be in [-180, 180] and not 0, got {angle_deg}"),
+                    );
                 }
                 let half_span = r.width / 2.0 + r.sidewalk_width;
                 if radius.is_finite() && radius <= half_span {
@@ -423,17 +512,32 @@ fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
     c.non_negative("ego.start_s".into(), e.start_s);
     c.positive("ego.run_length".into(), e.run_length);
     if !(e.v_des.is_finite() && e.v_des > 0.0 && e.v_des <= 20.0) {
-        c.fail("ego.v_des", format!("must be in (0, 20] m/s, got {}", e.v_des));
+        c.fail(
+            "ego.v_des",
+            format!("must be in (0, 20] m/s, got {}", e.v_des),
+        );
     }
     if let Some(t) = e.time_limit {
         c.positive("ego.time_limit".into(), t);
     }
     if e.lane >= r.lanes && e.d.is_none() {
-        c.fail("ego.lane", format!("lane {} does not exist: the road has {} lanes", e.lane, r.lanes));
+        c.fail(
+            "ego.lane",
+            format!(
+                "lane {} does not exist: the road has {} lanes",
+                e.lane, r.lanes
+            ),
+        );
     }
     if let Some(d) = e.d {
         if c.finite("ego.d".into(), d) && d.abs() > r.width / 2.0 - 1.0 {
-            c.fail("ego.d", format!("{d} m puts the ego off the carriageway (half width {} m)", r.width / 2.0));
+            c.fail(
+                "ego.d",
+                format!(
+                    "{d} m puts the ego off the carriageway (half width {} m)",
+                    r.width / 2.0
+                ),
+            );
         }
     }
     // Leave the vehicle's length of road beyond the finish.
@@ -454,7 +558,13 @@ fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
         c.positive(format!("{f}.width"), t.width);
         c.positive(format!("{f}.height"), t.height);
         if t.lane >= r.lanes && t.d.is_none() {
-            c.fail(format!("{f}.lane"), format!("lane {} does not exist: the road has {} lanes", t.lane, r.lanes));
+            c.fail(
+                format!("{f}.lane"),
+                format!(
+                    "lane {} does not exist: the road has {} lanes",
+                    t.lane, r.lanes
+                ),
+            );
         }
         if let Some(d) = t.d {
             c.finite(format!("{f}.d"), d);
@@ -481,12 +591,21 @@ fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
     let opt = |c: &mut Checker, name: &str, v: Option<f64>, lo: f64, hi: f64| {
         if let Some(v) = v {
             if !(v.is_finite() && v >= lo && v <= hi) {
-                c.fail(format!("sensor.{name}"), format!("must be in [{lo}, {hi}], got {v}"));
+                c.fail(
+                    format!("sensor.{name}"),
+                    format!("must be in [{lo}, {hi}], got {v}"),
+                );
             }
         }
     };
     opt(&mut c, "range_noise_sigma", s.range_noise_sigma, 0.0, 1.0);
-    opt(&mut c, "dropout_probability", s.dropout_probability, 0.0, 1.0);
+    opt(
+        &mut c,
+        "dropout_probability",
+        s.dropout_probability,
+        0.0,
+        1.0,
+    );
     opt(&mut c, "max_range", s.max_range, 1.0, 300.0);
     opt(&mut c, "min_range", s.min_range, 0.0, 10.0);
     opt(&mut c, "mount_height", s.mount_height, 0.5, 5.0);
@@ -496,9 +615,19 @@ fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
 /// Half extents of an object across the road: (near, far) offsets from its
 /// `d`, so the footprint spans |d| - near .. |d| + far.
 fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
-    let shapes = [o.pole.is_some(), o.tree.is_some(), o.wall.is_some(), o.building.is_some(), o.platform.is_some(), o.sign.is_some()];
+    let shapes = [
+        o.pole.is_some(),
+        o.tree.is_some(),
+        o.wall.is_some(),
+        o.building.is_some(),
+        o.platform.is_some(),
+        o.sign.is_some(),
+    ];
     if shapes.iter().filter(|&&b| b).count() != 1 {
-        c.fail(f, "give exactly one of pole, tree, wall, building, platform, sign");
+        c.fail(
+            f,
+            "give exactly one of pole, tree, wall, building, platform, sign",
+        );
         return;
     }
     // How far the object reaches toward the road from its `d`.
@@ -522,7 +651,10 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
                 c.positive(format!("{f}.wall.{name}.width"), rel.width);
                 c.positive(format!("{f}.wall.{name}.depth"), rel.depth);
                 if rel.width >= rel.spacing {
-                    c.fail(format!("{f}.wall.{name}.width"), "must be smaller than the spacing");
+                    c.fail(
+                        format!("{f}.wall.{name}.width"),
+                        "must be smaller than the spacing",
+                    );
                 }
             }
         }
@@ -559,12 +691,18 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
             c.non_negative(format!("{f}.row.jitter"), row.jitter);
             c.non_negative(format!("{f}.row.lateral_jitter"), row.lateral_jitter);
             if c.finite(format!("{f}.row.end"), row.end) && row.end < row.start {
-                c.fail(format!("{f}.row.end"), format!("{} is before start {}", row.end, row.start));
+                c.fail(
+                    format!("{f}.row.end"),
+                    format!("{} is before start {}", row.end, row.start),
+                );
             }
             row.offset - row.lateral_jitter - reach
         }
         _ => {
-            c.fail(f, "give exactly one of `at` (one object) and `row` (a row of them)");
+            c.fail(
+                f,
+                "give exactly one of `at` (one object) and `row` (a row of them)",
+            );
             return;
         }
     };
