@@ -27,21 +27,13 @@ fn tmp_dir(name: &str) -> PathBuf {
 }
 
 fn drbench(args: &[&str]) -> Output {
-    let out = Command::new(BIN)
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run drbench");
+    let out = Command::new(BIN).args(args).current_dir(root()).output().expect("run drbench");
     out
 }
 
 fn ok(out: &Output) -> String {
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "drbench failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "drbench failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
     stdout
 }
 
@@ -55,10 +47,7 @@ fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
             if p.is_dir() {
                 stack.push(p);
             } else if p.file_name().unwrap() != "timing.json" {
-                out.push((
-                    p.strip_prefix(dir).unwrap().display().to_string(),
-                    fs::read(&p).unwrap(),
-                ));
+                out.push((p.strip_prefix(dir).unwrap().display().to_string(), fs::read(&p).unwrap()));
             }
         }
     }
@@ -71,16 +60,7 @@ fn same_seed_gives_the_same_bytes_on_one_and_two_threads() {
     let scene = test_scene("short_poles.yaml");
     let (a, b) = (tmp_dir("jobs1"), tmp_dir("jobs2"));
     for (dir, jobs) in [(&a, "1"), (&b, "2")] {
-        ok(&drbench(&[
-            "run",
-            scene.to_str().unwrap(),
-            "--seeds",
-            "2",
-            "--jobs",
-            jobs,
-            "--out",
-            dir.to_str().unwrap(),
-        ]));
+        ok(&drbench(&["run", scene.to_str().unwrap(), "--seeds", "2", "--jobs", jobs, "--out", dir.to_str().unwrap()]));
     }
     let (ta, tb) = (tree(&a), tree(&b));
     let names: Vec<&str> = ta.iter().map(|(n, _)| n.as_str()).collect();
@@ -103,10 +83,7 @@ fn same_seed_gives_the_same_bytes_on_one_and_two_threads() {
 #[test]
 fn an_interrupted_run_resumes_without_redoing_finished_episodes() {
     let out = tmp_dir("resume");
-    let scenes = [
-        test_scene("short_poles.yaml"),
-        test_scene("short_curve.yaml"),
-    ];
+    let scenes = [test_scene("short_poles.yaml"), test_scene("short_curve.yaml")];
     let args = |extra: &[&str]| -> Vec<String> {
         let mut v: Vec<String> = vec!["run".into()];
         v.extend(scenes.iter().map(|s| s.display().to_string()));
@@ -126,49 +103,23 @@ fn an_interrupted_run_resumes_without_redoing_finished_episodes() {
     let first = out.join("short_curve/vc-seed0/metrics.json");
     let start = Instant::now();
     while !first.exists() {
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "no episode finished"
-        );
+        assert!(start.elapsed() < Duration::from_secs(120), "no episode finished");
         std::thread::sleep(Duration::from_millis(5));
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    let finished: Vec<PathBuf> = tree(&out)
-        .into_iter()
-        .map(|(n, _)| out.join(n))
-        .filter(|p| p.ends_with("metrics.json"))
-        .collect();
-    assert!(
-        !finished.is_empty() && finished.len() < 8,
-        "{} episodes finished before the kill",
-        finished.len()
-    );
-    let stamps: Vec<_> = finished
-        .iter()
-        .map(|p| fs::metadata(p).unwrap().modified().unwrap())
-        .collect();
+    let finished: Vec<PathBuf> =
+        tree(&out).into_iter().map(|(n, _)| out.join(n)).filter(|p| p.ends_with("metrics.json")).collect();
+    assert!(!finished.is_empty() && finished.len() < 8, "{} episodes finished before the kill", finished.len());
+    let stamps: Vec<_> = finished.iter().map(|p| fs::metadata(p).unwrap().modified().unwrap()).collect();
 
-    let stdout = ok(&Command::new(BIN)
-        .args(args(&[]))
-        .current_dir(root())
-        .output()
-        .unwrap());
+    let stdout = ok(&Command::new(BIN).args(args(&[])).current_dir(root()).output().unwrap());
     assert!(
-        stdout.contains(&format!(
-            "{} episodes run, {} already finished",
-            8 - finished.len(),
-            finished.len()
-        )),
+        stdout.contains(&format!("{} episodes run, {} already finished", 8 - finished.len(), finished.len())),
         "{stdout}"
     );
     for (p, t) in finished.iter().zip(stamps) {
-        assert_eq!(
-            fs::metadata(p).unwrap().modified().unwrap(),
-            t,
-            "{} was redone",
-            p.display()
-        );
+        assert_eq!(fs::metadata(p).unwrap().modified().unwrap(), t, "{} was redone", p.display());
     }
     let csv = fs::read_to_string(out.join("summary.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 8, "{csv}");
@@ -180,103 +131,35 @@ fn an_interrupted_run_resumes_without_redoing_finished_episodes() {
 fn shards_merge_into_the_summary_of_the_whole_run() {
     let scene = test_scene("short_poles.yaml");
     let s = scene.to_str().unwrap();
-    let (whole, s1, s2, merged) = (
-        tmp_dir("whole"),
-        tmp_dir("shard1"),
-        tmp_dir("shard2"),
-        tmp_dir("merged"),
-    );
-    ok(&drbench(&[
-        "run",
-        s,
-        "--seeds",
-        "3",
-        "--out",
-        whole.to_str().unwrap(),
-    ]));
-    ok(&drbench(&[
-        "run",
-        s,
-        "--seeds",
-        "3",
-        "--shard",
-        "1/2",
-        "--out",
-        s1.to_str().unwrap(),
-    ]));
-    ok(&drbench(&[
-        "run",
-        s,
-        "--seeds",
-        "3",
-        "--shard",
-        "2/2",
-        "--out",
-        s2.to_str().unwrap(),
-    ]));
-    assert_eq!(
-        fs::read_to_string(s1.join("summary.csv"))
-            .unwrap()
-            .lines()
-            .count(),
-        1 + 2
-    );
-    assert_eq!(
-        fs::read_to_string(s2.join("summary.csv"))
-            .unwrap()
-            .lines()
-            .count(),
-        1 + 1
-    );
-    ok(&drbench(&[
-        "report",
-        s1.to_str().unwrap(),
-        s2.to_str().unwrap(),
-        "--out",
-        merged.to_str().unwrap(),
-    ]));
+    let (whole, s1, s2, merged) = (tmp_dir("whole"), tmp_dir("shard1"), tmp_dir("shard2"), tmp_dir("merged"));
+    ok(&drbench(&["run", s, "--seeds", "3", "--out", whole.to_str().unwrap()]));
+    ok(&drbench(&["run", s, "--seeds", "3", "--shard", "1/2", "--out", s1.to_str().unwrap()]));
+    ok(&drbench(&["run", s, "--seeds", "3", "--shard", "2/2", "--out", s2.to_str().unwrap()]));
+    assert_eq!(fs::read_to_string(s1.join("summary.csv")).unwrap().lines().count(), 1 + 2);
+    assert_eq!(fs::read_to_string(s2.join("summary.csv")).unwrap().lines().count(), 1 + 1);
+    ok(&drbench(&["report", s1.to_str().unwrap(), s2.to_str().unwrap(), "--out", merged.to_str().unwrap()]));
     for f in ["summary.md", "summary.csv", "summary.json"] {
-        assert_eq!(
-            fs::read(whole.join(f)).unwrap(),
-            fs::read(merged.join(f)).unwrap(),
-            "{f}"
-        );
+        assert_eq!(fs::read(whole.join(f)).unwrap(), fs::read(merged.join(f)).unwrap(), "{f}");
     }
     // And the report rebuilt in place equals the one the run wrote.
     let before = fs::read(whole.join("summary.json")).unwrap();
     ok(&drbench(&["report", whole.to_str().unwrap()]));
     assert_eq!(before, fs::read(whole.join("summary.json")).unwrap());
-    let bad = drbench(&[
-        "run",
-        s,
-        "--shard",
-        "3/2",
-        "--out",
-        merged.to_str().unwrap(),
-    ]);
+    let bad = drbench(&["run", s, "--shard", "3/2", "--out", merged.to_str().unwrap()]);
     assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("1 <= K <= N"));
 }
 
 #[test]
 fn rerun_log_is_written_and_readable() {
     let out = tmp_dir("rerun");
-    ok(&drbench(&[
-        "run",
-        test_scene("short_poles.yaml").to_str().unwrap(),
-        "--rerun",
-        "--out",
-        out.to_str().unwrap(),
-    ]));
+    ok(&drbench(&["run", test_scene("short_poles.yaml").to_str().unwrap(), "--rerun", "--out", out.to_str().unwrap()]));
     let rrd = out.join("short_poles/vc-seed0/episode.rrd");
     let bytes = fs::read(&rrd).unwrap();
     assert_eq!(&bytes[..4], b"RRF2", "not an rrd file");
     assert!(bytes.len() > 100_000, "only {} bytes", bytes.len());
     // With the rerun CLI of the same version installed (.ci/run installs
     // it), the viewer's own loader must accept the file.
-    if let Ok(v) = Command::new("rerun")
-        .args(["rrd", "verify", rrd.to_str().unwrap()])
-        .output()
-    {
+    if let Ok(v) = Command::new("rerun").args(["rrd", "verify", rrd.to_str().unwrap()]).output() {
         assert!(
             v.status.success(),
             "rerun rrd verify: {}{}",
@@ -292,32 +175,16 @@ fn rerun_log_is_written_and_readable() {
 fn validate_refuses_a_bad_scene_with_a_clear_message() {
     let dir = tmp_dir("validate");
     let bad = dir.join("bad.yaml");
-    let text = fs::read_to_string(test_scene("short_poles.yaml"))
-        .unwrap()
-        .replace("offset: 7.8", "offset: 2.0");
+    let text = fs::read_to_string(test_scene("short_poles.yaml")).unwrap().replace("offset: 7.8", "offset: 2.0");
     fs::write(&bad, text).unwrap();
-    let out = drbench(&[
-        "validate",
-        test_scene("short_curve.yaml").to_str().unwrap(),
-        bad.to_str().unwrap(),
-    ]);
+    let out = drbench(&["validate", test_scene("short_curve.yaml").to_str().unwrap(), bad.to_str().unwrap()]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("bad.yaml")
-            && err.contains("objects[0]")
-            && err.contains("stands on the road"),
-        "{err}"
-    );
+    assert!(err.contains("bad.yaml") && err.contains("objects[0]") && err.contains("stands on the road"), "{err}");
     assert!(String::from_utf8_lossy(&out.stdout).contains("ok "));
     // `run` refuses it before running anything, and writes nothing.
     let run_dir = dir.join("run");
-    let out = drbench(&[
-        "run",
-        bad.to_str().unwrap(),
-        "--out",
-        run_dir.to_str().unwrap(),
-    ]);
+    let out = drbench(&["run", bad.to_str().unwrap(), "--out", run_dir.to_str().unwrap()]);
     assert!(!out.status.success() && !run_dir.exists());
     let out = drbench(&[
         "run",
@@ -357,11 +224,7 @@ fn stanley_holds_the_lane_centre_on_straight_and_curved_roads() {
         let errs = lane_errors(&scene, &out.groundtruth, 5.0);
         let worst = errs.iter().fold(0.0f64, |a, e| a.max(e.abs()));
         assert!(worst < tol, "{name}: lateral error up to {worst} m");
-        assert!(
-            (out.metrics.mean_speed_mps - 3.0).abs() < 0.2,
-            "{name}: speed {}",
-            out.metrics.mean_speed_mps
-        );
+        assert!((out.metrics.mean_speed_mps - 3.0).abs() < 0.2, "{name}: speed {}", out.metrics.mean_speed_mps);
     }
 }
 
@@ -373,13 +236,7 @@ impl Agent for Rammer {
     }
     fn reset(&mut self) {}
     fn act(&mut self, obs: &Observation) -> Action {
-        Action {
-            control: Control {
-                accel: 3.0 - obs.ego.state.speed,
-                steer: 0.0,
-            },
-            ..Default::default()
-        }
+        Action { control: Control { accel: 3.0 - obs.ego.state.speed, steer: 0.0 }, ..Default::default() }
     }
 }
 

@@ -2,6 +2,7 @@
 //! Agents never touch files, rerun or the CLI; what they want shown goes in
 //! their `Telemetry`, and the harness logs it.
 
+pub mod lidar_input;
 pub mod stanley;
 
 use sim::{Control, Road, Scan, TrafficState, VehicleParams, VehicleState};

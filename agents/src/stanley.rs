@@ -25,23 +25,13 @@ impl Default for Stanley {
         // Gains for a small car at walking-to-city speeds: the speed loop is
         // the reference code's (kp 0.7, ki 0.2); the cross-track gain is
         // Hoffmann's order of magnitude for our metric units.
-        Self {
-            k: 1.5,
-            k_soft: 1.0,
-            kp: 0.7,
-            ki: 0.2,
-            target_d: None,
-            integral: 0.0,
-        }
+        Self { k: 1.5, k_soft: 1.0, kp: 0.7, ki: 0.2, target_d: None, integral: 0.0 }
     }
 }
 
 impl Stanley {
     pub fn holding(target_d: f64) -> Self {
-        Self {
-            target_d: Some(target_d),
-            ..Self::default()
-        }
+        Self { target_d: Some(target_d), ..Self::default() }
     }
 
     /// Steering angle that brings the front axle onto the offset `d_ref`.

@@ -31,29 +31,18 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> 
     // Drive 20 m in, so the sensor sees the scene rather than its start.
     while world.ego_frenet().0 < scene.spec.ego.start_s + 20.0 {
         let v = world.ego.state.speed;
-        world.step(Control {
-            accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0),
-            steer: 0.0,
-        });
+        world.step(Control { accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0), steer: 0.0 });
     }
     let p = world.ego.state.pose;
     let dt = world.period();
     let v = world.ego.state.speed;
-    let moved = sim::Pose2 {
-        x: p.x + v * dt * p.yaw.cos(),
-        y: p.y + v * dt * p.yaw.sin(),
-        yaw: p.yaw,
-    };
+    let moved = sim::Pose2 { x: p.x + v * dt * p.yaw.cos(), y: p.y + v * dt * p.yaw.sin(), yaw: p.yaw };
     let path = [p, moved];
     let rays = world.lidar.config.rays() as f64;
-    let threads_all = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1);
+    let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut rows = Vec::new();
     for threads in [threads_all, 1] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()?;
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         let ours = pool.install(|| {
             median_ms(3, scans, || {
                 std::hint::black_box(world.sweep(&path, world.time, 1));
@@ -86,20 +75,14 @@ pub fn print(rows: &[serde_json::Value], as_json: bool) {
         }
         return;
     }
-    println!(
-        "{:<30} {:>7} {:>10} {:>14}",
-        "bench", "threads", "median_ms", "rays_per_s"
-    );
+    println!("{:<30} {:>7} {:>10} {:>14}", "bench", "threads", "median_ms", "rays_per_s");
     for r in rows {
         println!(
             "{:<30} {:>7} {:>10.3} {:>14}",
             r["bench"].as_str().unwrap_or(""),
             r["threads"],
             r["median_ms"].as_f64().unwrap_or(f64::NAN),
-            r.get("rays_per_s").map_or("-".to_string(), |v| format!(
-                "{:.3e}",
-                v.as_f64().unwrap_or(0.0)
-            )),
+            r.get("rays_per_s").map_or("-".to_string(), |v| format!("{:.3e}", v.as_f64().unwrap_or(0.0))),
         );
     }
 }

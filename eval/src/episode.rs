@@ -3,12 +3,16 @@
 
 use std::time::Instant;
 
+use agents::lidar_input::sweep_of;
 use agents::{Agent, EgoObservation, Observation, Telemetry};
+use nalgebra::{Isometry3, Vector3};
+use odometry::{Diagnostics, Loam, OdometryConfig, SweepEstimate};
 use serde::{Deserialize, Serialize};
 use sim::road::wrap_angle;
 use sim::{Scan, Scene, World};
 
-use crate::recording::Recorder;
+use crate::drift::{self, ErrorStats, Pose};
+use crate::recording::{OdometryView, Recorder};
 
 /// Identifies an episode: what `drbench run` iterates over.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -58,6 +62,18 @@ pub struct EpisodeMetrics {
     pub time_off_road_s: f64,
     pub mean_speed_mps: f64,
     pub max_abs_d_m: f64,
+    /// Drift of the odometry: APE per frame without alignment (both start
+    /// at the same pose), the same after Umeyama SE(3) alignment, RPE over
+    /// 10 m of travel, and the final error in percent of the distance driven.
+    pub ape_m: ErrorStats,
+    pub ape_aligned_m: ErrorStats,
+    pub rpe_10m_m: ErrorStats,
+    pub final_error_m: f64,
+    pub drift_pct: f64,
+    /// Median over sweeps of LOAM's degeneracy measure, and the sweeps with
+    /// a degenerate direction.
+    pub median_min_eigenvalue: f64,
+    pub degenerate_sweeps: u64,
 }
 
 /// Wall-clock cost per frame (`timing.json`): not reproducible, so kept
@@ -67,24 +83,28 @@ pub struct EpisodeTiming {
     /// Simulator (vehicle, traffic, rapier, lidar sweep) per frame, ms.
     pub sim_ms_median: f64,
     pub sim_ms_mean: f64,
+    /// Odometry per sweep, ms.
+    pub odometry_ms_median: f64,
+    pub odometry_ms_mean: f64,
     pub agent_ms_median: f64,
     pub agent_ms_mean: f64,
     pub wall_s: f64,
 }
 
-/// One ground-truth pose of the sensor (TUM: t x y z qx qy qz qw).
+/// A sensor pose at a time (TUM: t x y z qx qy qz qw).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StampedPose {
     pub t: f64,
-    pub x: f64,
-    pub y: f64,
-    pub z: f64,
-    pub yaw: f64,
+    pub pose: Pose,
 }
 
 pub struct EpisodeOutput {
     pub metrics: EpisodeMetrics,
+    /// Sensor poses at each frame's end: the truth, and the odometry's
+    /// estimate anchored at the true start pose.
     pub groundtruth: Vec<StampedPose>,
+    pub odometry: Vec<StampedPose>,
+    pub diagnostics: Vec<Diagnostics>,
     pub timing: EpisodeTiming,
 }
 
@@ -114,13 +134,8 @@ fn footprint_d(world: &World) -> [f64; 4] {
     let c = world.ego.center();
     let (hl, hw) = (world.ego.params.length / 2.0, world.ego.params.width / 2.0);
     let (s, co) = c.yaw.sin_cos();
-    [(hl, hw), (hl, -hw), (-hl, hw), (-hl, -hw)].map(|(a, b)| {
-        world
-            .scene
-            .road
-            .to_frenet(c.x + co * a - s * b, c.y + s * a + co * b)
-            .1
-    })
+    [(hl, hw), (hl, -hw), (-hl, hw), (-hl, -hw)]
+        .map(|(a, b)| world.scene.road.to_frenet(c.x + co * a - s * b, c.y + s * a + co * b).1)
 }
 
 /// Runs one episode. `on_frame` is called after every frame (progress).
@@ -135,9 +150,7 @@ pub fn run_episode(
     let mut world = World::new(scene, seed);
     agent.reset();
     let ego_spec = &scene.spec.ego;
-    let lane_d = ego_spec
-        .d
-        .unwrap_or_else(|| scene.road.lane_center(ego_spec.lane));
+    let lane_d = ego_spec.d.unwrap_or_else(|| scene.road.lane_center(ego_spec.lane));
     let half_width = scene.road.width / 2.0;
     let mount = world.lidar.config.mount_height;
     let (s_start, _) = world.ego_frenet();
@@ -147,17 +160,17 @@ pub fn run_episode(
 
     let sensor_pose = |w: &World| {
         let p = w.ego.state.pose;
-        StampedPose {
-            t: w.time,
-            x: p.x,
-            y: p.y,
-            z: mount,
-            yaw: p.yaw,
-        }
+        StampedPose { t: w.time, pose: Isometry3::new(Vector3::new(p.x, p.y, mount), Vector3::new(0.0, 0.0, p.yaw)) }
     };
     let mut groundtruth = vec![sensor_pose(&world)];
+    // The odometry knows the true start pose and nothing else of the truth.
+    let start = groundtruth[0].pose;
+    let mut loam = Loam::new(OdometryConfig::default());
     let mut scan: Scan = world.initial_scan();
-    let (mut sim_ms, mut agent_ms) = (Vec::new(), Vec::new());
+    let mut estimate: SweepEstimate = loam.process(&sweep_of(&scan));
+    let mut odometry = vec![StampedPose { t: world.time, pose: start * estimate.pose }];
+    let mut diagnostics = vec![estimate.diagnostics];
+    let (mut sim_ms, mut agent_ms, mut odo_ms) = (Vec::new(), Vec::new(), vec![estimate.diagnostics.total_ms]);
     let (mut drl, mut progress) = (0.0, 0.0);
     let mut time_to_finish = None;
     let (mut collisions, mut in_contact, mut classes) = (0u32, false, Vec::<String>::new());
@@ -190,7 +203,12 @@ pub fn run_episode(
         let action = agent.act(&obs);
         agent_ms.push(t.elapsed().as_secs_f64() * 1e3);
         if let Some(r) = recorder.as_deref_mut() {
-            r.log_frame(&world, &scan, &action.telemetry);
+            let view = OdometryView {
+                estimate: &estimate,
+                truth: groundtruth.last().unwrap(),
+                odometry: odometry.last().unwrap(),
+            };
+            r.log_frame(&world, &scan, &action.telemetry, &view);
         }
 
         let before = world.ego.state.pose;
@@ -198,6 +216,10 @@ pub fn run_episode(
         let (next_scan, events) = world.step(action.control);
         sim_ms.push(t.elapsed().as_secs_f64() * 1e3);
         scan = next_scan;
+        estimate = loam.process(&sweep_of(&scan));
+        odo_ms.push(estimate.diagnostics.total_ms);
+        diagnostics.push(estimate.diagnostics);
+        odometry.push(StampedPose { t: world.time, pose: start * estimate.pose });
         let after = world.ego.state.pose;
         let step_len = (after.x - before.x).hypot(after.y - before.y);
         let (s_now, d_now) = world.ego_frenet();
@@ -232,8 +254,7 @@ pub fn run_episode(
         on_frame();
         if new_progress >= ego_spec.run_length {
             // Count only the part of the last step up to the finish line.
-            let frac = ((ego_spec.run_length - progress) / (new_progress - progress).max(1e-9))
-                .clamp(0.0, 1.0);
+            let frac = ((ego_spec.run_length - progress) / (new_progress - progress).max(1e-9)).clamp(0.0, 1.0);
             drl += frac * step_len;
             progress = ego_spec.run_length;
             time_to_finish = Some(world.time - world.period() * (1.0 - frac));
@@ -246,8 +267,22 @@ pub fn run_episode(
         }
     }
     if let Some(r) = recorder {
-        r.log_frame(&world, &scan, &Telemetry::default());
+        let view = OdometryView {
+            estimate: &estimate,
+            truth: groundtruth.last().unwrap(),
+            odometry: odometry.last().unwrap(),
+        };
+        r.log_frame(&world, &scan, &Telemetry::default(), &view);
     }
+
+    let truth: Vec<Pose> = groundtruth.iter().map(|p| p.pose).collect();
+    let est: Vec<Pose> = odometry.iter().map(|p| p.pose).collect();
+    let ape = ErrorStats::of(&drift::ape_errors(&truth, &est));
+    let ape_aligned = ErrorStats::of(&drift::ape_errors(&truth, &drift::align(&truth, &est)));
+    let rpe = ErrorStats::of(&drift::rpe_errors(&truth, &est, 10.0));
+    let final_error = (truth[truth.len() - 1].translation.vector - est[est.len() - 1].translation.vector).norm();
+    let driven = drift::path_length(&truth);
+    let mut eig: Vec<f64> = diagnostics.iter().skip(2).map(|d| d.min_eigenvalue).collect();
 
     let sim_time = world.time;
     let metrics = EpisodeMetrics {
@@ -268,28 +303,26 @@ pub fn run_episode(
         min_traffic_clearance_m: min_clearance.map(|c| round(c, 4)),
         road_departures: departures,
         time_off_road_s: round(time_off_road, 3),
-        mean_speed_mps: round(
-            if sim_time > 0.0 {
-                drl / time_to_finish.unwrap_or(sim_time)
-            } else {
-                0.0
-            },
-            4,
-        ),
+        mean_speed_mps: round(if sim_time > 0.0 { drl / time_to_finish.unwrap_or(sim_time) } else { 0.0 }, 4),
         max_abs_d_m: round(max_abs_d, 4),
+        ape_m: ape.rounded(4),
+        ape_aligned_m: ape_aligned.rounded(4),
+        rpe_10m_m: rpe.rounded(4),
+        final_error_m: round(final_error, 4),
+        drift_pct: round(if driven > 0.0 { 100.0 * final_error / driven } else { 0.0 }, 3),
+        median_min_eigenvalue: round(median(&mut eig), 3),
+        degenerate_sweeps: diagnostics.iter().filter(|d| d.degenerate_directions > 0).count() as u64,
     };
     let timing = EpisodeTiming {
         sim_ms_median: median(&mut sim_ms.clone()),
         sim_ms_mean: mean(&sim_ms),
+        odometry_ms_median: median(&mut odo_ms.clone()),
+        odometry_ms_mean: mean(&odo_ms),
         agent_ms_median: median(&mut agent_ms.clone()),
         agent_ms_mean: mean(&agent_ms),
         wall_s: wall.elapsed().as_secs_f64(),
     };
-    EpisodeOutput {
-        metrics,
-        groundtruth,
-        timing,
-    }
+    EpisodeOutput { metrics, groundtruth, odometry, diagnostics, timing }
 }
 
 /// Rounds to `digits` decimals, so printed metrics do not carry float noise.

@@ -2,6 +2,7 @@
 //! on top of the `sim` world and the `agents`.
 
 pub mod bench;
+pub mod drift;
 pub mod episode;
 pub mod output;
 pub mod recording;

@@ -8,11 +8,7 @@ use clap::{Parser, Subcommand};
 use drbench::{bench, run};
 
 #[derive(Parser)]
-#[command(
-    name = "drbench",
-    version,
-    about = "Simulator and benchmark harness for drift-aware lidar navigation"
-)]
+#[command(name = "drbench", version, about = "Simulator and benchmark harness for drift-aware lidar navigation")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -91,16 +87,7 @@ fn main() -> ExitCode {
 
 fn real_main() -> Result<ExitCode> {
     match Cli::parse().command {
-        Command::Run {
-            scenes,
-            agents,
-            seeds,
-            out,
-            jobs,
-            rerun,
-            rerun_scan_every,
-            shard,
-        } => {
+        Command::Run { scenes, agents, seeds, out, jobs, rerun, rerun_scan_every, shard } => {
             let out = out.unwrap_or_else(run::default_out_dir);
             let opts = run::RunOptions {
                 scenes,
@@ -116,11 +103,7 @@ fn real_main() -> Result<ExitCode> {
             let report = run::run(&opts)?;
             println!("{}", report.summary.markdown());
             let sim: Vec<f64> = report.timings.iter().map(|(_, t)| t.sim_ms_mean).collect();
-            let agent: Vec<f64> = report
-                .timings
-                .iter()
-                .map(|(_, t)| t.agent_ms_mean)
-                .collect();
+            let agent: Vec<f64> = report.timings.iter().map(|(_, t)| t.agent_ms_mean).collect();
             let avg = |v: &[f64]| {
                 if v.is_empty() {
                     0.0
@@ -156,11 +139,7 @@ fn real_main() -> Result<ExitCode> {
                     }
                 }
             }
-            Ok(if bad == 0 {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::FAILURE
-            })
+            Ok(if bad == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
         }
         Command::Report { dirs, out } => {
             let out = out.unwrap_or_else(|| dirs[0].clone());
@@ -168,9 +147,7 @@ fn real_main() -> Result<ExitCode> {
             println!("{}", summary.markdown());
             Ok(ExitCode::SUCCESS)
         }
-        Command::Bench {
-            what: BenchCommand::Lidar { scene, scans, json },
-        } => {
+        Command::Bench { what: BenchCommand::Lidar { scene, scans, json } } => {
             bench::print(&bench::lidar(&scene, scans.max(1))?, json);
             Ok(ExitCode::SUCCESS)
         }

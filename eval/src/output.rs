@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
+use odometry::Diagnostics;
+
 use crate::episode::{EpisodeKey, EpisodeMetrics, StampedPose};
 
 /// Writes `bytes` to `path` through a temporary file in the same directory
@@ -16,35 +18,60 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let tmp = temp_path(path);
-    let mut f =
-        fs::File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
-    f.write_all(bytes)
-        .and_then(|_| f.sync_all())
-        .with_context(|| format!("cannot write {}", tmp.display()))?;
+    let mut f = fs::File::create(&tmp).with_context(|| format!("cannot write {}", tmp.display()))?;
+    f.write_all(bytes).and_then(|_| f.sync_all()).with_context(|| format!("cannot write {}", tmp.display()))?;
     drop(f);
-    fs::rename(&tmp, path)
-        .with_context(|| format!("cannot move {} to {}", tmp.display(), path.display()))
+    fs::rename(&tmp, path).with_context(|| format!("cannot move {} to {}", tmp.display(), path.display()))
 }
 
 /// The temporary name a file is written under before its rename.
 pub fn temp_path(path: &Path) -> PathBuf {
-    let mut name = path
-        .file_name()
-        .map(|n| n.to_os_string())
-        .unwrap_or_default();
+    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
     name.push(".tmp");
     path.with_file_name(name)
 }
 
 /// A trajectory in TUM format: `t x y z qx qy qz qw`, one pose a line.
 pub fn tum(poses: &[StampedPose]) -> String {
-    let mut out = String::with_capacity(poses.len() * 80);
+    let mut out = String::with_capacity(poses.len() * 90);
     for p in poses {
-        let (qz, qw) = ((p.yaw / 2.0).sin(), (p.yaw / 2.0).cos());
+        let t = p.pose.translation.vector;
+        let q = p.pose.rotation.coords; // (i, j, k, w)
+        let _ =
+            writeln!(out, "{:.3} {:.6} {:.6} {:.6} {:.9} {:.9} {:.9} {:.9}", p.t, t.x, t.y, t.z, q.x, q.y, q.z, q.w);
+    }
+    out
+}
+
+/// The odometry's per-sweep diagnostics as CSV (wall-clock times are left
+/// to timing.json, so this file is reproducible).
+pub fn diagnostics_csv(diags: &[Diagnostics]) -> String {
+    let mut out = String::from("frame,points,sharp,less_sharp,flat,less_flat,scan_edge_matches,scan_plane_matches,map_edge_matches,map_plane_matches,scan_iterations,map_iterations,min_eigenvalue,ev_rx,ev_ry,ev_rz,ev_tx,ev_ty,ev_tz,degenerate_directions,map_points\n");
+    for (k, d) in diags.iter().enumerate() {
+        let v = d.min_eigenvector;
         let _ = writeln!(
             out,
-            "{:.3} {:.6} {:.6} {:.6} 0 0 {:.9} {:.9}",
-            p.t, p.x, p.y, p.z, qz, qw
+            "{k},{},{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{}",
+            d.points,
+            d.sharp,
+            d.less_sharp,
+            d.flat,
+            d.less_flat,
+            d.scan_edge_matches,
+            d.scan_plane_matches,
+            d.map_edge_matches,
+            d.map_plane_matches,
+            d.scan_iterations,
+            d.map_iterations,
+            d.min_eigenvalue,
+            v[0],
+            v[1],
+            v[2],
+            v[3],
+            v[4],
+            v[5],
+            d.degenerate_directions,
+            d.map_points,
         );
     }
     out
@@ -56,6 +83,8 @@ pub fn episode_dir(run_dir: &Path, key: &EpisodeKey) -> PathBuf {
 
 pub const METRICS: &str = "metrics.json";
 pub const GROUNDTRUTH: &str = "groundtruth.tum";
+pub const ODOMETRY: &str = "odometry.tum";
+pub const DIAGNOSTICS: &str = "odometry.csv";
 pub const TIMING: &str = "timing.json";
 pub const RERUN: &str = "episode.rrd";
 
@@ -71,16 +100,15 @@ pub fn finished_metrics(dir: &Path, scene_hash: &str) -> Option<EpisodeMetrics> 
 /// Every finished episode below a run directory (scene/agent-seedK/metrics.json).
 pub fn collect_metrics(run_dir: &Path) -> Result<Vec<EpisodeMetrics>> {
     let mut out = Vec::new();
-    let scenes = fs::read_dir(run_dir)
-        .with_context(|| format!("cannot read the run directory {}", run_dir.display()))?;
+    let scenes =
+        fs::read_dir(run_dir).with_context(|| format!("cannot read the run directory {}", run_dir.display()))?;
     for scene in scenes.flatten().filter(|e| e.path().is_dir()) {
         for ep in fs::read_dir(scene.path())?.flatten() {
             let path = ep.path().join(METRICS);
             if !path.is_file() {
                 continue;
             }
-            let text = fs::read_to_string(&path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
+            let text = fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
             let m: EpisodeMetrics = serde_json::from_str(&text)
                 .with_context(|| format!("{}: not a drbench metrics file", path.display()))?;
             out.push(m);

@@ -6,6 +6,10 @@ use std::path::{Path, PathBuf};
 
 use agents::Telemetry;
 use anyhow::{Context, Result};
+use nalgebra::Point3;
+use odometry::SweepEstimate;
+
+use crate::episode::StampedPose;
 use rerun::{RecordingStream, RecordingStreamBuilder};
 use sim::{Class, Scan, Shape, World};
 
@@ -32,7 +36,21 @@ pub struct Recorder {
     path: PathBuf,
     /// Log the lidar points every this many frames (they dominate the file).
     scan_every: u64,
-    ego_path: Vec<[f32; 3]>,
+    truth_path: Vec<[f32; 3]>,
+    odometry_path: Vec<[f32; 3]>,
+}
+
+/// The odometry's side of a frame: its estimate, and the true and
+/// estimated sensor poses in the world.
+pub struct OdometryView<'a> {
+    pub estimate: &'a SweepEstimate,
+    pub truth: &'a StampedPose,
+    pub odometry: &'a StampedPose,
+}
+
+fn xyz(p: &StampedPose) -> [f32; 3] {
+    let t = p.pose.translation.vector;
+    [t.x as f32, t.y as f32, t.z as f32]
 }
 
 impl Recorder {
@@ -50,15 +68,14 @@ impl Recorder {
             tmp,
             path: path.into(),
             scan_every: scan_every.max(1),
-            ego_path: Vec::new(),
+            truth_path: Vec::new(),
+            odometry_path: Vec::new(),
         })
     }
 
     /// Flushes and moves the log into place.
     pub fn finish(self) -> Result<()> {
-        self.rec
-            .flush_blocking()
-            .context("cannot flush the rerun log")?;
+        self.rec.flush_blocking().context("cannot flush the rerun log")?;
         drop(self.rec);
         std::fs::rename(&self.tmp, &self.path)
             .with_context(|| format!("cannot move the rerun log to {}", self.path.display()))
@@ -80,11 +97,7 @@ impl Recorder {
         for p in &world.statics {
             match p.shape {
                 Shape::Cuboid { center, half, yaw } => boxes.push((center, half, yaw, p.class)),
-                Shape::Cylinder {
-                    base,
-                    radius,
-                    height,
-                } => cylinders.push((base, radius, height, p.class)),
+                Shape::Cylinder { base, radius, height } => cylinders.push((base, radius, height, p.class)),
                 Shape::Canopy { center, radius, .. } => canopies.push((center, radius)),
             }
         }
@@ -102,12 +115,9 @@ impl Recorder {
         );
         let _ = rec.log_static(
             "world/scene/cylinders",
-            &rerun::Cylinders3D::from_lengths_and_radii(
-                cylinders.iter().map(|c| c.2),
-                cylinders.iter().map(|c| c.1),
-            )
-            .with_centers(cylinders.iter().map(|c| [c.0.x, c.0.y, c.0.z + c.2 / 2.0]))
-            .with_class_ids(cylinders.iter().map(|c| c.3 as u16)),
+            &rerun::Cylinders3D::from_lengths_and_radii(cylinders.iter().map(|c| c.2), cylinders.iter().map(|c| c.1))
+                .with_centers(cylinders.iter().map(|c| [c.0.x, c.0.y, c.0.z + c.2 / 2.0]))
+                .with_class_ids(cylinders.iter().map(|c| c.3 as u16)),
         );
         let _ = rec.log_static(
             "world/scene/canopies",
@@ -118,43 +128,62 @@ impl Recorder {
             .with_class_ids(canopies.iter().map(|_| Class::Canopy as u16)),
         );
         let road = &world.scene.road;
-        let centre: Vec<[f32; 3]> = road
-            .sample(0.0, road.length(), 1.0)
-            .iter()
-            .map(|(_, c)| [c.x as f32, c.y as f32, 0.02])
-            .collect();
+        let centre: Vec<[f32; 3]> =
+            road.sample(0.0, road.length(), 1.0).iter().map(|(_, c)| [c.x as f32, c.y as f32, 0.02]).collect();
         let _ = rec.log_static("world/road/centreline", &rerun::LineStrips3D::new([centre]));
     }
 
     /// One frame: the ego, the traffic, the scan (every `scan_every` frames),
     /// the agent's telemetry.
-    pub fn log_frame(&mut self, world: &World, scan: &Scan, telemetry: &Telemetry) {
+    pub fn log_frame(&mut self, world: &World, scan: &Scan, telemetry: &Telemetry, odo: &OdometryView) {
         let rec = &self.rec;
         rec.set_duration_secs("sim_time", world.time);
         let ego = world.ego.center();
         let p = world.ego.params;
-        let pose = world.ego.state.pose;
-        self.ego_path.push([pose.x as f32, pose.y as f32, 0.05]);
+        self.truth_path.push(xyz(odo.truth));
+        self.odometry_path.push(xyz(odo.odometry));
         let q = glam::Quat::from_rotation_z(ego.yaw as f32);
         let _ = rec.log(
             "world/ego/body",
             &rerun::Boxes3D::from_centers_and_half_sizes(
                 [[ego.x as f32, ego.y as f32, (p.height / 2.0) as f32]],
-                [[
-                    (p.length / 2.0) as f32,
-                    (p.width / 2.0) as f32,
-                    (p.height / 2.0) as f32,
-                ]],
+                [[(p.length / 2.0) as f32, (p.width / 2.0) as f32, (p.height / 2.0) as f32]],
             )
             .with_quaternions([rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])])
             .with_colors([rerun::Color::from_rgb(255, 255, 255)]),
         );
-        // The path so far, once a second (logging it every frame is quadratic).
+        // The paths so far, once a second (logging them every frame is quadratic).
         if world.frame.is_multiple_of(10) {
+            for (name, path, rgb) in
+                [("groundtruth", &self.truth_path, [255, 255, 255]), ("odometry", &self.odometry_path, [255, 60, 200])]
+            {
+                let _ = rec.log(
+                    format!("world/ego/{name}_path"),
+                    &rerun::LineStrips3D::new([path.clone()])
+                        .with_colors([rerun::Color::from_rgb(rgb[0], rgb[1], rgb[2])]),
+                );
+            }
+        }
+        let drift = (odo.truth.pose.translation.vector - odo.odometry.pose.translation.vector).norm();
+        let _ = rec.log("odometry/drift_m", &rerun::Scalars::single(drift));
+        let d = &odo.estimate.diagnostics;
+        let _ = rec.log("odometry/min_eigenvalue", &rerun::Scalars::single(d.min_eigenvalue));
+        let _ = rec.log("odometry/ms", &rerun::Scalars::single(d.total_ms));
+        // This sweep's features, deskewed to its end, placed by the true pose.
+        let f = &odo.estimate.features;
+        for (name, set, rgb) in [("edges", &f.less_sharp, [255, 40, 40]), ("planes", &f.flat, [40, 120, 255])] {
+            let pts: Vec<[f32; 3]> = set
+                .iter()
+                .map(|p| {
+                    let w = odo.truth.pose * Point3::from(p.p);
+                    [w.x as f32, w.y as f32, w.z as f32]
+                })
+                .collect();
             let _ = rec.log(
-                "world/ego/groundtruth_path",
-                &rerun::LineStrips3D::new([self.ego_path.clone()])
-                    .with_colors([rerun::Color::from_rgb(255, 255, 255)]),
+                format!("world/features/{name}"),
+                &rerun::Points3D::new(pts)
+                    .with_colors([rerun::Color::from_rgb(rgb[0], rgb[1], rgb[2])])
+                    .with_radii([0.08]),
             );
         }
         let traffic = world.traffic_states();
@@ -162,16 +191,8 @@ impl Recorder {
             let _ = rec.log(
                 "world/traffic",
                 &rerun::Boxes3D::from_centers_and_half_sizes(
-                    traffic
-                        .iter()
-                        .map(|t| [t.pose.x as f32, t.pose.y as f32, (t.height / 2.0) as f32]),
-                    traffic.iter().map(|t| {
-                        [
-                            (t.length / 2.0) as f32,
-                            (t.width / 2.0) as f32,
-                            (t.height / 2.0) as f32,
-                        ]
-                    }),
+                    traffic.iter().map(|t| [t.pose.x as f32, t.pose.y as f32, (t.height / 2.0) as f32]),
+                    traffic.iter().map(|t| [(t.length / 2.0) as f32, (t.width / 2.0) as f32, (t.height / 2.0) as f32]),
                 )
                 .with_quaternions(traffic.iter().map(|t| {
                     let q = glam::Quat::from_rotation_z(t.pose.yaw as f32);
@@ -181,9 +202,7 @@ impl Recorder {
             );
         }
         if world.frame.is_multiple_of(self.scan_every) {
-            let idx: Vec<usize> = (0..scan.range.len())
-                .filter(|&i| scan.has_return(i))
-                .collect();
+            let idx: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.has_return(i)).collect();
             let _ = rec.log(
                 "world/lidar",
                 &rerun::Points3D::new(idx.iter().map(|&i| scan.world_point(i).map(|v| v as f32)))
@@ -201,10 +220,7 @@ impl Recorder {
         }
         for (name, path) in &telemetry.paths {
             let strip: Vec<[f32; 3]> = path.iter().map(|p| p.map(|v| v as f32)).collect();
-            let _ = rec.log(
-                format!("world/agent/{name}"),
-                &rerun::LineStrips3D::new([strip]),
-            );
+            let _ = rec.log(format!("world/agent/{name}"), &rerun::LineStrips3D::new([strip]));
         }
     }
 }

@@ -55,27 +55,16 @@ pub fn load_scenes(paths: &[PathBuf]) -> Result<Vec<Arc<Scene>>> {
     let mut names: Vec<&str> = scenes.iter().map(|s| s.name.as_str()).collect();
     names.sort();
     if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
-        bail!(
-            "two scenes are named `{}`: episode directories would collide",
-            w[0]
-        );
+        bail!("two scenes are named `{}`: episode directories would collide", w[0]);
     }
     Ok(scenes)
 }
 
 /// Parses `K/N` with 1 <= K <= N.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let (k, n) = s
-        .split_once('/')
-        .ok_or_else(|| format!("`{s}`: expected K/N, e.g. 2/8"))?;
-    let k: usize = k
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}`: K is not a number"))?;
-    let n: usize = n
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{s}`: N is not a number"))?;
+    let (k, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: expected K/N, e.g. 2/8"))?;
+    let k: usize = k.trim().parse().map_err(|_| format!("`{s}`: K is not a number"))?;
+    let n: usize = n.trim().parse().map_err(|_| format!("`{s}`: N is not a number"))?;
     if n == 0 || k == 0 || k > n {
         return Err(format!("`{s}`: need 1 <= K <= N"));
     }
@@ -96,65 +85,32 @@ pub fn episode_list(
     for scene in sorted {
         for agent in agents {
             for seed in 0..seeds {
-                list.push((
-                    scene.clone(),
-                    EpisodeKey {
-                        scene: scene.name.clone(),
-                        agent: agent.clone(),
-                        seed,
-                    },
-                ));
+                list.push((scene.clone(), EpisodeKey { scene: scene.name.clone(), agent: agent.clone(), seed }));
             }
         }
     }
     match shard {
-        Some((k, n)) => list
-            .into_iter()
-            .enumerate()
-            .filter(|(i, _)| i % n == k - 1)
-            .map(|(_, e)| e)
-            .collect(),
+        Some((k, n)) => list.into_iter().enumerate().filter(|(i, _)| i % n == k - 1).map(|(_, e)| e).collect(),
         None => list,
     }
 }
 
-fn run_one(
-    scene: &Scene,
-    key: &EpisodeKey,
-    opts: &RunOptions,
-    frames: &ProgressBar,
-) -> Result<EpisodeTiming> {
+fn run_one(scene: &Scene, key: &EpisodeKey, opts: &RunOptions, frames: &ProgressBar) -> Result<EpisodeTiming> {
     let dir = output::episode_dir(&opts.out, key);
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut agent =
-        agents::by_name(&key.agent).with_context(|| format!("unknown agent `{}`", key.agent))?;
-    let mut recorder = if opts.rerun {
-        Some(Recorder::create(
-            &dir.join(output::RERUN),
-            opts.rerun_scan_every,
-        )?)
-    } else {
-        None
-    };
-    let out = run_episode(scene, agent.as_mut(), key.seed, recorder.as_mut(), &|| {
-        frames.inc(1)
-    });
+    let mut agent = agents::by_name(&key.agent).with_context(|| format!("unknown agent `{}`", key.agent))?;
+    let mut recorder =
+        if opts.rerun { Some(Recorder::create(&dir.join(output::RERUN), opts.rerun_scan_every)?) } else { None };
+    let out = run_episode(scene, agent.as_mut(), key.seed, recorder.as_mut(), &|| frames.inc(1));
     if let Some(r) = recorder {
         r.finish()?;
     }
-    write_atomic(
-        &dir.join(output::GROUNDTRUTH),
-        output::tum(&out.groundtruth).as_bytes(),
-    )?;
-    write_atomic(
-        &dir.join(output::TIMING),
-        serde_json::to_string_pretty(&out.timing)?.as_bytes(),
-    )?;
+    write_atomic(&dir.join(output::GROUNDTRUTH), output::tum(&out.groundtruth).as_bytes())?;
+    write_atomic(&dir.join(output::ODOMETRY), output::tum(&out.odometry).as_bytes())?;
+    write_atomic(&dir.join(output::DIAGNOSTICS), output::diagnostics_csv(&out.diagnostics).as_bytes())?;
+    write_atomic(&dir.join(output::TIMING), serde_json::to_string_pretty(&out.timing)?.as_bytes())?;
     // Last: its presence marks the episode complete.
-    write_atomic(
-        &dir.join(output::METRICS),
-        serde_json::to_string_pretty(&out.metrics)?.as_bytes(),
-    )?;
+    write_atomic(&dir.join(output::METRICS), serde_json::to_string_pretty(&out.metrics)?.as_bytes())?;
     Ok(out.timing)
 }
 
@@ -163,10 +119,7 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let scenes = load_scenes(&opts.scenes)?;
     for a in &opts.agents {
         if agents::by_name(a).is_none() {
-            bail!(
-                "unknown agent `{a}`; known agents: {}",
-                agents::AGENT_NAMES.join(", ")
-            );
+            bail!("unknown agent `{a}`; known agents: {}", agents::AGENT_NAMES.join(", "));
         }
     }
     if opts.seeds == 0 {
@@ -174,11 +127,8 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     }
     let list = episode_list(&scenes, &opts.agents, opts.seeds, opts.shard);
     let (todo, done): (Vec<_>, Vec<_>) = list.into_iter().partition(|(scene, key)| {
-        output::finished_metrics(
-            &output::episode_dir(&opts.out, key),
-            &format!("{:016x}", scene.content_hash),
-        )
-        .is_none()
+        output::finished_metrics(&output::episode_dir(&opts.out, key), &format!("{:016x}", scene.content_hash))
+            .is_none()
     });
 
     let multi = MultiProgress::new();
@@ -186,27 +136,18 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
         multi.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     let episodes = multi.add(ProgressBar::new(todo.len() as u64));
-    episodes.set_style(
-        ProgressStyle::with_template("episodes {bar:30} {pos}/{len} {elapsed_precise} eta {eta}")
-            .unwrap(),
-    );
-    let total_frames: u64 = todo
-        .iter()
-        .map(|(s, _)| (s.spec.ego.run_length / s.spec.ego.v_des / s.lidar.period * 1.1) as u64)
-        .sum();
+    episodes
+        .set_style(ProgressStyle::with_template("episodes {bar:30} {pos}/{len} {elapsed_precise} eta {eta}").unwrap());
+    let total_frames: u64 =
+        todo.iter().map(|(s, _)| (s.spec.ego.run_length / s.spec.ego.v_des / s.lidar.period * 1.1) as u64).sum();
     let frames = multi.add(ProgressBar::new(total_frames));
-    frames.set_style(
-        ProgressStyle::with_template("frames   {bar:30} {pos}/~{len} {per_sec}").unwrap(),
-    );
+    frames.set_style(ProgressStyle::with_template("frames   {bar:30} {pos}/~{len} {per_sec}").unwrap());
 
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.jobs.unwrap_or(0))
-        .build()?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.unwrap_or(0)).build()?;
     let timings: Vec<(EpisodeKey, EpisodeTiming)> = pool.install(|| {
         todo.par_iter()
             .map(|(scene, key)| {
-                let t = run_one(scene, key, opts, &frames)
-                    .with_context(|| format!("episode {}", key.dir_name()))?;
+                let t = run_one(scene, key, opts, &frames).with_context(|| format!("episode {}", key.dir_name()))?;
                 episodes.inc(1);
                 Ok((key.clone(), t))
             })
@@ -217,13 +158,7 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
 
     let summary = Summary::new(output::collect_metrics(&opts.out)?);
     summary.write(&opts.out)?;
-    Ok(RunReport {
-        summary,
-        ran: timings.len(),
-        skipped: done.len(),
-        wall_s: start.elapsed().as_secs_f64(),
-        timings,
-    })
+    Ok(RunReport { summary, ran: timings.len(), skipped: done.len(), wall_s: start.elapsed().as_secs_f64(), timings })
 }
 
 /// `drbench report`: merges the finished episodes of several run (or shard)
@@ -232,9 +167,10 @@ pub fn report(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
     let mut all = Vec::new();
     for d in dirs {
         for m in output::collect_metrics(d)? {
-            if !all.iter().any(|o: &crate::episode::EpisodeMetrics| {
-                o.scene == m.scene && o.agent == m.agent && o.seed == m.seed
-            }) {
+            if !all
+                .iter()
+                .any(|o: &crate::episode::EpisodeMetrics| o.scene == m.scene && o.agent == m.agent && o.seed == m.seed)
+            {
                 all.push(m);
             }
         }
@@ -246,10 +182,8 @@ pub fn report(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
 
 /// `results/runs/<UTC timestamp>`.
 pub fn default_out_dir() -> PathBuf {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0) as i64;
+    let secs =
+        std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0) as i64;
     let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
     // Civil date from days since 1970-01-01 (Howard Hinnant's algorithm).
     let z = days + 719_468;
@@ -261,10 +195,5 @@ pub fn default_out_dir() -> PathBuf {
     let d = doy - (153 * mp + 2) / 5 + 1;
     let m = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = yoe + era * 400 + i64::from(m <= 2);
-    PathBuf::from(format!(
-        "results/runs/{y:04}{m:02}{d:02}T{:02}{:02}{:02}Z",
-        rem / 3600,
-        rem % 3600 / 60,
-        rem % 60
-    ))
+    PathBuf::from(format!("results/runs/{y:04}{m:02}{d:02}T{:02}{:02}{:02}Z", rem / 3600, rem % 3600 / 60, rem % 60))
 }

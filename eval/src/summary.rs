@@ -26,10 +26,7 @@ impl Spread {
         let n = v.len() as f64;
         let mean = v.iter().sum::<f64>() / n;
         let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
-        Spread {
-            mean,
-            std: var.sqrt(),
-        }
+        Spread { mean, std: var.sqrt() }
     }
 }
 
@@ -74,10 +71,7 @@ impl Summary {
                 run_length_m: run_length,
                 drl_excess_pct: 100.0 * (drl_mean / run_length - 1.0),
                 collisions: chunk.iter().map(|m| m.collisions).sum(),
-                min_traffic_clearance_m: chunk
-                    .iter()
-                    .filter_map(|m| m.min_traffic_clearance_m)
-                    .reduce(f64::min),
+                min_traffic_clearance_m: chunk.iter().filter_map(|m| m.min_traffic_clearance_m).reduce(f64::min),
                 road_departures: chunk.iter().map(|m| m.road_departures).sum(),
                 time_to_finish_s: Spread::of(&finish),
             });
@@ -101,8 +95,7 @@ impl Summary {
                 g.drl_m.std,
                 g.drl_excess_pct,
                 g.collisions,
-                g.min_traffic_clearance_m
-                    .map_or("-".into(), |c| format!("{c:.2}")),
+                g.min_traffic_clearance_m.map_or("-".into(), |c| format!("{c:.2}")),
                 g.road_departures,
                 g.time_to_finish_s.mean,
                 g.time_to_finish_s.std,
@@ -140,17 +133,10 @@ impl Summary {
 
     /// Writes summary.md, summary.csv and summary.json into `dir`.
     pub fn write(&self, dir: &Path) -> Result<()> {
-        let md = format!(
-            "# drbench summary\n\n{} episodes.\n\n{}",
-            self.episodes.len(),
-            self.markdown()
-        );
+        let md = format!("# drbench summary\n\n{} episodes.\n\n{}", self.episodes.len(), self.markdown());
         write_atomic(&dir.join("summary.md"), md.as_bytes())?;
         write_atomic(&dir.join("summary.csv"), self.csv().as_bytes())?;
-        write_atomic(
-            &dir.join("summary.json"),
-            serde_json::to_string_pretty(self)?.as_bytes(),
-        )?;
+        write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(self)?.as_bytes())?;
         Ok(())
     }
 }

@@ -31,33 +31,18 @@ impl Builder<'_> {
         let d_mid = d_near + side * depth / 2.0;
         let mut s = s0;
         while s < s1 - 1e-9 {
-            let chunk = if self.on_arc(s) {
-                ARC_CHUNK
-            } else {
-                STRAIGHT_CHUNK
-            };
+            let chunk = if self.on_arc(s) { ARC_CHUNK } else { STRAIGHT_CHUNK };
             let e = (s + chunk).min(s1);
             let (xa, ya) = self.road.to_xy(s, d_mid);
             let (xb, yb) = self.road.to_xy(e, d_mid);
             let chord = (xb - xa).hypot(yb - ya);
             // Chords on an arc overlap a little so their outer corners meet.
-            let overlap = if self.on_arc(s) {
-                0.5 * depth * (e - s) * self.road.center(s).curvature.abs() + 0.01
-            } else {
-                0.0
-            };
+            let overlap =
+                if self.on_arc(s) { 0.5 * depth * (e - s) * self.road.center(s).curvature.abs() + 0.01 } else { 0.0 };
             self.push(
                 Shape::Cuboid {
-                    center: Vec3::new(
-                        ((xa + xb) / 2.0) as f32,
-                        ((ya + yb) / 2.0) as f32,
-                        ((z[0] + z[1]) / 2.0) as f32,
-                    ),
-                    half: Vec3::new(
-                        (chord / 2.0 + overlap) as f32,
-                        (depth / 2.0) as f32,
-                        ((z[1] - z[0]) / 2.0) as f32,
-                    ),
+                    center: Vec3::new(((xa + xb) / 2.0) as f32, ((ya + yb) / 2.0) as f32, ((z[0] + z[1]) / 2.0) as f32),
+                    half: Vec3::new((chord / 2.0 + overlap) as f32, (depth / 2.0) as f32, ((z[1] - z[0]) / 2.0) as f32),
                     yaw: (yb - ya).atan2(xb - xa) as f32,
                 },
                 class,
@@ -87,22 +72,11 @@ impl Builder<'_> {
         if let Some(p) = &o.pole {
             self.cylinder(at.s, at.d, 0.0, p.radius, p.height, Class::Pole);
         } else if let Some(t) = &o.tree {
-            self.cylinder(
-                at.s,
-                at.d,
-                0.0,
-                t.trunk_radius,
-                t.trunk_height + t.canopy_radius,
-                Class::Trunk,
-            );
+            self.cylinder(at.s, at.d, 0.0, t.trunk_radius, t.trunk_height + t.canopy_radius, Class::Trunk);
             let (x, y) = self.road.to_xy(at.s, at.d);
             self.push(
                 Shape::Canopy {
-                    center: Vec3::new(
-                        x as f32,
-                        y as f32,
-                        (t.trunk_height + t.canopy_radius) as f32,
-                    ),
+                    center: Vec3::new(x as f32, y as f32, (t.trunk_height + t.canopy_radius) as f32),
                     radius: t.canopy_radius as f32,
                     density: t.foliage_density as f32,
                 },
@@ -117,14 +91,7 @@ impl Builder<'_> {
             if let Some(r) = w.recesses {
                 let mut c = s0 + r.spacing / 2.0;
                 while c + r.width / 2.0 <= s1 {
-                    self.road_box(
-                        solid_from,
-                        c - r.width / 2.0,
-                        at.d,
-                        w.thickness,
-                        z,
-                        Class::Wall,
-                    );
+                    self.road_box(solid_from, c - r.width / 2.0, at.d, w.thickness, z, Class::Wall);
                     self.road_box(
                         c - r.width / 2.0,
                         c + r.width / 2.0,
@@ -142,55 +109,20 @@ impl Builder<'_> {
             if let Some(p) = w.pillars {
                 let mut c = s0 + p.spacing;
                 while c + p.width / 2.0 <= s1 {
-                    self.road_box(
-                        c - p.width / 2.0,
-                        c + p.width / 2.0,
-                        at.d - side * p.depth,
-                        p.depth,
-                        z,
-                        Class::Wall,
-                    );
+                    self.road_box(c - p.width / 2.0, c + p.width / 2.0, at.d - side * p.depth, p.depth, z, Class::Wall);
                     c += p.spacing;
                 }
             }
         } else if let Some(b) = &o.building {
-            self.road_box(
-                at.s,
-                at.s + b.length,
-                at.d,
-                b.depth,
-                [0.0, b.height],
-                Class::Building,
-            );
+            self.road_box(at.s, at.s + b.length, at.d, b.depth, [0.0, b.height], Class::Building);
         } else if let Some(p) = &o.platform {
             let (s0, s1) = (at.s, at.s + p.length);
             let floor = 0.3;
             self.road_box(s0, s1, at.d, p.depth, [0.0, floor], Class::Platform);
-            self.road_box(
-                s0,
-                s1,
-                at.d + side * (p.depth - 0.1),
-                0.1,
-                [floor, p.height - 0.1],
-                Class::Platform,
-            );
-            self.road_box(
-                s0,
-                s1,
-                at.d,
-                p.depth,
-                [p.height - 0.1, p.height],
-                Class::Platform,
-            );
+            self.road_box(s0, s1, at.d + side * (p.depth - 0.1), 0.1, [floor, p.height - 0.1], Class::Platform);
+            self.road_box(s0, s1, at.d, p.depth, [p.height - 0.1, p.height], Class::Platform);
             for s in [s0 + 0.2, s1 - 0.2] {
-                self.cylinder(
-                    s,
-                    at.d + side * 0.2,
-                    floor,
-                    0.06,
-                    p.height - 0.1 - floor,
-                    Class::Platform,
-                );
+                self.cylinder(s, at.d + side * 0.2, floor, 0.06, p.height - 0.1 - floor, Class::Platform);
             }
         } else if let Some(sg) = &o.sign {
             self.cylinder(at.s, at.d, 0.0, 0.04, sg.height, Class::Sign);
@@ -220,23 +152,10 @@ pub fn placements(scene: &Scene) -> Vec<(usize, At)> {
             let mut rng = KeyedRng::new(&[scene.spec.seed, 0x000B_1EC7, i as u64]);
             let mut s = row.start;
             while s <= row.end + 1e-9 {
-                let js = if row.jitter > 0.0 {
-                    rng.range(-row.jitter, row.jitter)
-                } else {
-                    0.0
-                };
-                let jd = if row.lateral_jitter > 0.0 {
-                    rng.range(-row.lateral_jitter, row.lateral_jitter)
-                } else {
-                    0.0
-                };
-                out.push((
-                    i,
-                    At {
-                        s: s + js,
-                        d: row.side.sign() * (row.offset + jd),
-                    },
-                ));
+                let js = if row.jitter > 0.0 { rng.range(-row.jitter, row.jitter) } else { 0.0 };
+                let jd =
+                    if row.lateral_jitter > 0.0 { rng.range(-row.lateral_jitter, row.lateral_jitter) } else { 0.0 };
+                out.push((i, At { s: s + js, d: row.side.sign() * (row.offset + jd) }));
                 s += row.spacing;
             }
         }
@@ -247,23 +166,13 @@ pub fn placements(scene: &Scene) -> Vec<(usize, At)> {
 /// All static primitives of a scene. The ground plane z = 0 is implicit.
 pub fn static_primitives(scene: &Scene) -> Vec<Primitive> {
     let road = &scene.road;
-    let mut b = Builder {
-        road,
-        out: Vec::new(),
-    };
+    let mut b = Builder { road, out: Vec::new() };
     // Raised sidewalks on both sides; their road-facing side is the curb.
     if road.sidewalk_width > 0.0 && road.curb_height > 0.0 {
         // Run them a little past both ends so the road does not end in a void.
         let (s0, s1) = (-20.0, road.length() + 20.0);
         for side in [1.0, -1.0] {
-            b.road_box(
-                s0,
-                s1,
-                side * road.width / 2.0,
-                road.sidewalk_width,
-                [-0.1, road.curb_height],
-                Class::Sidewalk,
-            );
+            b.road_box(s0, s1, side * road.width / 2.0, road.sidewalk_width, [-0.1, road.curb_height], Class::Sidewalk);
         }
     }
     for (i, at) in placements(scene) {

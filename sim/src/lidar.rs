@@ -105,6 +105,8 @@ pub struct Scan {
     pub stamp: f64,
     pub rings: usize,
     pub columns: usize,
+    /// Sweep period (s).
+    pub period: f64,
     /// Measured range (m); 0 where there is no return.
     pub range: Vec<f32>,
     /// Point in the sensor frame at its column's firing time (m); zero
@@ -202,40 +204,19 @@ impl Lidar {
         let n = path.len() - 1;
         let x = (u * n as f64).clamp(0.0, n as f64);
         let i = (x.floor() as usize).min(n.saturating_sub(1));
-        let p = if n == 0 {
-            path[0]
-        } else {
-            path[i].lerp(&path[i + 1], x - i as f64)
-        };
-        SensorPose {
-            x: p.x,
-            y: p.y,
-            z: self.config.mount_height,
-            yaw: p.yaw,
-        }
+        let p = if n == 0 { path[0] } else { path[i].lerp(&path[i + 1], x - i as f64) };
+        SensorPose { x: p.x, y: p.y, z: self.config.mount_height, yaw: p.yaw }
     }
 
     /// Which primitives each column can see: every primitive's bounding
     /// circle, widened by the sensor's motion over the sweep, is projected to
     /// an azimuth interval from the sweep's start pose.
-    fn bin(
-        &self,
-        input: &SweepInput,
-        shapes: &[(Shape, Class)],
-        movers: &[(Shape, f32)],
-    ) -> ColumnBins {
+    fn bin(&self, input: &SweepInput, shapes: &[(Shape, Class)], movers: &[(Shape, f32)]) -> ColumnBins {
         let cfg = &self.config;
         let path = input.ego_path;
         let o = path[0];
-        let travel = path
-            .iter()
-            .map(|p| (p.x - o.x).hypot(p.y - o.y))
-            .fold(0.0, f64::max)
-            + 0.05;
-        let turn = path
-            .iter()
-            .map(|p| wrap_angle(p.yaw - o.yaw).abs())
-            .fold(0.0, f64::max);
+        let travel = path.iter().map(|p| (p.x - o.x).hypot(p.y - o.y)).fold(0.0, f64::max) + 0.05;
+        let turn = path.iter().map(|p| wrap_angle(p.yaw - o.yaw).abs()).fold(0.0, f64::max);
         let w = cfg.columns as i64;
         let col_width = 2.0 * PI / w as f64;
         let mut spans: Vec<(u32, i64, i64)> = Vec::with_capacity(shapes.len() + movers.len());
@@ -288,27 +269,18 @@ impl Lidar {
                 fill[c] += 1;
             });
         }
-        ColumnBins {
-            starts: counts,
-            items,
-        }
+        ColumnBins { starts: counts, items }
     }
 
     /// Casts one full sweep.
     pub fn sweep(&self, input: &SweepInput) -> Scan {
         let cfg = &self.config;
-        let statics: Vec<(Shape, Class)> =
-            input.statics.iter().map(|p| (p.shape, p.class)).collect();
+        let statics: Vec<(Shape, Class)> = input.statics.iter().map(|p| (p.shape, p.class)).collect();
         let t_mid = input.t0 + cfg.period / 2.0;
         let movers: Vec<(Shape, f32)> = input
             .traffic
             .iter()
-            .map(|v| {
-                (
-                    v.shape(input.road, t_mid),
-                    (v.max_speed() * cfg.period / 2.0 + 0.05) as f32,
-                )
-            })
+            .map(|v| (v.shape(input.road, t_mid), (v.max_speed() * cfg.period / 2.0 + 0.05) as f32))
             .collect();
         let bins = self.bin(input, &statics, &movers);
         let n_static = statics.len() as u32;
@@ -325,10 +297,7 @@ impl Lidar {
                     if k < n_static {
                         statics[k as usize]
                     } else {
-                        (
-                            input.traffic[(k - n_static) as usize].shape(input.road, t),
-                            Class::Vehicle,
-                        )
+                        (input.traffic[(k - n_static) as usize].shape(input.road, t), Class::Vehicle)
                     }
                 };
                 let local: Vec<(Shape, Class)> = cands.iter().map(|&k| shape_of(k)).collect();
@@ -339,17 +308,10 @@ impl Lidar {
                 for (r, ray) in rays.iter_mut().enumerate().take(cfg.rings) {
                     let (ec, es) = self.elev[r];
                     let dir_s = Vec3::new(ec * ac, ec * as_, es);
-                    let dir = Vec3::new(
-                        yc * dir_s.x - ys * dir_s.y,
-                        ys * dir_s.x + yc * dir_s.y,
-                        dir_s.z,
-                    );
+                    let dir = Vec3::new(yc * dir_s.x - ys * dir_s.y, ys * dir_s.x + yc * dir_s.y, dir_s.z);
                     let ray_index = (r * cfg.columns + c) as u64;
-                    let mut rng =
-                        KeyedRng::new(&[input.seeds[0], input.seeds[1], input.frame, ray_index]);
-                    if let Some((t_hit, class)) =
-                        cast_ray(&local, origin, dir, cfg.max_range as f32 * 1.2, &mut rng)
-                    {
+                    let mut rng = KeyedRng::new(&[input.seeds[0], input.seeds[1], input.frame, ray_index]);
+                    if let Some((t_hit, class)) = cast_ray(&local, origin, dir, cfg.max_range as f32 * 1.2, &mut rng) {
                         if rng.uniform() < cfg.dropout_probability {
                             continue;
                         }
@@ -358,11 +320,7 @@ impl Lidar {
                             continue;
                         }
                         let range = range as f32;
-                        *ray = Ray {
-                            range,
-                            point: (dir_s * range).to_array(),
-                            class,
-                        };
+                        *ray = Ray { range, point: (dir_s * range).to_array(), class };
                     }
                 }
                 (pose, rays)
@@ -375,12 +333,11 @@ impl Lidar {
             stamp: input.t0,
             rings: cfg.rings,
             columns: cfg.columns,
+            period: cfg.period,
             range: vec![0.0; n],
             points: vec![[0.0; 3]; n],
             class: vec![Class::None; n],
-            column_time: (0..cfg.columns)
-                .map(|c| cfg.column_time(c) as f32)
-                .collect(),
+            column_time: (0..cfg.columns).map(|c| cfg.column_time(c) as f32).collect(),
             column_pose: Vec::with_capacity(cfg.columns),
         };
         for (c, (pose, rays)) in columns.into_iter().enumerate() {
@@ -400,13 +357,7 @@ impl Lidar {
 /// plane z = 0 included), unless a canopy in front of it stops the beam
 /// first. Canopies are tried nearest first, each with its own draw.
 #[inline]
-fn cast_ray(
-    cands: &[(Shape, Class)],
-    o: Vec3,
-    dir: Vec3,
-    t_max: f32,
-    rng: &mut KeyedRng,
-) -> Option<(f32, Class)> {
+fn cast_ray(cands: &[(Shape, Class)], o: Vec3, dir: Vec3, t_max: f32, rng: &mut KeyedRng) -> Option<(f32, Class)> {
     let mut best = (t_max, Class::None);
     if dir.z < 0.0 {
         let t = -o.z / dir.z;
@@ -419,11 +370,7 @@ fn cast_ray(
     for (shape, class) in cands {
         match shape.cast(o, dir, best.0) {
             Some(RayHit::Solid(t)) => best = (t, *class),
-            Some(RayHit::Porous {
-                enter,
-                exit,
-                density,
-            }) if n_porous < porous.len() => {
+            Some(RayHit::Porous { enter, exit, density }) if n_porous < porous.len() => {
                 porous[n_porous] = (enter, exit, density);
                 n_porous += 1;
             }

@@ -58,14 +58,8 @@ mod tests {
 
     #[test]
     fn same_key_same_stream_and_keys_differ() {
-        let a: Vec<u64> = (0..4)
-            .map(|_| 0)
-            .scan(KeyedRng::new(&[1, 2, 3]), |r, _| Some(r.next_u64()))
-            .collect();
-        let b: Vec<u64> = (0..4)
-            .map(|_| 0)
-            .scan(KeyedRng::new(&[1, 2, 3]), |r, _| Some(r.next_u64()))
-            .collect();
+        let a: Vec<u64> = (0..4).map(|_| 0).scan(KeyedRng::new(&[1, 2, 3]), |r, _| Some(r.next_u64())).collect();
+        let b: Vec<u64> = (0..4).map(|_| 0).scan(KeyedRng::new(&[1, 2, 3]), |r, _| Some(r.next_u64())).collect();
         let c = KeyedRng::new(&[1, 2, 4]).next_u64();
         assert_eq!(a, b);
         assert_ne!(a[0], c);

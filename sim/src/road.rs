@@ -84,51 +84,21 @@ fn advance(p0: &CenterPoint, piece: &Piece, sl: f64) -> CenterPoint {
         let (cx, cy) = (p0.x + nx / k, p0.y + ny / k);
         let heading = p0.heading + k * sl;
         let (mx, my) = left_normal(heading);
-        CenterPoint {
-            x: cx - mx / k,
-            y: cy - my / k,
-            heading,
-            curvature: k,
-        }
+        CenterPoint { x: cx - mx / k, y: cy - my / k, heading, curvature: k }
     }
 }
 
 impl Road {
-    pub fn new(
-        pieces: Vec<Piece>,
-        width: f64,
-        lanes: u32,
-        curb_height: f64,
-        sidewalk_width: f64,
-    ) -> Self {
+    pub fn new(pieces: Vec<Piece>, width: f64, lanes: u32, curb_height: f64, sidewalk_width: f64) -> Self {
         let mut starts = Vec::with_capacity(pieces.len());
-        let mut p = CenterPoint {
-            x: 0.0,
-            y: 0.0,
-            heading: 0.0,
-            curvature: 0.0,
-        };
+        let mut p = CenterPoint { x: 0.0, y: 0.0, heading: 0.0, curvature: 0.0 };
         let mut s = 0.0;
         for piece in &pieces {
-            starts.push((
-                s,
-                CenterPoint {
-                    curvature: piece.curvature(),
-                    ..p
-                },
-            ));
+            starts.push((s, CenterPoint { curvature: piece.curvature(), ..p }));
             p = advance(&p, piece, piece.length());
             s += piece.length();
         }
-        Self {
-            pieces,
-            starts,
-            length: s,
-            width,
-            lanes,
-            curb_height,
-            sidewalk_width,
-        }
+        Self { pieces, starts, length: s, width, lanes, curb_height, sidewalk_width }
     }
 
     pub fn length(&self) -> f64 {
@@ -175,29 +145,15 @@ impl Road {
             let (s0, p0) = &self.starts[i];
             // The first and last pieces extend beyond the road's ends.
             let lo = if i == 0 { f64::NEG_INFINITY } else { 0.0 };
-            let hi = if i == last {
-                f64::INFINITY
-            } else {
-                piece.length()
-            };
+            let hi = if i == last { f64::INFINITY } else { piece.length() };
             let sl = match *piece {
-                Piece::Straight { .. } => {
-                    ((x - p0.x) * p0.heading.cos() + (y - p0.y) * p0.heading.sin()).clamp(lo, hi)
-                }
-                Piece::Arc {
-                    curvature: k,
-                    length,
-                } => {
+                Piece::Straight { .. } => ((x - p0.x) * p0.heading.cos() + (y - p0.y) * p0.heading.sin()).clamp(lo, hi),
+                Piece::Arc { curvature: k, length } => {
                     let (nx, ny) = left_normal(p0.heading);
                     let (wx, wy) = (x - (p0.x + nx / k), y - (p0.y + ny / k));
                     // Heading whose radius vector points at (x, y).
-                    let theta = if k > 0.0 {
-                        wx.atan2(-wy)
-                    } else {
-                        (-wx).atan2(wy)
-                    };
-                    let dtheta =
-                        wrap_angle(theta - p0.heading - k * length / 2.0) + k * length / 2.0;
+                    let theta = if k > 0.0 { wx.atan2(-wy) } else { (-wx).atan2(wy) };
+                    let dtheta = wrap_angle(theta - p0.heading - k * length / 2.0) + k * length / 2.0;
                     (dtheta / k).clamp(lo, hi)
                 }
             };
@@ -234,15 +190,9 @@ mod tests {
         Road::new(
             vec![
                 Piece::Straight { length: 30.0 },
-                Piece::Arc {
-                    curvature: 1.0 / 25.0,
-                    length: 25.0 * PI / 2.0,
-                },
+                Piece::Arc { curvature: 1.0 / 25.0, length: 25.0 * PI / 2.0 },
                 Piece::Straight { length: 20.0 },
-                Piece::Arc {
-                    curvature: -1.0 / 40.0,
-                    length: 40.0 * PI / 3.0,
-                },
+                Piece::Arc { curvature: -1.0 / 40.0, length: 40.0 * PI / 3.0 },
                 Piece::Straight { length: 30.0 },
             ],
             7.0,
@@ -272,10 +222,7 @@ mod tests {
     fn arc_geometry_is_a_quarter_circle() {
         let road = curvy();
         let c = road.center(30.0 + 25.0 * PI / 2.0);
-        assert!(
-            (c.x - 55.0).abs() < 1e-9 && (c.y - 25.0).abs() < 1e-9,
-            "{c:?}"
-        );
+        assert!((c.x - 55.0).abs() < 1e-9 && (c.y - 25.0).abs() < 1e-9, "{c:?}");
         assert!((c.heading - PI / 2.0).abs() < 1e-12);
         // Left of a left turn is the inside: d > 0 is closer to the centre.
         let (x, y) = road.to_xy(30.0 + 25.0 * PI / 4.0, 5.0);

@@ -12,17 +12,11 @@ use crate::road::{Piece, Road};
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error("{file}: cannot read the scene: {source}")]
-    Io {
-        file: PathBuf,
-        source: std::io::Error,
-    },
+    Io { file: PathBuf, source: std::io::Error },
     #[error("{file}: {message}")]
     Parse { file: PathBuf, message: String },
     #[error("{file}: invalid scene:\n{}", problems.iter().map(|(f, p)| format!("  - {f}: {p}")).collect::<Vec<_>>().join("\n"))]
-    Invalid {
-        file: PathBuf,
-        problems: Vec<(String, String)>,
-    },
+    Invalid { file: PathBuf, problems: Vec<(String, String)> },
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -109,8 +103,7 @@ fn d_vdes() -> f64 {
 
 impl EgoSpec {
     pub fn time_limit(&self) -> f64 {
-        self.time_limit
-            .unwrap_or(3.0 * self.run_length / self.v_des + 20.0)
+        self.time_limit.unwrap_or(3.0 * self.run_length / self.v_des + 20.0)
     }
 }
 
@@ -371,40 +364,25 @@ pub struct Scene {
 
 impl Scene {
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-            file: path.into(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { file: path.into(), source })?;
         Self::from_yaml(&text, path)
     }
 
     pub fn from_yaml(text: &str, path: &Path) -> Result<Scene, SceneError> {
-        let spec: SceneSpec = serde_yaml::from_str(text).map_err(|e| SceneError::Parse {
-            file: path.into(),
-            message: e.to_string(),
-        })?;
+        let spec: SceneSpec =
+            serde_yaml::from_str(text).map_err(|e| SceneError::Parse { file: path.into(), message: e.to_string() })?;
         let problems = validate(&spec);
         if !problems.is_empty() {
-            return Err(SceneError::Invalid {
-                file: path.into(),
-                problems,
-            });
+            return Err(SceneError::Invalid { file: path.into(), problems });
         }
         let r = &spec.road;
         let pieces = r.pieces.iter().map(|p| match *p {
             PieceSpec::Straight(length) => Piece::Straight { length },
-            PieceSpec::Arc { radius, angle_deg } => Piece::Arc {
-                curvature: angle_deg.signum() / radius,
-                length: radius * angle_deg.abs().to_radians(),
-            },
+            PieceSpec::Arc { radius, angle_deg } => {
+                Piece::Arc { curvature: angle_deg.signum() / radius, length: radius * angle_deg.abs().to_radians() }
+            }
         });
-        let road = Road::new(
-            pieces.collect(),
-            r.width,
-            r.lanes,
-            r.curb_height,
-            r.sidewalk_width,
-        );
+        let road = Road::new(pieces.collect(), r.width, r.lanes, r.curb_height, r.sidewalk_width);
         let o = spec.sensor;
         let d = LidarConfig::default();
         let lidar = LidarConfig {
@@ -416,25 +394,14 @@ impl Scene {
             ..d
         };
         let name = spec.name.clone().unwrap_or_else(|| {
-            path.file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "scene".into())
+            path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into())
         });
-        Ok(Scene {
-            name,
-            file: path.into(),
-            content_hash: fnv1a(text.as_bytes()),
-            spec,
-            road,
-            lidar,
-        })
+        Ok(Scene { name, file: path.into(), content_hash: fnv1a(text.as_bytes()), spec, road, lidar })
     }
 }
 
 pub fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
-    })
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
 }
 
 /// Collects every problem of a parsed scene: (field path, problem).
@@ -469,9 +436,7 @@ impl Checker {
 }
 
 fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
-    let mut c = Checker {
-        problems: Vec::new(),
-    };
+    let mut c = Checker { problems: Vec::new() };
     let r = &spec.road;
     c.positive("road.width".into(), r.width);
     c.non_negative("road.curb_height".into(), r.curb_height);
@@ -501,7 +466,10 @@ fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
                 }
                 let half_span = r.width / 2.0 + r.sidewalk_width;
                 if radius.is_finite() && radius <= half_span {
-                    c.fail(format!("road.pieces[{i}].arc.radius"), format!("{radius} m is tighter than the road's half width with sidewalk ({half_span} m)"));
+                    c.fail(
+                        format!("road.pieces[{i}].arc.radius"),
+                        format!("{radius} m is tighter than the road's half width with sidewalk ({half_span} m)"),
+                    );
                 }
                 road_length += radius * angle_deg.abs().to_radians();
             }
@@ -512,38 +480,26 @@ fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
     c.non_negative("ego.start_s".into(), e.start_s);
     c.positive("ego.run_length".into(), e.run_length);
     if !(e.v_des.is_finite() && e.v_des > 0.0 && e.v_des <= 20.0) {
-        c.fail(
-            "ego.v_des",
-            format!("must be in (0, 20] m/s, got {}", e.v_des),
-        );
+        c.fail("ego.v_des", format!("must be in (0, 20] m/s, got {}", e.v_des));
     }
     if let Some(t) = e.time_limit {
         c.positive("ego.time_limit".into(), t);
     }
     if e.lane >= r.lanes && e.d.is_none() {
-        c.fail(
-            "ego.lane",
-            format!(
-                "lane {} does not exist: the road has {} lanes",
-                e.lane, r.lanes
-            ),
-        );
+        c.fail("ego.lane", format!("lane {} does not exist: the road has {} lanes", e.lane, r.lanes));
     }
     if let Some(d) = e.d {
         if c.finite("ego.d".into(), d) && d.abs() > r.width / 2.0 - 1.0 {
-            c.fail(
-                "ego.d",
-                format!(
-                    "{d} m puts the ego off the carriageway (half width {} m)",
-                    r.width / 2.0
-                ),
-            );
+            c.fail("ego.d", format!("{d} m puts the ego off the carriageway (half width {} m)", r.width / 2.0));
         }
     }
     // Leave the vehicle's length of road beyond the finish.
     let end = e.start_s + e.run_length + 5.0;
     if end.is_finite() && road_length.is_finite() && end > road_length {
-        c.fail("ego.run_length", format!("start_s + run_length + 5 m = {end:.1} m runs past the road's end at {road_length:.1} m"));
+        c.fail(
+            "ego.run_length",
+            format!("start_s + run_length + 5 m = {end:.1} m runs past the road's end at {road_length:.1} m"),
+        );
     }
 
     for (i, o) in spec.objects.iter().enumerate() {
@@ -558,13 +514,7 @@ fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
         c.positive(format!("{f}.width"), t.width);
         c.positive(format!("{f}.height"), t.height);
         if t.lane >= r.lanes && t.d.is_none() {
-            c.fail(
-                format!("{f}.lane"),
-                format!(
-                    "lane {} does not exist: the road has {} lanes",
-                    t.lane, r.lanes
-                ),
-            );
+            c.fail(format!("{f}.lane"), format!("lane {} does not exist: the road has {} lanes", t.lane, r.lanes));
         }
         if let Some(d) = t.d {
             c.finite(format!("{f}.d"), d);
@@ -591,21 +541,12 @@ fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
     let opt = |c: &mut Checker, name: &str, v: Option<f64>, lo: f64, hi: f64| {
         if let Some(v) = v {
             if !(v.is_finite() && v >= lo && v <= hi) {
-                c.fail(
-                    format!("sensor.{name}"),
-                    format!("must be in [{lo}, {hi}], got {v}"),
-                );
+                c.fail(format!("sensor.{name}"), format!("must be in [{lo}, {hi}], got {v}"));
             }
         }
     };
     opt(&mut c, "range_noise_sigma", s.range_noise_sigma, 0.0, 1.0);
-    opt(
-        &mut c,
-        "dropout_probability",
-        s.dropout_probability,
-        0.0,
-        1.0,
-    );
+    opt(&mut c, "dropout_probability", s.dropout_probability, 0.0, 1.0);
     opt(&mut c, "max_range", s.max_range, 1.0, 300.0);
     opt(&mut c, "min_range", s.min_range, 0.0, 10.0);
     opt(&mut c, "mount_height", s.mount_height, 0.5, 5.0);
@@ -624,10 +565,7 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
         o.sign.is_some(),
     ];
     if shapes.iter().filter(|&&b| b).count() != 1 {
-        c.fail(
-            f,
-            "give exactly one of pole, tree, wall, building, platform, sign",
-        );
+        c.fail(f, "give exactly one of pole, tree, wall, building, platform, sign");
         return;
     }
     // How far the object reaches toward the road from its `d`.
@@ -651,10 +589,7 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
                 c.positive(format!("{f}.wall.{name}.width"), rel.width);
                 c.positive(format!("{f}.wall.{name}.depth"), rel.depth);
                 if rel.width >= rel.spacing {
-                    c.fail(
-                        format!("{f}.wall.{name}.width"),
-                        "must be smaller than the spacing",
-                    );
+                    c.fail(format!("{f}.wall.{name}.width"), "must be smaller than the spacing");
                 }
             }
         }
@@ -691,18 +626,12 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
             c.non_negative(format!("{f}.row.jitter"), row.jitter);
             c.non_negative(format!("{f}.row.lateral_jitter"), row.lateral_jitter);
             if c.finite(format!("{f}.row.end"), row.end) && row.end < row.start {
-                c.fail(
-                    format!("{f}.row.end"),
-                    format!("{} is before start {}", row.end, row.start),
-                );
+                c.fail(format!("{f}.row.end"), format!("{} is before start {}", row.end, row.start));
             }
             row.offset - row.lateral_jitter - reach
         }
         _ => {
-            c.fail(
-                f,
-                "give exactly one of `at` (one object) and `row` (a row of them)",
-            );
+            c.fail(f, "give exactly one of `at` (one object) and `row` (a row of them)");
             return;
         }
     };

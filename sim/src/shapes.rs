@@ -60,18 +60,10 @@ pub enum Shape {
     /// Upright box: centre, half extents in its own frame, yaw about z (rad).
     Cuboid { center: Vec3, half: Vec3, yaw: f32 },
     /// Vertical cylinder standing on `base` (its bottom centre).
-    Cylinder {
-        base: Vec3,
-        radius: f32,
-        height: f32,
-    },
+    Cylinder { base: Vec3, radius: f32, height: f32 },
     /// Porous sphere: a ray inside it returns after a Beer-Lambert distributed
     /// depth, P(hit within l) = 1 - exp(-density l), or passes through.
-    Canopy {
-        center: Vec3,
-        radius: f32,
-        density: f32,
-    },
+    Canopy { center: Vec3, radius: f32, density: f32 },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,21 +85,13 @@ impl Shape {
     /// Bounding circle in the xy plane (centre, radius) and z range.
     pub fn bounds(&self) -> ([f32; 2], f32, [f32; 2]) {
         match *self {
-            Shape::Cuboid { center, half, .. } => (
-                [center.x, center.y],
-                half.x.hypot(half.y),
-                [center.z - half.z, center.z + half.z],
-            ),
-            Shape::Cylinder {
-                base,
-                radius,
-                height,
-            } => ([base.x, base.y], radius, [base.z, base.z + height]),
-            Shape::Canopy { center, radius, .. } => (
-                [center.x, center.y],
-                radius,
-                [center.z - radius, center.z + radius],
-            ),
+            Shape::Cuboid { center, half, .. } => {
+                ([center.x, center.y], half.x.hypot(half.y), [center.z - half.z, center.z + half.z])
+            }
+            Shape::Cylinder { base, radius, height } => ([base.x, base.y], radius, [base.z, base.z + height]),
+            Shape::Canopy { center, radius, .. } => {
+                ([center.x, center.y], radius, [center.z - radius, center.z + radius])
+            }
         }
     }
 
@@ -127,14 +111,9 @@ impl Shape {
                 let t2 = (half - lo) * inv;
                 let t_enter = t1.min(t2).max_element();
                 let t_exit = t1.max(t2).min_element();
-                (t_enter <= t_exit && t_enter > 0.0 && t_enter < t_max)
-                    .then_some(RayHit::Solid(t_enter))
+                (t_enter <= t_exit && t_enter > 0.0 && t_enter < t_max).then_some(RayHit::Solid(t_enter))
             }
-            Shape::Cylinder {
-                base,
-                radius,
-                height,
-            } => {
+            Shape::Cylinder { base, radius, height } => {
                 let (px, py) = (o.x - base.x, o.y - base.y);
                 let top = base.z + height;
                 let mut best = f32::INFINITY;
@@ -161,11 +140,7 @@ impl Shape {
                 }
                 (best < t_max).then_some(RayHit::Solid(best))
             }
-            Shape::Canopy {
-                center,
-                radius,
-                density,
-            } => {
+            Shape::Canopy { center, radius, density } => {
                 let p = o - center;
                 let b = p.dot(dir);
                 let cc = p.length_squared() - radius * radius;
@@ -176,11 +151,7 @@ impl Shape {
                 let sq = disc.sqrt();
                 let enter = (-b - sq).max(0.0);
                 let exit = -b + sq;
-                (exit > 0.0 && enter < t_max).then_some(RayHit::Porous {
-                    enter,
-                    exit,
-                    density,
-                })
+                (exit > 0.0 && enter < t_max).then_some(RayHit::Porous { enter, exit, density })
             }
         }
     }
@@ -206,11 +177,7 @@ mod tests {
 
     #[test]
     fn cylinder_side_and_cap() {
-        let c = Shape::Cylinder {
-            base: Vec3::new(5.0, 0.0, 0.0),
-            radius: 0.5,
-            height: 2.0,
-        };
+        let c = Shape::Cylinder { base: Vec3::new(5.0, 0.0, 0.0), radius: 0.5, height: 2.0 };
         match c.cast(Vec3::new(0.0, 0.0, 1.0), Vec3::X, 100.0) {
             Some(RayHit::Solid(t)) => assert!((t - 4.5).abs() < 1e-5),
             h => panic!("{h:?}"),
@@ -224,11 +191,7 @@ mod tests {
 
     #[test]
     fn canopy_chord() {
-        let s = Shape::Canopy {
-            center: Vec3::new(10.0, 0.0, 0.0),
-            radius: 2.0,
-            density: 1.0,
-        };
+        let s = Shape::Canopy { center: Vec3::new(10.0, 0.0, 0.0), radius: 2.0, density: 1.0 };
         match s.cast(Vec3::ZERO, Vec3::X, 100.0) {
             Some(RayHit::Porous { enter, exit, .. }) => {
                 assert!((enter - 8.0).abs() < 1e-5 && (exit - 12.0).abs() < 1e-5)

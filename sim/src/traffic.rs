@@ -73,12 +73,7 @@ impl TrafficVehicle {
         let sign = if self.oncoming { -1.0 } else { 1.0 };
         let s = self.start_s + sign * self.distance(t);
         let (x, y) = road.to_xy(s, self.d);
-        let heading = road.center(s).heading
-            + if self.oncoming {
-                std::f64::consts::PI
-            } else {
-                0.0
-            };
+        let heading = road.center(s).heading + if self.oncoming { std::f64::consts::PI } else { 0.0 };
         TrafficState {
             pose: Pose2 { x, y, yaw: heading },
             s,
@@ -94,16 +89,8 @@ impl TrafficVehicle {
     pub fn shape(&self, road: &Road, t: f64) -> Shape {
         let st = self.state(road, t);
         Shape::Cuboid {
-            center: Vec3::new(
-                st.pose.x as f32,
-                st.pose.y as f32,
-                (self.height / 2.0) as f32,
-            ),
-            half: Vec3::new(
-                (self.length / 2.0) as f32,
-                (self.width / 2.0) as f32,
-                (self.height / 2.0) as f32,
-            ),
+            center: Vec3::new(st.pose.x as f32, st.pose.y as f32, (self.height / 2.0) as f32),
+            half: Vec3::new((self.length / 2.0) as f32, (self.width / 2.0) as f32, (self.height / 2.0) as f32),
             yaw: st.pose.yaw as f32,
         }
     }
@@ -124,17 +111,10 @@ pub fn traffic(scene: &Scene, episode_seed: u64) -> Vec<TrafficVehicle> {
         .enumerate()
         .map(|(i, t)| {
             let mut rng = KeyedRng::new(&[scene.spec.seed, episode_seed, 0x7AFF1C, i as u64]);
-            let jitter = if t.start_jitter > 0.0 {
-                rng.range(-t.start_jitter, t.start_jitter)
-            } else {
-                0.0
-            };
+            let jitter = if t.start_jitter > 0.0 { rng.range(-t.start_jitter, t.start_jitter) } else { 0.0 };
             let profile = match (&t.profile, t.speed) {
                 (Some(p), _) => p.clone(),
-                (None, v) => vec![SpeedPoint {
-                    t: 0.0,
-                    v: v.unwrap_or(0.0),
-                }],
+                (None, v) => vec![SpeedPoint { t: 0.0, v: v.unwrap_or(0.0) }],
             };
             TrafficVehicle {
                 d: t.d.unwrap_or_else(|| scene.road.lane_center(t.lane)),
@@ -159,10 +139,7 @@ mod tests {
             d: 0.0,
             start_s: 0.0,
             oncoming: false,
-            profile: vec![
-                SpeedPoint { t: 0.0, v: 0.0 },
-                SpeedPoint { t: 10.0, v: 4.0 },
-            ],
+            profile: vec![SpeedPoint { t: 0.0, v: 0.0 }, SpeedPoint { t: 10.0, v: 4.0 }],
             length: 4.5,
             width: 1.9,
             height: 1.6,

@@ -84,15 +84,7 @@ pub struct Vehicle {
 
 impl Vehicle {
     pub fn new(params: VehicleParams, pose: Pose2, speed: f64) -> Self {
-        Self {
-            params,
-            state: VehicleState {
-                pose,
-                speed,
-                steer: 0.0,
-                accel: 0.0,
-            },
-        }
+        Self { params, state: VehicleState { pose, speed, steer: 0.0, accel: 0.0 } }
     }
 
     /// Advances `dt` seconds in `substeps` equal steps under `control`;
@@ -100,16 +92,8 @@ impl Vehicle {
     pub fn step(&mut self, control: Control, dt: f64, substeps: usize) -> Vec<Pose2> {
         let p = self.params;
         let h = dt / substeps as f64;
-        let accel = if control.accel.is_finite() {
-            control.accel.clamp(-p.max_decel, p.max_accel)
-        } else {
-            0.0
-        };
-        let steer_goal = if control.steer.is_finite() {
-            control.steer.clamp(-p.max_steer, p.max_steer)
-        } else {
-            0.0
-        };
+        let accel = if control.accel.is_finite() { control.accel.clamp(-p.max_decel, p.max_accel) } else { 0.0 };
+        let steer_goal = if control.steer.is_finite() { control.steer.clamp(-p.max_steer, p.max_steer) } else { 0.0 };
         let mut path = Vec::with_capacity(substeps + 1);
         path.push(self.state.pose);
         let s = &mut self.state;
@@ -135,11 +119,7 @@ impl Vehicle {
     pub fn center(&self) -> Pose2 {
         let q = self.state.pose;
         let r = self.params.rear_axle_to_center;
-        Pose2 {
-            x: q.x + r * q.yaw.cos(),
-            y: q.y + r * q.yaw.sin(),
-            yaw: q.yaw,
-        }
+        Pose2 { x: q.x + r * q.yaw.cos(), y: q.y + r * q.yaw.sin(), yaw: q.yaw }
     }
 }
 
@@ -165,24 +145,10 @@ mod tests {
     #[test]
     fn limits_hold() {
         let mut v = Vehicle::new(VehicleParams::default(), Pose2::default(), 0.0);
-        v.step(
-            Control {
-                accel: 100.0,
-                steer: 1.0,
-            },
-            0.1,
-            10,
-        );
+        v.step(Control { accel: 100.0, steer: 1.0 }, 0.1, 10);
         assert!((v.state.speed - 0.25).abs() < 1e-9);
         assert!((v.state.steer - 6f64.to_radians()).abs() < 1e-9);
-        v.step(
-            Control {
-                accel: f64::NAN,
-                steer: f64::NAN,
-            },
-            0.1,
-            10,
-        );
+        v.step(Control { accel: f64::NAN, steer: f64::NAN }, 0.1, 10);
         assert!(v.state.speed.is_finite() && v.state.steer.is_finite());
     }
 }

@@ -33,17 +33,11 @@ struct Physics {
 }
 
 fn class_of(c: &Collider) -> Class {
-    Class::ALL
-        .get(c.user_data as usize)
-        .copied()
-        .unwrap_or(Class::None)
+    Class::ALL.get(c.user_data as usize).copied().unwrap_or(Class::None)
 }
 
 fn pose_of(p: Pose2, z: f64) -> Pose {
-    Pose::from_parts(
-        Vec3::new(p.x as f32, p.y as f32, z as f32),
-        Quat::from_rotation_z(p.yaw as f32),
-    )
+    Pose::from_parts(Vec3::new(p.x as f32, p.y as f32, z as f32), Quat::from_rotation_z(p.yaw as f32))
 }
 
 fn collider_of(shape: &Shape) -> ColliderBuilder {
@@ -51,17 +45,9 @@ fn collider_of(shape: &Shape) -> ColliderBuilder {
         Shape::Cuboid { center, half, yaw } => ColliderBuilder::cuboid(half.x, half.y, half.z)
             .position(Pose::from_parts(center, Quat::from_rotation_z(yaw))),
         // rapier's cylinders stand along y: turn them upright.
-        Shape::Cylinder {
-            base,
-            radius,
-            height,
-        } => ColliderBuilder::cylinder(height / 2.0, radius).position(Pose::from_parts(
-            base + Vec3::Z * (height / 2.0),
-            Quat::from_rotation_x(FRAC_PI_2),
-        )),
-        Shape::Canopy { center, radius, .. } => ColliderBuilder::ball(radius)
-            .translation(center)
-            .sensor(true),
+        Shape::Cylinder { base, radius, height } => ColliderBuilder::cylinder(height / 2.0, radius)
+            .position(Pose::from_parts(base + Vec3::Z * (height / 2.0), Quat::from_rotation_x(FRAC_PI_2))),
+        Shape::Canopy { center, radius, .. } => ColliderBuilder::ball(radius).translation(center).sensor(true),
     }
 }
 
@@ -94,15 +80,8 @@ impl World {
         let e = &scene.spec.ego;
         let d0 = e.d.unwrap_or_else(|| scene.road.lane_center(e.lane));
         let (x, y) = scene.road.to_xy(e.start_s, d0);
-        let ego = Vehicle::new(
-            VehicleParams::default(),
-            Pose2 {
-                x,
-                y,
-                yaw: scene.road.center(e.start_s).heading,
-            },
-            0.0,
-        );
+        let ego =
+            Vehicle::new(VehicleParams::default(), Pose2 { x, y, yaw: scene.road.center(e.start_s).heading }, 0.0);
 
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
@@ -115,22 +94,14 @@ impl World {
             &mut bodies,
         );
         for p in &statics {
-            colliders.insert_with_parent(
-                collider_of(&p.shape).user_data(p.class as u128),
-                ground,
-                &mut bodies,
-            );
+            colliders.insert_with_parent(collider_of(&p.shape).user_data(p.class as u128), ground, &mut bodies);
         }
         let mut traffic_bodies = Vec::new();
         for v in &traffic {
             let body = bodies.insert(RigidBodyBuilder::kinematic_position_based());
             colliders.insert_with_parent(
-                ColliderBuilder::cuboid(
-                    (v.length / 2.0) as f32,
-                    (v.width / 2.0) as f32,
-                    (v.height / 2.0) as f32,
-                )
-                .user_data(Class::Vehicle as u128),
+                ColliderBuilder::cuboid((v.length / 2.0) as f32, (v.width / 2.0) as f32, (v.height / 2.0) as f32)
+                    .user_data(Class::Vehicle as u128),
                 body,
                 &mut bodies,
             );
@@ -140,11 +111,7 @@ impl World {
         let ego_body = bodies.insert(RigidBodyBuilder::kinematic_position_based());
         // The body clears the ground by 5 cm so that resting on it is no contact.
         let ego_collider = colliders.insert_with_parent(
-            ColliderBuilder::cuboid(
-                (p.length / 2.0) as f32,
-                (p.width / 2.0) as f32,
-                ((p.height - 0.05) / 2.0) as f32,
-            ),
+            ColliderBuilder::cuboid((p.length / 2.0) as f32, (p.width / 2.0) as f32, ((p.height - 0.05) / 2.0) as f32),
             ego_body,
             &mut bodies,
         );
@@ -189,10 +156,7 @@ impl World {
     }
 
     pub fn traffic_states(&self) -> Vec<TrafficState> {
-        self.traffic
-            .iter()
-            .map(|v| v.state(&self.scene.road, self.time))
-            .collect()
+        self.traffic.iter().map(|v| v.state(&self.scene.road, self.time)).collect()
     }
 
     /// Casts the sweep taken while the ego followed `path` from `t0`.
@@ -236,10 +200,7 @@ impl World {
             ph.bodies[h].set_position(pose_of(st.pose, v.height / 2.0), true);
         }
         let c = self.ego.center();
-        ph.bodies[ph.ego].set_position(
-            pose_of(c, 0.05 + (self.ego.params.height - 0.05) / 2.0),
-            true,
-        );
+        ph.bodies[ph.ego].set_position(pose_of(c, 0.05 + (self.ego.params.height - 0.05) / 2.0), true);
         ph.pipeline.step(
             0.0,
             &mut ph.islands,
@@ -256,36 +217,21 @@ impl World {
         let ph = &self.physics;
         let ego = &ph.colliders[ph.ego_collider];
         // Curbs are crossed, not hit; canopies hang above the car.
-        let solid = |_: ColliderHandle, c: &Collider| {
-            !matches!(class_of(c), Class::Ground | Class::Sidewalk | Class::Canopy)
-        };
-        let filter = QueryFilter::default()
-            .exclude_collider(ph.ego_collider)
-            .predicate(&solid);
-        let qp = ph.broad_phase.as_query_pipeline(
-            ph.narrow_phase.query_dispatcher(),
-            &ph.bodies,
-            &ph.colliders,
-            filter,
-        );
-        let contacts = qp
-            .intersect_shape(*ego.position(), ego.shape())
-            .map(|(_, c)| class_of(c))
-            .collect();
+        let solid =
+            |_: ColliderHandle, c: &Collider| !matches!(class_of(c), Class::Ground | Class::Sidewalk | Class::Canopy);
+        let filter = QueryFilter::default().exclude_collider(ph.ego_collider).predicate(&solid);
+        let qp =
+            ph.broad_phase.as_query_pipeline(ph.narrow_phase.query_dispatcher(), &ph.bodies, &ph.colliders, filter);
+        let contacts = qp.intersect_shape(*ego.position(), ego.shape()).map(|(_, c)| class_of(c)).collect();
         let traffic_clearance = ph
             .traffic
             .iter()
             .filter_map(|&h| {
                 let co = &ph.colliders[ph.bodies[h].colliders()[0]];
-                distance(ego.position(), ego.shape(), co.position(), co.shape())
-                    .ok()
-                    .map(|d| d.distance as f64)
+                distance(ego.position(), ego.shape(), co.position(), co.shape()).ok().map(|d| d.distance as f64)
             })
             .reduce(f64::min);
-        StepEvents {
-            contacts,
-            traffic_clearance,
-        }
+        StepEvents { contacts, traffic_clearance }
     }
 
     /// The same sweep's rays cast through rapier's own query pipeline
@@ -310,17 +256,9 @@ impl World {
                 (0..cfg.rings)
                     .map(|r| {
                         let e = cfg.elevation(r);
-                        let dir = Vec3::new(
-                            (e.cos() * az.cos()) as f32,
-                            (e.cos() * az.sin()) as f32,
-                            e.sin() as f32,
-                        );
-                        qp.cast_ray_and_get_normal(
-                            &Ray::new(origin, dir),
-                            cfg.max_range as f32,
-                            true,
-                        )
-                        .map_or(0.0, |(_, hit)| hit.time_of_impact)
+                        let dir = Vec3::new((e.cos() * az.cos()) as f32, (e.cos() * az.sin()) as f32, e.sin() as f32);
+                        qp.cast_ray_and_get_normal(&Ray::new(origin, dir), cfg.max_range as f32, true)
+                            .map_or(0.0, |(_, hit)| hit.time_of_impact)
                     })
                     .collect()
             })

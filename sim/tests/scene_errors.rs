@@ -28,10 +28,7 @@ fn error_of(yaml: &str) -> String {
 }
 
 fn assert_mentions(msg: &str, parts: &[&str]) {
-    assert!(
-        msg.starts_with("scenes/broken.yaml: "),
-        "no file name in: {msg}"
-    );
+    assert!(msg.starts_with("scenes/broken.yaml: "), "no file name in: {msg}");
     for p in parts {
         assert!(msg.contains(p), "`{p}` missing from: {msg}");
     }
@@ -47,14 +44,7 @@ fn the_good_scene_loads() {
 #[test]
 fn unknown_key_names_line_and_column() {
     let msg = error_of(&GOOD.replace("radius: 0.15", "radius: 0.15, colour: red"));
-    assert_mentions(
-        &msg,
-        &[
-            "objects[0].pole",
-            "unknown field `colour`",
-            "line 11 column",
-        ],
-    );
+    assert_mentions(&msg, &["objects[0].pole", "unknown field `colour`", "line 11 column"]);
 }
 
 #[test]
@@ -69,10 +59,7 @@ fn wrong_type_and_missing_field() {
         &error_of(&GOOD.replace("width: 14", "width: wide")),
         &["road.width", "invalid type", "line 3 column"],
     );
-    assert_mentions(
-        &error_of(&GOOD.replace("  run_length: 80\n", "")),
-        &["ego", "missing field `run_length`"],
-    );
+    assert_mentions(&error_of(&GOOD.replace("  run_length: 80\n", "")), &["ego", "missing field `run_length`"]);
 }
 
 #[test]
@@ -85,26 +72,14 @@ fn negative_size() {
 
 #[test]
 fn not_a_number() {
-    assert_mentions(
-        &error_of(&GOOD.replace("s: 20", "s: .nan")),
-        &["objects[0].at.s", "finite"],
-    );
-    assert_mentions(
-        &error_of(&GOOD.replace("run_length: 80", "run_length: .inf")),
-        &["ego.run_length", "finite"],
-    );
+    assert_mentions(&error_of(&GOOD.replace("s: 20", "s: .nan")), &["objects[0].at.s", "finite"]);
+    assert_mentions(&error_of(&GOOD.replace("run_length: 80", "run_length: .inf")), &["ego.run_length", "finite"]);
 }
 
 #[test]
 fn object_on_the_road() {
-    assert_mentions(
-        &error_of(&GOOD.replace("d: 7.8", "d: 3.0")),
-        &["objects[0]", "stands on the road"],
-    );
-    let row = GOOD.replace(
-        "at: { s: 20, d: 7.8 }",
-        "row: { side: right, offset: 6.5, start: 0, end: 90, spacing: 5 }",
-    );
+    assert_mentions(&error_of(&GOOD.replace("d: 7.8", "d: 3.0")), &["objects[0]", "stands on the road"]);
+    let row = GOOD.replace("at: { s: 20, d: 7.8 }", "row: { side: right, offset: 6.5, start: 0, end: 90, spacing: 5 }");
     assert_mentions(&error_of(&row), &["objects[0]", "stands on the road"]);
 }
 
@@ -123,59 +98,30 @@ fn every_problem_is_reported_at_once() {
         .replace("run_length: 80", "run_length: 500")
         .replace("lane: 1", "lane: 7");
     let msg = error_of(&yaml);
-    assert_mentions(
-        &msg,
-        &[
-            "objects[0].pole.radius",
-            "ego.run_length",
-            "ego.lane",
-            "lane 7 does not exist",
-        ],
-    );
+    assert_mentions(&msg, &["objects[0].pole.radius", "ego.run_length", "ego.lane", "lane 7 does not exist"]);
 }
 
 #[test]
 fn shape_and_placement_must_be_single() {
-    let two = GOOD.replace(
-        "  - pole: { radius: 0.15 }\n",
-        "  - pole: { radius: 0.15 }\n    tree: {}\n",
-    );
-    assert_mentions(
-        &error_of(&two),
-        &["objects[0]", "exactly one of pole, tree"],
-    );
+    let two = GOOD.replace("  - pole: { radius: 0.15 }\n", "  - pole: { radius: 0.15 }\n    tree: {}\n");
+    assert_mentions(&error_of(&two), &["objects[0]", "exactly one of pole, tree"]);
     let none = GOOD.replace("    at: { s: 20, d: 7.8 }\n", "");
     assert_mentions(&error_of(&none), &["objects[0]", "exactly one of `at`"]);
 }
 
 #[test]
 fn impossible_road_and_traffic() {
-    let tight = GOOD.replace(
-        "    - straight: 100\n",
-        "    - straight: 100\n    - arc: { radius: 5, angle_deg: 90 }\n",
-    );
+    let tight = GOOD.replace("    - straight: 100\n", "    - straight: 100\n    - arc: { radius: 5, angle_deg: 90 }\n");
     assert_mentions(&error_of(&tight), &["road.pieces[1].arc.radius", "tighter"]);
-    let traffic = format!(
-        "{GOOD}traffic:\n  - {{ lane: 1, start_s: 30, speed: 2, profile: [ {{ t: 0, v: 1 }} ] }}\n"
-    );
-    assert_mentions(
-        &error_of(&traffic),
-        &["traffic[0]", "exactly one of `speed` and `profile`"],
-    );
-    let backwards = format!("{GOOD}traffic:\n  - {{ lane: 1, start_s: 30, profile: [ {{ t: 5, v: 1 }}, {{ t: 2, v: 1 }} ] }}\n");
-    assert_mentions(
-        &error_of(&backwards),
-        &["traffic[0].profile[1].t", "increase"],
-    );
+    let traffic = format!("{GOOD}traffic:\n  - {{ lane: 1, start_s: 30, speed: 2, profile: [ {{ t: 0, v: 1 }} ] }}\n");
+    assert_mentions(&error_of(&traffic), &["traffic[0]", "exactly one of `speed` and `profile`"]);
+    let backwards =
+        format!("{GOOD}traffic:\n  - {{ lane: 1, start_s: 30, profile: [ {{ t: 5, v: 1 }}, {{ t: 2, v: 1 }} ] }}\n");
+    assert_mentions(&error_of(&backwards), &["traffic[0].profile[1].t", "increase"]);
 }
 
 #[test]
 fn missing_file_is_named() {
-    let e = Scene::load(Path::new("scenes/does_not_exist.yaml"))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("scenes/does_not_exist.yaml") && e.contains("cannot read"),
-        "{e}"
-    );
+    let e = Scene::load(Path::new("scenes/does_not_exist.yaml")).unwrap_err().to_string();
+    assert!(e.contains("scenes/does_not_exist.yaml") && e.contains("cannot read"), "{e}");
 }

@@ -7,43 +7,19 @@ use sim::shapes::{Class, Primitive, Shape};
 use sim::{Control, Lidar, LidarConfig, Pose2, Scene, World};
 
 fn noiseless() -> LidarConfig {
-    LidarConfig {
-        range_noise_sigma: 0.0,
-        dropout_probability: 0.0,
-        ..LidarConfig::default()
-    }
+    LidarConfig { range_noise_sigma: 0.0, dropout_probability: 0.0, ..LidarConfig::default() }
 }
 
 fn scene(yaml: &str) -> Scene {
     Scene::from_yaml(yaml, Path::new("test.yaml")).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn sweep(
-    lidar: &Lidar,
-    statics: &[Primitive],
-    road: &sim::Road,
-    path: &[Pose2],
-    frame: u64,
-) -> sim::Scan {
-    lidar.sweep(&SweepInput {
-        statics,
-        traffic: &[],
-        road,
-        ego_path: path,
-        t0: 0.0,
-        frame,
-        seeds: [1, 2],
-    })
+fn sweep(lidar: &Lidar, statics: &[Primitive], road: &sim::Road, path: &[Pose2], frame: u64) -> sim::Scan {
+    lidar.sweep(&SweepInput { statics, traffic: &[], road, ego_path: path, t0: 0.0, frame, seeds: [1, 2] })
 }
 
 fn straight_road() -> sim::Road {
-    sim::Road::new(
-        vec![sim::road::Piece::Straight { length: 200.0 }],
-        14.0,
-        4,
-        0.15,
-        3.0,
-    )
+    sim::Road::new(vec![sim::road::Piece::Straight { length: 200.0 }], 14.0, 4, 0.15, 3.0)
 }
 
 #[test]
@@ -76,15 +52,9 @@ fn box_ahead_gives_exact_ranges_rows_and_columns() {
                 hits += 1;
                 assert_eq!(scan.class[i], Class::Wall, "ring {ring} col {col}");
                 let r = 10.0 / dir_x;
-                assert!(
-                    (scan.range[i] as f64 - r).abs() < 1e-3,
-                    "ring {ring} col {col}: {} vs {r}",
-                    scan.range[i]
-                );
+                assert!((scan.range[i] as f64 - r).abs() < 1e-3, "ring {ring} col {col}: {} vs {r}", scan.range[i]);
                 let p = scan.points[i];
-                assert!(
-                    (p[0] as f64 - 10.0).abs() < 1e-3 && (p[1] as f64 - y_at_face).abs() < 1e-3
-                );
+                assert!((p[0] as f64 - 10.0).abs() < 1e-3 && (p[1] as f64 - y_at_face).abs() < 1e-3);
                 assert_eq!(cfg.column_of((p[1] as f64).atan2(p[0] as f64)), col);
             } else {
                 assert_ne!(scan.class[i], Class::Wall, "ring {ring} col {col}");
@@ -110,10 +80,7 @@ fn pole_returns_lie_on_its_surface_within_the_noise() {
         let w = scan.world_point(i);
         let off = (w[0] - px).hypot(w[1] - py) - 0.15;
         // The range error projects onto the radius by at most 1.
-        assert!(
-            off.abs() < 5.0 * sigma,
-            "point {i} is {off} m off the pole's surface"
-        );
+        assert!(off.abs() < 5.0 * sigma, "point {i} is {off} m off the pole's surface");
         n += 1;
     }
     assert!(n > 50, "only {n} pole returns");
@@ -141,26 +108,16 @@ fn canopies_vary_between_scans_while_solid_returns_repeat() {
         }
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    assert!(
-        canopy.len() > 30 && solid.len() > 30,
-        "{} canopy, {} solid",
-        canopy.len(),
-        solid.len()
-    );
+    assert!(canopy.len() > 30 && solid.len() > 30, "{} canopy, {} solid", canopy.len(), solid.len());
     assert!(
         solid.iter().all(|&d| d < 6.0 * sigma),
         "solid returns moved by up to {:?}",
         solid.iter().cloned().fold(0.0, f64::max)
     );
-    assert!(
-        mean(&canopy) > 10.0 * sigma,
-        "canopy returns only changed by {} m on average",
-        mean(&canopy)
-    );
+    assert!(mean(&canopy) > 10.0 * sigma, "canopy returns only changed by {} m on average", mean(&canopy));
     // Some rays pass through the canopy in one scan and stop in it in the other.
-    let switched = (0..a.range.len())
-        .filter(|&i| (a.class[i] == Class::Canopy) != (b.class[i] == Class::Canopy))
-        .count();
+    let switched =
+        (0..a.range.len()).filter(|&i| (a.class[i] == Class::Canopy) != (b.class[i] == Class::Canopy)).count();
     assert!(switched > 10, "{switched}");
 }
 
@@ -178,14 +135,7 @@ fn motion_during_the_sweep_bends_a_wall_as_predicted() {
         class: Class::Wall,
     }];
     let v = 10.0; // m/s, forward
-    let path = [
-        Pose2::default(),
-        Pose2 {
-            x: v * cfg.period,
-            y: 0.0,
-            yaw: 0.0,
-        },
-    ];
+    let path = [Pose2::default(), Pose2 { x: v * cfg.period, y: 0.0, yaw: 0.0 }];
     let scan = sweep(&lidar, &statics, &straight_road(), &path, 1);
     let ring = 8; // -1 deg
     let mut slope_samples = Vec::new();
@@ -195,62 +145,33 @@ fn motion_during_the_sweep_bends_a_wall_as_predicted() {
         // In the sensor frame at firing time the face is nearer by v t ...
         let t = scan.column_time[col] as f64;
         let x = scan.points[i][0] as f64;
-        assert!(
-            (x - (20.0 - v * t)).abs() < 2e-3,
-            "col {col}: x {x}, predicted {}",
-            20.0 - v * t
-        );
+        assert!((x - (20.0 - v * t)).abs() < 2e-3, "col {col}: x {x}, predicted {}", 20.0 - v * t);
         // ... and through the ground-truth pose it is back on the face.
         assert!((scan.world_point(i)[0] - 20.0).abs() < 2e-3);
         slope_samples.push((t, x));
     }
     // Seen in one frame the wall is sheared: x falls with firing time at -v.
     let n = slope_samples.len() as f64;
-    let (mt, mx) = slope_samples
-        .iter()
-        .fold((0.0, 0.0), |a, s| (a.0 + s.0 / n, a.1 + s.1 / n));
-    let slope = slope_samples
-        .iter()
-        .map(|s| (s.0 - mt) * (s.1 - mx))
-        .sum::<f64>()
-        / slope_samples
-            .iter()
-            .map(|s| (s.0 - mt).powi(2))
-            .sum::<f64>();
+    let (mt, mx) = slope_samples.iter().fold((0.0, 0.0), |a, s| (a.0 + s.0 / n, a.1 + s.1 / n));
+    let slope = slope_samples.iter().map(|s| (s.0 - mt) * (s.1 - mx)).sum::<f64>()
+        / slope_samples.iter().map(|s| (s.0 - mt).powi(2)).sum::<f64>();
     assert!((slope + v).abs() < 0.05 * v, "slope {slope}");
 }
 
 #[test]
 fn a_sweep_is_the_same_on_one_thread_and_on_two() {
-    let s = Scene::load(Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../scenes/traffic_occluded_side.yaml"
-    )))
-    .unwrap();
+    let s =
+        Scene::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/traffic_occluded_side.yaml"))).unwrap();
     let mut world = World::new(&s, 3);
     for _ in 0..20 {
-        world.step(Control {
-            accel: 1.0,
-            steer: 0.0,
-        });
+        world.step(Control { accel: 1.0, steer: 0.0 });
     }
     let p = world.ego.state.pose;
     let q = Pose2 { x: p.x + 0.3, ..p };
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap()
-        .install(|| world.sweep(&[p, q], 2.0, 21));
-    let two = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .unwrap()
-        .install(|| world.sweep(&[p, q], 2.0, 21));
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| world.sweep(&[p, q], 2.0, 21));
+    let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap().install(|| world.sweep(&[p, q], 2.0, 21));
     assert_eq!(one, two);
-    assert!(
-        one.class.contains(&Class::Vehicle),
-        "traffic should be in view"
-    );
+    assert!(one.class.contains(&Class::Vehicle), "traffic should be in view");
     // Another frame draws other noise.
     let other = world.sweep(&[p, q], 2.0, 22);
     assert_ne!(one.range, other.range);
@@ -261,9 +182,7 @@ fn dropouts_and_noise_follow_the_configured_rates() {
     let s = scene("seed: 9\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nsensor: { dropout_probability: 0.1 }\n");
     let world = World::new(&s, 0);
     let scan = world.initial_scan();
-    let ground: Vec<usize> = (0..scan.range.len())
-        .filter(|&i| scan.ring_of(i) >= 9)
-        .collect();
+    let ground: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.ring_of(i) >= 9).collect();
     let lost = ground.iter().filter(|&&i| !scan.has_return(i)).count() as f64 / ground.len() as f64;
     assert!((lost - 0.1).abs() < 0.02, "dropout rate {lost}");
     // Ground returns: range error against the exact plane intersection.
@@ -277,8 +196,5 @@ fn dropouts_and_noise_follow_the_configured_rates() {
         })
         .collect();
     let rms = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt();
-    assert!(
-        (rms - cfg.range_noise_sigma).abs() < 0.15 * cfg.range_noise_sigma,
-        "rms {rms}"
-    );
+    assert!((rms - cfg.range_noise_sigma).abs() < 0.15 * cfg.range_noise_sigma, "rms {rms}");
 }

@@ -1,0 +1,258 @@
+//! LOAM feature extraction (Zhang & Singh 2014, A-LOAM's constants): per
+//! ring, the curvature over 5 neighbours each side; 6 sectors per ring; per
+//! sector the sharpest points as edges and the flattest as planar points,
+//! with neighbour suppression; points at occlusion boundaries and on
+//! surfaces nearly parallel to the beam are never picked.
+
+use nalgebra::Vector3;
+
+use crate::sweep::Sweep;
+
+#[derive(Clone, Copy, Debug)]
+pub struct FeatureConfig {
+    pub sectors: usize,
+    /// Curvature above which a point may be an edge, below which planar.
+    pub curvature_threshold: f64,
+    pub sharp_per_sector: usize,
+    pub less_sharp_per_sector: usize,
+    pub flat_per_sector: usize,
+    /// Voxel size of the less-flat set (m).
+    pub less_flat_voxel: f64,
+    /// Returns on surfaces within this angle of level are never edges (deg).
+    pub level_angle_deg: f64,
+}
+
+impl Default for FeatureConfig {
+    fn default() -> Self {
+        Self {
+            sectors: 6,
+            curvature_threshold: 0.1,
+            sharp_per_sector: 2,
+            less_sharp_per_sector: 20,
+            flat_per_sector: 4,
+            less_flat_voxel: 0.2,
+            level_angle_deg: 10.0,
+        }
+    }
+}
+
+/// A feature point: position, sweep-time fraction, ring, and column.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FeaturePoint {
+    pub p: Vector3<f64>,
+    pub time: f64,
+    pub ring: u16,
+    pub column: u32,
+}
+
+/// LOAM's four feature sets of one sweep, in the sensor frame (not yet
+/// deskewed). `sharp` is a subset of `less_sharp`, `flat` of `less_flat`.
+#[derive(Clone, Debug, Default)]
+pub struct Features {
+    pub sharp: Vec<FeaturePoint>,
+    pub less_sharp: Vec<FeaturePoint>,
+    pub flat: Vec<FeaturePoint>,
+    pub less_flat: Vec<FeaturePoint>,
+}
+
+/// The sharp edge points of a sweep: what an edge-counting heuristic
+/// (LADFN) sees.
+pub type EdgeFeatures = Vec<FeaturePoint>;
+
+const NEIGHBOURS: usize = 5;
+
+pub fn extract(sweep: &Sweep, cfg: &FeatureConfig) -> Features {
+    let mut out = Features::default();
+    let level = level_surfaces(sweep, cfg.level_angle_deg.to_radians());
+    for (ring, pts) in sweep.rings.iter().enumerate() {
+        extract_ring(ring as u16, pts, &level[ring], cfg, &mut out);
+    }
+    out
+}
+
+/// Marks returns on level surfaces (ground, sidewalks, floors), as
+/// LeGO-LOAM does: two vertically adjacent returns of one column whose
+/// connecting vector is within `max_angle` of horizontal. Range noise makes
+/// some of their curvatures pass the edge threshold, and such "edges" lie on
+/// rings centred on the sensor that travel with it: matched, they pin the
+/// estimate to standing still. Level points may still be planar features.
+pub fn level_surfaces(sweep: &Sweep, max_angle: f64) -> Vec<Vec<bool>> {
+    let columns = sweep.rings.iter().flat_map(|r| r.iter().map(|p| p.column as usize + 1)).max().unwrap_or(0);
+    let mut level: Vec<Vec<bool>> = sweep.rings.iter().map(|r| vec![false; r.len()]).collect();
+    let mut below: Vec<u32> = vec![u32::MAX; columns];
+    let tan = max_angle.tan();
+    // From the bottom ring up: `below` holds each column's index in the ring under.
+    for ring in (0..sweep.rings.len()).rev() {
+        let pts = &sweep.rings[ring];
+        if ring + 1 < sweep.rings.len() {
+            for (i, p) in pts.iter().enumerate() {
+                let j = below[p.column as usize];
+                if j != u32::MAX {
+                    let q = &sweep.rings[ring + 1][j as usize];
+                    let d = p.p - q.p;
+                    if d.z.abs() <= tan * d.xy().norm() {
+                        level[ring][i] = true;
+                        level[ring + 1][j as usize] = true;
+                    }
+                }
+            }
+        }
+        below.fill(u32::MAX);
+        for (i, p) in pts.iter().enumerate() {
+            below[p.column as usize] = i as u32;
+        }
+    }
+    level
+}
+
+fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg: &FeatureConfig, out: &mut Features) {
+    let n = pts.len();
+    if n < 2 * NEIGHBOURS + 1 + cfg.sectors {
+        return;
+    }
+    let p = |i: usize| pts[i].p;
+    let mut curvature = vec![0.0; n];
+    for i in NEIGHBOURS..n - NEIGHBOURS {
+        let mut s = -2.0 * NEIGHBOURS as f64 * p(i);
+        for k in 1..=NEIGHBOURS {
+            s += p(i - k) + p(i + k);
+        }
+        curvature[i] = s.norm_squared();
+    }
+    // `picked` points are neither edges nor planes.
+    let mut picked = vec![false; n];
+    for i in NEIGHBOURS..n - NEIGHBOURS - 1 {
+        let (a, b) = (p(i), p(i + 1));
+        let gap2 = (b - a).norm_squared();
+        if gap2 > 0.1 {
+            // Occlusion boundary: the farther side is hidden behind the nearer.
+            let (da, db) = (a.norm(), b.norm());
+            if da > db {
+                if (b - a * (db / da)).norm() / db < 0.1 {
+                    picked[i - NEIGHBOURS..=i].fill(true);
+                }
+            } else if (b * (da / db) - a).norm() / da < 0.1 {
+                picked[i + 1..=i + 1 + NEIGHBOURS].fill(true);
+            }
+        }
+        // Beam nearly parallel to the surface: both gaps large for the range.
+        let prev2 = (a - p(i - 1)).norm_squared();
+        if prev2 > 0.0002 * a.norm_squared() && gap2 > 0.0002 * a.norm_squared() {
+            picked[i] = true;
+        }
+    }
+
+    let first = NEIGHBOURS;
+    let last = n - NEIGHBOURS; // exclusive
+    let mut is_sharp = vec![false; n];
+    let mut order: Vec<usize> = Vec::new();
+    for sector in 0..cfg.sectors {
+        let sp = first + (last - first) * sector / cfg.sectors;
+        let ep = first + (last - first) * (sector + 1) / cfg.sectors;
+        order.clear();
+        order.extend(sp..ep);
+        order.sort_by(|&a, &b| curvature[a].total_cmp(&curvature[b]).then(a.cmp(&b)));
+
+        let mut sharp_count = 0;
+        for &i in order.iter().rev() {
+            if picked[i] || level[i] || curvature[i] <= cfg.curvature_threshold {
+                continue;
+            }
+            sharp_count += 1;
+            if sharp_count > cfg.less_sharp_per_sector {
+                break;
+            }
+            let fp = FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column };
+            if sharp_count <= cfg.sharp_per_sector {
+                out.sharp.push(fp);
+            }
+            out.less_sharp.push(fp);
+            is_sharp[i] = true;
+            suppress(&mut picked, pts, i);
+        }
+
+        let mut flat_count = 0;
+        for &i in order.iter() {
+            if picked[i] || curvature[i] >= cfg.curvature_threshold {
+                continue;
+            }
+            out.flat.push(FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column });
+            flat_count += 1;
+            suppress(&mut picked, pts, i);
+            if flat_count >= cfg.flat_per_sector {
+                break;
+            }
+        }
+        // Everything that is not an edge is less-flat, downsampled below.
+        let start = out.less_flat.len();
+        for i in sp..ep {
+            if !is_sharp[i] && curvature[i] < cfg.curvature_threshold {
+                out.less_flat.push(FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column });
+            }
+        }
+        voxel_filter_tail(&mut out.less_flat, start, cfg.less_flat_voxel);
+    }
+}
+
+/// Marks the picked point and its neighbours, up to 5 each side, stopping
+/// where the ring jumps (squared gap > 0.05).
+fn suppress(picked: &mut [bool], pts: &[crate::sweep::SweepPoint], i: usize) {
+    picked[i] = true;
+    for k in 1..=NEIGHBOURS {
+        if i + k >= pts.len() || (pts[i + k].p - pts[i + k - 1].p).norm_squared() > 0.05 {
+            break;
+        }
+        picked[i + k] = true;
+    }
+    for k in 1..=NEIGHBOURS {
+        if i < k || (pts[i - k].p - pts[i - k + 1].p).norm_squared() > 0.05 {
+            break;
+        }
+        picked[i - k] = true;
+    }
+}
+
+/// Keeps the first point per voxel of `v[start..]`, in order.
+fn voxel_filter_tail(v: &mut Vec<FeaturePoint>, start: usize, voxel: f64) {
+    let mut seen = std::collections::HashSet::new();
+    let mut keep = start;
+    for i in start..v.len() {
+        let key = crate::voxel_map::voxel_key(&v[i].p, voxel);
+        if seen.insert(key) {
+            v[keep] = v[i];
+            keep += 1;
+        }
+    }
+    v.truncate(keep);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::SweepPoint;
+
+    /// One ring looking at a wall y = 5 with a corner: the wall turns to x = 2.
+    #[test]
+    fn a_corner_is_an_edge_and_a_wall_is_flat() {
+        let mut pts = Vec::new();
+        for c in 0..400 {
+            let az = 0.3 + 1.5 * c as f64 / 400.0; // from 17 to 103 degrees
+            let (s, co) = az.sin_cos();
+            // Wall y = 5 for x > 2, wall x = 2 for y > 5 ... a convex corner at (2, 5).
+            let t_wall = 5.0 / s;
+            let t_side = 2.0 / co.max(1e-9);
+            let t = if co * t_wall > 2.0 { t_wall } else { t_side };
+            pts.push(SweepPoint { p: Vector3::new(co * t, s * t, 0.0), time: c as f64 / 400.0, column: c });
+        }
+        let sweep = Sweep { rings: vec![pts] };
+        let f = extract(&sweep, &FeatureConfig::default());
+        assert!(!f.sharp.is_empty());
+        // The sharpest points are at the corner.
+        let best = f.sharp.iter().map(|e| (e.p - Vector3::new(2.0, 5.0, 0.0)).norm()).fold(f64::INFINITY, f64::min);
+        assert!(best < 0.2, "nearest edge {best} m from the corner");
+        assert!(f.flat.len() >= 6);
+        for q in &f.flat {
+            assert!((q.p.y - 5.0).abs() < 1e-9 || (q.p.x - 2.0).abs() < 1e-9);
+        }
+    }
+}

@@ -1,0 +1,271 @@
+//! LOAM-style lidar odometry (Zhang & Singh 2014, after A-LOAM's structure)
+//! for organised sweeps such as a VLP-16's. It knows nothing of the
+//! simulator: give it `Sweep`s, get poses.
+//!
+//! Per sweep: feature extraction (`features`), deskewing with the
+//! constant-velocity motion (`se3`), scan-to-scan matching against the
+//! previous sweep (`scan_to_scan`), and scan-to-map refinement against a
+//! local voxel map (`mapping`, `voxel_map`), both solved by Gauss-Newton with
+//! a Huber loss and LOAM's degeneracy test (`registration`).
+
+pub mod features;
+pub mod fit;
+pub mod kdtree;
+pub mod mapping;
+pub mod registration;
+pub mod scan_to_scan;
+pub mod se3;
+pub mod sweep;
+pub mod voxel_map;
+
+use std::time::Instant;
+
+use nalgebra::Point3;
+
+pub use features::{EdgeFeatures, FeatureConfig, FeaturePoint, Features};
+use registration::{solve, SolveReport, SolverConfig};
+use scan_to_scan::RingIndex;
+pub use se3::Pose;
+pub use sweep::{Sweep, SweepPoint};
+use voxel_map::VoxelMap;
+
+#[derive(Clone, Copy, Debug)]
+pub struct OdometryConfig {
+    pub features: FeatureConfig,
+    /// Scan-to-scan: re-associations x solver iterations (A-LOAM: 2 x 4).
+    pub scan_outer: usize,
+    pub scan_inner: usize,
+    /// Scan-to-map likewise (A-LOAM: 2 x 4 ... 10).
+    pub map_outer: usize,
+    pub map_inner: usize,
+    /// Huber threshold (m), as A-LOAM's HuberLoss(0.1).
+    pub huber: f64,
+    /// Map resolutions (m): A-LOAM's 0.2 for edges and 0.4 for planes.
+    pub edge_resolution: f64,
+    pub plane_resolution: f64,
+    /// Map points farther than this from the sensor are dropped (m).
+    pub map_radius: f64,
+    /// Degeneracy thresholds on the eigenvalues of J^T J (LOAM: 10 in
+    /// odometry, 100 in mapping); `None` solves in every direction. Off by
+    /// default: LOAM's thresholds belong to its own residual weighting, and
+    /// with ours they freeze well-observed directions at the prediction.
+    pub scan_degeneracy: Option<f64>,
+    pub map_degeneracy: Option<f64>,
+    /// Weight of the prior toward each stage's starting estimate (the
+    /// constant-velocity prediction, then scan-to-scan's result); see
+    /// `SolverConfig::prior_weight`.
+    pub prior_weight: f64,
+}
+
+impl Default for OdometryConfig {
+    fn default() -> Self {
+        Self {
+            features: FeatureConfig::default(),
+            scan_outer: 2,
+            scan_inner: 4,
+            map_outer: 2,
+            map_inner: 5,
+            huber: 0.1,
+            edge_resolution: 0.2,
+            plane_resolution: 0.4,
+            map_radius: 80.0,
+            scan_degeneracy: None,
+            map_degeneracy: None,
+            prior_weight: 10.0,
+        }
+    }
+}
+
+/// What happened in one sweep.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Diagnostics {
+    pub points: usize,
+    pub sharp: usize,
+    pub less_sharp: usize,
+    pub flat: usize,
+    pub less_flat: usize,
+    pub scan_edge_matches: usize,
+    pub scan_plane_matches: usize,
+    pub map_edge_matches: usize,
+    pub map_plane_matches: usize,
+    pub scan_iterations: usize,
+    pub map_iterations: usize,
+    /// LOAM's degeneracy measure of the scan-to-map problem (of the
+    /// scan-to-scan one before the map exists).
+    pub min_eigenvalue: f64,
+    pub min_eigenvector: [f64; 6],
+    pub degenerate_directions: usize,
+    pub map_points: usize,
+    pub features_ms: f64,
+    pub scan_to_scan_ms: f64,
+    pub mapping_ms: f64,
+    pub total_ms: f64,
+}
+
+/// The result of one sweep.
+#[derive(Clone, Debug)]
+pub struct SweepEstimate {
+    /// Sensor pose at the sweep's end in the odometry frame (the first
+    /// sweep's end pose is the identity).
+    pub pose: Pose,
+    /// Motion since the previous sweep's end, in its frame.
+    pub motion: Pose,
+    /// The sweep's features, deskewed to its end, in the sensor frame.
+    pub features: Features,
+    pub diagnostics: Diagnostics,
+}
+
+/// The previous sweep's features, deskewed to its end, indexed.
+struct Previous {
+    less_sharp: RingIndex,
+    less_flat: RingIndex,
+}
+
+pub struct Loam {
+    pub config: OdometryConfig,
+    pose: Pose,
+    motion: Pose,
+    previous: Option<Previous>,
+    edge_map: VoxelMap,
+    plane_map: VoxelMap,
+    sweeps: u64,
+}
+
+/// Moves a point fired at sweep fraction `time` into the sweep-end frame,
+/// given the sweep's motion (end of previous -> end of this one) at constant
+/// velocity: p_end = motion^(time - 1) p.
+fn deskew(points: &mut [FeaturePoint], motion: &Pose) {
+    for f in points {
+        let back = se3::scale_motion(motion, 1.0 - f.time).inverse();
+        f.p = (back * Point3::from(f.p)).coords;
+    }
+}
+
+/// The first point of each voxel, in order.
+fn downsample(points: &[FeaturePoint], voxel: f64) -> Vec<FeaturePoint> {
+    let mut seen = std::collections::HashSet::new();
+    points.iter().filter(|f| seen.insert(voxel_map::voxel_key(&f.p, voxel))).copied().collect()
+}
+
+impl Loam {
+    pub fn new(config: OdometryConfig) -> Loam {
+        Loam {
+            config,
+            pose: Pose::identity(),
+            motion: Pose::identity(),
+            previous: None,
+            edge_map: VoxelMap::new(config.edge_resolution),
+            plane_map: VoxelMap::new(config.plane_resolution),
+            sweeps: 0,
+        }
+    }
+
+    pub fn pose(&self) -> &Pose {
+        &self.pose
+    }
+
+    /// Estimates the pose at the end of `sweep`.
+    pub fn process(&mut self, sweep: &Sweep) -> SweepEstimate {
+        let cfg = self.config;
+        let t_start = Instant::now();
+        let mut diag = Diagnostics { points: sweep.len(), ..Diagnostics::default() };
+        let raw = features::extract(sweep, &cfg.features);
+        diag.sharp = raw.sharp.len();
+        diag.less_sharp = raw.less_sharp.len();
+        diag.flat = raw.flat.len();
+        diag.less_flat = raw.less_flat.len();
+        diag.features_ms = t_start.elapsed().as_secs_f64() * 1e3;
+
+        // Deskew once, with the constant-velocity prediction (as KISS-ICP
+        // does). Re-deskewing with each new estimate feeds a vertical-velocity
+        // error back into the height: the ground fixes the height at
+        // mid-sweep, not at the end, and the loop stops being damped.
+        let mut feats = raw;
+        for set in [&mut feats.sharp, &mut feats.less_sharp, &mut feats.flat, &mut feats.less_flat] {
+            deskew(set, &self.motion);
+        }
+
+        // Scan-to-scan, from the prediction.
+        let t = Instant::now();
+        let mut motion = self.motion;
+        if let Some(prev) = &self.previous {
+            let solver = SolverConfig {
+                iterations: cfg.scan_inner,
+                huber: cfg.huber,
+                degeneracy_threshold: cfg.scan_degeneracy,
+                prior_weight: cfg.prior_weight,
+            };
+            let prediction = motion;
+            let mut corr = Vec::new();
+            for _ in 0..cfg.scan_outer {
+                corr.clear();
+                scan_to_scan::edge_correspondences(&feats.sharp, &prev.less_sharp, &motion, &mut corr);
+                diag.scan_edge_matches = corr.len();
+                scan_to_scan::plane_correspondences(&feats.flat, &prev.less_flat, &motion, &mut corr);
+                diag.scan_plane_matches = corr.len() - diag.scan_edge_matches;
+                let rep = solve(&mut motion, &corr, &prediction, &solver);
+                diag.scan_iterations += rep.iterations;
+                record(&mut diag, &rep);
+            }
+        }
+        diag.scan_to_scan_ms = t.elapsed().as_secs_f64() * 1e3;
+
+        // Scan-to-map, from scan-to-scan's pose.
+        let t = Instant::now();
+        let mut pose = self.pose * motion;
+        let edges = downsample(&feats.less_sharp, cfg.edge_resolution);
+        let planes = downsample(&feats.less_flat, cfg.plane_resolution);
+        if self.edge_map.len() > 10 && self.plane_map.len() > 50 {
+            let solver = SolverConfig {
+                iterations: cfg.map_inner,
+                huber: cfg.huber,
+                degeneracy_threshold: cfg.map_degeneracy,
+                prior_weight: cfg.prior_weight,
+            };
+            let prediction = pose;
+            let mut corr = Vec::new();
+            for outer in 0..cfg.map_outer {
+                corr.clear();
+                mapping::edge_correspondences(&edges, &self.edge_map, &pose, &mut corr);
+                diag.map_edge_matches = corr.len();
+                mapping::plane_correspondences(&planes, &self.plane_map, &pose, &mut corr);
+                diag.map_plane_matches = corr.len() - diag.map_edge_matches;
+                let rep = solve(&mut pose, &corr, &prediction, &solver);
+                diag.map_iterations += rep.iterations;
+                if outer == 0 {
+                    record(&mut diag, &rep);
+                }
+            }
+        }
+        if self.previous.is_some() {
+            motion = self.pose.inverse() * pose;
+        }
+        let to_map = |v: &Vec<FeaturePoint>| v.iter().map(|f| (pose * Point3::from(f.p)).coords).collect::<Vec<_>>();
+        self.edge_map.insert(to_map(&edges));
+        self.plane_map.insert(to_map(&planes));
+        self.sweeps += 1;
+        if self.sweeps % 10 == 0 {
+            let c = pose.translation.vector;
+            self.edge_map.crop(&c, cfg.map_radius);
+            self.plane_map.crop(&c, cfg.map_radius);
+        }
+        diag.map_points = self.edge_map.len() + self.plane_map.len();
+        diag.mapping_ms = t.elapsed().as_secs_f64() * 1e3;
+
+        // The next prediction: this sweep's refined motion.
+        self.motion = motion;
+        self.pose = pose;
+        self.previous = Some(Previous {
+            less_sharp: RingIndex::new(&feats.less_sharp),
+            less_flat: RingIndex::new(&feats.less_flat),
+        });
+        diag.total_ms = t_start.elapsed().as_secs_f64() * 1e3;
+        SweepEstimate { pose, motion, features: feats, diagnostics: diag }
+    }
+}
+
+fn record(diag: &mut Diagnostics, rep: &SolveReport) {
+    diag.min_eigenvalue = rep.min_eigenvalue;
+    diag.min_eigenvector = rep.min_eigenvector;
+    diag.degenerate_directions = rep.degenerate_directions;
+}

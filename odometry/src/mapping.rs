@@ -1,0 +1,53 @@
+//! Scan-to-map refinement (A-LOAM's laserMapping): each less-sharp and
+//! less-flat point against a line or plane fitted to its 5 nearest map
+//! points, accepted only where the fit is clearly a line or a plane.
+
+use nalgebra::{Point3, Vector3};
+
+use crate::features::FeaturePoint;
+use crate::fit::{fit_line, fit_plane};
+use crate::registration::{Correspondence, Target};
+use crate::se3::Pose;
+use crate::voxel_map::VoxelMap;
+
+const K: usize = 5;
+/// A-LOAM: a line where the largest eigenvalue exceeds 3x the middle one;
+/// a plane where all five neighbours lie within 0.2 m of it.
+const LINE_RATIO: f64 = 3.0;
+const PLANE_DEV: f64 = 0.05;
+/// Smallest variance of a plane's neighbours along its second axis (m^2):
+/// A-LOAM's n . x = -1 also accepts the collinear points of one ring's arc.
+const PLANE_SPREAD2: f64 = 0.01;
+
+fn neighbours(
+    map: &VoxelMap,
+    pose: &Pose,
+    p: &Vector3<f64>,
+    nn: &mut Vec<(Vector3<f64>, f64)>,
+) -> Option<[Vector3<f64>; K]> {
+    map.nearest(&(pose * Point3::from(*p)).coords, K, nn);
+    (nn.len() == K).then(|| std::array::from_fn(|i| nn[i].0))
+}
+
+/// Line correspondences for deskewed edge points at `pose`.
+pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
+    let mut nn = Vec::with_capacity(K);
+    for f in points {
+        let Some(support) = neighbours(map, pose, &f.p, &mut nn) else { continue };
+        if let Some((a, u)) = fit_line(&support, LINE_RATIO) {
+            out.push(Correspondence { p: f.p, target: Target::Line { a, u } });
+        }
+    }
+}
+
+/// Plane correspondences for deskewed planar points at `pose`: the
+/// total-least-squares plane through the 5 neighbours.
+pub fn plane_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
+    let mut nn = Vec::with_capacity(K);
+    for f in points {
+        let Some(support) = neighbours(map, pose, &f.p, &mut nn) else { continue };
+        if let Some((n, d)) = fit_plane(&support, PLANE_DEV, PLANE_SPREAD2) {
+            out.push(Correspondence { p: f.p, target: Target::Plane { n, d } });
+        }
+    }
+}

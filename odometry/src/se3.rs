@@ -1,0 +1,57 @@
+//! Rigid motions: constant-velocity interpolation and the small-angle
+//! updates of the solver. Poses are `Isometry3<f64>`.
+
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3, Vector6};
+
+pub type Pose = Isometry3<f64>;
+
+/// The SE(3) left Jacobian V(w): t = V(w) rho for the twist (w, rho).
+fn left_jacobian(w: &Vector3<f64>) -> Matrix3<f64> {
+    let theta = w.norm();
+    let k = w.cross_matrix();
+    if theta < 1e-9 {
+        return Matrix3::identity() + 0.5 * k;
+    }
+    let t2 = theta * theta;
+    Matrix3::identity() + (1.0 - theta.cos()) / t2 * k + (theta - theta.sin()) / (t2 * theta) * k * k
+}
+
+/// `T^s = exp(s log T)`: the pose reached after the fraction `s` of a
+/// motion at constant (screw) velocity.
+pub fn scale_motion(t: &Pose, s: f64) -> Pose {
+    let w = t.rotation.scaled_axis();
+    let v = left_jacobian(&w);
+    let rho = v.try_inverse().unwrap_or_else(Matrix3::identity) * t.translation.vector;
+    let ws = w * s;
+    Isometry3::from_parts(Translation3::from(left_jacobian(&ws) * (rho * s)), UnitQuaternion::from_scaled_axis(ws))
+}
+
+/// Applies a solver step `delta = (rotation vector, translation)` on the left
+/// of the rotation and added to the translation.
+pub fn apply_delta(t: &Pose, delta: &Vector6<f64>) -> Pose {
+    let w = Vector3::new(delta[0], delta[1], delta[2]);
+    let v = Vector3::new(delta[3], delta[4], delta[5]);
+    let mut rot = UnitQuaternion::from_scaled_axis(w) * t.rotation;
+    rot.renormalize_fast();
+    Isometry3::from_parts(Translation3::from(t.translation.vector + v), rot)
+}
+
+/// Yaw of a pose (rad), for planar reports.
+pub fn yaw(t: &Pose) -> f64 {
+    t.rotation.euler_angles().2
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_a_motion_twice_is_the_motion() {
+        let t = Isometry3::new(Vector3::new(1.0, 0.2, 0.0), Vector3::new(0.0, 0.0, 0.3));
+        let h = scale_motion(&t, 0.5);
+        let r = (h * h).rotation.angle_to(&t.rotation);
+        assert!(r < 1e-12);
+        assert!(((h * h).translation.vector - t.translation.vector).norm() < 1e-12);
+        assert!((yaw(&t) - 0.3).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,104 @@
+//! The local map: points in the odometry frame, hashed into 1 m voxels that
+//! hold a few points each at a minimum spacing (the map's downsampling), for
+//! the 5-nearest-neighbour fits of scan-to-map matching.
+
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+use nalgebra::Vector3;
+
+pub type VoxelKey = (i32, i32, i32);
+
+pub fn voxel_key(p: &Vector3<f64>, size: f64) -> VoxelKey {
+    ((p.x / size).floor() as i32, (p.y / size).floor() as i32, (p.z / size).floor() as i32)
+}
+
+/// A fast, deterministic hash for voxel keys (the std SipHash is several
+/// times slower and unneeded here).
+#[derive(Default)]
+pub struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    fn write_i32(&mut self, v: i32) {
+        self.0 = (self.0.rotate_left(21) ^ v as u32 as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
+
+pub struct VoxelMap {
+    /// Minimum spacing between points kept in the map (m).
+    resolution: f64,
+    max_per_voxel: usize,
+    voxels: HashMap<VoxelKey, Vec<Vector3<f64>>, BuildHasherDefault<KeyHasher>>,
+}
+
+/// Side of the hashing voxels (m): the neighbour search radius is 1 m.
+const CELL: f64 = 1.0;
+
+impl VoxelMap {
+    pub fn new(resolution: f64) -> Self {
+        let per_axis = (CELL / resolution).ceil() as usize;
+        // A surface crosses a cell in about per_axis^2 spaced points.
+        Self { resolution, max_per_voxel: (per_axis * per_axis).clamp(4, 40), voxels: HashMap::default() }
+    }
+
+    pub fn len(&self) -> usize {
+        self.voxels.values().map(Vec::len).sum()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.voxels.is_empty()
+    }
+
+    /// Adds points that are at least `resolution` from those in their voxel.
+    pub fn insert(&mut self, points: impl IntoIterator<Item = Vector3<f64>>) {
+        let r2 = self.resolution * self.resolution;
+        for p in points {
+            let v = self.voxels.entry(voxel_key(&p, CELL)).or_default();
+            if v.len() < self.max_per_voxel && v.iter().all(|q| (q - p).norm_squared() >= r2) {
+                v.push(p);
+            }
+        }
+    }
+
+    /// Drops the voxels farther than `radius` from `center` (horizontally).
+    pub fn crop(&mut self, center: &Vector3<f64>, radius: f64) {
+        let r = (radius / CELL).ceil() as i64 + 1;
+        let c = voxel_key(center, CELL);
+        self.voxels.retain(|k, _| {
+            let (dx, dy) = ((k.0 - c.0) as i64, (k.1 - c.1) as i64);
+            dx * dx + dy * dy <= r * r
+        });
+    }
+
+    /// The `k` nearest map points within 1 m, nearest first, as
+    /// (point, squared distance).
+    pub fn nearest(&self, q: &Vector3<f64>, k: usize, out: &mut Vec<(Vector3<f64>, f64)>) {
+        out.clear();
+        let c = voxel_key(q, CELL);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let Some(v) = self.voxels.get(&(c.0 + dx, c.1 + dy, c.2 + dz)) else {
+                        continue;
+                    };
+                    for p in v {
+                        let d2 = (p - q).norm_squared();
+                        if d2 <= CELL * CELL && (out.len() < k || d2 < out[k - 1].1) {
+                            let pos = out.partition_point(|e| e.1 <= d2);
+                            out.insert(pos, (*p, d2));
+                            out.truncate(k);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
