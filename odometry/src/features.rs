@@ -11,8 +11,15 @@ use crate::sweep::Sweep;
 #[derive(Clone, Copy, Debug)]
 pub struct FeatureConfig {
     pub sectors: usize,
-    /// Curvature above which a point may be an edge, below which planar.
-    pub curvature_threshold: f64,
+    /// Curvature below which a point may be planar (A-LOAM: 0.1).
+    pub flat_threshold: f64,
+    /// Curvature above which a point may be an edge. A-LOAM uses 0.1 for
+    /// both, but range noise adds about 110 sigma^2 chi2(1) to the
+    /// curvature: at the VLP-16's sigma = 1.5 cm, 4% of the points of a
+    /// smooth wall pass 0.1 and become "edges" that match noise. 0.3 is the
+    /// 99.95% quantile of that noise; a 90-degree corner still passes it
+    /// beyond about 7 m, poles and canopies everywhere.
+    pub edge_threshold: f64,
     pub sharp_per_sector: usize,
     pub less_sharp_per_sector: usize,
     pub flat_per_sector: usize,
@@ -26,7 +33,8 @@ impl Default for FeatureConfig {
     fn default() -> Self {
         Self {
             sectors: 6,
-            curvature_threshold: 0.1,
+            flat_threshold: 0.1,
+            edge_threshold: 0.3,
             sharp_per_sector: 2,
             less_sharp_per_sector: 20,
             flat_per_sector: 4,
@@ -43,6 +51,8 @@ pub struct FeaturePoint {
     pub time: f64,
     pub ring: u16,
     pub column: u32,
+    /// On a level surface (see `level_surfaces`).
+    pub level: bool,
 }
 
 /// LOAM's four feature sets of one sweep, in the sensor frame (not yet
@@ -155,14 +165,14 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
 
         let mut sharp_count = 0;
         for &i in order.iter().rev() {
-            if picked[i] || level[i] || curvature[i] <= cfg.curvature_threshold {
+            if picked[i] || level[i] || curvature[i] <= cfg.edge_threshold {
                 continue;
             }
             sharp_count += 1;
             if sharp_count > cfg.less_sharp_per_sector {
                 break;
             }
-            let fp = FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column };
+            let fp = FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column, level: level[i] };
             if sharp_count <= cfg.sharp_per_sector {
                 out.sharp.push(fp);
             }
@@ -173,10 +183,10 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
 
         let mut flat_count = 0;
         for &i in order.iter() {
-            if picked[i] || curvature[i] >= cfg.curvature_threshold {
+            if picked[i] || curvature[i] >= cfg.flat_threshold {
                 continue;
             }
-            out.flat.push(FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column });
+            out.flat.push(FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column, level: level[i] });
             flat_count += 1;
             suppress(&mut picked, pts, i);
             if flat_count >= cfg.flat_per_sector {
@@ -186,8 +196,14 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
         // Everything that is not an edge is less-flat, downsampled below.
         let start = out.less_flat.len();
         for i in sp..ep {
-            if !is_sharp[i] && curvature[i] < cfg.curvature_threshold {
-                out.less_flat.push(FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column });
+            if !is_sharp[i] && curvature[i] < cfg.flat_threshold {
+                out.less_flat.push(FeaturePoint {
+                    p: p(i),
+                    time: pts[i].time,
+                    ring,
+                    column: pts[i].column,
+                    level: level[i],
+                });
             }
         }
         voxel_filter_tail(&mut out.less_flat, start, cfg.less_flat_voxel);

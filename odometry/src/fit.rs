@@ -28,6 +28,20 @@ pub fn fit_plane(points: &[Vector3<f64>], max_dev: f64, min_spread2: f64) -> Opt
     points.iter().all(|p| (n.dot(p) + d).abs() < max_dev).then_some((n, d))
 }
 
+/// The level plane through points that lie along a nearly horizontal line,
+/// such as the returns of one ring on the ground: of the planes containing
+/// the line, the one whose normal is closest to vertical. `None` if the
+/// points are not a line or the line is steeper than `max_slope` (rad).
+pub fn fit_level_plane(points: &[Vector3<f64>], max_dev: f64, max_slope: f64) -> Option<(Vector3<f64>, f64)> {
+    let (mean, u) = fit_line(points, 3.0)?;
+    if u.z.abs() > max_slope.sin() {
+        return None;
+    }
+    let n = (Vector3::z() - u * u.z).normalize();
+    let d = -n.dot(&mean);
+    points.iter().all(|p| (n.dot(p) + d).abs() < max_dev).then_some((n, d))
+}
+
 /// The line (a point on it, unit direction) through `points`, if the
 /// largest variance exceeds `ratio` times the middle one.
 pub fn fit_line(points: &[Vector3<f64>], ratio: f64) -> Option<(Vector3<f64>, Vector3<f64>)> {

@@ -5,7 +5,7 @@
 use nalgebra::{Point3, Vector3};
 
 use crate::features::FeaturePoint;
-use crate::fit::{fit_line, fit_plane};
+use crate::fit::{fit_level_plane, fit_line, fit_plane};
 use crate::registration::{Correspondence, Target};
 use crate::se3::Pose;
 use crate::voxel_map::VoxelMap;
@@ -18,6 +18,8 @@ const PLANE_DEV: f64 = 0.05;
 /// Smallest variance of a plane's neighbours along its second axis (m^2):
 /// A-LOAM's n . x = -1 also accepts the collinear points of one ring's arc.
 const PLANE_SPREAD2: f64 = 0.01;
+/// Steepest arc taken as lying on a level surface (rad): the level test's 10 deg.
+const LEVEL_SLOPE: f64 = 0.1745;
 
 fn neighbours(
     map: &VoxelMap,
@@ -41,12 +43,23 @@ pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose
 }
 
 /// Plane correspondences for deskewed planar points at `pose`: the
-/// total-least-squares plane through the 5 neighbours.
+/// total-least-squares plane through the 5 neighbours. A 16-beam sensor's
+/// rings lie more than 1 m apart on the ground, so the neighbours of a
+/// ground point are often one ring's arc, which fits every plane containing
+/// it; for points on level surfaces the level plane through that arc is
+/// taken (a sensor mounted roughly level, as LeGO-LOAM assumes).
 pub fn plane_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
     let mut nn = Vec::with_capacity(K);
     for f in points {
         let Some(support) = neighbours(map, pose, &f.p, &mut nn) else { continue };
-        if let Some((n, d)) = fit_plane(&support, PLANE_DEV, PLANE_SPREAD2) {
+        let fit = fit_plane(&support, PLANE_DEV, PLANE_SPREAD2).or_else(|| {
+            if f.level {
+                fit_level_plane(&support, PLANE_DEV, LEVEL_SLOPE)
+            } else {
+                None
+            }
+        });
+        if let Some((n, d)) = fit {
             out.push(Correspondence { p: f.p, target: Target::Plane { n, d } });
         }
     }
