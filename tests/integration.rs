@@ -204,7 +204,7 @@ fn lane_errors(scene: &Scene, poses: &[drbench::episode::StampedPose], settle: f
     poses
         .iter()
         .filter_map(|p| {
-            let (s, d) = scene.road.to_frenet(p.x, p.y);
+            let (s, d) = scene.road.to_frenet(p.pose.translation.x, p.pose.translation.y);
             (s > scene.spec.ego.start_s + settle).then_some(d - lane)
         })
         .collect()
@@ -215,7 +215,7 @@ fn stanley_holds_the_lane_centre_on_straight_and_curved_roads() {
     for (name, tol) in [("short_poles.yaml", 0.05), ("short_curve.yaml", 0.15)] {
         let scene = Scene::load(&test_scene(name)).unwrap();
         let mut agent = agents::by_name("vc").unwrap();
-        let out = run_episode(&scene, agent.as_mut(), 0, None, &|| {});
+        let out = run_episode(&scene, agent.as_mut(), 0, None, &mut |_| {});
         assert!(
             out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0,
             "{name}: {:?}",
@@ -243,13 +243,13 @@ impl Agent for Rammer {
 #[test]
 fn collisions_are_detected_and_vc_keeps_its_distance() {
     let scene = Scene::load(&test_scene("parked_car.yaml")).unwrap();
-    let out = run_episode(&scene, &mut Rammer, 0, None, &|| {});
+    let out = run_episode(&scene, &mut Rammer, 0, None, &mut |_| {});
     assert_eq!(out.metrics.collisions, 1, "{:?}", out.metrics);
     assert_eq!(out.metrics.collision_classes, vec!["vehicle".to_string()]);
     assert_eq!(out.metrics.min_traffic_clearance_m, Some(0.0));
     // The baseline stops behind the parked car instead, and runs out of time.
     let mut vc = agents::by_name("vc").unwrap();
-    let out = run_episode(&scene, vc.as_mut(), 0, None, &|| {});
+    let out = run_episode(&scene, vc.as_mut(), 0, None, &mut |_| {});
     assert_eq!(out.metrics.collisions, 0);
     assert!(!out.metrics.finished && out.metrics.sim_time_s >= 25.0 - 1e-9);
     let gap = out.metrics.min_traffic_clearance_m.unwrap();

@@ -67,6 +67,41 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> 
     Ok(rows)
 }
 
+/// The whole odometry (features, deskew, scan-to-scan, mapping) per sweep,
+/// on one core, over sweeps recorded while `vc` drives a scene.
+pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Value>> {
+    let mut scene = Scene::load(scene_path)?;
+    scene.spec.ego.time_limit = Some(sweeps as f64 * scene.lidar.period);
+    let mut scans = Vec::new();
+    let mut vc = agents::by_name("vc").expect("vc exists");
+    crate::episode::run_episode(&scene, vc.as_mut(), 0, None, &mut |s| scans.push(agents::lidar_input::sweep_of(s)));
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let diags = pool.install(|| {
+        let mut loam = odometry::Loam::new(odometry::OdometryConfig::default());
+        // Warm-up pass, then the timed one from a fresh map.
+        for s in scans.iter().take(10) {
+            loam.process(s);
+        }
+        let mut loam = odometry::Loam::new(odometry::OdometryConfig::default());
+        scans.iter().map(|s| loam.process(s).diagnostics).collect::<Vec<_>>()
+    });
+    let median = |f: fn(&odometry::Diagnostics) -> f64| {
+        let mut v: Vec<f64> = diags.iter().skip(1).map(f).collect();
+        v.sort_by(f64::total_cmp);
+        (v[v.len() / 2] * 1000.0).round() / 1000.0
+    };
+    Ok(vec![json!({
+        "bench": "odometry",
+        "threads": 1,
+        "median_ms": median(|d| d.total_ms),
+        "features_ms": median(|d| d.features_ms),
+        "scan_to_scan_ms": median(|d| d.scan_to_scan_ms),
+        "mapping_ms": median(|d| d.mapping_ms),
+        "sweeps": diags.len(),
+        "scene": scene.name,
+    })])
+}
+
 /// Prints rows as JSON lines or as a table.
 pub fn print(rows: &[serde_json::Value], as_json: bool) {
     if as_json {
@@ -75,14 +110,21 @@ pub fn print(rows: &[serde_json::Value], as_json: bool) {
         }
         return;
     }
-    println!("{:<30} {:>7} {:>10} {:>14}", "bench", "threads", "median_ms", "rays_per_s");
+    println!("{:<30} {:>7} {:>10}  details", "bench", "threads", "median_ms");
     for r in rows {
+        let details: Vec<String> = r
+            .as_object()
+            .into_iter()
+            .flatten()
+            .filter(|(k, _)| !matches!(k.as_str(), "bench" | "threads" | "median_ms"))
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
         println!(
-            "{:<30} {:>7} {:>10.3} {:>14}",
+            "{:<30} {:>7} {:>10.3}  {}",
             r["bench"].as_str().unwrap_or(""),
             r["threads"],
             r["median_ms"].as_f64().unwrap_or(f64::NAN),
-            r.get("rays_per_s").map_or("-".to_string(), |v| format!("{:.3e}", v.as_f64().unwrap_or(0.0))),
+            details.join(" "),
         );
     }
 }

@@ -138,13 +138,14 @@ fn footprint_d(world: &World) -> [f64; 4] {
         .map(|(a, b)| world.scene.road.to_frenet(c.x + co * a - s * b, c.y + s * a + co * b).1)
 }
 
-/// Runs one episode. `on_frame` is called after every frame (progress).
+/// Runs one episode. `on_scan` sees every sweep, the one taken standing
+/// at the start first (progress, exports).
 pub fn run_episode(
     scene: &Scene,
     agent: &mut dyn Agent,
     seed: u64,
     mut recorder: Option<&mut Recorder>,
-    on_frame: &dyn Fn(),
+    on_scan: &mut dyn FnMut(&Scan),
 ) -> EpisodeOutput {
     let wall = Instant::now();
     let mut world = World::new(scene, seed);
@@ -167,6 +168,7 @@ pub fn run_episode(
     let start = groundtruth[0].pose;
     let mut loam = Loam::new(OdometryConfig::default());
     let mut scan: Scan = world.initial_scan();
+    on_scan(&scan);
     let mut estimate: SweepEstimate = loam.process(&sweep_of(&scan));
     let mut odometry = vec![StampedPose { t: world.time, pose: start * estimate.pose }];
     let mut diagnostics = vec![estimate.diagnostics];
@@ -216,6 +218,7 @@ pub fn run_episode(
         let (next_scan, events) = world.step(action.control);
         sim_ms.push(t.elapsed().as_secs_f64() * 1e3);
         scan = next_scan;
+        on_scan(&scan);
         estimate = loam.process(&sweep_of(&scan));
         odo_ms.push(estimate.diagnostics.total_ms);
         diagnostics.push(estimate.diagnostics);
@@ -251,7 +254,6 @@ pub fn run_episode(
         }
 
         groundtruth.push(sensor_pose(&world));
-        on_frame();
         if new_progress >= ego_spec.run_length {
             // Count only the part of the last step up to the finish line.
             let frac = ((ego_spec.run_length - progress) / (new_progress - progress).max(1e-9)).clamp(0.0, 1.0);

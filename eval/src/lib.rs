@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod drift;
 pub mod episode;
+pub mod kitti;
 pub mod output;
 pub mod recording;
 pub mod run;

@@ -38,6 +38,9 @@ enum Command {
         /// With --rerun, log the lidar points every N frames.
         #[arg(long, default_value_t = 5)]
         rerun_scan_every: u64,
+        /// Also write each episode's sweeps in the KITTI odometry layout (kitti/).
+        #[arg(long)]
+        save_scans: bool,
         /// Run only the K-th of N parts of the episode list (1-based).
         #[arg(long, value_parser = run::parse_shard)]
         shard: Option<(usize, usize)>,
@@ -73,6 +76,15 @@ enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Time per sweep of the whole odometry, on one core.
+    Odometry {
+        #[arg(long, default_value = "scenes/poles_platforms_dense_vs_trees.yaml")]
+        scene: PathBuf,
+        #[arg(long, default_value_t = 200)]
+        sweeps: usize,
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -87,7 +99,7 @@ fn main() -> ExitCode {
 
 fn real_main() -> Result<ExitCode> {
     match Cli::parse().command {
-        Command::Run { scenes, agents, seeds, out, jobs, rerun, rerun_scan_every, shard } => {
+        Command::Run { scenes, agents, seeds, out, jobs, rerun, rerun_scan_every, save_scans, shard } => {
             let out = out.unwrap_or_else(run::default_out_dir);
             let opts = run::RunOptions {
                 scenes,
@@ -99,6 +111,7 @@ fn real_main() -> Result<ExitCode> {
                 rerun_scan_every,
                 shard,
                 show_progress: true,
+                save_scans,
             };
             let report = run::run(&opts)?;
             println!("{}", report.summary.markdown());
@@ -149,6 +162,10 @@ fn real_main() -> Result<ExitCode> {
         }
         Command::Bench { what: BenchCommand::Lidar { scene, scans, json } } => {
             bench::print(&bench::lidar(&scene, scans.max(1))?, json);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { what: BenchCommand::Odometry { scene, sweeps, json } } => {
+            bench::print(&bench::odometry(&scene, sweeps.max(3))?, json);
             Ok(ExitCode::SUCCESS)
         }
     }

@@ -87,6 +87,7 @@ pub const ODOMETRY: &str = "odometry.tum";
 pub const DIAGNOSTICS: &str = "odometry.csv";
 pub const TIMING: &str = "timing.json";
 pub const RERUN: &str = "episode.rrd";
+pub const KITTI: &str = "kitti";
 
 /// The metrics of a finished episode in `dir`, if it is there and was run
 /// on the same scene file by this drbench version. `metrics.json` is written

@@ -11,6 +11,7 @@ use rayon::prelude::*;
 use sim::Scene;
 
 use crate::episode::{run_episode, EpisodeKey, EpisodeTiming};
+use crate::kitti::KittiWriter;
 use crate::output::{self, write_atomic};
 use crate::recording::Recorder;
 use crate::summary::Summary;
@@ -29,6 +30,8 @@ pub struct RunOptions {
     /// (K, N): run the K-th (1-based) of N parts of the episode list.
     pub shard: Option<(usize, usize)>,
     pub show_progress: bool,
+    /// Also write each episode's sweeps in the KITTI odometry layout.
+    pub save_scans: bool,
 }
 
 pub struct RunReport {
@@ -101,7 +104,18 @@ fn run_one(scene: &Scene, key: &EpisodeKey, opts: &RunOptions, frames: &Progress
     let mut agent = agents::by_name(&key.agent).with_context(|| format!("unknown agent `{}`", key.agent))?;
     let mut recorder =
         if opts.rerun { Some(Recorder::create(&dir.join(output::RERUN), opts.rerun_scan_every)?) } else { None };
-    let out = run_episode(scene, agent.as_mut(), key.seed, recorder.as_mut(), &|| frames.inc(1));
+    let mut kitti = opts.save_scans.then(|| KittiWriter::new(&dir.join(output::KITTI)));
+    let mut export: Result<()> = Ok(());
+    let out = run_episode(scene, agent.as_mut(), key.seed, recorder.as_mut(), &mut |scan| {
+        frames.inc(1);
+        if let (Some(k), Ok(())) = (kitti.as_mut(), &export) {
+            export = k.add(scan);
+        }
+    });
+    export?;
+    if let Some(k) = kitti {
+        k.finish(&out.groundtruth)?;
+    }
     if let Some(r) = recorder {
         r.finish()?;
     }

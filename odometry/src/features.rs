@@ -121,14 +121,16 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
         return;
     }
     let p = |i: usize| pts[i].p;
-    let mut curvature = vec![0.0; n];
-    for i in NEIGHBOURS..n - NEIGHBOURS {
-        let mut s = -2.0 * NEIGHBOURS as f64 * p(i);
-        for k in 1..=NEIGHBOURS {
-            s += p(i - k) + p(i + k);
-        }
-        curvature[i] = s.norm_squared();
-    }
+    // c_i = |sum of the 5 neighbours each side - 10 p_i|^2; 0 at the ends.
+    let curvature: Vec<f64> = (0..n)
+        .map(|i| {
+            if i < NEIGHBOURS || i + NEIGHBOURS >= n {
+                return 0.0;
+            }
+            let s = (1..=NEIGHBOURS).fold(-2.0 * NEIGHBOURS as f64 * p(i), |s, k| s + p(i - k) + p(i + k));
+            s.norm_squared()
+        })
+        .collect();
     // `picked` points are neither edges nor planes.
     let mut picked = vec![false; n];
     for i in NEIGHBOURS..n - NEIGHBOURS - 1 {
@@ -161,7 +163,7 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
         let ep = first + (last - first) * (sector + 1) / cfg.sectors;
         order.clear();
         order.extend(sp..ep);
-        order.sort_by(|&a, &b| curvature[a].total_cmp(&curvature[b]).then(a.cmp(&b)));
+        order.sort_unstable_by(|&a, &b| curvature[a].total_cmp(&curvature[b]).then(a.cmp(&b)));
 
         let mut sharp_count = 0;
         for &i in order.iter().rev() {

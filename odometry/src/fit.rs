@@ -9,10 +9,47 @@ fn principal(points: &[Vector3<f64>]) -> (Vector3<f64>, [f64; 3], [Vector3<f64>;
     let n = points.len() as f64;
     let mean = points.iter().sum::<Vector3<f64>>() / n;
     let cov = points.iter().map(|p| (p - mean) * (p - mean).transpose()).sum::<Matrix3<f64>>() / n;
-    let eig = SymmetricEigen::new(cov);
-    let mut order = [0, 1, 2];
-    order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
-    (mean, order.map(|i| eig.eigenvalues[i]), order.map(|i| eig.eigenvectors.column(i).normalize()))
+    let (val, vec) = symmetric_eigen3(&cov);
+    (mean, val, vec)
+}
+
+/// Eigen-decomposition of a symmetric 3x3 matrix, eigenvalues ascending:
+/// closed form (Smith 1961) with eigenvectors from cross products, several
+/// times faster than the iterative solver it falls back to when two
+/// eigenvalues (nearly) coincide.
+pub fn symmetric_eigen3(a: &Matrix3<f64>) -> ([f64; 3], [Vector3<f64>; 3]) {
+    let iterative = || {
+        let eig = SymmetricEigen::new(*a);
+        let mut order = [0, 1, 2];
+        order.sort_by(|&x, &y| eig.eigenvalues[x].total_cmp(&eig.eigenvalues[y]));
+        (order.map(|i| eig.eigenvalues[i]), order.map(|i| eig.eigenvectors.column(i).normalize()))
+    };
+    let p1 = a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2);
+    let q = a.trace() / 3.0;
+    let p2 = (a[(0, 0)] - q).powi(2) + (a[(1, 1)] - q).powi(2) + (a[(2, 2)] - q).powi(2) + 2.0 * p1;
+    let p = (p2 / 6.0).sqrt();
+    if p < 1e-12 {
+        return iterative();
+    }
+    let b = (a - Matrix3::identity() * q) / p;
+    let r = (b.determinant() / 2.0).clamp(-1.0, 1.0);
+    let phi = r.acos() / 3.0;
+    let l3 = q + 2.0 * p * phi.cos();
+    let l1 = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
+    let l2 = 3.0 * q - l1 - l3;
+    let vals = [l1, l2, l3];
+    // Well separated, or the cross products lose their accuracy.
+    if (l2 - l1).min(l3 - l2) < 1e-6 * p {
+        return iterative();
+    }
+    let vector = |l: f64| {
+        let m = a - Matrix3::identity() * l;
+        let (r0, r1, r2) = (m.row(0).transpose(), m.row(1).transpose(), m.row(2).transpose());
+        let c = [r0.cross(&r1), r0.cross(&r2), r1.cross(&r2)];
+        let best = c.iter().max_by(|x, y| x.norm_squared().total_cmp(&y.norm_squared())).unwrap();
+        best.normalize()
+    };
+    (vals, [vector(l1), vector(l2), vector(l3)])
 }
 
 /// The plane n . x + d = 0 (unit n) through `points`, if they span a plane
@@ -54,6 +91,20 @@ mod tests {
     use super::*;
 
     #[test]
+    fn closed_form_eigen_matches_the_iterative_solver() {
+        let m = Matrix3::new(2.0, 0.3, -0.1, 0.3, 1.0, 0.05, -0.1, 0.05, 0.2);
+        let (val, vec) = symmetric_eigen3(&m);
+        for i in 0..3 {
+            assert!((m * vec[i] - vec[i] * val[i]).norm() < 1e-10, "{i}");
+        }
+        assert!(val[0] < val[1] && val[1] < val[2]);
+        // Repeated eigenvalues take the fallback and still decompose.
+        let d = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 3.0));
+        let (val, vec) = symmetric_eigen3(&d);
+        assert!((val[2] - 3.0).abs() < 1e-12 && vec[2].z.abs() > 0.999);
+    }
+
+    #[test]
     fn planes_lines_and_their_refusals() {
         let square = [
             Vector3::new(0.0, 0.0, 1.0),
@@ -68,12 +119,11 @@ mod tests {
         let (_, u) = fit_line(&row, 3.0).unwrap();
         assert!(u.x.abs() > 0.999);
         assert!(fit_line(&square, 3.0).is_none());
-        let step = [
-            Vector3::new(0.0, 0.0, 0.0),
-            Vector3::new(1.0, 0.0, 0.0),
-            Vector3::new(0.0, 1.0, 0.15),
-            Vector3::new(1.0, 1.0, 0.15),
-        ];
+        // Road and sidewalk either side of a 15 cm curb.
+        let step: Vec<Vector3<f64>> = [(0.0, 0.0), (0.4, 0.0), (0.6, 0.15), (1.0, 0.15)]
+            .iter()
+            .flat_map(|&(y, z)| [Vector3::new(0.0, y, z), Vector3::new(1.0, y, z)])
+            .collect();
         assert!(fit_plane(&step, 0.05, 0.01).is_none(), "a curb is no plane at 5 cm");
     }
 }

@@ -135,8 +135,9 @@ pub struct Loam {
 /// given the sweep's motion (end of previous -> end of this one) at constant
 /// velocity: p_end = motion^(time - 1) p.
 fn deskew(points: &mut [FeaturePoint], motion: &Pose) {
+    let twist = se3::Twist::of(motion);
     for f in points {
-        let back = se3::scale_motion(motion, 1.0 - f.time).inverse();
+        let back = twist.scaled(1.0 - f.time).inverse();
         f.p = (back * Point3::from(f.p)).coords;
     }
 }
@@ -244,7 +245,7 @@ impl Loam {
         self.edge_map.insert(to_map(&edges));
         self.plane_map.insert(to_map(&planes));
         self.sweeps += 1;
-        if self.sweeps % 10 == 0 {
+        if self.sweeps.is_multiple_of(10) {
             let c = pose.translation.vector;
             self.edge_map.crop(&c, cfg.map_radius);
             self.plane_map.crop(&c, cfg.map_radius);
@@ -255,10 +256,7 @@ impl Loam {
         // The next prediction: this sweep's refined motion.
         self.motion = motion;
         self.pose = pose;
-        self.previous = Some(Previous {
-            less_sharp: RingIndex::new(&feats.less_sharp),
-            less_flat: RingIndex::new(&feats.less_flat),
-        });
+        self.previous = Some(Previous { less_sharp: RingIndex::new(&edges), less_flat: RingIndex::new(&planes) });
         diag.total_ms = t_start.elapsed().as_secs_f64() * 1e3;
         SweepEstimate { pose, motion, features: feats, diagnostics: diag }
     }

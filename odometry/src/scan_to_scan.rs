@@ -44,7 +44,9 @@ impl RingIndex {
         buf: &mut Vec<(usize, f64)>,
     ) -> Option<usize> {
         let (tree, idx) = self.per_ring.get(usize::try_from(ring).ok()?)?.as_ref()?;
-        tree.nearest(q, 8, max_d2, buf);
+        // In another ring the nearest point is nearly always far enough.
+        let k = if self.rings[from] as i32 == ring { 4 } else { 1 };
+        tree.nearest(q, k, max_d2, buf);
         let x = self.all.point(from);
         buf.iter()
             .map(|&(i, _)| idx[i])

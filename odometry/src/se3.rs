@@ -16,14 +16,35 @@ fn left_jacobian(w: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::identity() + (1.0 - theta.cos()) / t2 * k + (theta - theta.sin()) / (t2 * theta) * k * k
 }
 
-/// `T^s = exp(s log T)`: the pose reached after the fraction `s` of a
-/// motion at constant (screw) velocity.
+/// A motion's logarithm (rotation vector w, translation part rho), to take
+/// fractions of it.
+#[derive(Clone, Copy, Debug)]
+pub struct Twist {
+    w: Vector3<f64>,
+    rho: Vector3<f64>,
+}
+
+impl Twist {
+    pub fn of(t: &Pose) -> Twist {
+        let w = t.rotation.scaled_axis();
+        let rho = left_jacobian(&w).try_inverse().unwrap_or_else(Matrix3::identity) * t.translation.vector;
+        Twist { w, rho }
+    }
+
+    /// `exp(s log T)`: the pose after the fraction `s` of the motion at
+    /// constant (screw) velocity.
+    pub fn scaled(&self, s: f64) -> Pose {
+        let ws = self.w * s;
+        Isometry3::from_parts(
+            Translation3::from(left_jacobian(&ws) * (self.rho * s)),
+            UnitQuaternion::from_scaled_axis(ws),
+        )
+    }
+}
+
+/// `T^s = exp(s log T)`.
 pub fn scale_motion(t: &Pose, s: f64) -> Pose {
-    let w = t.rotation.scaled_axis();
-    let v = left_jacobian(&w);
-    let rho = v.try_inverse().unwrap_or_else(Matrix3::identity) * t.translation.vector;
-    let ws = w * s;
-    Isometry3::from_parts(Translation3::from(left_jacobian(&ws) * (rho * s)), UnitQuaternion::from_scaled_axis(ws))
+    Twist::of(t).scaled(s)
 }
 
 /// Applies a solver step `delta = (rotation vector, translation)` on the left

@@ -83,22 +83,54 @@ impl VoxelMap {
     pub fn nearest(&self, q: &Vector3<f64>, k: usize, out: &mut Vec<(Vector3<f64>, f64)>) {
         out.clear();
         let c = voxel_key(q, CELL);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    let Some(v) = self.voxels.get(&(c.0 + dx, c.1 + dy, c.2 + dz)) else {
-                        continue;
-                    };
-                    for p in v {
-                        let d2 = (p - q).norm_squared();
-                        if d2 <= CELL * CELL && (out.len() < k || d2 < out[k - 1].1) {
-                            let pos = out.partition_point(|e| e.1 <= d2);
-                            out.insert(pos, (*p, d2));
-                            out.truncate(k);
-                        }
-                    }
+        // q's offset inside its cell, per axis, to bound the distance to each
+        // neighbouring cell; the home cell first, so the bound tightens early.
+        let frac = [q.x / CELL - c.0 as f64, q.y / CELL - c.1 as f64, q.z / CELL - c.2 as f64];
+        let gap = |axis: usize, d: i32| -> f64 {
+            match d {
+                -1 => frac[axis] * CELL,
+                1 => (1.0 - frac[axis]) * CELL,
+                _ => 0.0,
+            }
+        };
+        for (dx, dy, dz) in NEIGHBOURS {
+            let lower = gap(0, dx).powi(2) + gap(1, dy).powi(2) + gap(2, dz).powi(2);
+            let bound = if out.len() < k { CELL * CELL } else { out[k - 1].1 };
+            if lower > bound {
+                continue;
+            }
+            let Some(v) = self.voxels.get(&(c.0 + dx, c.1 + dy, c.2 + dz)) else { continue };
+            for p in v {
+                let d2 = (p - q).norm_squared();
+                if d2 <= CELL * CELL && (out.len() < k || d2 < out[k - 1].1) {
+                    let pos = out.partition_point(|e| e.1 <= d2);
+                    out.insert(pos, (*p, d2));
+                    out.truncate(k);
                 }
             }
         }
     }
 }
+
+/// The 27 cells around a point's own, its own first.
+const NEIGHBOURS: [(i32, i32, i32); 27] = {
+    let mut out = [(0, 0, 0); 27];
+    let mut i = 1;
+    let mut dx = -1;
+    while dx <= 1 {
+        let mut dy = -1;
+        while dy <= 1 {
+            let mut dz = -1;
+            while dz <= 1 {
+                if !(dx == 0 && dy == 0 && dz == 0) {
+                    out[i] = (dx, dy, dz);
+                    i += 1;
+                }
+                dz += 1;
+            }
+            dy += 1;
+        }
+        dx += 1;
+    }
+    out
+};
