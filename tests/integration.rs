@@ -172,6 +172,36 @@ fn rerun_log_is_written_and_readable() {
 }
 
 #[test]
+fn save_scans_writes_the_kitti_odometry_layout() {
+    let out = tmp_dir("kitti");
+    ok(&drbench(&[
+        "run",
+        test_scene("short_poles.yaml").to_str().unwrap(),
+        "--save-scans",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let ep = out.join("short_poles/vc-seed0");
+    let kitti = ep.join("kitti");
+    let frames = fs::read_to_string(ep.join("groundtruth.tum")).unwrap().lines().count();
+    let bins = fs::read_dir(kitti.join("velodyne")).unwrap().count();
+    assert_eq!(bins, frames, "one sweep per ground-truth pose");
+    let poses = fs::read_to_string(kitti.join("poses.txt")).unwrap();
+    assert_eq!(poses.lines().count(), frames);
+    let first: Vec<f64> = poses.lines().next().unwrap().split(' ').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(first, vec![1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    // The last pose has come forward by the run length (x of the 3x4).
+    let last: Vec<f64> = poses.lines().last().unwrap().split(' ').map(|v| v.parse().unwrap()).collect();
+    assert!((last[3] - 30.0).abs() < 0.5, "{last:?}");
+    // float32 x y z intensity, points in the sensor frame within range.
+    let bin = fs::read(kitti.join("velodyne/000010.bin")).unwrap();
+    assert!(bin.len() % 16 == 0 && bin.len() > 16 * 10_000, "{} bytes", bin.len());
+    let f: Vec<f32> = bin.chunks(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
+    assert!(f.chunks(4).all(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() <= 100.0 && p[3] == 0.0));
+    assert!(kitti.join("calib.txt").is_file() && kitti.join("times.txt").is_file());
+}
+
+#[test]
 fn validate_refuses_a_bad_scene_with_a_clear_message() {
     let dir = tmp_dir("validate");
     let bad = dir.join("bad.yaml");
