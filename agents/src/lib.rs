@@ -3,6 +3,7 @@
 //! their `Telemetry`, and the harness logs it.
 
 pub mod lidar_input;
+pub mod planner;
 pub mod stanley;
 
 use sim::{Control, Road, Scan, TrafficState, VehicleParams, VehicleState};

@@ -102,6 +102,50 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
     })])
 }
 
+/// One full CEM-MPC cycle (all CEM and optimizer iterations) with
+/// `samples` samples and 5 moving obstacles, on all cores and on one.
+pub fn planner(samples: usize, cycles: usize) -> Result<Vec<serde_json::Value>> {
+    use agents::planner::{CemPlanner, Obstacle, PlannerConfig, Problem};
+    let obstacle = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
+    let problem = Problem {
+        s0: [0.0, 3.0, 0.0],
+        d0: [-1.75, 0.0, 0.0],
+        v_des: 3.0,
+        y_feat: 4.0,
+        d_min: -6.0,
+        d_max: 6.0,
+        v_max: 6.0,
+        a_max: 2.0,
+        obstacles: vec![
+            obstacle(9.0, -1.75, 1.0),
+            obstacle(-6.0, 1.75, 4.0),
+            obstacle(20.0, 5.25, -3.0),
+            obstacle(30.0, -5.25, 2.0),
+            obstacle(4.0, 5.25, 3.0),
+        ],
+    };
+    let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut rows = Vec::new();
+    for threads in [threads_all, 1] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        let config = PlannerConfig { samples, ..PlannerConfig::default() };
+        let mut planner = CemPlanner::new(config);
+        let mut last = None;
+        let ms = pool.install(|| median_ms(3, cycles, || last = Some(planner.plan(&problem))));
+        let plan = last.expect("ran");
+        rows.push(json!({
+            "bench": "planner",
+            "threads": threads,
+            "samples": samples,
+            "median_ms": (ms * 1000.0).round() / 1000.0,
+            "cem_iterations": config.cem_iterations,
+            "inner_iterations": config.inner_iterations,
+            "feasible": plan.feasible,
+        }));
+    }
+    Ok(rows)
+}
+
 /// Prints rows as JSON lines or as a table.
 pub fn print(rows: &[serde_json::Value], as_json: bool) {
     if as_json {

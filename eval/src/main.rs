@@ -76,6 +76,15 @@ enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Time per CEM-MPC cycle, on all cores and on one.
+    Planner {
+        #[arg(long, default_value_t = 1000)]
+        samples: usize,
+        #[arg(long, default_value_t = 20)]
+        cycles: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// Time per sweep of the whole odometry, on one core.
     Odometry {
         #[arg(long, default_value = "scenes/poles_platforms_dense_vs_trees.yaml")]
@@ -162,6 +171,13 @@ fn real_main() -> Result<ExitCode> {
         }
         Command::Bench { what: BenchCommand::Lidar { scene, scans, json } } => {
             bench::print(&bench::lidar(&scene, scans.max(1))?, json);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { what: BenchCommand::Planner { samples, cycles, json } } => {
+            if samples < 2 {
+                anyhow::bail!("--samples must be at least 2");
+            }
+            bench::print(&bench::planner(samples, cycles.max(1))?, json);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Odometry { scene, sweeps, json } } => {

@@ -1,0 +1,340 @@
+//! CEM-MPC around the batch optimizer (paper section IV): draw initial
+//! trajectories from a Gaussian over the coefficients, optimise them all,
+//! rank by the meta-cost (paper eq. 5), refit the Gaussian to the elites plus
+//! fresh smooth noise, and warm-start the next receding-horizon cycle.
+
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+use sim::rng::KeyedRng;
+
+use super::batch::{Batch, BatchOptimizer, Problem, Weights};
+use super::bernstein::Basis;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlannerConfig {
+    pub degree: usize,
+    pub steps: usize,
+    /// Planning horizon (s).
+    pub horizon: f64,
+    pub samples: usize,
+    pub elites: usize,
+    /// CEM iterations per cycle, and optimizer iterations per CEM iteration.
+    pub cem_iterations: usize,
+    pub inner_iterations: usize,
+    /// Obstacle slots of the factorisation: the nearest this many vehicles.
+    pub max_obstacles: usize,
+    pub weights: Weights,
+    /// Curvature bound of the meta-cost (1/m), the reference code's 0.23.
+    pub kappa_max: f64,
+    /// Standard deviation of the smooth (STOMP) exploration noise along s
+    /// and d (m), mixed into every refit so exploration does not collapse.
+    pub noise_s: f64,
+    pub noise_d: f64,
+    pub seed: u64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        Self {
+            degree: 10,
+            steps: 30,
+            horizon: 5.0,
+            samples: 1000,
+            elites: 50,
+            cem_iterations: 2,
+            inner_iterations: 8,
+            max_obstacles: 5,
+            weights: Weights::default(),
+            kappa_max: 0.23,
+            noise_s: 1.0,
+            noise_d: 1.5,
+            seed: 0,
+        }
+    }
+}
+
+/// A planned trajectory in the ego-centred Frenet frame, sampled at the
+/// basis' steps.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trajectory {
+    pub t: Vec<f64>,
+    pub s: Vec<f64>,
+    pub d: Vec<f64>,
+    pub vs: Vec<f64>,
+    pub vd: Vec<f64>,
+    pub as_: Vec<f64>,
+    pub ad: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Plan {
+    pub best: Trajectory,
+    pub elites: Vec<Trajectory>,
+    /// The best sample's meta-cost, cost and constraint residuals.
+    pub meta_cost: f64,
+    pub cost: f64,
+    pub obstacle_residual: f64,
+    pub road_residual: f64,
+    /// False when even the best plan violates an obstacle ellipse or the road
+    /// edge by more than the tolerance: the least-bad plan is returned anyway.
+    pub feasible: bool,
+}
+
+/// Residual (summed over steps) above which a plan counts as infeasible.
+pub const FEASIBILITY_TOLERANCE: f64 = 0.05;
+
+pub struct CemPlanner {
+    pub config: PlannerConfig,
+    optimizer: BatchOptimizer,
+    /// Least-squares fit of coefficients to a sampled trajectory.
+    fit: DMatrix<f64>,
+    /// Cholesky factors of the smooth-noise covariance per axis, in coefficients.
+    stomp_s: DMatrix<f64>,
+    stomp_d: DMatrix<f64>,
+    /// The Gaussian over (c_s, c_d) kept between cycles.
+    mean: Option<DVector<f64>>,
+    cov: DMatrix<f64>,
+    cycle: u64,
+}
+
+fn cholesky_psd(m: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = m.nrows();
+    let mut jitter = 1e-9;
+    loop {
+        if let Some(c) = (m + DMatrix::identity(n, n) * jitter).cholesky() {
+            return c.l();
+        }
+        jitter *= 10.0;
+    }
+}
+
+impl CemPlanner {
+    pub fn new(config: PlannerConfig) -> CemPlanner {
+        let basis = Basis::new(config.degree, config.steps, config.horizon);
+        let nc = basis.coefficients();
+        let n = basis.steps();
+        let fit = basis.p.clone().pseudo_inverse(1e-10).expect("the Bernstein basis has full column rank");
+        // STOMP: R = A^T A for the (N+2) x N second-difference matrix;
+        // smooth noise ~ N(0, R^-1), here in coefficients, scaled to unit
+        // peak standard deviation.
+        let mut a = DMatrix::<f64>::zeros(n + 2, n);
+        for i in 0..n {
+            a[(i, i)] = 1.0;
+            a[(i + 1, i)] = -2.0;
+            a[(i + 2, i)] = 1.0;
+        }
+        let r_inv = (a.transpose() * a).try_inverse().expect("A^T A is positive definite");
+        let peak = (0..n).map(|i| r_inv[(i, i)]).fold(0.0, f64::max);
+        let cov_c = &fit * (r_inv / peak) * fit.transpose();
+        let stomp_s = cholesky_psd(&(&cov_c * config.noise_s.powi(2)));
+        let stomp_d = cholesky_psd(&(&cov_c * config.noise_d.powi(2)));
+        let optimizer = BatchOptimizer::new(basis, config.weights, config.max_obstacles);
+        CemPlanner {
+            config,
+            optimizer,
+            fit,
+            stomp_s,
+            stomp_d,
+            mean: None,
+            cov: DMatrix::zeros(2 * nc, 2 * nc),
+            cycle: 0,
+        }
+    }
+
+    pub fn basis(&self) -> &Basis {
+        &self.optimizer.basis
+    }
+
+    pub fn reset(&mut self) {
+        self.mean = None;
+        self.cycle = 0;
+    }
+
+    /// Coefficients of a trajectory given at the basis' steps.
+    fn coefficients(&self, s: &[f64], d: &[f64]) -> DVector<f64> {
+        let cs = &self.fit * DVector::from_column_slice(s);
+        let cd = &self.fit * DVector::from_column_slice(d);
+        DVector::from_iterator(cs.len() * 2, cs.iter().chain(cd.iter()).copied())
+    }
+
+    /// The straight line at constant speed from the problem's initial state.
+    pub fn straight_line(&self, pr: &Problem) -> DVector<f64> {
+        let t = &self.basis().times;
+        let s: Vec<f64> = t.iter().map(|t| pr.s0[0] + pr.s0[1].max(0.0) * t).collect();
+        let d = vec![pr.d0[0]; t.len()];
+        self.coefficients(&s, &d)
+    }
+
+    /// `samples` draws: mean + L_cov z + smooth noise, keyed by (seed,
+    /// cycle, iteration, sample) so they do not depend on threads.
+    fn sample(&self, mean: &DVector<f64>, cov_l: &DMatrix<f64>, iteration: usize, samples: usize) -> Batch {
+        let nc = self.basis().coefficients();
+        let cols: Vec<DVector<f64>> = (0..samples)
+            .into_par_iter()
+            .map(|k| {
+                if k == 0 {
+                    return mean.clone(); // the mean itself is always tried
+                }
+                let mut rng = KeyedRng::new(&[self.config.seed, self.cycle, iteration as u64, k as u64]);
+                let z = DVector::from_fn(2 * nc, |_, _| rng.normal());
+                let zs = DVector::from_fn(nc, |_, _| rng.normal());
+                let zd = DVector::from_fn(nc, |_, _| rng.normal());
+                let mut c = mean + cov_l * z;
+                c.rows_mut(0, nc).axpy(1.0, &(&self.stomp_s * zs), 1.0);
+                c.rows_mut(nc, nc).axpy(1.0, &(&self.stomp_d * zd), 1.0);
+                c
+            })
+            .collect();
+        let cs = DMatrix::from_fn(nc, samples, |i, k| cols[k][i]);
+        let cd = DMatrix::from_fn(nc, samples, |i, k| cols[k][nc + i]);
+        Batch { cs, cd }
+    }
+
+    /// Optimises a batch in fixed-size chunks in parallel: the same result
+    /// whatever the thread count.
+    fn optimize(&self, pr: &Problem, batch: &mut Batch, iterations: usize) {
+        const CHUNK: usize = 125;
+        let m = batch.cs.ncols();
+        let nc = batch.cs.nrows();
+        let chunks: Vec<Batch> = (0..m.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(m));
+                let mut part = Batch {
+                    cs: batch.cs.columns(lo, hi - lo).into_owned(),
+                    cd: batch.cd.columns(lo, hi - lo).into_owned(),
+                };
+                self.optimizer.optimize(pr, &mut part, iterations);
+                part
+            })
+            .collect();
+        for (c, part) in chunks.into_iter().enumerate() {
+            let lo = c * CHUNK;
+            batch.cs.view_mut((0, lo), (nc, part.cs.ncols())).copy_from(&part.cs);
+            batch.cd.view_mut((0, lo), (nc, part.cd.ncols())).copy_from(&part.cd);
+        }
+    }
+
+    fn trajectory(&self, batch: &Batch, k: usize) -> Trajectory {
+        let b = self.basis();
+        let (cs, cd) = (batch.cs.column(k), batch.cd.column(k));
+        let v = |m: &DMatrix<f64>, c: &nalgebra::DVectorView<f64>| (m * c).iter().copied().collect::<Vec<f64>>();
+        Trajectory {
+            t: b.times.clone(),
+            s: v(&b.p, &cs),
+            d: v(&b.p, &cd),
+            vs: v(&b.pdot, &cs),
+            vd: v(&b.pdot, &cd),
+            as_: v(&b.pddot, &cs),
+            ad: v(&b.pddot, &cd),
+        }
+    }
+
+    /// Optimises one problem from a single initial guess (no CEM): the
+    /// baseline that CEM's sampling must beat on non-convex scenes.
+    pub fn plan_from(&self, pr: &Problem, init: &DVector<f64>) -> Plan {
+        let nc = self.basis().coefficients();
+        let mut batch = Batch {
+            cs: DMatrix::from_column_slice(nc, 1, &init.as_slice()[..nc]),
+            cd: DMatrix::from_column_slice(nc, 1, &init.as_slice()[nc..]),
+        };
+        self.optimizer.optimize(pr, &mut batch, self.config.inner_iterations * self.config.cem_iterations);
+        let scores = self.optimizer.score(pr, &batch, self.config.kappa_max);
+        let meta = meta_costs(&scores);
+        self.plan_of(&batch, &scores, &meta, &[0])
+    }
+
+    fn plan_of(&self, batch: &Batch, scores: &super::batch::Scores, meta: &[f64], order: &[usize]) -> Plan {
+        let k = order[0];
+        Plan {
+            best: self.trajectory(batch, k),
+            elites: order.iter().take(10).map(|&i| self.trajectory(batch, i)).collect(),
+            meta_cost: meta[k],
+            cost: scores.cost[k],
+            obstacle_residual: scores.obstacle[k],
+            road_residual: scores.road[k],
+            feasible: scores.obstacle[k] <= FEASIBILITY_TOLERANCE && scores.road[k] <= FEASIBILITY_TOLERANCE,
+        }
+    }
+
+    /// One receding-horizon cycle.
+    pub fn plan(&mut self, pr: &Problem) -> Plan {
+        let cfg = self.config;
+        let nc = self.basis().coefficients();
+        let mut mean = match self.mean.take() {
+            Some(m) => m,
+            None => {
+                self.cov = DMatrix::zeros(2 * nc, 2 * nc);
+                self.straight_line(pr)
+            }
+        };
+        let mut result = None;
+        for it in 0..cfg.cem_iterations {
+            let cov_l = cholesky_psd(&self.cov);
+            let mut batch = self.sample(&mean, &cov_l, it, cfg.samples);
+            self.optimize(pr, &mut batch, cfg.inner_iterations);
+            let scores = self.optimizer.score(pr, &batch, cfg.kappa_max);
+            let meta = meta_costs(&scores);
+            let mut order: Vec<usize> = (0..cfg.samples).collect();
+            order.sort_by(|&a, &b| meta[a].total_cmp(&meta[b]).then(a.cmp(&b)));
+            // Refit to the elites, weighted by exp(-(J - J_min) / T), smoothed.
+            let elites = &order[..cfg.elites.min(cfg.samples)];
+            let j_min = meta[elites[0]];
+            let temp = (meta[elites[elites.len() - 1]] - j_min).max(1e-6);
+            let wts: Vec<f64> = elites.iter().map(|&i| (-(meta[i] - j_min) / temp).exp()).collect();
+            let wsum: f64 = wts.iter().sum();
+            let col = |i: usize| {
+                DVector::from_iterator(2 * nc, batch.cs.column(i).iter().chain(batch.cd.column(i).iter()).copied())
+            };
+            let mut em = DVector::zeros(2 * nc);
+            for (&i, w) in elites.iter().zip(&wts) {
+                em.axpy(w / wsum, &col(i), 1.0);
+            }
+            let mut ec = DMatrix::zeros(2 * nc, 2 * nc);
+            for (&i, w) in elites.iter().zip(&wts) {
+                let dv = col(i) - &em;
+                ec += (&dv * dv.transpose()) * (w / wsum);
+            }
+            mean = &mean * 0.4 + em * 0.6;
+            self.cov = &self.cov * 0.4 + ec * 0.6 + DMatrix::identity(2 * nc, 2 * nc) * 0.01;
+            result = Some(self.plan_of(&batch, &scores, &meta, &order));
+        }
+        let plan = result.expect("at least one CEM iteration");
+        self.warm_start(&plan);
+        self.cycle += 1;
+        plan
+    }
+
+    /// The next cycle starts from this plan, advanced by one control period
+    /// and re-centred on the ego's new position.
+    fn warm_start(&mut self, plan: &Plan) {
+        let dt = 0.1;
+        let b = &plan.best;
+        let at = |v: &[f64], t: f64| {
+            let x = (t / b.t[b.t.len() - 1] * (b.t.len() - 1) as f64).min((b.t.len() - 1) as f64);
+            let i = (x.floor() as usize).min(b.t.len() - 2);
+            v[i] + (v[i + 1] - v[i]) * (x - i as f64)
+        };
+        let s0 = at(&b.s, dt);
+        let (s, d): (Vec<f64>, Vec<f64>) = self
+            .basis()
+            .times
+            .iter()
+            .map(|&t| {
+                let te = t + dt;
+                let beyond = (te - b.t[b.t.len() - 1]).max(0.0);
+                (at(&b.s, te) + b.vs[b.vs.len() - 1] * beyond - s0, at(&b.d, te))
+            })
+            .unzip();
+        self.mean = Some(self.coefficients(&s, &d));
+    }
+}
+
+/// Paper eq. 5: cost + curvature excess + road-boundary excess, plus the
+/// constraint residuals, which dominate so that a feasible plan always
+/// ranks above an infeasible one.
+fn meta_costs(s: &super::batch::Scores) -> Vec<f64> {
+    (0..s.cost.len())
+        .map(|k| s.cost[k] + s.curvature[k] + 1e3 * (s.obstacle[k] + s.road[k]) + 1e2 * s.dynamics[k])
+        .collect()
+}
