@@ -195,7 +195,7 @@ fn save_scans_writes_the_kitti_odometry_layout() {
     assert!((last[3] - 30.0).abs() < 0.5, "{last:?}");
     // float32 x y z intensity, points in the sensor frame within range.
     let bin = fs::read(kitti.join("velodyne/000010.bin")).unwrap();
-    assert!(bin.len() % 16 == 0 && bin.len() > 16 * 10_000, "{} bytes", bin.len());
+    assert!(bin.len().is_multiple_of(16) && bin.len() > 16 * 10_000, "{} bytes", bin.len());
     let f: Vec<f32> = bin.chunks(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
     assert!(f.chunks(4).all(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() <= 100.0 && p[3] == 0.0));
     assert!(kitti.join("calib.txt").is_file() && kitti.join("times.txt").is_file());
@@ -284,4 +284,24 @@ fn collisions_are_detected_and_vc_keeps_its_distance() {
     assert!(!out.metrics.finished && out.metrics.sim_time_s >= 25.0 - 1e-9);
     let gap = out.metrics.min_traffic_clearance_m.unwrap();
     assert!(gap > 1.0 && gap < 6.0, "stopped {gap} m behind");
+}
+
+#[test]
+fn the_planner_drives_through_traffic_within_its_limits() {
+    use agents::planned::{LaneCentre, PlannerAgent};
+    let scene = Scene::load(&test_scene("overtake.yaml")).unwrap();
+    let mut agent = PlannerAgent::new(LaneCentre, agents::planner::PlannerConfig::default());
+    let out = run_episode(&scene, &mut agent, 0, None, &mut |_| {});
+    let m = &out.metrics;
+    assert!(m.finished, "{m:?}");
+    assert_eq!((m.collisions, m.road_departures), (0, 0), "{m:?}");
+    assert!(m.min_traffic_clearance_m.unwrap() > 0.3, "{m:?}");
+    let get = |frame: &Vec<(&str, f64)>, key: &str| frame.iter().find(|(k, _)| *k == key).map(|e| e.1).unwrap();
+    let frames = &out.telemetry;
+    let infeasible = frames.iter().filter(|f| get(f, "plan_feasible") < 0.5).count();
+    assert!(infeasible * 50 <= frames.len(), "{infeasible} of {} plans infeasible", frames.len());
+    let worst = |key: &str| frames.iter().map(|f| get(f, key)).fold(0.0, f64::max);
+    assert!(worst("plan_max_speed_excess") < 0.3, "speed excess {}", worst("plan_max_speed_excess"));
+    assert!(worst("plan_max_accel_excess") < 0.3, "acceleration excess {}", worst("plan_max_accel_excess"));
+    assert!(worst("plan_road_residual") < 0.1, "road residual {}", worst("plan_road_residual"));
 }

@@ -3,6 +3,7 @@
 //! their `Telemetry`, and the harness logs it.
 
 pub mod lidar_input;
+pub mod planned;
 pub mod planner;
 pub mod stanley;
 

@@ -62,3 +62,113 @@ fn without_obstacles_the_plan_converges_to_the_features_at_v_des() {
         assert!(worst <= 2.0 * 1.1, "cycle {i}: acceleration {worst}");
     }
 }
+
+fn ellipse_r(o: &Obstacle, t: f64, s: f64, d: f64) -> f64 {
+    (((s - (o.s + o.vs * t)) / o.a).powi(2) + ((d - (o.d + o.vd * t)) / o.b).powi(2)).sqrt()
+}
+
+#[test]
+fn an_obstacle_in_the_lane_is_passed_outside_its_ellipse() {
+    // A slow car 12 m ahead in the ego's lane; the ego wants to stay in it.
+    // A car stopped 12 m ahead in the ego's lane, features in the next lane.
+    let car = Obstacle { s: 12.0, d: -1.75, vs: 0.0, vd: 0.0, a: 4.5, b: 2.1 };
+    let mut planner = CemPlanner::new(PlannerConfig::default());
+    let pr = problem(1.75, vec![car]);
+    let (plans, path) = receding(&mut planner, pr, 120);
+    // Every plan respects the ellipse at every step (within the tolerance) ...
+    for (cycle, p) in plans.iter().enumerate() {
+        assert!(p.feasible, "cycle {cycle}: residual {}", p.obstacle_residual);
+    }
+    // ... and the path driven does too, in the road frame.
+    for (k, &(s, d)) in path.iter().enumerate() {
+        let t = (k + 1) as f64 * 0.1;
+        let r = ellipse_r(&car, t, s, d);
+        assert!(r > 0.98, "step {k}: inside the ellipse (r = {r}) at s {s} d {d}");
+    }
+    // It got past the car, and came back toward its lane.
+    let (s_end, _) = *path.last().unwrap();
+    assert!(s_end > car.s + car.a, "still behind: {s_end}");
+}
+
+/// The paper's Fig. 4: a stopped car ahead, a little left of the ego's line,
+/// features on the left. Started from the straight line alone, the
+/// optimizer is pushed to the right of the car and stays in that poor local
+/// minimum; CEM's samples find the passage on the left, near the features.
+#[test]
+fn cem_finds_the_homotopy_near_the_features() {
+    let car = Obstacle { s: 10.0, d: -0.5, vs: 0.0, vd: 0.0, a: 4.5, b: 2.1 };
+    let pr = problem(2.0, vec![car]);
+    let mut planner = CemPlanner::new(PlannerConfig::default());
+    let single = planner.plan_from(&pr, &planner.straight_line(&pr));
+    let cem = planner.plan(&pr);
+    // Lateral position when passing the car.
+    let d_at = |p: &Plan| {
+        let b = &p.best;
+        let k = (0..b.s.len()).min_by(|&i, &j| (b.s[i] - car.s).abs().total_cmp(&(b.s[j] - car.s).abs())).unwrap();
+        b.d[k]
+    };
+    assert!(d_at(&single) < car.d, "the single start should pass right, passed at d = {}", d_at(&single));
+    assert!(d_at(&cem) > car.d, "CEM should pass left, passed at d = {}", d_at(&cem));
+    assert!(cem.feasible);
+    assert!(cem.meta_cost < 0.5 * single.meta_cost, "CEM {} vs single {}", cem.meta_cost, single.meta_cost);
+}
+
+#[test]
+fn the_same_seed_gives_the_same_plan_on_one_and_two_threads() {
+    let cars = vec![
+        Obstacle { s: 9.0, d: -1.75, vs: 1.0, vd: 0.0, a: 4.5, b: 2.1 },
+        Obstacle { s: -5.0, d: 1.75, vs: 4.0, vd: 0.0, a: 4.5, b: 2.1 },
+    ];
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut planner = CemPlanner::new(PlannerConfig { seed: 7, ..PlannerConfig::default() });
+            let pr = problem(3.0, cars.clone());
+            (0..3).map(|_| planner.plan(&pr).best).collect::<Vec<_>>()
+        })
+    };
+    assert_eq!(run(1), run(2));
+    let other = {
+        let mut planner = CemPlanner::new(PlannerConfig { seed: 8, ..PlannerConfig::default() });
+        planner.plan(&problem(3.0, cars.clone())).best
+    };
+    assert_ne!(other, run(1)[0], "another seed explores differently");
+}
+
+#[test]
+fn a_wall_of_traffic_gives_the_least_bad_plan_and_a_flag() {
+    // Stopped cars across every lane, 6 m ahead: no way through.
+    let wall = [-5.25, -1.75, 1.75, 5.25].map(|d| Obstacle { s: 6.0, d, vs: 0.0, vd: 0.0, a: 4.5, b: 2.1 }).to_vec();
+    let mut planner = CemPlanner::new(PlannerConfig::default());
+    let pr = problem(0.0, wall);
+    let straight = planner.plan_from(&pr, &planner.straight_line(&pr));
+    for _ in 0..3 {
+        let plan = planner.plan(&pr);
+        assert!(!plan.feasible, "a wall of traffic cannot be passed");
+        let b = &plan.best;
+        assert!(b.s.iter().chain(&b.d).chain(&b.vs).chain(&b.as_).all(|v| v.is_finite()));
+        assert!(plan.meta_cost.is_finite() && plan.obstacle_residual.is_finite());
+        // Least bad: no deeper into the wall than the plain straight start.
+        assert!(plan.meta_cost <= straight.meta_cost, "{} vs {}", plan.meta_cost, straight.meta_cost);
+    }
+}
+
+#[test]
+fn residuals_fall_with_the_inner_iterations() {
+    // The bench's five moving cars; one CEM iteration from the straight line.
+    let ob = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
+    let pr = problem(
+        4.0,
+        vec![ob(9.0, -1.75, 1.0), ob(-6.0, 1.75, 4.0), ob(20.0, 5.25, -3.0), ob(30.0, -5.25, 2.0), ob(4.0, 5.25, 3.0)],
+    );
+    let mut means = Vec::new();
+    for inner in [1, 2, 4, 8, 16, 32] {
+        let mut planner =
+            CemPlanner::new(PlannerConfig { inner_iterations: inner, cem_iterations: 1, ..PlannerConfig::default() });
+        let plan = planner.plan(&pr);
+        means.push((inner, plan.obstacle_residual + plan.road_residual, plan.meta_cost));
+    }
+    eprintln!("inner iterations, best residual, best meta-cost: {means:?}");
+    assert!(means[5].1 <= means[0].1 && means[5].2 < means[0].2, "{means:?}");
+    assert!(means[3].2 < means[0].2, "{means:?}");
+}

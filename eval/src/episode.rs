@@ -105,6 +105,8 @@ pub struct EpisodeOutput {
     pub groundtruth: Vec<StampedPose>,
     pub odometry: Vec<StampedPose>,
     pub diagnostics: Vec<Diagnostics>,
+    /// The agent's telemetry scalars, per frame.
+    pub telemetry: Vec<Vec<(&'static str, f64)>>,
     pub timing: EpisodeTiming,
 }
 
@@ -172,6 +174,7 @@ pub fn run_episode(
     let mut estimate: SweepEstimate = loam.process(&sweep_of(&scan));
     let mut odometry = vec![StampedPose { t: world.time, pose: start * estimate.pose }];
     let mut diagnostics = vec![estimate.diagnostics];
+    let mut telemetry = Vec::new();
     let (mut sim_ms, mut agent_ms, mut odo_ms) = (Vec::new(), Vec::new(), vec![estimate.diagnostics.total_ms]);
     let (mut drl, mut progress) = (0.0, 0.0);
     let mut time_to_finish = None;
@@ -204,6 +207,7 @@ pub fn run_episode(
         let t = Instant::now();
         let action = agent.act(&obs);
         agent_ms.push(t.elapsed().as_secs_f64() * 1e3);
+        telemetry.push(action.telemetry.scalars.clone());
         if let Some(r) = recorder.as_deref_mut() {
             let view = OdometryView {
                 estimate: &estimate,
@@ -324,7 +328,7 @@ pub fn run_episode(
         agent_ms_mean: mean(&agent_ms),
         wall_s: wall.elapsed().as_secs_f64(),
     };
-    EpisodeOutput { metrics, groundtruth, odometry, diagnostics, timing }
+    EpisodeOutput { metrics, groundtruth, odometry, diagnostics, telemetry, timing }
 }
 
 /// Rounds to `digits` decimals, so printed metrics do not carry float noise.

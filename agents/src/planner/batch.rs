@@ -55,10 +55,11 @@ pub struct Weights {
 
 impl Default for Weights {
     fn default() -> Self {
+        // The paper's eq. 4 weighs its three terms equally.
         Self {
             acceleration: 1.0,
-            lateral: 0.3,
-            speed: 0.3,
+            lateral: 1.0,
+            speed: 1.0,
             rho_obstacle: 2.0,
             rho_velocity: 1.0,
             rho_acceleration: 1.0,
@@ -187,7 +188,11 @@ impl BatchOptimizer {
         let (mut vx, mut vy) = (DMatrix::<f64>::zeros(n, m), DMatrix::<f64>::zeros(n, m));
         let (mut ax, mut ay) = (DMatrix::<f64>::zeros(n, m), DMatrix::<f64>::zeros(n, m));
         let mut lane = DMatrix::<f64>::zeros(n, m);
-        for _ in 0..iterations {
+        let mo = self.obstacles as f64 * w.rho_obstacle;
+        // The objective's linear terms: speed toward v_des, d toward y_feat.
+        let speed_term = DMatrix::from_fn(b.coefficients(), m, |i, _| pdt.row(i).sum() * w.speed * pr.v_des);
+        let lateral_term = DMatrix::from_fn(b.coefficients(), m, |i, _| pt.row(i).sum() * w.lateral * pr.y_feat);
+        for iteration in 0..iterations {
             let (x, y) = (&b.p * &batch.cs, &b.p * &batch.cd);
             let (xd, yd) = (&b.pdot * &batch.cs, &b.pdot * &batch.cd);
             let (xdd, ydd) = (&b.pddot * &batch.cs, &b.pddot * &batch.cd);
@@ -237,33 +242,34 @@ impl BatchOptimizer {
             for (l, &yi) in lane.as_mut_slice().iter_mut().zip(ys) {
                 *l = yi.clamp(pr.d_min, pr.d_max);
             }
-            // The QP for all samples at once.
+            // Back-projections of the targets (A^T target per group).
             let back_os = &pt * &ox * w.rho_obstacle;
             let back_od = &pt * &oy * w.rho_obstacle;
-            let back_vs = &pdt * (&vx * w.rho_velocity).add_scalar(w.speed * pr.v_des);
+            let back_vs = &pdt * &vx * w.rho_velocity;
             let back_vd = &pdt * &vy * w.rho_velocity;
             let back_as = &pddt * &ax * w.rho_acceleration;
             let back_ad = &pddt * &ay * w.rho_acceleration;
-            let back_ld = &pt * (&lane * w.rho_lane).add_scalar(w.lateral * pr.y_feat);
-            let qs = &back_os + &back_vs + &back_as + &lam_s;
-            let qd = &back_od + &back_vd + &back_ad + &back_ld + &lam_d;
+            let back_ld = &pt * &lane * w.rho_lane;
+            // Multipliers: minus rho A^T (A c - target) per group, for the
+            // current coefficients against their own projections (so a
+            // satisfied constraint leaves them be).
+            if iteration > 0 {
+                let grad = |c: &DMatrix<f64>| {
+                    (&self.ptp * c) * mo + (&self.pdtpd * c) * w.rho_velocity + (&self.pddtpdd * c) * w.rho_acceleration
+                };
+                lam_s -= grad(&batch.cs) - &back_os - &back_vs - &back_as;
+                lam_d -=
+                    grad(&batch.cd) + (&self.ptp * &batch.cd) * w.rho_lane - &back_od - &back_vd - &back_ad - &back_ld;
+            }
+            // The QP for all samples at once.
+            let qs = &back_os + (&back_vs + &speed_term) + &back_as + &lam_s;
+            let qd = &back_od + &back_vd + &back_ad + (&back_ld + &lateral_term) + &lam_d;
             batch.cs = &self.qp_s.m1 * qs;
             batch.cd = &self.qp_d.m1 * qd;
             for k in 0..m {
                 batch.cs.column_mut(k).axpy(1.0, &offset_s, 1.0);
                 batch.cd.column_mut(k).axpy(1.0, &offset_d, 1.0);
             }
-            // Multipliers: minus rho A^T (A c - target), per group.
-            let mo = self.obstacles as f64 * w.rho_obstacle;
-            let grad = |c: &DMatrix<f64>| {
-                (&self.ptp * c) * mo + (&self.pdtpd * c) * w.rho_velocity + (&self.pddtpdd * c) * w.rho_acceleration
-            };
-            lam_s -= grad(&batch.cs) - &back_os - (&pdt * &vx * w.rho_velocity) - &back_as;
-            lam_d -= grad(&batch.cd) + (&self.ptp * &batch.cd) * w.rho_lane
-                - &back_od
-                - &back_vd
-                - &back_ad
-                - &pt * &lane * w.rho_lane;
         }
     }
 

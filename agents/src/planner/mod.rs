@@ -5,6 +5,7 @@
 pub mod batch;
 pub mod bernstein;
 pub mod cem;
+pub mod tracking;
 
 pub use batch::{Obstacle, Problem, Weights};
 pub use cem::{CemPlanner, Plan, PlannerConfig, Trajectory};

@@ -1,0 +1,125 @@
+//! An agent that drives by the CEM-MPC planner toward a lateral offset
+//! chosen by its perception (`FeatureSource`): `ladfn` and `ours` differ
+//! only in that source.
+
+use std::time::Instant;
+
+use crate::planner::{tracking, CemPlanner, Obstacle, PlannerConfig, Problem};
+use crate::{Action, Agent, Observation, Telemetry};
+
+/// Perception: where the planner should take the ego laterally.
+pub trait FeatureSource: Send {
+    fn name(&self) -> &'static str;
+    /// y_feat (m, Frenet d), and what to show for it.
+    fn y_feat(&mut self, obs: &Observation) -> (f64, Telemetry);
+    fn reset(&mut self) {}
+}
+
+/// The lane centre the scene starts the ego in: the planner without
+/// perception, for tests and as a reference.
+pub struct LaneCentre;
+
+impl FeatureSource for LaneCentre {
+    fn name(&self) -> &'static str {
+        "planner-lane"
+    }
+    fn y_feat(&mut self, obs: &Observation) -> (f64, Telemetry) {
+        (obs.lane_d, Telemetry::default())
+    }
+}
+
+/// Clearances (m) added around a traffic vehicle's and the ego's half
+/// sizes for its ellipse, along and across the road.
+const MARGIN_S: f64 = 1.5;
+const MARGIN_D: f64 = 0.6;
+/// Acceleration bound of the plans (m/s^2), below the car's limits.
+const PLAN_ACCEL: f64 = 2.0;
+/// How far the ego's centre keeps from the curbs (m).
+const EDGE_MARGIN: f64 = 0.4;
+
+pub struct PlannerAgent<F: FeatureSource> {
+    pub source: F,
+    planner: CemPlanner,
+}
+
+impl<F: FeatureSource> PlannerAgent<F> {
+    pub fn new(source: F, config: PlannerConfig) -> Self {
+        Self { source, planner: CemPlanner::new(config) }
+    }
+
+    /// The planning problem of an observation: Frenet state, road edges and
+    /// the nearest traffic, predicted at constant velocity. The plan is for
+    /// the car's centre, with s measured from the rear axle (the Frenet s the
+    /// observation gives), so it starts at s = rear axle to centre.
+    pub fn problem(obs: &Observation, y_feat: f64, slots: usize) -> Problem {
+        let st = obs.ego.state;
+        let v = obs.vehicle;
+        let (vs, vd) = (st.speed * obs.ego.heading_error.cos(), -st.speed * obs.ego.heading_error.sin());
+        let half_road = obs.road.width / 2.0 - v.width / 2.0 - EDGE_MARGIN;
+        let mut obstacles: Vec<Obstacle> = obs
+            .traffic
+            .iter()
+            .map(|t| Obstacle {
+                s: t.s - obs.ego.s,
+                d: t.d,
+                vs: t.speed_s,
+                vd: 0.0,
+                a: (t.length + v.length) / 2.0 + MARGIN_S,
+                b: (t.width + v.width) / 2.0 + MARGIN_D,
+            })
+            .filter(|o| o.s > -30.0 && o.s < 60.0)
+            .collect();
+        obstacles.sort_by(|a, b| a.s.abs().total_cmp(&b.s.abs()));
+        obstacles.truncate(slots);
+        Problem {
+            s0: [v.rear_axle_to_center, vs, st.accel.clamp(-PLAN_ACCEL, PLAN_ACCEL)],
+            d0: [obs.ego.d, vd, 0.0],
+            v_des: obs.v_des,
+            y_feat: y_feat.clamp(-half_road, half_road),
+            d_min: -half_road,
+            d_max: half_road,
+            v_max: (obs.v_des * 2.0).min(v.max_speed),
+            a_max: PLAN_ACCEL,
+            obstacles,
+        }
+    }
+}
+
+impl<F: FeatureSource> Agent for PlannerAgent<F> {
+    fn name(&self) -> &'static str {
+        self.source.name()
+    }
+
+    fn reset(&mut self) {
+        self.planner.reset();
+        self.source.reset();
+    }
+
+    fn act(&mut self, obs: &Observation) -> Action {
+        let (y_feat, mut telemetry) = self.source.y_feat(obs);
+        let pr = Self::problem(obs, y_feat, self.planner.config.max_obstacles);
+        let t = Instant::now();
+        let plan = self.planner.plan(&pr);
+        let plan_ms = t.elapsed().as_secs_f64() * 1e3;
+        let st = obs.ego.state;
+        let control = tracking::track(&plan.best, obs.road, obs.ego.s, st.pose, st.speed, obs.vehicle.wheelbase);
+        let b = &plan.best;
+        let max_of = |f: &dyn Fn(usize) -> f64| (0..b.t.len()).map(f).fold(0.0, f64::max);
+        telemetry.scalars.extend([
+            ("y_feat_m", pr.y_feat),
+            ("plan_meta_cost", plan.meta_cost),
+            ("plan_feasible", if plan.feasible { 1.0 } else { 0.0 }),
+            ("plan_obstacle_residual", plan.obstacle_residual),
+            ("plan_road_residual", plan.road_residual),
+            ("plan_max_speed_excess", max_of(&|k| (b.vs[k].hypot(b.vd[k]) - pr.v_max).max(0.0))),
+            ("plan_max_accel_excess", max_of(&|k| (b.as_[k].hypot(b.ad[k]) - pr.a_max).max(0.0))),
+            ("plan_ms", plan_ms),
+        ]);
+        telemetry.paths.push(("plan/best", tracking::to_world(&plan.best, obs.road, obs.ego.s)));
+        for (k, e) in plan.elites.iter().enumerate().take(5) {
+            const NAMES: [&str; 5] = ["plan/elite0", "plan/elite1", "plan/elite2", "plan/elite3", "plan/elite4"];
+            telemetry.paths.push((NAMES[k], tracking::to_world(e, obs.road, obs.ego.s)));
+        }
+        Action { control, telemetry }
+    }
+}
