@@ -305,3 +305,22 @@ fn the_planner_drives_through_traffic_within_its_limits() {
     assert!(worst("plan_max_accel_excess") < 0.3, "acceleration excess {}", worst("plan_max_accel_excess"));
     assert!(worst("plan_road_residual") < 0.1, "road residual {}", worst("plan_road_residual"));
 }
+
+#[test]
+fn ladfn_moves_toward_the_side_with_more_edges() {
+    let left = fs::read_to_string(test_scene("poles_left.yaml")).unwrap();
+    for (text, sign) in [(left.clone(), 1.0), (left.replace("side: left", "side: right"), -1.0)] {
+        let scene = Scene::from_yaml(&text, Path::new("poles.yaml")).unwrap();
+        let mut ladfn = agents::by_name("ladfn").unwrap();
+        let out = run_episode(&scene, ladfn.as_mut(), 0, None, &mut |_| {});
+        assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0);
+        let last = out.groundtruth.last().unwrap().pose.translation;
+        let (_, d) = scene.road.to_frenet(last.x, last.y);
+        // From the lane at -1.75 to well over on the poles' side.
+        assert!(sign * d > 3.0, "ended at d = {d} with the poles on the {}", if sign > 0.0 { "left" } else { "right" });
+        let get = |f: &Vec<(&str, f64)>, k: &str| f.iter().find(|e| e.0 == k).unwrap().1;
+        let f = &out.telemetry[50];
+        let (l, r) = (get(f, "edges_left"), get(f, "edges_right"));
+        assert!(if sign > 0.0 { l > r } else { r > l }, "edges left {l}, right {r}");
+    }
+}

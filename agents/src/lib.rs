@@ -2,6 +2,7 @@
 //! Agents never touch files, rerun or the CLI; what they want shown goes in
 //! their `Telemetry`, and the harness logs it.
 
+pub mod edge;
 pub mod lidar_input;
 pub mod planned;
 pub mod planner;
@@ -38,12 +39,13 @@ pub struct Observation<'a> {
     pub lane_d: f64,
 }
 
-/// What an agent wants shown beside the drive: named scalars and named
-/// polylines in world coordinates (planned paths, feature points, ...).
+/// What an agent wants shown beside the drive: named scalars, and named
+/// polylines (planned paths) and point sets (features) in world coordinates.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Telemetry {
     pub scalars: Vec<(&'static str, f64)>,
     pub paths: Vec<(&'static str, Vec<[f64; 3]>)>,
+    pub points: Vec<(&'static str, Vec<[f64; 3]>)>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -60,12 +62,15 @@ pub trait Agent: Send {
 }
 
 /// The agents this build knows, by their command-line names.
-pub const AGENT_NAMES: &[&str] = &["vc"];
+pub const AGENT_NAMES: &[&str] = &["vc", "ladfn"];
 
 /// Builds an agent by name.
 pub fn by_name(name: &str) -> Option<Box<dyn Agent>> {
     match name {
         "vc" => Some(Box::new(Stanley::default())),
+        "ladfn" => {
+            Some(Box::new(planned::PlannerAgent::new(edge::EdgeCount::default(), planner::PlannerConfig::default())))
+        }
         _ => None,
     }
 }

@@ -87,7 +87,7 @@ impl Agent for Stanley {
             control: Control { accel, steer },
             telemetry: Telemetry {
                 scalars: vec![("cross_track_m", obs.ego.d - d_ref), ("target_d_m", d_ref)],
-                paths: Vec::new(),
+                ..Telemetry::default()
             },
         }
     }

@@ -21,7 +21,7 @@ enum Command {
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
         /// Comma-separated agents.
-        #[arg(long, value_delimiter = ',', default_value = "vc")]
+        #[arg(long, value_delimiter = ',', default_value = "vc,ladfn")]
         agents: Vec<String>,
         /// Seeds per (scene, agent): 0..N.
         #[arg(long, default_value_t = 1)]

@@ -218,6 +218,13 @@ impl Recorder {
         for (name, v) in &telemetry.scalars {
             let _ = rec.log(format!("agent/{name}"), &rerun::Scalars::single(*v));
         }
+        for (name, pts) in &telemetry.points {
+            let pts: Vec<[f32; 3]> = pts.iter().map(|p| p.map(|v| v as f32)).collect();
+            let _ = rec.log(
+                format!("world/agent/{name}"),
+                &rerun::Points3D::new(pts).with_colors([rerun::Color::from_rgb(255, 160, 0)]).with_radii([0.12]),
+            );
+        }
         for (name, path) in &telemetry.paths {
             let strip: Vec<[f32; 3]> = path.iter().map(|p| p.map(|v| v as f32)).collect();
             let _ = rec.log(format!("world/agent/{name}"), &rerun::LineStrips3D::new([strip]));
