@@ -60,7 +60,18 @@ fn same_seed_gives_the_same_bytes_on_one_and_two_threads() {
     let scene = test_scene("short_poles.yaml");
     let (a, b) = (tmp_dir("jobs1"), tmp_dir("jobs2"));
     for (dir, jobs) in [(&a, "1"), (&b, "2")] {
-        ok(&drbench(&["run", scene.to_str().unwrap(), "--seeds", "2", "--jobs", jobs, "--out", dir.to_str().unwrap()]));
+        ok(&drbench(&[
+            "run",
+            scene.to_str().unwrap(),
+            "--agents",
+            "vc,ladfn",
+            "--seeds",
+            "2",
+            "--jobs",
+            jobs,
+            "--out",
+            dir.to_str().unwrap(),
+        ]));
     }
     let (ta, tb) = (tree(&a), tree(&b));
     let names: Vec<&str> = ta.iter().map(|(n, _)| n.as_str()).collect();
@@ -87,7 +98,7 @@ fn an_interrupted_run_resumes_without_redoing_finished_episodes() {
     let args = |extra: &[&str]| -> Vec<String> {
         let mut v: Vec<String> = vec!["run".into()];
         v.extend(scenes.iter().map(|s| s.display().to_string()));
-        v.extend(["--seeds", "4", "--jobs", "1", "--out"].map(String::from));
+        v.extend(["--agents", "vc", "--seeds", "4", "--jobs", "1", "--out"].map(String::from));
         v.push(out.display().to_string());
         v.extend(extra.iter().map(|s| s.to_string()));
         v
@@ -132,9 +143,9 @@ fn shards_merge_into_the_summary_of_the_whole_run() {
     let scene = test_scene("short_poles.yaml");
     let s = scene.to_str().unwrap();
     let (whole, s1, s2, merged) = (tmp_dir("whole"), tmp_dir("shard1"), tmp_dir("shard2"), tmp_dir("merged"));
-    ok(&drbench(&["run", s, "--seeds", "3", "--out", whole.to_str().unwrap()]));
-    ok(&drbench(&["run", s, "--seeds", "3", "--shard", "1/2", "--out", s1.to_str().unwrap()]));
-    ok(&drbench(&["run", s, "--seeds", "3", "--shard", "2/2", "--out", s2.to_str().unwrap()]));
+    ok(&drbench(&["run", s, "--agents", "vc", "--seeds", "3", "--out", whole.to_str().unwrap()]));
+    ok(&drbench(&["run", s, "--agents", "vc", "--seeds", "3", "--shard", "1/2", "--out", s1.to_str().unwrap()]));
+    ok(&drbench(&["run", s, "--agents", "vc", "--seeds", "3", "--shard", "2/2", "--out", s2.to_str().unwrap()]));
     assert_eq!(fs::read_to_string(s1.join("summary.csv")).unwrap().lines().count(), 1 + 2);
     assert_eq!(fs::read_to_string(s2.join("summary.csv")).unwrap().lines().count(), 1 + 1);
     ok(&drbench(&["report", s1.to_str().unwrap(), s2.to_str().unwrap(), "--out", merged.to_str().unwrap()]));
@@ -152,8 +163,17 @@ fn shards_merge_into_the_summary_of_the_whole_run() {
 #[test]
 fn rerun_log_is_written_and_readable() {
     let out = tmp_dir("rerun");
-    ok(&drbench(&["run", test_scene("short_poles.yaml").to_str().unwrap(), "--rerun", "--out", out.to_str().unwrap()]));
-    let rrd = out.join("short_poles/vc-seed0/episode.rrd");
+    // ladfn, so the log also carries the planner's paths and the edge points.
+    ok(&drbench(&[
+        "run",
+        test_scene("short_poles.yaml").to_str().unwrap(),
+        "--agents",
+        "ladfn",
+        "--rerun",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let rrd = out.join("short_poles/ladfn-seed0/episode.rrd");
     let bytes = fs::read(&rrd).unwrap();
     assert_eq!(&bytes[..4], b"RRF2", "not an rrd file");
     assert!(bytes.len() > 100_000, "only {} bytes", bytes.len());
@@ -177,6 +197,8 @@ fn save_scans_writes_the_kitti_odometry_layout() {
     ok(&drbench(&[
         "run",
         test_scene("short_poles.yaml").to_str().unwrap(),
+        "--agents",
+        "vc",
         "--save-scans",
         "--out",
         out.to_str().unwrap(),
