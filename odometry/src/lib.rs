@@ -196,18 +196,16 @@ impl Loam {
                 degeneracy_threshold: cfg.scan_degeneracy,
                 prior_weight: cfg.prior_weight,
             };
-            let prediction = motion;
-            let mut corr = Vec::new();
-            for _ in 0..cfg.scan_outer {
-                corr.clear();
-                scan_to_scan::edge_correspondences(&feats.sharp, &prev.less_sharp, &motion, &mut corr);
-                diag.scan_edge_matches = corr.len();
-                scan_to_scan::plane_correspondences(&feats.flat, &prev.less_flat, &motion, &mut corr);
-                diag.scan_plane_matches = corr.len() - diag.scan_edge_matches;
-                let rep = solve(&mut motion, &corr, &prediction, &solver);
-                diag.scan_iterations += rep.iterations;
-                record(&mut diag, &rep);
-            }
+            let reg = register(motion, cfg.scan_outer, &solver, |m, corr| {
+                scan_to_scan::edge_correspondences(&feats.sharp, &prev.less_sharp, m, corr);
+                let edges = corr.len();
+                scan_to_scan::plane_correspondences(&feats.flat, &prev.less_flat, m, corr);
+                edges
+            });
+            motion = reg.pose;
+            (diag.scan_edge_matches, diag.scan_plane_matches, diag.scan_iterations) =
+                (reg.edges, reg.planes, reg.iterations);
+            record(&mut diag, &reg.first);
         }
         diag.scan_to_scan_ms = t.elapsed().as_secs_f64() * 1e3;
 
@@ -223,20 +221,17 @@ impl Loam {
                 degeneracy_threshold: cfg.map_degeneracy,
                 prior_weight: cfg.prior_weight,
             };
-            let prediction = pose;
-            let mut corr = Vec::new();
-            for outer in 0..cfg.map_outer {
-                corr.clear();
-                mapping::edge_correspondences(&edges, &self.edge_map, &pose, &mut corr);
-                diag.map_edge_matches = corr.len();
-                mapping::plane_correspondences(&planes, &self.plane_map, &pose, &mut corr);
-                diag.map_plane_matches = corr.len() - diag.map_edge_matches;
-                let rep = solve(&mut pose, &corr, &prediction, &solver);
-                diag.map_iterations += rep.iterations;
-                if outer == 0 {
-                    record(&mut diag, &rep);
-                }
-            }
+            let (edge_map, plane_map) = (&self.edge_map, &self.plane_map);
+            let reg = register(pose, cfg.map_outer, &solver, |p, corr| {
+                mapping::edge_correspondences(&edges, edge_map, p, corr);
+                let n = corr.len();
+                mapping::plane_correspondences(&planes, plane_map, p, corr);
+                n
+            });
+            pose = reg.pose;
+            (diag.map_edge_matches, diag.map_plane_matches, diag.map_iterations) =
+                (reg.edges, reg.planes, reg.iterations);
+            record(&mut diag, &reg.first);
         }
         if self.previous.is_some() {
             motion = self.pose.inverse() * pose;
@@ -260,6 +255,41 @@ impl Loam {
         diag.total_ms = t_start.elapsed().as_secs_f64() * 1e3;
         SweepEstimate { pose, motion, features: feats, diagnostics: diag }
     }
+}
+
+/// One registration stage's outcome.
+struct Registration {
+    pose: Pose,
+    /// Matches of the last association, and solver iterations in all.
+    edges: usize,
+    planes: usize,
+    iterations: usize,
+    /// The first solve's report: LOAM's degeneracy test is at the first iteration.
+    first: SolveReport,
+}
+
+/// Associates and solves `outer` times from `start`, with a prior toward
+/// `start`. `associate` fills the correspondences (edges first) at a pose
+/// and returns how many are edges.
+fn register(
+    start: Pose,
+    outer: usize,
+    solver: &SolverConfig,
+    mut associate: impl FnMut(&Pose, &mut Vec<registration::Correspondence>) -> usize,
+) -> Registration {
+    let mut reg = Registration { pose: start, edges: 0, planes: 0, iterations: 0, first: SolveReport::default() };
+    let mut corr = Vec::new();
+    for round in 0..outer {
+        corr.clear();
+        reg.edges = associate(&reg.pose, &mut corr);
+        reg.planes = corr.len() - reg.edges;
+        let rep = solve(&mut reg.pose, &corr, &start, solver);
+        reg.iterations += rep.iterations;
+        if round == 0 {
+            reg.first = rep;
+        }
+    }
+    reg
 }
 
 fn record(diag: &mut Diagnostics, rep: &SolveReport) {
