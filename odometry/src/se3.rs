@@ -42,11 +42,6 @@ impl Twist {
     }
 }
 
-/// `T^s = exp(s log T)`.
-pub fn scale_motion(t: &Pose, s: f64) -> Pose {
-    Twist::of(t).scaled(s)
-}
-
 /// Applies a solver step `delta = (rotation vector, translation)` on the left
 /// of the rotation and added to the translation.
 pub fn apply_delta(t: &Pose, delta: &Vector6<f64>) -> Pose {
@@ -57,11 +52,6 @@ pub fn apply_delta(t: &Pose, delta: &Vector6<f64>) -> Pose {
     Isometry3::from_parts(Translation3::from(t.translation.vector + v), rot)
 }
 
-/// Yaw of a pose (rad), for planar reports.
-pub fn yaw(t: &Pose) -> f64 {
-    t.rotation.euler_angles().2
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -69,10 +59,10 @@ mod tests {
     #[test]
     fn half_a_motion_twice_is_the_motion() {
         let t = Isometry3::new(Vector3::new(1.0, 0.2, 0.0), Vector3::new(0.0, 0.0, 0.3));
-        let h = scale_motion(&t, 0.5);
+        let h = Twist::of(&t).scaled(0.5);
         let r = (h * h).rotation.angle_to(&t.rotation);
         assert!(r < 1e-12);
         assert!(((h * h).translation.vector - t.translation.vector).norm() < 1e-12);
-        assert!((yaw(&t) - 0.3).abs() < 1e-12);
+        assert!((Twist::of(&t).scaled(1.0).translation.vector - t.translation.vector).norm() < 1e-12);
     }
 }
