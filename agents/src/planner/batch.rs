@@ -60,7 +60,7 @@ impl Default for Weights {
             acceleration: 1.0,
             lateral: 1.0,
             speed: 1.0,
-            rho_obstacle: 2.0,
+            rho_obstacle: 3.0,
             rho_velocity: 1.0,
             rho_acceleration: 1.0,
             rho_lane: 2.0,

@@ -30,6 +30,8 @@ pub struct PlannerConfig {
     /// and d (m), mixed into every refit so exploration does not collapse.
     pub noise_s: f64,
     pub noise_d: f64,
+    /// Share of the samples sent to a random lateral offset (see `sample`).
+    pub lateral_share: f64,
     pub seed: u64,
 }
 
@@ -42,12 +44,13 @@ impl Default for PlannerConfig {
             samples: 1000,
             elites: 50,
             cem_iterations: 2,
-            inner_iterations: 8,
+            inner_iterations: 10,
             max_obstacles: 5,
             weights: Weights::default(),
             kappa_max: 0.23,
             noise_s: 1.0,
             noise_d: 1.5,
+            lateral_share: 0.2,
             seed: 0,
         }
     }
@@ -91,6 +94,8 @@ pub struct CemPlanner {
     /// Cholesky factors of the smooth-noise covariance per axis, in coefficients.
     stomp_s: DMatrix<f64>,
     stomp_d: DMatrix<f64>,
+    /// Coefficients of a smooth ramp from 0 at t = 0 to 1 from t = 2 s on.
+    ramp: DVector<f64>,
     /// The Gaussian over (c_s, c_d) kept between cycles.
     mean: Option<DVector<f64>>,
     cov: DMatrix<f64>,
@@ -128,6 +133,14 @@ impl CemPlanner {
         let cov_c = &fit * (r_inv / peak) * fit.transpose();
         let stomp_s = cholesky_psd(&(&cov_c * config.noise_s.powi(2)));
         let stomp_d = cholesky_psd(&(&cov_c * config.noise_d.powi(2)));
+        let ramp = &fit
+            * DVector::from_iterator(
+                n,
+                basis.times.iter().map(|t| {
+                    let u = (t / 2.0).min(1.0);
+                    u * u * (3.0 - 2.0 * u)
+                }),
+            );
         let optimizer = BatchOptimizer::new(basis, config.weights, config.max_obstacles);
         CemPlanner {
             config,
@@ -135,6 +148,7 @@ impl CemPlanner {
             fit,
             stomp_s,
             stomp_d,
+            ramp,
             mean: None,
             cov: DMatrix::zeros(2 * nc, 2 * nc),
             cycle: 0,
@@ -167,8 +181,22 @@ impl CemPlanner {
 
     /// `samples` draws: mean + L_cov z + smooth noise, keyed by (seed,
     /// cycle, iteration, sample) so they do not depend on threads.
-    fn sample(&self, mean: &DVector<f64>, cov_l: &DMatrix<f64>, iteration: usize, samples: usize) -> Batch {
+    ///
+    /// A share of the samples (`lateral_share`) also moves sideways to a
+    /// lateral offset drawn uniformly across the road, over the ramp's 2 s:
+    /// when the Gaussian has settled on one side (behind an oncoming car, say)
+    /// the other passages keep being tried.
+    fn sample(
+        &self,
+        pr: &Problem,
+        mean: &DVector<f64>,
+        cov_l: &DMatrix<f64>,
+        iteration: usize,
+        samples: usize,
+    ) -> Batch {
         let nc = self.basis().coefficients();
+        let lateral_from = samples - (samples as f64 * self.config.lateral_share) as usize;
+        let d_end = (&self.basis().p.row(self.basis().steps() - 1) * mean.rows(nc, nc))[0];
         let cols: Vec<DVector<f64>> = (0..samples)
             .into_par_iter()
             .map(|k| {
@@ -182,6 +210,10 @@ impl CemPlanner {
                 let mut c = mean + cov_l * z;
                 c.rows_mut(0, nc).axpy(1.0, &(&self.stomp_s * zs), 1.0);
                 c.rows_mut(nc, nc).axpy(1.0, &(&self.stomp_d * zd), 1.0);
+                if k >= lateral_from {
+                    let shift = pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end;
+                    c.rows_mut(nc, nc).axpy(shift, &self.ramp, 1.0);
+                }
                 c
             })
             .collect();
@@ -271,7 +303,7 @@ impl CemPlanner {
         let mut result = None;
         for it in 0..cfg.cem_iterations {
             let cov_l = cholesky_psd(&self.cov);
-            let mut batch = self.sample(&mean, &cov_l, it, cfg.samples);
+            let mut batch = self.sample(pr, &mean, &cov_l, it, cfg.samples);
             self.optimize(pr, &mut batch, cfg.inner_iterations);
             let scores = self.optimizer.score(pr, &batch, cfg.kappa_max);
             let meta = meta_costs(&scores);
