@@ -196,7 +196,7 @@ impl CemPlanner {
     ) -> Batch {
         let nc = self.basis().coefficients();
         let lateral_from = samples - (samples as f64 * self.config.lateral_share) as usize;
-        let d_end = (&self.basis().p.row(self.basis().steps() - 1) * mean.rows(nc, nc))[0];
+        let d_end = (self.basis().p.row(self.basis().steps() - 1) * mean.rows(nc, nc))[0];
         let cols: Vec<DVector<f64>> = (0..samples)
             .into_par_iter()
             .map(|k| {
