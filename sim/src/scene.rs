@@ -11,8 +11,8 @@ use crate::road::{Piece, Road};
 
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    #[error("{file}: cannot read the scene: {source}")]
-    Io { file: PathBuf, source: std::io::Error },
+    #[error("{file}: cannot read the scene: {error}")]
+    Io { file: PathBuf, error: std::io::Error },
     #[error("{file}: {message}")]
     Parse { file: PathBuf, message: String },
     #[error("{file}: invalid scene:\n{}", problems.iter().map(|(f, p)| format!("  - {f}: {p}")).collect::<Vec<_>>().join("\n"))]
@@ -364,7 +364,7 @@ pub struct Scene {
 
 impl Scene {
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { file: path.into(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|error| SceneError::Io { file: path.into(), error })?;
         Self::from_yaml(&text, path)
     }
 
