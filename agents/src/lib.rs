@@ -2,6 +2,7 @@
 //! Agents never touch files, rerun or the CLI; what they want shown goes in
 //! their `Telemetry`, and the harness logs it.
 
+pub mod drndef;
 pub mod edge;
 pub mod lidar_input;
 pub mod planned;

@@ -1,0 +1,57 @@
+//! Any point cloud to the 16 x 1800 range image of paper eq. 2 and 3, with
+//! DESIGN.md's layout: row 0 is the top beam (+15 deg); column
+//! c = floor(0.5 (phi / pi + 1) w) with phi = -atan2(y, x), so column 900
+//! looks straight ahead and columns 0..899 are the left half.
+
+use std::f64::consts::PI;
+
+/// A range image: metres, 0 where there is no return.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RangeImage {
+    pub rows: usize,
+    pub columns: usize,
+    pub fov_up_deg: f64,
+    pub fov_down_deg: f64,
+    pub range: Vec<f32>,
+}
+
+impl RangeImage {
+    /// The VLP-16 layout: 16 x 1800 over +15 .. -15 deg.
+    pub fn vlp16() -> RangeImage {
+        RangeImage { rows: 16, columns: 1800, fov_up_deg: 15.0, fov_down_deg: -15.0, range: vec![0.0; 16 * 1800] }
+    }
+
+    /// (row, column) of a point in the sensor frame, clamped to the image.
+    pub fn pixel_of(&self, p: [f64; 3]) -> (usize, usize) {
+        let [x, y, z] = p;
+        let elevation = z.atan2(x.hypot(y)).to_degrees();
+        let step = (self.fov_up_deg - self.fov_down_deg) / (self.rows - 1) as f64;
+        let row = ((self.fov_up_deg - elevation) / step).round().clamp(0.0, (self.rows - 1) as f64) as usize;
+        let phi = -y.atan2(x);
+        let col = (0.5 * (phi / PI + 1.0) * self.columns as f64).floor().clamp(0.0, (self.columns - 1) as f64) as usize;
+        (row, col)
+    }
+
+    /// Projects points (sensor frame); where several land on one pixel the
+    /// nearest wins.
+    pub fn project(mut self, points: impl IntoIterator<Item = [f64; 3]>) -> RangeImage {
+        for p in points {
+            let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() as f32;
+            if !(r > 0.0 && r.is_finite()) {
+                continue;
+            }
+            let (row, col) = self.pixel_of(p);
+            let px = &mut self.range[row * self.columns + col];
+            if *px == 0.0 || r < *px {
+                *px = r;
+            }
+        }
+        self
+    }
+
+    /// The network's input (paper eq. 3): 1 - r / r_max where there is a
+    /// return (clamped at 0 beyond r_max), 0 where there is none.
+    pub fn normalized(&self, r_max: f32) -> Vec<f32> {
+        self.range.iter().map(|&r| if r > 0.0 { (1.0 - r / r_max).max(0.0) } else { 0.0 }).collect()
+    }
+}
