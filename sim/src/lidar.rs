@@ -184,6 +184,7 @@ pub struct Lidar {
 
 impl Lidar {
     pub fn new(config: LidarConfig) -> Self {
+        assert!(config.rings <= 16, "a sweep holds at most 16 rings per column");
         let elev = (0..config.rings)
             .map(|r| {
                 let e = config.elevation(r) as f32;
