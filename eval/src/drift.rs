@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 pub type Pose = Isometry3<f64>;
 
-/// evo's statistics of a set of errors (population std).
+/// evo's statistics of a set of errors (population std); all 0 when empty.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ErrorStats {
     pub mean: f64,

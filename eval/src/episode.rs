@@ -110,27 +110,6 @@ pub struct EpisodeOutput {
     pub timing: EpisodeTiming,
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
-fn mean(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        0.0
-    } else {
-        v.iter().sum::<f64>() / v.len() as f64
-    }
-}
-
 /// Signed lateral offsets of the body's four corners.
 fn footprint_d(world: &World) -> [f64; 4] {
     let c = world.ego.center();
@@ -288,7 +267,7 @@ pub fn run_episode(
     let rpe = ErrorStats::of(&drift::rpe_errors(&truth, &est, 10.0));
     let final_error = (truth[truth.len() - 1].translation.vector - est[est.len() - 1].translation.vector).norm();
     let driven = drift::path_length(&truth);
-    let mut eig: Vec<f64> = diagnostics.iter().skip(2).map(|d| d.min_eigenvalue).collect();
+    let eig: Vec<f64> = diagnostics.iter().skip(2).map(|d| d.min_eigenvalue).collect();
 
     let sim_time = world.time;
     let metrics = EpisodeMetrics {
@@ -316,16 +295,16 @@ pub fn run_episode(
         rpe_10m_m: rpe.rounded(4),
         final_error_m: round(final_error, 4),
         drift_pct: round(if driven > 0.0 { 100.0 * final_error / driven } else { 0.0 }, 3),
-        median_min_eigenvalue: round(median(&mut eig), 3),
+        median_min_eigenvalue: round(ErrorStats::of(&eig).median, 3),
         degenerate_sweeps: diagnostics.iter().filter(|d| d.degenerate_directions > 0).count() as u64,
     };
     let timing = EpisodeTiming {
-        sim_ms_median: median(&mut sim_ms.clone()),
-        sim_ms_mean: mean(&sim_ms),
-        odometry_ms_median: median(&mut odo_ms.clone()),
-        odometry_ms_mean: mean(&odo_ms),
-        agent_ms_median: median(&mut agent_ms.clone()),
-        agent_ms_mean: mean(&agent_ms),
+        sim_ms_median: ErrorStats::of(&sim_ms).median,
+        sim_ms_mean: ErrorStats::of(&sim_ms).mean,
+        odometry_ms_median: ErrorStats::of(&odo_ms).median,
+        odometry_ms_mean: ErrorStats::of(&odo_ms).mean,
+        agent_ms_median: ErrorStats::of(&agent_ms).median,
+        agent_ms_mean: ErrorStats::of(&agent_ms).mean,
         wall_s: wall.elapsed().as_secs_f64(),
     };
     EpisodeOutput { metrics, groundtruth, odometry, diagnostics, telemetry, timing }

@@ -20,13 +20,8 @@ pub struct Spread {
 
 impl Spread {
     pub fn of(v: &[f64]) -> Spread {
-        if v.is_empty() {
-            return Spread::default();
-        }
-        let n = v.len() as f64;
-        let mean = v.iter().sum::<f64>() / n;
-        let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
-        Spread { mean, std: var.sqrt() }
+        let s = crate::drift::ErrorStats::of(v);
+        Spread { mean: s.mean, std: s.std }
     }
 }
 
