@@ -65,10 +65,6 @@ pub struct Features {
     pub less_flat: Vec<FeaturePoint>,
 }
 
-/// The sharp edge points of a sweep: what an edge-counting heuristic
-/// (LADFN) sees.
-pub type EdgeFeatures = Vec<FeaturePoint>;
-
 const NEIGHBOURS: usize = 5;
 
 pub fn extract(sweep: &Sweep, cfg: &FeatureConfig) -> Features {

@@ -22,7 +22,7 @@ use std::time::Instant;
 
 use nalgebra::Point3;
 
-pub use features::{EdgeFeatures, FeatureConfig, FeaturePoint, Features};
+pub use features::{FeatureConfig, FeaturePoint, Features};
 use registration::{solve, SolveReport, SolverConfig};
 use scan_to_scan::RingIndex;
 pub use se3::Pose;

@@ -212,7 +212,7 @@ impl Lidar {
     /// Which primitives each column can see: every primitive's bounding
     /// circle, widened by the sensor's motion over the sweep, is projected to
     /// an azimuth interval from the sweep's start pose.
-    fn bin(&self, input: &SweepInput, shapes: &[(Shape, Class)], movers: &[(Shape, f32)]) -> ColumnBins {
+    fn bin(&self, input: &SweepInput, movers: &[(Shape, f32)]) -> ColumnBins {
         let cfg = &self.config;
         let path = input.ego_path;
         let o = path[0];
@@ -220,10 +220,11 @@ impl Lidar {
         let turn = path.iter().map(|p| wrap_angle(p.yaw - o.yaw).abs()).fold(0.0, f64::max);
         let w = cfg.columns as i64;
         let col_width = 2.0 * PI / w as f64;
-        let mut spans: Vec<(u32, i64, i64)> = Vec::with_capacity(shapes.len() + movers.len());
-        let bounds = shapes
+        let mut spans: Vec<(u32, i64, i64)> = Vec::with_capacity(input.statics.len() + movers.len());
+        let bounds = input
+            .statics
             .iter()
-            .map(|(s, _)| (s.bounds(), 0.0))
+            .map(|p| (p.shape.bounds(), 0.0))
             .chain(movers.iter().map(|(s, extra)| (s.bounds(), *extra as f64)));
         for (i, ((c, r, _z), extra)) in bounds.enumerate() {
             let (dx, dy) = (c[0] as f64 - o.x, c[1] as f64 - o.y);
@@ -276,14 +277,14 @@ impl Lidar {
     /// Casts one full sweep.
     pub fn sweep(&self, input: &SweepInput) -> Scan {
         let cfg = &self.config;
-        let statics: Vec<(Shape, Class)> = input.statics.iter().map(|p| (p.shape, p.class)).collect();
         let t_mid = input.t0 + cfg.period / 2.0;
         let movers: Vec<(Shape, f32)> = input
             .traffic
             .iter()
             .map(|v| (v.shape(input.road, t_mid), (v.max_speed() * cfg.period / 2.0 + 0.05) as f32))
             .collect();
-        let bins = self.bin(input, &statics, &movers);
+        let statics = input.statics;
+        let bins = self.bin(input, &movers);
         let n_static = statics.len() as u32;
 
         let columns: Vec<(SensorPose, [Ray; 16])> = (0..cfg.columns)
@@ -296,7 +297,7 @@ impl Lidar {
                 // Traffic where it is when this column fires.
                 let shape_of = |k: u32| -> (Shape, Class) {
                     if k < n_static {
-                        statics[k as usize]
+                        (statics[k as usize].shape, statics[k as usize].class)
                     } else {
                         (input.traffic[(k - n_static) as usize].shape(input.road, t), Class::Vehicle)
                     }

@@ -105,10 +105,6 @@ impl Road {
         self.length
     }
 
-    pub fn pieces(&self) -> &[Piece] {
-        &self.pieces
-    }
-
     /// Lateral offset of lane `i`'s centre; lane 0 is the rightmost.
     pub fn lane_center(&self, lane: u32) -> f64 {
         -self.width / 2.0 + (lane as f64 + 0.5) * self.width / self.lanes as f64

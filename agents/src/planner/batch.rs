@@ -147,10 +147,6 @@ impl BatchOptimizer {
         BatchOptimizer { basis, weights, qp_s, qp_d, ptp, pdtpd, pddtpdd, obstacles }
     }
 
-    pub fn obstacle_slots(&self) -> usize {
-        self.obstacles
-    }
-
     /// The equality right-hand sides of a problem, per axis.
     fn b_eq(&self, pr: &Problem) -> (DVector<f64>, DVector<f64>) {
         let s = DVector::from_vec(vec![pr.s0[0], pr.s0[1], pr.s0[2], 0.0]);

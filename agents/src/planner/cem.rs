@@ -329,7 +329,9 @@ impl CemPlanner {
             }
             mean = &mean * 0.4 + em * 0.6;
             self.cov = &self.cov * 0.4 + ec * 0.6 + DMatrix::identity(2 * nc, 2 * nc) * 0.01;
-            result = Some(self.plan_of(&batch, &scores, &meta, &order));
+            if it + 1 == cfg.cem_iterations {
+                result = Some(self.plan_of(&batch, &scores, &meta, &order));
+            }
         }
         let plan = result.expect("at least one CEM iteration");
         self.warm_start(&plan);
