@@ -266,7 +266,7 @@ fn lane_errors(scene: &Scene, poses: &[drbench::episode::StampedPose], settle: f
 fn stanley_holds_the_lane_centre_on_straight_and_curved_roads() {
     for (name, tol) in [("short_poles.yaml", 0.05), ("short_curve.yaml", 0.15)] {
         let scene = Scene::load(&test_scene(name)).unwrap();
-        let mut agent = agents::by_name("vc").unwrap();
+        let mut agent = agents::by_name("vc", None).unwrap();
         let out = run_episode(&scene, agent.as_mut(), 0, None, &mut |_| {});
         assert!(
             out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0,
@@ -300,7 +300,7 @@ fn collisions_are_detected_and_vc_keeps_its_distance() {
     assert_eq!(out.metrics.collision_classes, vec!["vehicle".to_string()]);
     assert_eq!(out.metrics.min_traffic_clearance_m, Some(0.0));
     // The baseline stops behind the parked car instead, and runs out of time.
-    let mut vc = agents::by_name("vc").unwrap();
+    let mut vc = agents::by_name("vc", None).unwrap();
     let out = run_episode(&scene, vc.as_mut(), 0, None, &mut |_| {});
     assert_eq!(out.metrics.collisions, 0);
     assert!(!out.metrics.finished && out.metrics.sim_time_s >= 25.0 - 1e-9);
@@ -333,7 +333,7 @@ fn ladfn_moves_toward_the_side_with_more_edges() {
     let left = fs::read_to_string(test_scene("poles_left.yaml")).unwrap();
     for (text, sign) in [(left.clone(), 1.0), (left.replace("side: left", "side: right"), -1.0)] {
         let scene = Scene::from_yaml(&text, Path::new("poles.yaml")).unwrap();
-        let mut ladfn = agents::by_name("ladfn").unwrap();
+        let mut ladfn = agents::by_name("ladfn", None).unwrap();
         let out = run_episode(&scene, ladfn.as_mut(), 0, None, &mut |_| {});
         assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0);
         let last = out.groundtruth.last().unwrap().pose.translation;

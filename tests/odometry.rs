@@ -13,7 +13,7 @@ fn scene(name: &str) -> Scene {
 }
 
 fn drive(name: &str, seed: u64) -> EpisodeOutput {
-    let mut vc = agents::by_name("vc").unwrap();
+    let mut vc = agents::by_name("vc", None).unwrap();
     run_episode(&scene(name), vc.as_mut(), seed, None, &mut |_| {})
 }
 

@@ -36,15 +36,13 @@ impl FeatureSource for EdgeCount {
         for f in &features.sharp {
             // Into the world through the column's pose (control uses ground
             // truth, as in the paper), then into the Frenet frame.
-            let q = scan.column_pose[f.column as usize];
-            let (sn, cs) = q.yaw.sin_cos();
-            let (x, y) = (q.x + cs * f.p.x - sn * f.p.y, q.y + sn * f.p.x + cs * f.p.y);
-            let (s, d) = obs.road.to_frenet(x, y);
+            let w = scan.column_pose[f.column as usize].to_world([f.p.x, f.p.y, f.p.z]);
+            let (s, d) = obs.road.to_frenet(w[0], w[1]);
             let ahead = s - obs.ego.s;
             if ahead < WINDOW_AHEAD.0 || ahead > WINDOW_AHEAD.1 {
                 continue;
             }
-            points.push([x, y, q.z + f.p.z]);
+            points.push(w);
             if d >= 0.0 {
                 left.push(d)
             } else {
@@ -60,8 +58,8 @@ impl FeatureSource for EdgeCount {
         self.last = Some(y_feat);
         let telemetry = Telemetry {
             scalars: vec![("edges_left", left.len() as f64), ("edges_right", right.len() as f64)],
-            paths: Vec::new(),
             points: vec![("ladfn/edges", points)],
+            ..Telemetry::default()
         };
         (y_feat, telemetry)
     }

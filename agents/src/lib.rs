@@ -5,6 +5,7 @@
 pub mod drndef;
 pub mod edge;
 pub mod lidar_input;
+pub mod ours;
 pub mod planned;
 pub mod planner;
 pub mod stanley;
@@ -40,13 +41,23 @@ pub struct Observation<'a> {
     pub lane_d: f64,
 }
 
-/// What an agent wants shown beside the drive: named scalars, and named
-/// polylines (planned paths) and point sets (features) in world coordinates.
+/// What an agent wants shown beside the drive: named scalars, named
+/// polylines (planned paths) and point sets (features) in world
+/// coordinates, and named images (range image, GradCAM map).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Telemetry {
     pub scalars: Vec<(&'static str, f64)>,
     pub paths: Vec<(&'static str, Vec<[f64; 3]>)>,
     pub points: Vec<(&'static str, Vec<[f64; 3]>)>,
+    pub images: Vec<(&'static str, GrayImage)>,
+}
+
+/// A row-major single-channel image with values in 0..1.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GrayImage {
+    pub rows: usize,
+    pub columns: usize,
+    pub data: Vec<f32>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -63,15 +74,33 @@ pub trait Agent: Send {
 }
 
 /// The agents this build knows, by their command-line names.
-pub const AGENT_NAMES: &[&str] = &["vc", "ladfn"];
+pub const AGENT_NAMES: &[&str] = &["vc", "ladfn", "ours"];
 
-/// Builds an agent by name.
-pub fn by_name(name: &str) -> Option<Box<dyn Agent>> {
+/// The ranker model shipped in the repository, trained by `drbench train`
+/// on `scenes/train/` (its provenance beside it).
+pub const DEFAULT_MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/ranker.bpk");
+
+#[derive(Debug, thiserror::Error)]
+pub enum AgentError {
+    #[error("unknown agent {0:?} (known: vc, ladfn, ours)")]
+    Unknown(String),
+    #[error(transparent)]
+    Model(#[from] drndef::ModelError),
+}
+
+/// Builds an agent by name; `ours` runs `ranker`.
+pub fn by_name(name: &str, ranker: Option<&drndef::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
+    let planner = planner::PlannerConfig::default;
     match name {
-        "vc" => Some(Box::new(Stanley::default())),
-        "ladfn" => {
-            Some(Box::new(planned::PlannerAgent::new(edge::EdgeCount::default(), planner::PlannerConfig::default())))
+        "vc" => Ok(Box::new(Stanley::default())),
+        "ladfn" => Ok(Box::new(planned::PlannerAgent::new(edge::EdgeCount::default(), planner()))),
+        "ours" => {
+            let ranker = match ranker {
+                Some(r) => r.clone(),
+                None => drndef::DriftRanker::load(std::path::Path::new(DEFAULT_MODEL))?,
+            };
+            Ok(Box::new(planned::PlannerAgent::new(ours::GradCamFeatures::new(ranker), planner())))
         }
-        _ => None,
+        _ => Err(AgentError::Unknown(name.to_string())),
     }
 }

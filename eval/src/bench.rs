@@ -73,7 +73,7 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
     let mut scene = Scene::load(scene_path)?;
     scene.spec.ego.time_limit = Some(sweeps as f64 * scene.lidar.period);
     let mut scans = Vec::new();
-    let mut vc = agents::by_name("vc").expect("vc exists");
+    let mut vc = agents::by_name("vc", None).expect("vc exists");
     crate::episode::run_episode(&scene, vc.as_mut(), 0, None, &mut |s| scans.push(agents::lidar_input::sweep_of(s)));
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let diags = pool.install(|| {
@@ -141,6 +141,96 @@ pub fn planner(samples: usize, cycles: usize) -> Result<Vec<serde_json::Value>> 
             "cem_iterations": config.cem_iterations,
             "inner_iterations": config.inner_iterations,
             "feasible": plan.feasible,
+        }));
+    }
+    Ok(rows)
+}
+
+/// One scan through `ours`'s perception (range image, ranker, GradCAM,
+/// feature selection), on all cores and on one; and training throughput
+/// (triplets per second of Adam steps on batches of 32 triplets).
+pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Vec<serde_json::Value>> {
+    use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
+    use agents::drndef::network::{COLUMNS, ROWS, R_MAX};
+    use agents::drndef::{select, train, DriftRanker, SelectionConfig, TrainConfig};
+    use agents::ours::range_image_of;
+
+    let scene = Scene::load(scene_path)?;
+    let mut world = World::new(&scene, 0);
+    let mut scan = world.initial_scan();
+    for _ in 0..100 {
+        let v = world.ego.state.speed;
+        scan = world.step(Control { accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0), steer: 0.0 }).0;
+    }
+    let path = model.map(Path::to_path_buf).unwrap_or_else(|| agents::DEFAULT_MODEL.into());
+    let ranker = DriftRanker::load(&path)?;
+    let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut rows = Vec::new();
+    for threads in [threads_all, 1] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        let mut parts = [0.0; 3];
+        let total = pool.install(|| {
+            median_ms(3, runs, || {
+                let t = Instant::now();
+                let (image, class) = range_image_of(&scan);
+                let input = image.normalized(R_MAX);
+                let t1 = Instant::now();
+                let explained = ranker.explain(&input);
+                let t2 = Instant::now();
+                let traffic: Vec<bool> = class.iter().map(|c| *c == sim::Class::Vehicle).collect();
+                std::hint::black_box(select(&explained.map, &image.range, &traffic, ROWS, COLUMNS, &SelectionConfig::default()));
+                parts = [t1 - t, t2 - t1, t2.elapsed()].map(|d| d.as_secs_f64() * 1e3);
+            })
+        });
+        let forward = pool.install(|| median_ms(3, runs, || {
+            std::hint::black_box(ranker.rank(&[&range_image_of(&scan).0.normalized(R_MAX)]));
+        }));
+        rows.push(json!({
+            "bench": "ranker_gradcam",
+            "threads": threads,
+            "median_ms": (total * 1000.0).round() / 1000.0,
+            "forward_only_ms": (forward * 1000.0).round() / 1000.0,
+            "last_range_image_ms": (parts[0] * 1000.0).round() / 1000.0,
+            "last_ranker_gradcam_ms": (parts[1] * 1000.0).round() / 1000.0,
+            "last_selection_ms": (parts[2] * 1000.0).round() / 1000.0,
+        }));
+    }
+    // Training throughput on copies of this scan: 8 stations x 5 images,
+    // drifts ordered so that every station gives its 10 triplets.
+    let image = range_image_of(&scan);
+    let input = image.0.normalized(R_MAX);
+    let mut data = Dataset::new(Manifest {
+        format: FORMAT.into(),
+        rows: ROWS,
+        columns: COLUMNS,
+        r_max_m: R_MAX,
+        horizon_m: 15.0,
+        station_spacing_m: 2.0,
+        offsets_m: vec![0.0; 5],
+        command: "bench".into(),
+        samples: Vec::new(),
+    });
+    for station in 0..8u32 {
+        for k in 0..5 {
+            let sample = Sample { scene: "bench".into(), offset_m: k as f64, seed: 0, station, s_m: 0.0, drift_m: k as f64 * 0.01 };
+            data.push(sample, &input, &image.1);
+        }
+    }
+    let stations = data.triplets(&["bench".to_string()], 0.005);
+    let triplets: usize = stations.iter().map(Vec::len).sum();
+    let config = TrainConfig { epochs: 1, ..TrainConfig::default() };
+    for threads in [threads_all, 1] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        let ms = pool.install(|| median_ms(1, 3, || {
+            std::hint::black_box(train(&data, &stations, &[], &config, &mut |_| {}));
+        }));
+        rows.push(json!({
+            "bench": "ranker_training",
+            "threads": threads,
+            "median_ms": (ms * 1000.0).round() / 1000.0,
+            "triplets": triplets,
+            "triplets_per_s": ((triplets as f64) / (ms / 1e3)).round(),
+            "note": "one epoch incl. validation pass",
         }));
     }
     Ok(rows)

@@ -2,10 +2,12 @@
 //! on top of the `sim` world and the `agents`.
 
 pub mod bench;
+pub mod dataset;
 pub mod drift;
 pub mod episode;
 pub mod kitti;
 pub mod output;
+pub mod ranker;
 pub mod recording;
 pub mod run;
 pub mod summary;

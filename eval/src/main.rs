@@ -5,7 +5,13 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use drbench::{bench, run};
+use agents::drndef::TrainConfig;
+use drbench::{bench, dataset, ranker, run};
+
+/// The command as typed, for manifests and provenance files.
+fn command_line() -> String {
+    std::env::args().collect::<Vec<_>>().join(" ")
+}
 
 #[derive(Parser)]
 #[command(name = "drbench", version, about = "Simulator and benchmark harness for drift-aware lidar navigation")]
@@ -21,7 +27,7 @@ enum Command {
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
         /// Comma-separated agents.
-        #[arg(long, value_delimiter = ',', default_value = "vc,ladfn")]
+        #[arg(long, value_delimiter = ',', default_value = "vc,ladfn,ours")]
         agents: Vec<String>,
         /// Seeds per (scene, agent): 0..N.
         #[arg(long, default_value_t = 1)]
@@ -44,6 +50,44 @@ enum Command {
         /// Run only the K-th of N parts of the episode list (1-based).
         #[arg(long, value_parser = run::parse_shard)]
         shard: Option<(usize, usize)>,
+        /// The ranker model of `ours` [default: models/ranker.bpk].
+        #[arg(long)]
+        model: Option<PathBuf>,
+    },
+    /// Generate the ranker's dataset: drive each scene at several lateral
+    /// offsets with `vc`, keep range images and the drift ahead.
+    Dataset {
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// Lateral offsets (m, + left) the ego holds, comma-separated.
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_value = dataset::DEFAULT_OFFSETS)]
+        offsets: Vec<f64>,
+        /// Seeds per (scene, offset).
+        #[arg(long, default_value_t = 1)]
+        seeds: u64,
+        /// Road length over which the drift label is measured (m).
+        #[arg(long, default_value_t = dataset::HORIZON_M)]
+        horizon: f64,
+        /// Distance between the stations images are kept at (m).
+        #[arg(long, default_value_t = dataset::STATION_SPACING_M)]
+        spacing: f64,
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
+    /// Train the drift ranker on a dataset; saves the best model and its provenance.
+    Train {
+        dataset: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long, default_value_t = TrainConfig::default().epochs)]
+        epochs: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// A dataset of scenes never trained on, to report the model's accuracy on.
+        #[arg(long)]
+        test: Option<PathBuf>,
     },
     /// Check scene files without running them.
     Validate {
@@ -85,6 +129,17 @@ enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Time per scan of ours's perception (range image, ranker, GradCAM) and training throughput.
+    Ranker {
+        #[arg(long, default_value = "scenes/poles_platforms_dense_vs_trees.yaml")]
+        scene: PathBuf,
+        #[arg(long)]
+        model: Option<PathBuf>,
+        #[arg(long, default_value_t = 30)]
+        runs: usize,
+        #[arg(long)]
+        json: bool,
+    },
     /// Time per sweep of the whole odometry, on one core.
     Odometry {
         #[arg(long, default_value = "scenes/poles_platforms_dense_vs_trees.yaml")]
@@ -108,7 +163,7 @@ fn main() -> ExitCode {
 
 fn real_main() -> Result<ExitCode> {
     match Cli::parse().command {
-        Command::Run { scenes, agents, seeds, out, jobs, rerun, rerun_scan_every, save_scans, shard } => {
+        Command::Run { scenes, agents, seeds, out, jobs, rerun, rerun_scan_every, save_scans, shard, model } => {
             let out = out.unwrap_or_else(run::default_out_dir);
             let opts = run::RunOptions {
                 scenes,
@@ -121,6 +176,7 @@ fn real_main() -> Result<ExitCode> {
                 shard,
                 show_progress: true,
                 save_scans,
+                model,
             };
             let report = run::run(&opts)?;
             println!("{}", report.summary.markdown());
@@ -138,6 +194,57 @@ fn real_main() -> Result<ExitCode> {
                 report.ran, report.skipped, report.wall_s, avg(&sim), avg(&agent)
             );
             println!("results in {}", out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Dataset { scenes, out, offsets, seeds, horizon, spacing, jobs } => {
+            let opts = dataset::DatasetOptions {
+                scenes,
+                out: out.clone(),
+                offsets_m: offsets,
+                seeds,
+                horizon_m: horizon,
+                station_spacing_m: spacing,
+                jobs,
+                show_progress: true,
+                command: command_line(),
+            };
+            let data = dataset::generate(&opts)?;
+            let stations = data.triplets(&data.scenes(), TrainConfig::default().min_gap_m);
+            println!(
+                "{} images from {} scenes, {} triplets at {} stations; written to {}",
+                data.len(),
+                data.scenes().len(),
+                stations.iter().map(Vec::len).sum::<usize>(),
+                stations.len(),
+                out.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Train { dataset, out, epochs, seed, test } => {
+            let opts = ranker::TrainOptions {
+                dataset,
+                out: out.clone(),
+                test,
+                config: TrainConfig { epochs, seed, ..TrainConfig::default() },
+                command: command_line(),
+            };
+            let p = ranker::run_training(&opts, &mut |e| {
+                println!(
+                    "epoch {:>3}: train loss {:.4}  validation loss {:.4}  triplet accuracy {:.3} ({} triplets)  {:.0} triplets/s  {:.1} s",
+                    e.epoch, e.train_loss, e.validation.loss, e.validation.accuracy, e.validation.triplets, e.triplets_per_s, e.seconds
+                );
+            })?;
+            println!("best epoch {}; model {} (provenance {})", p.best_epoch, out.display(), ranker::provenance_path(&out).display());
+            for (what, r) in [("validation", Some(&p.validation)), ("test", p.test.as_ref())] {
+                if let Some(r) = r {
+                    println!("{what}: triplet accuracy {:.3} on {} triplets", r.overall.accuracy, r.overall.triplets);
+                    for s in &r.scenes {
+                        println!("  {:<36} {:.3} ({} triplets)", s.scene, s.accuracy, s.triplets);
+                    }
+                    let shares: Vec<String> = r.classes.iter().map(|c| format!("{} {:.0}% (of returns {:.0}%)", c.class, 100.0 * c.features, 100.0 * c.returns)).collect();
+                    println!("  GradCAM features by class: {}", shares.join(", "));
+                }
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Validate { scenes } => {
@@ -178,6 +285,10 @@ fn real_main() -> Result<ExitCode> {
                 anyhow::bail!("--samples must be at least 2");
             }
             bench::print(&bench::planner(samples, cycles.max(1))?, json);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { what: BenchCommand::Ranker { scene, model, runs, json } } => {
+            bench::print(&bench::ranker(&scene, model.as_deref(), runs.max(1))?, json);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Odometry { scene, sweeps, json } } => {

@@ -229,5 +229,12 @@ impl Recorder {
             let strip: Vec<[f32; 3]> = path.iter().map(|p| p.map(|v| v as f32)).collect();
             let _ = rec.log(format!("world/agent/{name}"), &rerun::LineStrips3D::new([strip]));
         }
+        for (name, image) in &telemetry.images {
+            let bytes: Vec<u8> = image.data.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
+            let _ = rec.log(
+                format!("agent/{name}"),
+                &rerun::Image::from_l8(bytes, [image.columns as u32, image.rows as u32]),
+            );
+        }
     }
 }

@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use agents::drndef::DriftRanker;
 use rayon::prelude::*;
 use sim::Scene;
 
@@ -32,6 +33,8 @@ pub struct RunOptions {
     pub show_progress: bool,
     /// Also write each episode's sweeps in the KITTI odometry layout.
     pub save_scans: bool,
+    /// The ranker model of `ours`; `None` = the repository's default.
+    pub model: Option<PathBuf>,
 }
 
 pub struct RunReport {
@@ -98,10 +101,16 @@ pub fn episode_list(
     }
 }
 
-fn run_one(scene: &Scene, key: &EpisodeKey, opts: &RunOptions, frames: &ProgressBar) -> Result<EpisodeTiming> {
+fn run_one(
+    scene: &Scene,
+    key: &EpisodeKey,
+    opts: &RunOptions,
+    ranker: Option<&DriftRanker>,
+    frames: &ProgressBar,
+) -> Result<EpisodeTiming> {
     let dir = output::episode_dir(&opts.out, key);
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut agent = agents::by_name(&key.agent).with_context(|| format!("unknown agent `{}`", key.agent))?;
+    let mut agent = agents::by_name(&key.agent, ranker)?;
     let mut recorder =
         if opts.rerun { Some(Recorder::create(&dir.join(output::RERUN), opts.rerun_scan_every)?) } else { None };
     let mut kitti = opts.save_scans.then(|| KittiWriter::new(&dir.join(output::KITTI)));
@@ -132,10 +141,17 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let start = Instant::now();
     let scenes = load_scenes(&opts.scenes)?;
     for a in &opts.agents {
-        if agents::by_name(a).is_none() {
+        if !agents::AGENT_NAMES.contains(&a.as_str()) {
             bail!("unknown agent `{a}`; known agents: {}", agents::AGENT_NAMES.join(", "));
         }
     }
+    // Loaded once, before any episode, so a bad model file stops the run at once.
+    let ranker = if opts.agents.iter().any(|a| a == "ours") {
+        let path = opts.model.clone().unwrap_or_else(|| PathBuf::from(agents::DEFAULT_MODEL));
+        Some(DriftRanker::load(&path)?)
+    } else {
+        None
+    };
     if opts.seeds == 0 {
         bail!("--seeds must be at least 1");
     }
@@ -161,7 +177,7 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let timings: Vec<(EpisodeKey, EpisodeTiming)> = pool.install(|| {
         todo.par_iter()
             .map(|(scene, key)| {
-                let t = run_one(scene, key, opts, &frames).with_context(|| format!("episode {}", key.dir_name()))?;
+                let t = run_one(scene, key, opts, ranker.as_ref(), &frames).with_context(|| format!("episode {}", key.dir_name()))?;
                 episodes.inc(1);
                 Ok((key.clone(), t))
             })

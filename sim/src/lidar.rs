@@ -97,6 +97,14 @@ pub struct SensorPose {
     pub yaw: f64,
 }
 
+impl SensorPose {
+    /// A point of the sensor frame (m) in world coordinates.
+    pub fn to_world(&self, p: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.yaw.sin_cos();
+        [self.x + c * p[0] - s * p[1], self.y + s * p[0] + c * p[1], self.z + p[2]]
+    }
+}
+
 /// One organised sweep, row-major: index = ring * columns + column.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scan {
@@ -137,11 +145,7 @@ impl Scan {
     }
     /// A point in world coordinates, through its column's ground-truth pose.
     pub fn world_point(&self, i: usize) -> [f64; 3] {
-        let p = self.points[i];
-        let q = self.column_pose[self.column_of(i)];
-        let (s, c) = q.yaw.sin_cos();
-        let (x, y) = (p[0] as f64, p[1] as f64);
-        [q.x + c * x - s * y, q.y + s * x + c * y, q.z + p[2] as f64]
+        self.column_pose[self.column_of(i)].to_world(self.points[i].map(f64::from))
     }
 }
 

@@ -1,6 +1,20 @@
-//! DRNDEF perception (paper section III): range images for the learned drift
-//! ranker. (The ranker, its training and GradCAM are still to come.)
+//! DRNDEF perception (paper section III): range images, the learned drift
+//! ranker, its dataset and training, GradCAM, and the features it hands to
+//! the planner.
 
+pub mod dataset;
+pub mod features;
+pub mod gradcam;
+pub mod loss;
+pub mod model_file;
+pub mod network;
 pub mod range_image;
+pub mod train;
 
+pub use dataset::{Dataset, DatasetError, Manifest, Sample, Triplet};
+pub use features::{select, Selection, SelectionConfig};
+pub use gradcam::{explain, grad_cam, Explained};
+pub use model_file::{DriftRanker, ModelError};
+pub use network::Ranker;
 pub use range_image::RangeImage;
+pub use train::{train, EpochReport, TrainConfig};

@@ -32,6 +32,16 @@ impl RangeImage {
         (row, col)
     }
 
+    /// The point (sensor frame) a pixel's centre sees at range `r`: the
+    /// inverse of `pixel_of`, to the pixel's resolution.
+    pub fn point_of(&self, row: usize, column: usize, r: f64) -> [f64; 3] {
+        let step = (self.fov_up_deg - self.fov_down_deg) / (self.rows - 1) as f64;
+        let elevation = (self.fov_up_deg - row as f64 * step).to_radians();
+        let phi = ((column as f64 + 0.5) / self.columns as f64 * 2.0 - 1.0) * PI;
+        let (sin_e, cos_e) = elevation.sin_cos();
+        [r * cos_e * phi.cos(), -r * cos_e * phi.sin(), r * sin_e]
+    }
+
     /// Projects points (sensor frame); where several land on one pixel the
     /// nearest wins.
     pub fn project(mut self, points: impl IntoIterator<Item = [f64; 3]>) -> RangeImage {

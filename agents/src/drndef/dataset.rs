@@ -1,0 +1,214 @@
+//! The ranker's dataset on disk: `manifest.json` (one `Sample` per image:
+//! scene, lateral offset, station s, drift over the stretch ahead, seed) and
+//! `images.bin`, the images in manifest order as little-endian u16 of the
+//! network input (eq. 3 value x 65535): 57.6 kB an image; and `classes.bin`,
+//! the class each pixel saw (one byte, `sim::Class`), for the analysis of
+//! what GradCAM lights up (never an input of the network).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sim::scene::fnv1a;
+use sim::Class;
+
+use super::network::{COLUMNS, ROWS};
+
+pub const FORMAT: &str = "drbench-ranker-dataset/1";
+pub const MANIFEST: &str = "manifest.json";
+pub const IMAGES: &str = "images.bin";
+pub const CLASSES: &str = "classes.bin";
+const PIXELS: usize = ROWS * COLUMNS;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    pub scene: String,
+    /// The lateral offset the ego held (m, Frenet d).
+    pub offset_m: f64,
+    pub seed: u64,
+    /// Station index and the arc length the image was taken at (m).
+    pub station: u32,
+    pub s_m: f64,
+    /// Drift the odometry accumulated over the next `horizon_m` of road (m).
+    pub drift_m: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    pub format: String,
+    pub rows: usize,
+    pub columns: usize,
+    pub r_max_m: f32,
+    pub horizon_m: f64,
+    pub station_spacing_m: f64,
+    pub offsets_m: Vec<f64>,
+    pub command: String,
+    pub samples: Vec<Sample>,
+}
+
+/// Image indices of a triplet: drift(positive) < drift(anchor) < drift(negative).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Triplet {
+    pub anchor: usize,
+    pub positive: usize,
+    pub negative: usize,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum DatasetError {
+    #[error("{path}: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
+    #[error("{path}: {reason}")]
+    Invalid { path: PathBuf, reason: String },
+}
+
+pub struct Dataset {
+    pub manifest: Manifest,
+    images: Vec<u16>,
+    classes: Vec<u8>,
+}
+
+impl Dataset {
+    pub fn new(manifest: Manifest) -> Self {
+        Self { manifest, images: Vec::new(), classes: Vec::new() }
+    }
+
+    /// Adds one image (eq. 3 values, 16 x 1800) with its sample and the
+    /// class of each pixel.
+    pub fn push(&mut self, sample: Sample, image: &[f32], classes: &[Class]) {
+        assert_eq!(image.len(), PIXELS);
+        assert_eq!(classes.len(), PIXELS);
+        self.classes.extend(classes.iter().map(|c| *c as u8));
+        self.manifest.samples.push(sample);
+        self.images.extend(image.iter().map(|v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16));
+    }
+
+    pub fn len(&self) -> usize {
+        self.manifest.samples.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Image `i` as network input.
+    pub fn image(&self, i: usize) -> Vec<f32> {
+        self.images[i * PIXELS..(i + 1) * PIXELS].iter().map(|&v| v as f32 / 65535.0).collect()
+    }
+
+    /// The class (`sim::Class` as u8) of each pixel of image `i`.
+    pub fn classes(&self, i: usize) -> &[u8] {
+        &self.classes[i * PIXELS..(i + 1) * PIXELS]
+    }
+
+    /// Writes the directory; each file through a temporary one.
+    pub fn save(&self, dir: &Path) -> Result<(), DatasetError> {
+        std::fs::create_dir_all(dir).map_err(|error| DatasetError::Io { path: dir.to_path_buf(), error })?;
+        let mut bytes = Vec::with_capacity(self.images.len() * 2);
+        for v in &self.images {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        write_atomic(&dir.join(IMAGES), &bytes)?;
+        write_atomic(&dir.join(CLASSES), &self.classes)?;
+        let json = serde_json::to_vec_pretty(&self.manifest).expect("a manifest serialises");
+        write_atomic(&dir.join(MANIFEST), &json)
+    }
+
+    pub fn load(dir: &Path) -> Result<Self, DatasetError> {
+        let mpath = dir.join(MANIFEST);
+        let invalid = |path: &Path, reason: String| DatasetError::Invalid { path: path.to_path_buf(), reason };
+        let text = std::fs::read(&mpath).map_err(|error| DatasetError::Io { path: mpath.clone(), error })?;
+        let manifest: Manifest = serde_json::from_slice(&text).map_err(|e| invalid(&mpath, e.to_string()))?;
+        if manifest.format != FORMAT {
+            return Err(invalid(&mpath, format!("format is {:?}, this drbench reads {FORMAT:?}", manifest.format)));
+        }
+        if (manifest.rows, manifest.columns) != (ROWS, COLUMNS) {
+            return Err(invalid(&mpath, format!("images are {}x{}, the ranker takes {ROWS}x{COLUMNS}", manifest.rows, manifest.columns)));
+        }
+        if let Some((i, s)) = manifest.samples.iter().enumerate().find(|(_, s)| !s.drift_m.is_finite()) {
+            return Err(invalid(&mpath, format!("samples[{i}].drift_m is {} (scene {})", s.drift_m, s.scene)));
+        }
+        let ipath = dir.join(IMAGES);
+        let bytes = std::fs::read(&ipath).map_err(|error| DatasetError::Io { path: ipath.clone(), error })?;
+        let expected = manifest.samples.len() * PIXELS * 2;
+        if bytes.len() != expected {
+            return Err(invalid(
+                &ipath,
+                format!("{} bytes, the manifest's {} samples need {expected}", bytes.len(), manifest.samples.len()),
+            ));
+        }
+        let images = bytes.chunks_exact(2).map(|b| u16::from_le_bytes([b[0], b[1]])).collect();
+        let cpath = dir.join(CLASSES);
+        let classes = std::fs::read(&cpath).map_err(|error| DatasetError::Io { path: cpath.clone(), error })?;
+        if classes.len() != manifest.samples.len() * PIXELS {
+            return Err(invalid(&cpath, format!("{} bytes, the manifest's samples need {}", classes.len(), expected / 2)));
+        }
+        Ok(Self { manifest, images, classes })
+    }
+
+    /// FNV-1a (64 bit) of the manifest and the images: the dataset's identity
+    /// in a model's provenance.
+    pub fn hash(&self) -> String {
+        let mut bytes = serde_json::to_vec(&self.manifest).expect("a manifest serialises");
+        bytes.extend(self.images.iter().flat_map(|v| v.to_le_bytes()));
+        format!("{:016x}", fnv1a(&bytes))
+    }
+
+    /// The scenes, in first-seen order.
+    pub fn scenes(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for s in &self.manifest.samples {
+            if !out.contains(&s.scene) {
+                out.push(s.scene.clone());
+            }
+        }
+        out
+    }
+
+    /// Every triplet of one station (same scene, seed and s, three offsets),
+    /// ordered by drift, with neighbouring drifts at least `min_gap_m`
+    /// apart so the order is more than sensor noise. Grouped by station, in
+    /// manifest order.
+    pub fn triplets(&self, scenes: &[String], min_gap_m: f64) -> Vec<Vec<Triplet>> {
+        let mut stations: Vec<((&str, u64, u32), Vec<usize>)> = Vec::new();
+        for (i, s) in self.manifest.samples.iter().enumerate() {
+            if !scenes.contains(&s.scene) {
+                continue;
+            }
+            let key = (s.scene.as_str(), s.seed, s.station);
+            match stations.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, v)) => v.push(i),
+                None => stations.push((key, vec![i])),
+            }
+        }
+        let drift = |i: usize| self.manifest.samples[i].drift_m;
+        stations
+            .into_iter()
+            .map(|(_, mut idx)| {
+                idx.sort_by(|&a, &b| drift(a).total_cmp(&drift(b)).then(a.cmp(&b)));
+                let mut out = Vec::new();
+                for p in 0..idx.len() {
+                    for a in p + 1..idx.len() {
+                        for n in a + 1..idx.len() {
+                            let (dp, da, dn) = (drift(idx[p]), drift(idx[a]), drift(idx[n]));
+                            if da - dp >= min_gap_m && dn - da >= min_gap_m {
+                                out.push(Triplet { anchor: idx[a], positive: idx[p], negative: idx[n] });
+                            }
+                        }
+                    }
+                }
+                out
+            })
+            .filter(|t: &Vec<Triplet>| !t.is_empty())
+            .collect()
+    }
+}
+
+fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DatasetError> {
+    let io = |error| DatasetError::Io { path: path.to_path_buf(), error };
+    let tmp = path.with_extension("partial");
+    let mut f = std::fs::File::create(&tmp).map_err(io)?;
+    f.write_all(bytes).map_err(io)?;
+    f.sync_all().map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}

@@ -1,0 +1,84 @@
+//! The ranker on disk: burn's burnpack file of the `Ranker`, loaded for
+//! inference on the CPU. Every way a file can be wrong (missing, truncated,
+//! another network's weights, NaN weights) is an error naming the file.
+
+use std::path::{Path, PathBuf};
+
+use burn::prelude::*;
+
+use super::gradcam::{explain, Explained};
+use super::network::{Ranker, COLUMNS, ROWS};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    #[error("{path}: cannot read the ranker model: {error}")]
+    Missing { path: PathBuf, error: std::io::Error },
+    #[error("{path}: not a drift ranker model of this drbench ({reason})")]
+    Invalid { path: PathBuf, reason: String },
+    #[error("{path}: cannot write the ranker model: {reason}")]
+    Write { path: PathBuf, reason: String },
+}
+
+/// A ranker ready for inference: evaluation mode (BatchNorm's running
+/// statistics), on the plain CPU device.
+#[derive(Clone, Debug)]
+pub struct DriftRanker {
+    model: Ranker,
+    device: Device,
+}
+
+impl DriftRanker {
+    pub fn new(model: &Ranker) -> Self {
+        let device = Device::flex();
+        Self { model: model.valid().to_device(&device), device }
+    }
+
+    pub fn load(path: &Path) -> Result<Self, ModelError> {
+        let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
+        std::fs::metadata(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;
+        let device = Device::flex();
+        // The loader must not take the process down on a corrupt file.
+        let loaded = std::panic::catch_unwind(|| Ranker::new(&device).try_load_file(path))
+            .map_err(|_| invalid("the file does not parse".into()))?
+            .map_err(|e| invalid(e.to_string()))?;
+        let ranker = Self::new(&loaded);
+        let z = ranker.rank(&[&vec![0.5; ROWS * COLUMNS]]);
+        if !z[0].is_finite() {
+            return Err(invalid("its weights give a non-finite rank".into()));
+        }
+        Ok(ranker)
+    }
+
+    /// Writes `model` to `path` through a temporary file, so an interrupted
+    /// save never leaves half a model.
+    pub fn save(model: &Ranker, path: &Path) -> Result<(), ModelError> {
+        let write = |reason: String| ModelError::Write { path: path.to_path_buf(), reason };
+        let tmp = path.with_extension("bpk.partial");
+        model.valid().save_file(&tmp).map_err(|e| write(e.to_string()))?;
+        std::fs::rename(&tmp, path).map_err(|e| write(e.to_string()))
+    }
+
+    pub fn model(&self) -> &Ranker {
+        &self.model
+    }
+
+    /// Network inputs (each 16 x 1800, eq. 3 values) as one batch.
+    pub fn input(&self, images: &[&[f32]]) -> Tensor<4> {
+        let mut data = Vec::with_capacity(images.len() * ROWS * COLUMNS);
+        for im in images {
+            assert_eq!(im.len(), ROWS * COLUMNS, "a ranker input is 16 x 1800");
+            data.extend_from_slice(im);
+        }
+        Tensor::from_data(TensorData::new(data, [images.len(), 1, ROWS, COLUMNS]), &self.device)
+    }
+
+    /// The rank z of each image.
+    pub fn rank(&self, images: &[&[f32]]) -> Vec<f32> {
+        self.model.forward(self.input(images)).into_data().try_to_vec::<f32>().expect("f32 ranks")
+    }
+
+    /// Rank and GradCAM map of one image.
+    pub fn explain(&self, image: &[f32]) -> Explained {
+        explain(&self.model, self.input(&[image])).remove(0)
+    }
+}

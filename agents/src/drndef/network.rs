@@ -1,0 +1,121 @@
+//! The drift ranker (paper section III-C): five blocks of convolution ->
+//! BatchNorm -> LeakyReLU(0.1) with circular padding along the width (the
+//! image is a full turn) and zero padding along the height, then max-pooling,
+//! flatten and fully connected layers to one scalar rank z (higher z, lower
+//! drift).
+//!
+//! Sized for a 2-core CPU (README, "The ranker"): the first block strides
+//! the full 16 x 1800 image by 4 along the width, the second by 2, so the
+//! deep blocks work on 16 x 225 maps; about 0.2 M parameters.
+
+use burn::nn::conv::{Conv2d, Conv2dConfig};
+use burn::nn::pool::{MaxPool2d, MaxPool2dConfig};
+use burn::nn::{BatchNorm, BatchNormConfig, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
+use burn::prelude::*;
+
+/// Image size the ranker takes.
+pub const ROWS: usize = 16;
+pub const COLUMNS: usize = 1800;
+/// Range normalisation of the input (m), as the reference code.
+pub const R_MAX: f32 = 45.0;
+
+/// Pads the width (dim 3) circularly: the first `p` columns get the image's
+/// last `p` and the other way round. burn has no circular mode; slicing and
+/// concatenating is one.
+pub fn circular_pad_width(x: Tensor<4>, p: usize) -> Tensor<4> {
+    if p == 0 {
+        return x;
+    }
+    let w = x.dims()[3];
+    let left = x.clone().narrow(3, w - p, p);
+    let right = x.clone().narrow(3, 0, p);
+    Tensor::cat(vec![left, x, right], 3)
+}
+
+/// One block: circular width pad, conv (zero height pad), BatchNorm, LeakyReLU.
+#[derive(Module, Debug)]
+pub struct ConvBlock {
+    conv: Conv2d,
+    norm: BatchNorm,
+    act: LeakyRelu,
+    #[module(skip)]
+    width_pad: usize,
+}
+
+impl ConvBlock {
+    fn new(channels: [usize; 2], kernel: [usize; 2], stride: [usize; 2], width_pad: usize, device: &Device) -> Self {
+        let height_pad = kernel[0] / 2;
+        let conv = Conv2dConfig::new(channels, kernel)
+            .with_stride(stride)
+            .with_padding(PaddingConfig2d::Explicit(height_pad, 0, height_pad, 0))
+            .init(device);
+        Self {
+            conv,
+            norm: BatchNormConfig::new(channels[1]).init(device),
+            act: LeakyReluConfig::new().with_negative_slope(0.1).init(),
+            width_pad,
+        }
+    }
+
+    pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
+        self.act.forward(self.norm.forward(self.conv.forward(circular_pad_width(x, self.width_pad))))
+    }
+}
+
+#[derive(Module, Debug)]
+pub struct Ranker {
+    blocks: Vec<ConvBlock>,
+    pool: MaxPool2d,
+    fc1: Linear,
+    fc2: Linear,
+    fc3: Linear,
+    act: LeakyRelu,
+}
+
+/// Channels of the five blocks' outputs; the fifth is the GradCAM layer.
+const CHANNELS: [usize; 5] = [8, 16, 16, 16, 8];
+const POOL: [usize; 2] = [2, 5];
+/// Width of the deep maps: 1800 / 4 / 2.
+pub const DEEP_COLUMNS: usize = COLUMNS / 8;
+const FLAT: usize = CHANNELS[4] * (ROWS / POOL[0]) * (DEEP_COLUMNS / POOL[1]);
+
+impl Ranker {
+    pub fn new(device: &Device) -> Self {
+        let c = CHANNELS;
+        let blocks = vec![
+            // 3 x 4 kernel at stride 4: each output column sees its own 4
+            // input columns, so no width padding is needed.
+            ConvBlock::new([1, c[0]], [3, 4], [1, 4], 0, device),
+            ConvBlock::new([c[0], c[1]], [3, 3], [1, 2], 1, device),
+            ConvBlock::new([c[1], c[2]], [3, 3], [1, 1], 1, device),
+            ConvBlock::new([c[2], c[3]], [3, 3], [1, 1], 1, device),
+            ConvBlock::new([c[3], c[4]], [3, 3], [1, 1], 1, device),
+        ];
+        Self {
+            blocks,
+            pool: MaxPool2dConfig::new(POOL).init(),
+            fc1: LinearConfig::new(FLAT, 64).init(device),
+            fc2: LinearConfig::new(64, 16).init(device),
+            fc3: LinearConfig::new(16, 1).init(device),
+            act: LeakyReluConfig::new().with_negative_slope(0.1).init(),
+        }
+    }
+
+    /// The convolutional stack: [B, 1, 16, 1800] -> the GradCAM layer's
+    /// activations [B, 8, 16, 225].
+    pub fn features(&self, x: Tensor<4>) -> Tensor<4> {
+        self.blocks.iter().fold(x, |x, b| b.forward(x))
+    }
+
+    /// The head: activations -> rank z [B].
+    pub fn head(&self, a: Tensor<4>) -> Tensor<1> {
+        let x = self.pool.forward(a).flatten::<2>(1, 3);
+        let x = self.act.forward(self.fc1.forward(x));
+        let x = self.act.forward(self.fc2.forward(x));
+        self.fc3.forward(x).flatten::<1>(0, 1)
+    }
+
+    pub fn forward(&self, x: Tensor<4>) -> Tensor<1> {
+        self.head(self.features(x))
+    }
+}

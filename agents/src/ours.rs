@@ -1,0 +1,93 @@
+//! `ours` (DRNDEF): scan -> range image -> drift ranker -> GradCAM ->
+//! masked, stronger half, top-K pixels -> 3D points -> y_feat, their mean
+//! lateral offset in the Frenet frame, for the CEM-MPC planner.
+
+use std::time::Instant;
+
+use sim::{Class, Scan};
+
+use crate::drndef::network::{COLUMNS, ROWS, R_MAX};
+use crate::drndef::{select, DriftRanker, RangeImage, SelectionConfig};
+use crate::planned::FeatureSource;
+use crate::{GrayImage, Observation, Telemetry};
+
+pub struct GradCamFeatures {
+    ranker: DriftRanker,
+    selection: SelectionConfig,
+    /// y_feat chosen last, kept when no pixel qualifies.
+    last: Option<f64>,
+}
+
+impl GradCamFeatures {
+    pub fn new(ranker: DriftRanker) -> Self {
+        Self { ranker, selection: SelectionConfig::default(), last: None }
+    }
+}
+
+/// The scan's range image and the class each pixel sees (the nearest
+/// return's, as the range).
+pub fn range_image_of(scan: &Scan) -> (RangeImage, Vec<Class>) {
+    let returns: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.has_return(i)).collect();
+    let image = RangeImage::vlp16().project(returns.iter().map(|&i| scan.points[i].map(f64::from)));
+    let mut class = vec![Class::None; image.range.len()];
+    for &i in &returns {
+        let (r, c) = image.pixel_of(scan.points[i].map(f64::from));
+        let px = r * image.columns + c;
+        if image.range[px] == scan.range[i] || class[px] == Class::None {
+            class[px] = scan.class[i];
+        }
+    }
+    (image, class)
+}
+
+impl FeatureSource for GradCamFeatures {
+    fn name(&self) -> &'static str {
+        "ours"
+    }
+
+    fn reset(&mut self) {
+        self.last = None;
+    }
+
+    fn y_feat(&mut self, obs: &Observation) -> (f64, Telemetry) {
+        let t = Instant::now();
+        let scan = obs.scan;
+        let (image, class) = range_image_of(scan);
+        let traffic: Vec<bool> = class.iter().map(|c| *c == Class::Vehicle).collect();
+        let input = image.normalized(R_MAX);
+        let explained = self.ranker.explain(&input);
+        let chosen = select(&explained.map, &image.range, &traffic, ROWS, COLUMNS, &self.selection);
+        let points: Vec<[f64; 3]> = chosen
+            .pixels
+            .iter()
+            .map(|&i| {
+                let (row, col) = (i / COLUMNS, i % COLUMNS);
+                let p = image.point_of(row, col, image.range[i] as f64);
+                // The image's columns are the scan's: each pixel through the
+                // pose its column fired from.
+                scan.column_pose[col].to_world(p)
+            })
+            .collect();
+        let y_feat = if points.is_empty() {
+            self.last.unwrap_or(obs.lane_d)
+        } else {
+            points.iter().map(|p| obs.road.to_frenet(p[0], p[1]).1).sum::<f64>() / points.len() as f64
+        };
+        self.last = Some(y_feat);
+        let perception_ms = t.elapsed().as_secs_f64() * 1e3;
+        let telemetry = Telemetry {
+            scalars: vec![
+                ("rank_z", explained.rank as f64),
+                ("cam_left_share", chosen.left_sum / (chosen.left_sum + chosen.right_sum).max(1e-12)),
+                ("perception_ms", perception_ms),
+            ],
+            points: vec![("ours/features", points)],
+            images: vec![
+                ("ours/range_image", GrayImage { rows: ROWS, columns: COLUMNS, data: input }),
+                ("ours/gradcam", GrayImage { rows: ROWS, columns: COLUMNS, data: explained.map }),
+            ],
+            ..Telemetry::default()
+        };
+        (y_feat, telemetry)
+    }
+}

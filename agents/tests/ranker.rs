@@ -1,0 +1,228 @@
+//! The drift ranker: loss, padding, GradCAM, feature selection, training on
+//! data whose order is known, and the model file.
+
+use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
+use agents::drndef::loss::{triplet_loss, triplet_loss_value};
+use agents::drndef::network::{circular_pad_width, Ranker, COLUMNS, ROWS};
+use agents::drndef::train::{evaluate, split_by_scene};
+use agents::drndef::{grad_cam, select, train, DriftRanker, ModelError, RangeImage, SelectionConfig, TrainConfig};
+use burn::prelude::*;
+use sim::Class;
+
+fn vector(v: &[f32], device: &Device) -> Tensor<1> {
+    Tensor::from_data(TensorData::new(v.to_vec(), [v.len()]), device)
+}
+
+fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    t.into_data().try_to_vec::<f32>().unwrap()
+}
+
+#[test]
+fn loss_and_its_gradient_on_hand_picked_ranks() {
+    let device = Device::flex().autodiff();
+    // Triplet 1: 1 + 0.2 - 0.5 + (0.3-0.2)^2 + (0.3-0.5)^2 = 0.75.
+    // With a = z_a - z_n and b = z_a - z_p the loss is
+    // (a - 1/2)^2 + (b + 1/2)^2 + 1/2: never below 1/2 (beta = 1), the hinge
+    // never opens, and triplet 2 sits at the minimum, a = 1/2, b = -1/2.
+    let za = vector(&[0.3, 0.0], &device).require_grad();
+    let zp = vector(&[0.5, 0.5], &device).require_grad();
+    let zn = vector(&[0.2, -0.5], &device).require_grad();
+    let loss = triplet_loss(za.clone(), zp.clone(), zn.clone(), 1.0);
+    let l = values(loss.clone().without_autodiff());
+    assert!((l[0] - 0.75).abs() < 1e-6 && (l[1] - 0.5).abs() < 1e-6, "{l:?}");
+    assert!((triplet_loss_value(0.3, 0.5, 0.2, 1.0) - 0.75).abs() < 1e-12);
+    let grads = loss.sum().backward();
+    let (ga, gp, gn) =
+        (values(za.grad(&grads).unwrap()), values(zp.grad(&grads).unwrap()), values(zn.grad(&grads).unwrap()));
+    // dL/dza = 2(za - zn) + 2(za - zp); dL/dzp = -1 - 2(za - zp); dL/dzn = 1 - 2(za - zn).
+    let close = |a: f32, b: f32| (a - b).abs() < 1e-5;
+    assert!(close(ga[0], 0.2 - 0.4) && close(gp[0], -1.0 + 0.4) && close(gn[0], 1.0 - 0.2), "{ga:?} {gp:?} {gn:?}");
+    assert!(close(ga[1], 0.0) && close(gp[1], 0.0) && close(gn[1], 0.0), "no gradient at the minimum");
+}
+
+#[test]
+fn circular_padding_wraps_the_first_and_last_columns_into_each_other() {
+    let device = Device::flex();
+    let w = 6;
+    let data: Vec<f32> = (0..2 * w).map(|i| i as f32).collect();
+    let x = Tensor::<4>::from_data(TensorData::new(data, [1, 1, 2, w]), &device);
+    let padded = values(circular_pad_width(x, 2));
+    let rows: Vec<&[f32]> = padded.chunks(w + 4).collect();
+    assert_eq!(rows[0], &[4.0, 5.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 0.0, 1.0]);
+    assert_eq!(rows[1], &[10.0, 11.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 6.0, 7.0]);
+    // A block's output at column 0 sees column 1799: the network is round.
+    let ranker = DriftRanker::new(&Ranker::new(&device));
+    let mut a = vec![0.3f32; ROWS * COLUMNS];
+    let mut b = a.clone();
+    for r in 0..ROWS {
+        a[r * COLUMNS + 1799] = 0.9;
+        b[r * COLUMNS] = 0.9;
+    }
+    let z = ranker.rank(&[&a, &b]);
+    assert!(z[0].is_finite() && z[1].is_finite());
+}
+
+#[test]
+fn gradcam_lights_up_what_the_head_looks_at() {
+    let device = Device::flex();
+    // Activations: two channels over 16 x 225, all ones. The head counts
+    // channel 0 in deep columns 100..110 only.
+    let (c, h, w) = (2, ROWS, COLUMNS / 8);
+    let activations = Tensor::<4>::ones([1, c, h, w], &device);
+    let mut mask = vec![0.0f32; c * h * w];
+    for r in 0..h {
+        for k in 100..110 {
+            mask[r * w + k] = 1.0;
+        }
+    }
+    let mask = Tensor::<4>::from_data(TensorData::new(mask, [1, c, h, w]), &device);
+    let out = grad_cam(activations, |a| (a * mask.clone()).sum_dim(3).sum_dim(2).sum_dim(1).flatten::<1>(0, 3));
+    assert_eq!(out.len(), 1);
+    assert!((out[0].rank - (h * 10) as f32).abs() < 1e-3);
+    // The gradient is spread over the channel, so the map is uniform where
+    // channel 0 is active: everything. Make the activation itself local.
+    let mut act = vec![0.0f32; c * h * w];
+    for r in 0..h {
+        for k in 95..115 {
+            act[r * w + k] = 1.0;
+        }
+    }
+    let activations = Tensor::<4>::from_data(TensorData::new(act, [1, c, h, w]), &device);
+    let out = grad_cam(activations, |a| (a * mask.clone()).sum_dim(3).sum_dim(2).sum_dim(1).flatten::<1>(0, 3));
+    let map = &out[0].map;
+    assert_eq!(map.len(), ROWS * COLUMNS);
+    // Deep columns 95..115 are image columns 760..920.
+    let inside = (0..ROWS).map(|r| map[r * COLUMNS + 840]).fold(f32::INFINITY, f32::min);
+    let outside = (0..ROWS).flat_map(|r| [map[r * COLUMNS + 100], map[r * COLUMNS + 1500]]).fold(0.0, f32::max);
+    assert!(inside > 0.99 && outside < 1e-6, "inside {inside}, outside {outside}");
+}
+
+#[test]
+fn selection_masks_traffic_keeps_the_stronger_half_and_drops_empty_pixels() {
+    let (rows, columns) = (4, 20);
+    let mut map = vec![0.1f32; rows * columns];
+    let mut range = vec![10.0f32; rows * columns];
+    let mut traffic = vec![false; rows * columns];
+    // Right half is stronger overall; its strongest pixel has no return and
+    // one strong pixel sits next to traffic.
+    for r in 0..rows {
+        for c in 10..20 {
+            map[r * columns + c] = 0.5;
+        }
+    }
+    map[columns + 15] = 1.0;
+    range[columns + 15] = 0.0;
+    map[2 * columns + 12] = 0.9;
+    traffic[2 * columns + 13] = true;
+    map[3 * columns + 18] = 0.8;
+    let config = SelectionConfig { top_k: 3, traffic_dilation: [3, 3] };
+    let s = select(&map, &range, &traffic, rows, columns, &config);
+    assert!(!s.left);
+    assert_eq!(s.pixels[0], 3 * columns + 18, "no-return and traffic pixels never chosen: {:?}", s.pixels);
+    assert!(s.pixels.iter().all(|&p| p % columns >= 10 && p != columns + 15 && p != 2 * columns + 12));
+    assert_eq!(s.pixels.len(), 3);
+}
+
+#[test]
+fn a_pixel_reprojects_to_where_its_point_was() {
+    let image = RangeImage::vlp16();
+    for p in [[10.0, 3.0, -1.0], [-4.0, -7.0, 0.5], [0.5, 12.0, -2.0]] {
+        let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2] as f64).sqrt();
+        let (row, col) = image.pixel_of(p);
+        let q = image.point_of(row, col, r);
+        let gap = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)).sqrt();
+        // Within half a pixel: 0.1 deg across, 1 deg up.
+        assert!(gap < r * 0.01, "{p:?} -> ({row}, {col}) -> {q:?}");
+        assert_eq!(image.pixel_of(q), (row, col));
+    }
+}
+
+/// Images whose order is known: a band whose brightness rises with the
+/// offset index, and drift that falls with it.
+fn synthetic(scenes: &[&str], stations: u32) -> Dataset {
+    let mut data = Dataset::new(Manifest {
+        format: FORMAT.into(),
+        rows: ROWS,
+        columns: COLUMNS,
+        r_max_m: 45.0,
+        horizon_m: 15.0,
+        station_spacing_m: 2.0,
+        offsets_m: vec![-2.0, -1.0, 0.0, 1.0, 2.0],
+        command: "test".into(),
+        samples: Vec::new(),
+    });
+    let classes = vec![Class::Ground; ROWS * COLUMNS];
+    for (si, scene) in scenes.iter().enumerate() {
+        for station in 0..stations {
+            for k in 0..5u32 {
+                let mut image = vec![0.1f32; ROWS * COLUMNS];
+                let start = (200 * station as usize + 37 * si) % (COLUMNS - 200);
+                for r in 4..12 {
+                    for c in start..start + 150 {
+                        image[r * COLUMNS + c] = 0.15 + 0.17 * k as f32;
+                    }
+                }
+                let sample = Sample {
+                    scene: scene.to_string(),
+                    offset_m: k as f64 - 2.0,
+                    seed: 0,
+                    station,
+                    s_m: 2.0 * station as f64,
+                    drift_m: 0.05 * (5 - k) as f64,
+                };
+                data.push(sample, &image, &classes);
+            }
+        }
+    }
+    data
+}
+
+#[test]
+fn training_learns_an_order_that_is_there() {
+    let data = synthetic(&["a", "b"], 6);
+    let (train_scenes, val_scenes) = split_by_scene(&data.scenes(), 0, 0.5);
+    assert_eq!((train_scenes.len(), val_scenes.len()), (1, 1));
+    let config = TrainConfig { epochs: 12, ..TrainConfig::default() };
+    let train_st = data.triplets(&train_scenes, config.min_gap_m);
+    let val_st = data.triplets(&val_scenes, config.min_gap_m);
+    assert_eq!(train_st.iter().map(Vec::len).sum::<usize>(), 60, "6 stations x C(5,3)");
+    let untrained = evaluate(&DriftRanker::new(&Ranker::new(&Device::flex())), &data, &val_st, 1.0);
+    let (model, reports) = train(&data, &train_st, &val_st, &config, &mut |_| {});
+    assert_eq!(reports.len(), 12);
+    let trained = evaluate(&DriftRanker::new(&model), &data, &val_st, 1.0);
+    // Chance for the order z_p > z_a > z_n of three ranks is 1/6.
+    assert!(trained.accuracy >= 0.8, "held-out accuracy {} (untrained {})", trained.accuracy, untrained.accuracy);
+    assert!(trained.loss < untrained.loss);
+}
+
+#[test]
+fn a_saved_model_reloads_to_identical_outputs_and_bad_files_are_refused() {
+    let dir = std::env::temp_dir().join(format!("drbench-model-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let device = Device::flex();
+    device.seed(7);
+    let model = Ranker::new(&device);
+    let path = dir.join("ranker.bpk");
+    DriftRanker::save(&model, &path).unwrap();
+    let image: Vec<f32> = (0..ROWS * COLUMNS).map(|i| ((i * 7919) % 1000) as f32 / 1000.0).collect();
+    let before = DriftRanker::new(&model).explain(&image);
+    let after = DriftRanker::load(&path).unwrap().explain(&image);
+    assert_eq!(before, after);
+
+    let missing = DriftRanker::load(&dir.join("nope.bpk")).unwrap_err();
+    assert!(matches!(missing, ModelError::Missing { .. }) && missing.to_string().contains("nope.bpk"), "{missing}");
+    let bytes = std::fs::read(&path).unwrap();
+    let truncated = dir.join("truncated.bpk");
+    std::fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+    let e = DriftRanker::load(&truncated).unwrap_err();
+    assert!(matches!(e, ModelError::Invalid { .. }) && e.to_string().contains("truncated.bpk"), "{e}");
+    let garbage = dir.join("garbage.bpk");
+    std::fs::write(&garbage, b"not a model at all").unwrap();
+    assert!(matches!(DriftRanker::load(&garbage), Err(ModelError::Invalid { .. })));
+    // Another network's weights.
+    let other = dir.join("other.bpk");
+    burn::nn::LinearConfig::new(3, 2).init(&device).save_file(&other).unwrap();
+    let e = DriftRanker::load(&other).unwrap_err();
+    assert!(matches!(e, ModelError::Invalid { .. }), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,0 +1,147 @@
+//! `drbench dataset`: the ranker's training data. The `vc` agent drives each
+//! scene holding each of several lateral offsets while the odometry runs;
+//! every `station_spacing_m` along the road the range image is kept, with
+//! the drift the odometry accumulates over the next `horizon_m` of road:
+//! the RPE over that segment, |trans((T_i^-1 T_j)^-1 (E_i^-1 E_j))| with j
+//! the first frame `horizon_m` of path after i.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
+use agents::drndef::network::{COLUMNS, ROWS, R_MAX};
+use agents::ours::range_image_of;
+use agents::Stanley;
+use anyhow::{bail, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use sim::{Class, Scene};
+
+use crate::drift::{self, Pose};
+use crate::episode::run_episode;
+use crate::run::load_scenes;
+
+#[derive(Clone, Debug)]
+pub struct DatasetOptions {
+    pub scenes: Vec<PathBuf>,
+    pub out: PathBuf,
+    pub offsets_m: Vec<f64>,
+    /// Seeds per (scene, offset): sensor noise and traffic jitter.
+    pub seeds: u64,
+    pub horizon_m: f64,
+    pub station_spacing_m: f64,
+    pub jobs: Option<usize>,
+    pub show_progress: bool,
+    /// The command line, for the manifest.
+    pub command: String,
+}
+
+pub const DEFAULT_OFFSETS: &str = "-5,-2.5,0,2.5,5";
+pub const HORIZON_M: f64 = 15.0;
+pub const STATION_SPACING_M: f64 = 2.0;
+
+/// One drive's samples, in station order.
+fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<(Sample, Vec<f32>, Vec<Class>)> {
+    let mut scene = scene.clone();
+    scene.spec.ego.d = Some(offset);
+    let s_start = scene.spec.ego.start_s;
+    let mut kept: Vec<(u32, usize, f64, Vec<f32>, Vec<Class>)> = Vec::new();
+    let mut frame = 0usize;
+    let road = scene.road.clone();
+    let out = run_episode(&scene, &mut Stanley::default(), seed, None, &mut |scan| {
+        let end = scan.column_pose[scan.columns - 1];
+        let s = road.to_frenet(end.x, end.y).0;
+        let station = ((s - s_start) / opts.station_spacing_m).floor();
+        if station >= 0.0 && kept.last().is_none_or(|k| (k.0 as f64) < station) {
+            let (image, class) = range_image_of(scan);
+            kept.push((station as u32, frame, s, image.normalized(R_MAX), class));
+        }
+        frame += 1;
+    });
+    let truth: Vec<Pose> = out.groundtruth.iter().map(|p| p.pose).collect();
+    let est: Vec<Pose> = out.odometry.iter().map(|p| p.pose).collect();
+    let rpe = drift::rpe_errors(&truth, &est, opts.horizon_m);
+    kept.into_iter()
+        .filter(|k| k.1 < rpe.len())
+        .map(|(station, k, s, image, class)| {
+            let sample = Sample {
+                scene: scene.name.clone(),
+                offset_m: offset,
+                seed,
+                station,
+                s_m: crate::episode::round(s, 3),
+                drift_m: crate::episode::round(rpe[k], 5),
+            };
+            (sample, image, class)
+        })
+        .collect()
+}
+
+pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
+    let scenes = load_scenes(&opts.scenes)?;
+    if opts.offsets_m.len() < 3 {
+        bail!("--offsets: need at least 3 lateral offsets to form a triplet, got {}", opts.offsets_m.len());
+    }
+    if opts.seeds == 0 {
+        bail!("--seeds must be at least 1");
+    }
+    for (name, v) in [("horizon", opts.horizon_m), ("station spacing", opts.station_spacing_m)] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{name} must be a positive number of metres, got {v}");
+        }
+    }
+    for scene in &scenes {
+        let half = scene.road.width / 2.0 - sim::VehicleParams::default().width / 2.0;
+        for &o in &opts.offsets_m {
+            if !o.is_finite() || o.abs() >= half {
+                bail!(
+                    "--offsets: {o} m puts the ego off the road of {} ({}: carriageway half-width {:.2} m less half the car)",
+                    scene.name,
+                    scene.file.display(),
+                    half
+                );
+            }
+        }
+    }
+    let mut drives: Vec<(Arc<Scene>, f64, u64)> = Vec::new();
+    for scene in &scenes {
+        for &o in &opts.offsets_m {
+            for seed in 0..opts.seeds {
+                drives.push((scene.clone(), o, seed));
+            }
+        }
+    }
+    let bar = ProgressBar::new(drives.len() as u64);
+    if !opts.show_progress {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(ProgressStyle::with_template("drives {bar:30} {pos}/{len} {elapsed_precise} eta {eta}").unwrap());
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.unwrap_or(0)).build()?;
+    let results: Vec<Vec<(Sample, Vec<f32>, Vec<Class>)>> = pool.install(|| {
+        drives
+            .par_iter()
+            .map(|(scene, o, seed)| {
+                let r = drive(scene, *o, *seed, opts);
+                bar.inc(1);
+                r
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let mut data = Dataset::new(Manifest {
+        format: FORMAT.to_string(),
+        rows: ROWS,
+        columns: COLUMNS,
+        r_max_m: R_MAX,
+        horizon_m: opts.horizon_m,
+        station_spacing_m: opts.station_spacing_m,
+        offsets_m: opts.offsets_m.clone(),
+        command: opts.command.clone(),
+        samples: Vec::new(),
+    });
+    for (sample, image, class) in results.into_iter().flatten() {
+        data.push(sample, &image, &class);
+    }
+    data.save(&opts.out)?;
+    Ok(data)
+}

@@ -1,0 +1,172 @@
+//! `drbench train` and what the ranker is judged by: triplet accuracy per
+//! scene on held-out data, and which classes its GradCAM features land on.
+
+use std::path::{Path, PathBuf};
+
+use agents::drndef::dataset::{Dataset, Triplet};
+use agents::drndef::train::{evaluate, split_by_scene, EpochReport, Evaluation, TrainConfig};
+use agents::drndef::{select, train, DriftRanker, SelectionConfig};
+use anyhow::{bail, Context, Result};
+use serde::{Deserialize, Serialize};
+use sim::Class;
+
+use crate::output::write_atomic;
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SceneAccuracy {
+    pub scene: String,
+    pub triplets: usize,
+    pub accuracy: f64,
+}
+
+/// Where the top-K GradCAM pixels fall, by class, against how often each
+/// class is seen at all.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ClassShare {
+    pub class: String,
+    /// Share of the selected feature pixels.
+    pub features: f64,
+    /// Share of all pixels with a return.
+    pub returns: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RankerReport {
+    pub dataset: String,
+    pub dataset_hash: String,
+    pub overall: Evaluation,
+    pub scenes: Vec<SceneAccuracy>,
+    pub classes: Vec<ClassShare>,
+}
+
+/// Judges `ranker` on the scenes of `data` given (all if empty).
+pub fn judge(ranker: &DriftRanker, data: &Dataset, dir: &Path, scenes: &[String], config: &TrainConfig) -> RankerReport {
+    let scenes = if scenes.is_empty() { data.scenes() } else { scenes.to_vec() };
+    let stations = data.triplets(&scenes, config.min_gap_m);
+    let overall = evaluate(ranker, data, &stations, config.beta);
+    let per_scene = scenes
+        .iter()
+        .map(|s| {
+            let e = evaluate(ranker, data, &data.triplets(std::slice::from_ref(s), config.min_gap_m), config.beta);
+            SceneAccuracy { scene: s.clone(), triplets: e.triplets, accuracy: e.accuracy }
+        })
+        .collect();
+    let (mut features, mut returns) = ([0usize; Class::ALL.len()], [0usize; Class::ALL.len()]);
+    let images: Vec<usize> = (0..data.len()).filter(|&i| scenes.contains(&data.manifest.samples[i].scene)).collect();
+    for &i in &images {
+        let image = data.image(i);
+        let classes = data.classes(i);
+        let explained = ranker.explain(&image);
+        let traffic: Vec<bool> = classes.iter().map(|&c| c == Class::Vehicle as u8).collect();
+        let range: Vec<f32> = image.iter().map(|&v| if v > 0.0 { 1.0 } else { 0.0 }).collect();
+        let (rows, columns) = (data.manifest.rows, data.manifest.columns);
+        for p in select(&explained.map, &range, &traffic, rows, columns, &SelectionConfig::default()).pixels {
+            features[classes[p] as usize] += 1;
+        }
+        for (&c, &v) in classes.iter().zip(&image) {
+            if v > 0.0 {
+                returns[c as usize] += 1;
+            }
+        }
+    }
+    let (fsum, rsum) = (features.iter().sum::<usize>().max(1) as f64, returns.iter().sum::<usize>().max(1) as f64);
+    let classes = Class::ALL
+        .iter()
+        .filter(|c| features[**c as usize] + returns[**c as usize] > 0)
+        .map(|c| ClassShare {
+            class: c.name().to_string(),
+            features: features[*c as usize] as f64 / fsum,
+            returns: returns[*c as usize] as f64 / rsum,
+        })
+        .collect();
+    RankerReport {
+        dataset: dir.display().to_string(),
+        dataset_hash: data.hash(),
+        overall,
+        scenes: per_scene,
+        classes,
+    }
+}
+
+/// The model's provenance, written beside it as `<model>.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Provenance {
+    pub drbench_version: String,
+    pub command: String,
+    pub dataset: String,
+    pub dataset_hash: String,
+    pub config: TrainConfig,
+    pub train_scenes: Vec<String>,
+    pub validation_scenes: Vec<String>,
+    pub train_triplets: usize,
+    pub validation_triplets: usize,
+    pub epochs: Vec<EpochReport>,
+    pub best_epoch: usize,
+    pub validation: RankerReport,
+    /// Scenes of their own, never trained on (the benchmark's, for the default model).
+    pub test: Option<RankerReport>,
+}
+
+pub fn provenance_path(model: &Path) -> PathBuf {
+    model.with_extension("json")
+}
+
+pub struct TrainOptions {
+    pub dataset: PathBuf,
+    pub out: PathBuf,
+    pub test: Option<PathBuf>,
+    pub config: TrainConfig,
+    pub command: String,
+}
+
+pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport)) -> Result<Provenance> {
+    let data = Dataset::load(&opts.dataset)?;
+    let test = opts.test.as_ref().map(|d| Dataset::load(d).map(|t| (d, t))).transpose()?;
+    let c = &opts.config;
+    if c.epochs == 0 || c.batch_triplets == 0 || !(c.learning_rate.is_finite() && c.learning_rate > 0.0) {
+        bail!("--epochs and the batch must be at least 1 and the learning rate positive");
+    }
+    let (train_scenes, validation_scenes) = split_by_scene(&data.scenes(), c.seed, c.validation_share);
+    let train_st = data.triplets(&train_scenes, c.min_gap_m);
+    let val_st = data.triplets(&validation_scenes, c.min_gap_m);
+    let count = |s: &[Vec<Triplet>]| s.iter().map(Vec::len).sum::<usize>();
+    if train_st.is_empty() {
+        bail!("{}: no triplet in the training scenes {:?}", opts.dataset.display(), train_scenes);
+    }
+    let (model, epochs) = train(&data, &train_st, &val_st, c, on_epoch);
+    if let Some(dir) = opts.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    DriftRanker::save(&model, &opts.out)?;
+    let ranker = DriftRanker::load(&opts.out)?;
+    let best_epoch = epochs
+        .iter()
+        .max_by(|a, b| {
+            a.validation
+                .accuracy
+                .total_cmp(&b.validation.accuracy)
+                .then(b.validation.loss.total_cmp(&a.validation.loss))
+                .then(b.epoch.cmp(&a.epoch))
+        })
+        .map(|e| e.epoch)
+        .unwrap_or(0);
+    let validation = judge(&ranker, &data, &opts.dataset, &validation_scenes, c);
+    let test = test.map(|(dir, t)| judge(&ranker, &t, dir, &[], c));
+    let provenance = Provenance {
+        drbench_version: env!("CARGO_PKG_VERSION").to_string(),
+        command: opts.command.clone(),
+        dataset: opts.dataset.display().to_string(),
+        dataset_hash: data.hash(),
+        config: c.clone(),
+        train_triplets: count(&train_st),
+        validation_triplets: count(&val_st),
+        train_scenes,
+        validation_scenes,
+        epochs,
+        best_epoch,
+        validation,
+        test,
+    };
+    write_atomic(&provenance_path(&opts.out), serde_json::to_string_pretty(&provenance)?.as_bytes())?;
+    Ok(provenance)
+}
