@@ -64,7 +64,7 @@ fn same_seed_gives_the_same_bytes_on_one_and_two_threads() {
             "run",
             scene.to_str().unwrap(),
             "--agents",
-            "vc,ladfn",
+            "vc,ladfn,ours",
             "--seeds",
             "2",
             "--jobs",
@@ -78,6 +78,10 @@ fn same_seed_gives_the_same_bytes_on_one_and_two_threads() {
     for want in [
         "short_poles/vc-seed0/metrics.json",
         "short_poles/vc-seed1/groundtruth.tum",
+        "short_poles/ours-seed1/odometry.tum",
+        "short_poles/ladfn-seed0/odometry.csv",
+        "plots/paths_short_poles.png",
+        "plots/ape_vs_drl.png",
         "summary.md",
         "summary.csv",
         "summary.json",
@@ -149,13 +153,20 @@ fn shards_merge_into_the_summary_of_the_whole_run() {
     assert_eq!(fs::read_to_string(s1.join("summary.csv")).unwrap().lines().count(), 1 + 2);
     assert_eq!(fs::read_to_string(s2.join("summary.csv")).unwrap().lines().count(), 1 + 1);
     ok(&drbench(&["report", s1.to_str().unwrap(), s2.to_str().unwrap(), "--out", merged.to_str().unwrap()]));
-    for f in ["summary.md", "summary.csv", "summary.json"] {
+    let report_files =
+        ["summary.md", "summary.csv", "summary.json", "plots/paths_short_poles.png", "plots/ape_vs_drl.png"];
+    for f in report_files {
         assert_eq!(fs::read(whole.join(f)).unwrap(), fs::read(merged.join(f)).unwrap(), "{f}");
     }
     // And the report rebuilt in place equals the one the run wrote.
-    let before = fs::read(whole.join("summary.json")).unwrap();
+    let before: Vec<Vec<u8>> = report_files.iter().map(|f| fs::read(whole.join(f)).unwrap()).collect();
+    for f in report_files {
+        fs::remove_file(whole.join(f)).unwrap();
+    }
     ok(&drbench(&["report", whole.to_str().unwrap()]));
-    assert_eq!(before, fs::read(whole.join("summary.json")).unwrap());
+    for (f, b) in report_files.iter().zip(before) {
+        assert_eq!(b, fs::read(whole.join(f)).unwrap(), "{f} rebuilt differs");
+    }
     let bad = drbench(&["run", s, "--shard", "3/2", "--out", merged.to_str().unwrap()]);
     assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("1 <= K <= N"));
 }
@@ -163,31 +174,34 @@ fn shards_merge_into_the_summary_of_the_whole_run() {
 #[test]
 fn rerun_log_is_written_and_readable() {
     let out = tmp_dir("rerun");
-    // ladfn, so the log also carries the planner's paths and the edge points.
+    // ladfn and ours, so the logs also carry the planner's paths, the edge
+    // points, and the range image, GradCAM map and features.
     ok(&drbench(&[
         "run",
         test_scene("short_poles.yaml").to_str().unwrap(),
         "--agents",
-        "ladfn",
+        "ladfn,ours",
         "--rerun",
         "--out",
         out.to_str().unwrap(),
     ]));
-    let rrd = out.join("short_poles/ladfn-seed0/episode.rrd");
-    let bytes = fs::read(&rrd).unwrap();
-    assert_eq!(&bytes[..4], b"RRF2", "not an rrd file");
-    assert!(bytes.len() > 100_000, "only {} bytes", bytes.len());
-    // With the rerun CLI of the same version installed (.ci/run installs
-    // it), the viewer's own loader must accept the file.
-    if let Ok(v) = Command::new("rerun").args(["rrd", "verify", rrd.to_str().unwrap()]).output() {
-        assert!(
-            v.status.success(),
-            "rerun rrd verify: {}{}",
-            String::from_utf8_lossy(&v.stdout),
-            String::from_utf8_lossy(&v.stderr)
-        );
-    } else if std::env::var_os("CI").is_some() {
-        panic!("the rerun CLI is not installed");
+    for agent in ["ladfn", "ours"] {
+        let rrd = out.join(format!("short_poles/{agent}-seed0/episode.rrd"));
+        let bytes = fs::read(&rrd).unwrap();
+        assert_eq!(&bytes[..4], b"RRF2", "not an rrd file");
+        assert!(bytes.len() > 100_000, "only {} bytes", bytes.len());
+        // With the rerun CLI of the same version installed (.ci/run installs
+        // it), the viewer's own loader must accept the file.
+        if let Ok(v) = Command::new("rerun").args(["rrd", "verify", rrd.to_str().unwrap()]).output() {
+            assert!(
+                v.status.success(),
+                "rerun rrd verify: {}{}",
+                String::from_utf8_lossy(&v.stdout),
+                String::from_utf8_lossy(&v.stderr)
+            );
+        } else if std::env::var_os("CI").is_some() {
+            panic!("the rerun CLI is not installed");
+        }
     }
 }
 
@@ -345,4 +359,87 @@ fn ladfn_moves_toward_the_side_with_more_edges() {
         let (l, r) = (get(f, "edges_left"), get(f, "edges_right"));
         assert!(if sign > 0.0 { l > r } else { r > l }, "edges left {l}, right {r}");
     }
+}
+
+#[test]
+fn ours_moves_toward_the_side_its_gradcam_prefers() {
+    let left = fs::read_to_string(test_scene("poles_left.yaml")).unwrap();
+    for (text, side) in [(left.clone(), "left"), (left.replace("side: left", "side: right"), "right")] {
+        let scene = Scene::from_yaml(&text, Path::new("poles.yaml")).unwrap();
+        let mut ours = agents::by_name("ours", None).unwrap();
+        let out = run_episode(&scene, ours.as_mut(), 0, None, &mut |_| {});
+        assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0);
+        let get = |f: &Vec<(&str, f64)>, k: &str| f.iter().find(|e| e.0 == k).unwrap().1;
+        // Whichever half the map prefers, y_feat lies on it: the selection
+        // keeps that half, and its pixels re-project to that side of the road.
+        let mut agree = 0;
+        for f in &out.telemetry[10..] {
+            let (share, y) = (get(f, "cam_left_share"), get(f, "y_feat_m"));
+            agree += ((share >= 0.5) == (y > 0.0)) as usize;
+        }
+        let frames = out.telemetry.len() - 10;
+        assert!(agree * 10 >= frames * 9, "{side}: y_feat on the preferred half in {agree} of {frames} frames");
+        // And the car follows: it ends on the side most frames preferred.
+        let preferred_left =
+            out.telemetry[10..].iter().filter(|f| get(f, "cam_left_share") >= 0.5).count() * 2 > frames;
+        let last = out.groundtruth.last().unwrap().pose.translation;
+        let (_, d) = scene.road.to_frenet(last.x, last.y);
+        let start_d = scene.road.lane_center(scene.spec.ego.lane);
+        assert!(
+            if preferred_left { d > start_d + 1.0 } else { d < start_d - 1.0 },
+            "{side}: preferred {} but ended at d = {d}",
+            if preferred_left { "left" } else { "right" }
+        );
+    }
+}
+
+#[test]
+fn dataset_train_and_run_with_the_trained_model() {
+    let dir = tmp_dir("pipeline");
+    let data = dir.join("data");
+    let model = dir.join("model/ranker.bpk");
+    let scenes = [test_scene("short_poles.yaml"), test_scene("poles_left.yaml")];
+    let mut args: Vec<&str> = vec!["dataset"];
+    args.extend(scenes.iter().map(|s| s.to_str().unwrap()));
+    args.extend(["--offsets", "-3,0,3", "--seeds", "2", "--out", data.to_str().unwrap()]);
+    let stdout = ok(&drbench(&args));
+    assert!(stdout.contains("images from 2 scenes"), "{stdout}");
+    let manifest: serde_json::Value = serde_json::from_slice(&fs::read(data.join("manifest.json")).unwrap()).unwrap();
+    let samples = manifest["samples"].as_array().unwrap();
+    assert!(samples.len() > 20, "{} samples", samples.len());
+    assert_eq!(fs::metadata(data.join("images.bin")).unwrap().len(), samples.len() as u64 * 16 * 1800 * 2);
+    assert!(samples.iter().all(|s| s["drift_m"].as_f64().unwrap() >= 0.0));
+
+    let stdout = ok(&drbench(&["train", data.to_str().unwrap(), "--out", model.to_str().unwrap(), "--epochs", "2"]));
+    assert!(stdout.contains("epoch   2") && stdout.contains("triplet accuracy"), "{stdout}");
+    let prov: serde_json::Value = serde_json::from_slice(&fs::read(dir.join("model/ranker.json")).unwrap()).unwrap();
+    assert_eq!(prov["epochs"].as_array().unwrap().len(), 2);
+    assert_eq!(prov["dataset_hash"].as_str().unwrap().len(), 16);
+    assert!(prov["command"].as_str().unwrap().contains("train"));
+
+    let run = dir.join("run");
+    let s = test_scene("short_poles.yaml");
+    let args = ["run", s.to_str().unwrap(), "--agents", "ours", "--model", model.to_str().unwrap(), "--out"];
+    let mut a = args.to_vec();
+    a.push(run.to_str().unwrap());
+    ok(&drbench(&a));
+    assert!(run.join("short_poles/ours-seed0/metrics.json").is_file());
+
+    // A missing or broken model stops the run before any episode, naming the file.
+    let broken = dir.join("broken.bpk");
+    fs::write(&broken, &fs::read(&model).unwrap()[..100]).unwrap();
+    for bad in [dir.join("missing.bpk"), broken] {
+        let out_dir = dir.join("bad-run");
+        let mut a = args.to_vec();
+        a[5] = bad.to_str().unwrap();
+        a.push(out_dir.to_str().unwrap());
+        let out = drbench(&a);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(bad.file_name().unwrap().to_str().unwrap()), "{err}");
+        assert!(!out_dir.join("short_poles").exists(), "an episode ran with a bad model");
+    }
+    // A dataset that lost its images is refused with the file named.
+    fs::remove_file(data.join("images.bin")).unwrap();
+    let out = drbench(&["train", data.to_str().unwrap(), "--out", model.to_str().unwrap()]);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("images.bin"));
 }

@@ -36,6 +36,8 @@ const MARGIN_D: f64 = 0.6;
 const PLAN_ACCEL: f64 = 2.0;
 /// How far the ego's centre keeps from the curbs (m).
 const EDGE_MARGIN: f64 = 0.4;
+/// An oncoming vehicle this far ahead (m along s) closes its lane to the plan.
+const ONCOMING_LOOKAHEAD: f64 = 60.0;
 
 pub struct PlannerAgent<F: FeatureSource> {
     pub source: F,
@@ -71,13 +73,35 @@ impl<F: FeatureSource> PlannerAgent<F> {
             .collect();
         obstacles.sort_by(|a, b| a.s.abs().total_cmp(&b.s.abs()));
         obstacles.truncate(slots);
+        // Traffic rule: never plan into the lane of an oncoming vehicle
+        // ahead. Head-on, an ellipse leaves the point-mass plans the choice
+        // of braking, which does not avoid a car that keeps coming.
+        let (mut d_min, mut d_max) = (-half_road, half_road);
+        let lane_width = obs.road.width / obs.road.lanes.max(1) as f64;
+        for t in obs.traffic.iter().filter(|t| t.speed_s < 0.0) {
+            let ahead = t.s - obs.ego.s;
+            if !(-v.length..ONCOMING_LOOKAHEAD).contains(&ahead) {
+                continue;
+            }
+            let lane = ((t.d + obs.road.width / 2.0) / lane_width).floor().clamp(0.0, obs.road.lanes as f64 - 1.0);
+            let lo = -obs.road.width / 2.0 + lane * lane_width;
+            let keep = v.width / 2.0 + EDGE_MARGIN;
+            if t.d > obs.ego.d {
+                d_max = d_max.min(lo - keep);
+            } else {
+                d_min = d_min.max(lo + lane_width + keep);
+            }
+        }
+        if d_min > d_max {
+            (d_min, d_max) = (-half_road, half_road);
+        }
         Problem {
             s0: [v.rear_axle_to_center, vs, st.accel.clamp(-PLAN_ACCEL, PLAN_ACCEL)],
             d0: [obs.ego.d, vd, 0.0],
             v_des: obs.v_des,
-            y_feat: y_feat.clamp(-half_road, half_road),
-            d_min: -half_road,
-            d_max: half_road,
+            y_feat: y_feat.clamp(d_min, d_max),
+            d_min,
+            d_max,
             v_max: (obs.v_des * 2.0).min(v.max_speed),
             a_max: PLAN_ACCEL,
             obstacles,

@@ -178,13 +178,22 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
                 let explained = ranker.explain(&input);
                 let t2 = Instant::now();
                 let traffic: Vec<bool> = class.iter().map(|c| *c == sim::Class::Vehicle).collect();
-                std::hint::black_box(select(&explained.map, &image.range, &traffic, ROWS, COLUMNS, &SelectionConfig::default()));
+                std::hint::black_box(select(
+                    &explained.map,
+                    &image.range,
+                    &traffic,
+                    ROWS,
+                    COLUMNS,
+                    &SelectionConfig::default(),
+                ));
                 parts = [t1 - t, t2 - t1, t2.elapsed()].map(|d| d.as_secs_f64() * 1e3);
             })
         });
-        let forward = pool.install(|| median_ms(3, runs, || {
-            std::hint::black_box(ranker.rank(&[&range_image_of(&scan).0.normalized(R_MAX)]));
-        }));
+        let forward = pool.install(|| {
+            median_ms(3, runs, || {
+                std::hint::black_box(ranker.rank(&[&range_image_of(&scan).0.normalized(R_MAX)]));
+            })
+        });
         rows.push(json!({
             "bench": "ranker_gradcam",
             "threads": threads,
@@ -212,7 +221,14 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
     });
     for station in 0..8u32 {
         for k in 0..5 {
-            let sample = Sample { scene: "bench".into(), offset_m: k as f64, seed: 0, station, s_m: 0.0, drift_m: k as f64 * 0.01 };
+            let sample = Sample {
+                scene: "bench".into(),
+                offset_m: k as f64,
+                seed: 0,
+                station,
+                s_m: 0.0,
+                drift_m: k as f64 * 0.01,
+            };
             data.push(sample, &input, &image.1);
         }
     }
@@ -221,9 +237,11 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
     let config = TrainConfig { epochs: 1, ..TrainConfig::default() };
     for threads in [threads_all, 1] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-        let ms = pool.install(|| median_ms(1, 3, || {
-            std::hint::black_box(train(&data, &stations, &[], &config, &mut |_| {}));
-        }));
+        let ms = pool.install(|| {
+            median_ms(1, 3, || {
+                std::hint::black_box(train(&data, &stations, &[], &config, &mut |_| {}));
+            })
+        });
         rows.push(json!({
             "bench": "ranker_training",
             "threads": threads,
@@ -231,6 +249,55 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
             "triplets": triplets,
             "triplets_per_s": ((triplets as f64) / (ms / 1e3)).round(),
             "note": "one epoch incl. validation pass",
+        }));
+    }
+    Ok(rows)
+}
+
+/// The default benchmark (`drbench run scenes/*.yaml`, all agents, default
+/// seeds) timed end to end into `out`, and where its time went: per agent,
+/// the mean per-frame cost of the simulator, the odometry and the agent.
+pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Result<Vec<serde_json::Value>> {
+    let opts = crate::run::RunOptions {
+        scenes,
+        agents: agents::AGENT_NAMES.iter().map(|a| a.to_string()).collect(),
+        seeds,
+        out: out.to_path_buf(),
+        jobs: None,
+        rerun: false,
+        rerun_scan_every: 5,
+        shard: None,
+        show_progress: true,
+        save_scans: false,
+        model: None,
+    };
+    let report = crate::run::run(&opts)?;
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut rows = vec![json!({
+        "bench": "default_benchmark",
+        "threads": threads,
+        "median_ms": (report.wall_s * 1e3).round(),
+        "wall_s": (report.wall_s * 10.0).round() / 10.0,
+        "episodes_run": report.ran,
+        "episodes_skipped": report.skipped,
+        "out": out.display().to_string(),
+    })];
+    for agent in agents::AGENT_NAMES {
+        let t: Vec<_> = report.timings.iter().filter(|(k, _)| k.agent == *agent).map(|(_, t)| t).collect();
+        if t.is_empty() {
+            continue;
+        }
+        let mean =
+            |f: &dyn Fn(&crate::episode::EpisodeTiming) -> f64| t.iter().map(|x| f(x)).sum::<f64>() / t.len() as f64;
+        rows.push(json!({
+            "bench": format!("benchmark_frame_{agent}"),
+            "threads": 1,
+            "median_ms": (mean(&|x| x.sim_ms_mean + x.odometry_ms_mean + x.agent_ms_mean) * 1000.0).round() / 1000.0,
+            "simulator_ms": (mean(&|x| x.sim_ms_mean) * 1000.0).round() / 1000.0,
+            "odometry_ms": (mean(&|x| x.odometry_ms_mean) * 1000.0).round() / 1000.0,
+            "agent_ms": (mean(&|x| x.agent_ms_mean) * 1000.0).round() / 1000.0,
+            "episode_wall_s": (mean(&|x| x.wall_s) * 10.0).round() / 10.0,
+            "note": "per frame, means over episodes (episodes run in parallel)",
         }));
     }
     Ok(rows)

@@ -37,7 +37,8 @@ pub struct DatasetOptions {
 }
 
 pub const DEFAULT_OFFSETS: &str = "-5,-2.5,0,2.5,5";
-pub const HORIZON_M: f64 = 15.0;
+pub const HORIZON_M: f64 = 20.0;
+pub const SEEDS: u64 = 3;
 pub const STATION_SPACING_M: f64 = 2.0;
 
 /// One drive's samples, in station order.

@@ -7,6 +7,7 @@ pub mod drift;
 pub mod episode;
 pub mod kitti;
 pub mod output;
+pub mod plots;
 pub mod ranker;
 pub mod recording;
 pub mod run;

@@ -1,11 +1,11 @@
 //! The `drbench` command line.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use agents::drndef::TrainConfig;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use agents::drndef::TrainConfig;
 use drbench::{bench, dataset, ranker, run};
 
 /// The command as typed, for manifests and provenance files.
@@ -30,7 +30,7 @@ enum Command {
         #[arg(long, value_delimiter = ',', default_value = "vc,ladfn,ours")]
         agents: Vec<String>,
         /// Seeds per (scene, agent): 0..N.
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = run::DEFAULT_SEEDS)]
         seeds: u64,
         /// Output directory [default: results/runs/<UTC timestamp>].
         #[arg(long)]
@@ -64,8 +64,8 @@ enum Command {
         /// Lateral offsets (m, + left) the ego holds, comma-separated.
         #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_value = dataset::DEFAULT_OFFSETS)]
         offsets: Vec<f64>,
-        /// Seeds per (scene, offset).
-        #[arg(long, default_value_t = 1)]
+        /// Seeds per (scene, offset); an image's label is the mean drift over them.
+        #[arg(long, default_value_t = dataset::SEEDS)]
         seeds: u64,
         /// Road length over which the drift label is measured (m).
         #[arg(long, default_value_t = dataset::HORIZON_M)]
@@ -140,6 +140,17 @@ enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Every benchmark in one table, and the wall time of the default benchmark.
+    All {
+        /// Skip the default benchmark run (minutes).
+        #[arg(long)]
+        no_run: bool,
+        /// Seeds of the default benchmark run.
+        #[arg(long, default_value_t = run::DEFAULT_SEEDS)]
+        seeds: u64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Time per sweep of the whole odometry, on one core.
     Odometry {
         #[arg(long, default_value = "scenes/poles_platforms_dense_vs_trees.yaml")]
@@ -179,7 +190,7 @@ fn real_main() -> Result<ExitCode> {
                 model,
             };
             let report = run::run(&opts)?;
-            println!("{}", report.summary.markdown());
+            println!("{}\n{}", report.summary.markdown(), report.summary.comparison_markdown());
             let sim: Vec<f64> = report.timings.iter().map(|(_, t)| t.sim_ms_mean).collect();
             let agent: Vec<f64> = report.timings.iter().map(|(_, t)| t.agent_ms_mean).collect();
             let avg = |v: &[f64]| {
@@ -234,14 +245,25 @@ fn real_main() -> Result<ExitCode> {
                     e.epoch, e.train_loss, e.validation.loss, e.validation.accuracy, e.validation.triplets, e.triplets_per_s, e.seconds
                 );
             })?;
-            println!("best epoch {}; model {} (provenance {})", p.best_epoch, out.display(), ranker::provenance_path(&out).display());
+            println!(
+                "best epoch {}; model {} (provenance {})",
+                p.best_epoch,
+                out.display(),
+                ranker::provenance_path(&out).display()
+            );
             for (what, r) in [("validation", Some(&p.validation)), ("test", p.test.as_ref())] {
                 if let Some(r) = r {
                     println!("{what}: triplet accuracy {:.3} on {} triplets", r.overall.accuracy, r.overall.triplets);
                     for s in &r.scenes {
                         println!("  {:<36} {:.3} ({} triplets)", s.scene, s.accuracy, s.triplets);
                     }
-                    let shares: Vec<String> = r.classes.iter().map(|c| format!("{} {:.0}% (of returns {:.0}%)", c.class, 100.0 * c.features, 100.0 * c.returns)).collect();
+                    let shares: Vec<String> = r
+                        .classes
+                        .iter()
+                        .map(|c| {
+                            format!("{} {:.0}% (of returns {:.0}%)", c.class, 100.0 * c.features, 100.0 * c.returns)
+                        })
+                        .collect();
                     println!("  GradCAM features by class: {}", shares.join(", "));
                 }
             }
@@ -273,7 +295,7 @@ fn real_main() -> Result<ExitCode> {
         Command::Report { dirs, out } => {
             let out = out.unwrap_or_else(|| dirs[0].clone());
             let summary = run::report(&dirs, &out)?;
-            println!("{}", summary.markdown());
+            println!("{}\n{}", summary.markdown(), summary.comparison_markdown());
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Lidar { scene, scans, json } } => {
@@ -289,6 +311,25 @@ fn real_main() -> Result<ExitCode> {
         }
         Command::Bench { what: BenchCommand::Ranker { scene, model, runs, json } } => {
             bench::print(&bench::ranker(&scene, model.as_deref(), runs.max(1))?, json);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { what: BenchCommand::All { no_run, seeds, json } } => {
+            let scene = PathBuf::from("scenes/poles_platforms_dense_vs_trees.yaml");
+            let mut rows = bench::lidar(&scene, 30)?;
+            rows.extend(bench::odometry(&scene, 200)?);
+            rows.extend(bench::odometry(Path::new("scenes/traffic_mixed_buildings.yaml"), 200)?);
+            rows.extend(bench::planner(1000, 20)?);
+            rows.extend(bench::ranker(&scene, None, 30)?);
+            if !no_run {
+                let mut scenes: Vec<PathBuf> = std::fs::read_dir("scenes")?
+                    .flatten()
+                    .map(|e| e.path())
+                    .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+                    .collect();
+                scenes.sort();
+                rows.extend(bench::benchmark(scenes, seeds, &run::default_out_dir())?);
+            }
+            bench::print(&rows, json);
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Odometry { scene, sweeps, json } } => {

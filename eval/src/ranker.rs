@@ -40,7 +40,13 @@ pub struct RankerReport {
 }
 
 /// Judges `ranker` on the scenes of `data` given (all if empty).
-pub fn judge(ranker: &DriftRanker, data: &Dataset, dir: &Path, scenes: &[String], config: &TrainConfig) -> RankerReport {
+pub fn judge(
+    ranker: &DriftRanker,
+    data: &Dataset,
+    dir: &Path,
+    scenes: &[String],
+    config: &TrainConfig,
+) -> RankerReport {
     let scenes = if scenes.is_empty() { data.scenes() } else { scenes.to_vec() };
     let stations = data.triplets(&scenes, config.min_gap_m);
     let overall = evaluate(ranker, data, &stations, config.beta);
@@ -79,13 +85,7 @@ pub fn judge(ranker: &DriftRanker, data: &Dataset, dir: &Path, scenes: &[String]
             returns: returns[*c as usize] as f64 / rsum,
         })
         .collect();
-    RankerReport {
-        dataset: dir.display().to_string(),
-        dataset_hash: data.hash(),
-        overall,
-        scenes: per_scene,
-        classes,
-    }
+    RankerReport { dataset: dir.display().to_string(), dataset_hash: data.hash(), overall, scenes: per_scene, classes }
 }
 
 /// The model's provenance, written beside it as `<model>.json`.

@@ -231,10 +231,8 @@ impl Recorder {
         }
         for (name, image) in &telemetry.images {
             let bytes: Vec<u8> = image.data.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
-            let _ = rec.log(
-                format!("agent/{name}"),
-                &rerun::Image::from_l8(bytes, [image.columns as u32, image.rows as u32]),
-            );
+            let _ = rec
+                .log(format!("agent/{name}"), &rerun::Image::from_l8(bytes, [image.columns as u32, image.rows as u32]));
         }
     }
 }

@@ -5,17 +5,22 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
+use agents::drndef::DriftRanker;
 use anyhow::{bail, Context, Result};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
-use agents::drndef::DriftRanker;
 use rayon::prelude::*;
 use sim::Scene;
 
 use crate::episode::{run_episode, EpisodeKey, EpisodeTiming};
 use crate::kitti::KittiWriter;
 use crate::output::{self, write_atomic};
+use crate::plots;
 use crate::recording::Recorder;
 use crate::summary::Summary;
+
+/// Seeds per (scene, agent) of `drbench run` by default: the 3 x 10 x 2
+/// episodes fit in the benchmark's 10-minute budget on 2 cores.
+pub const DEFAULT_SEEDS: u64 = 2;
 
 #[derive(Clone, Debug)]
 pub struct RunOptions {
@@ -177,7 +182,8 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let timings: Vec<(EpisodeKey, EpisodeTiming)> = pool.install(|| {
         todo.par_iter()
             .map(|(scene, key)| {
-                let t = run_one(scene, key, opts, ranker.as_ref(), &frames).with_context(|| format!("episode {}", key.dir_name()))?;
+                let t = run_one(scene, key, opts, ranker.as_ref(), &frames)
+                    .with_context(|| format!("episode {}", key.dir_name()))?;
                 episodes.inc(1);
                 Ok((key.clone(), t))
             })
@@ -188,6 +194,7 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
 
     let summary = Summary::new(output::collect_metrics(&opts.out)?);
     summary.write(&opts.out)?;
+    plots::write_all(&summary, std::slice::from_ref(&opts.out), &opts.out)?;
     Ok(RunReport { summary, ran: timings.len(), skipped: done.len(), wall_s: start.elapsed().as_secs_f64(), timings })
 }
 
@@ -207,6 +214,7 @@ pub fn report(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
     }
     let summary = Summary::new(all);
     summary.write(out)?;
+    plots::write_all(&summary, dirs, out)?;
     Ok(summary)
 }
 

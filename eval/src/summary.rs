@@ -47,10 +47,56 @@ pub struct GroupRow {
     pub time_to_finish_s: Spread,
 }
 
+/// One scene's drift and control cost across agents, and the relative
+/// change of `ours` against each baseline (percent; negative = less).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SceneComparison {
+    pub scene: String,
+    /// Scenes named `traffic_*` have moving traffic.
+    pub traffic: bool,
+    /// (agent, APE mean over seeds, its spread, DRL mean, collisions).
+    pub agents: Vec<(String, Spread, f64, u32)>,
+    pub ape_ours_vs_ladfn_pct: Option<f64>,
+    pub ape_ours_vs_vc_pct: Option<f64>,
+    pub drl_ours_vs_ladfn_pct: Option<f64>,
+    pub drl_ours_vs_vc_pct: Option<f64>,
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
     pub groups: Vec<GroupRow>,
+    pub comparisons: Vec<SceneComparison>,
     pub episodes: Vec<EpisodeMetrics>,
+}
+
+fn change_pct(ours: Option<f64>, base: Option<f64>) -> Option<f64> {
+    match (ours, base) {
+        (Some(o), Some(b)) if b > 0.0 => Some(100.0 * (o - b) / b),
+        _ => None,
+    }
+}
+
+fn comparisons(groups: &[GroupRow]) -> Vec<SceneComparison> {
+    let mut out = Vec::new();
+    for chunk in groups.chunk_by(|a, b| a.scene == b.scene) {
+        let find = |a: &str| chunk.iter().find(|g| g.agent == a);
+        let ape = |a: &str| find(a).map(|g| g.ape_mean_m.mean);
+        let drl = |a: &str| find(a).map(|g| g.drl_m.mean);
+        out.push(SceneComparison {
+            scene: chunk[0].scene.clone(),
+            traffic: chunk[0].scene.starts_with("traffic_"),
+            agents: chunk.iter().map(|g| (g.agent.clone(), g.ape_mean_m, g.drl_m.mean, g.collisions)).collect(),
+            ape_ours_vs_ladfn_pct: change_pct(ape("ours"), ape("ladfn")),
+            ape_ours_vs_vc_pct: change_pct(ape("ours"), ape("vc")),
+            drl_ours_vs_ladfn_pct: change_pct(drl("ours"), drl("ladfn")),
+            drl_ours_vs_vc_pct: change_pct(drl("ours"), drl("vc")),
+        });
+    }
+    out
+}
+
+fn pct(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{v:+.1}%"))
 }
 
 impl Summary {
@@ -82,9 +128,93 @@ impl Summary {
                 time_to_finish_s: Spread::of(&finish),
             });
         }
-        Summary { groups, episodes }
+        Summary { comparisons: comparisons(&groups), groups, episodes }
     }
 
+    /// The agents in the order the tables show them.
+    fn agents(&self) -> Vec<String> {
+        let mut agents: Vec<String> = Vec::new();
+        for known in
+            agents::AGENT_NAMES.iter().map(|a| a.to_string()).chain(self.groups.iter().map(|g| g.agent.clone()))
+        {
+            if self.groups.iter().any(|g| g.agent == known) && !agents.contains(&known) {
+                agents.push(known);
+            }
+        }
+        agents
+    }
+
+    /// The paper's Fig. 7 numbers as a table: APE per scene and agent, and
+    /// the relative change of ours; then the means over static and traffic
+    /// scenes.
+    pub fn comparison_markdown(&self) -> String {
+        let agents = self.agents();
+        let mut s = String::new();
+        let _ = write!(s, "| scene |");
+        for a in &agents {
+            let _ = write!(s, " APE {a} (m) |");
+        }
+        let _ = writeln!(
+            s,
+            " APE ours vs ladfn | APE ours vs vc | DRL ours vs ladfn | DRL ours vs vc | collisions ({}) |",
+            agents.join("/")
+        );
+        let _ = writeln!(s, "|---|{}---:|---:|---:|---:|---:|", "---:|".repeat(agents.len()));
+        for c in &self.comparisons {
+            let _ = write!(s, "| {} |", c.scene);
+            for a in &agents {
+                match c.agents.iter().find(|x| &x.0 == a) {
+                    Some((_, ape, _, _)) => {
+                        let _ = write!(s, " {:.3} ± {:.3} |", ape.mean, ape.std);
+                    }
+                    None => s.push_str(" - |"),
+                }
+            }
+            let coll: Vec<String> = agents
+                .iter()
+                .map(|a| c.agents.iter().find(|x| &x.0 == a).map_or("-".into(), |x| x.3.to_string()))
+                .collect();
+            let _ = writeln!(
+                s,
+                " {} | {} | {} | {} | {} |",
+                pct(c.ape_ours_vs_ladfn_pct),
+                pct(c.ape_ours_vs_vc_pct),
+                pct(c.drl_ours_vs_ladfn_pct),
+                pct(c.drl_ours_vs_vc_pct),
+                coll.join("/")
+            );
+        }
+        let groups = [("static", false), ("traffic", true)];
+        let mut lines = Vec::new();
+        for (name, traffic) in groups {
+            let set: Vec<&SceneComparison> = self.comparisons.iter().filter(|c| c.traffic == traffic).collect();
+            let stat = |f: fn(&SceneComparison) -> Option<f64>| {
+                let v: Vec<f64> = set.iter().filter_map(|c| f(c)).collect();
+                if v.is_empty() {
+                    None
+                } else {
+                    let best = v.iter().copied().fold(f64::INFINITY, f64::min);
+                    let better = v.iter().filter(|x| **x < 0.0).count();
+                    Some((v.iter().sum::<f64>() / v.len() as f64, best, better, v.len()))
+                }
+            };
+            let (Some(l), Some(v)) = (stat(|c| c.ape_ours_vs_ladfn_pct), stat(|c| c.ape_ours_vs_vc_pct)) else {
+                continue;
+            };
+            let dl = stat(|c| c.drl_ours_vs_ladfn_pct).map_or(0.0, |x| x.0);
+            let dv = stat(|c| c.drl_ours_vs_vc_pct).map_or(0.0, |x| x.0);
+            lines.push(format!(
+                "- {name} scenes ({}): APE of ours against ladfn {:+.1}% on average (best {:+.1}%, lower on {} of {}), against vc {:+.1}% (best {:+.1}%, lower on {} of {}); DRL {:+.2}% against ladfn, {:+.2}% against vc.",
+                set.len(), l.0, l.1, l.2, l.3, v.0, v.1, v.2, v.3, dl, dv
+            ));
+        }
+        if !lines.is_empty() {
+            let _ = writeln!(s, "\n{}", lines.join("\n"));
+        }
+        s
+    }
+
+    /// The full per-(scene, agent) table.
     pub fn markdown(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "| scene | agent | episodes | finished | APE mean (m) | APE RMSE (m) | RPE 10 m (m) | drift | DRL (m) | DRL excess | collisions | min clearance (m) | road departures | time to finish (s) |");
@@ -153,9 +283,25 @@ impl Summary {
         s
     }
 
+    /// summary.md: the comparison, the full table, and the figures.
+    pub fn report_markdown(&self) -> String {
+        let mut md = format!("# drbench summary\n\n{} episodes.\n\n", self.episodes.len());
+        let _ = writeln!(md, "## Drift (APE) and control cost (DRL) per scene\n\nMean ± spread over seeds; relative changes are of the means (negative: ours lower).\n\n{}", self.comparison_markdown());
+        let _ = writeln!(md, "## Every (scene, agent)\n\n{}", self.markdown());
+        let _ = writeln!(md, "## Figures\n");
+        let _ = writeln!(md, "![APE against DRL](plots/ape_vs_drl.png)\n");
+        if self.groups.iter().any(|g| g.scene.starts_with("pole_spacing_")) {
+            let _ = writeln!(md, "![APE against pole density](plots/ape_vs_pole_density.png)\n");
+        }
+        for c in &self.comparisons {
+            let _ = writeln!(md, "![{0}](plots/paths_{0}.png)\n", c.scene);
+        }
+        md
+    }
+
     /// Writes summary.md, summary.csv and summary.json into `dir`.
     pub fn write(&self, dir: &Path) -> Result<()> {
-        let md = format!("# drbench summary\n\n{} episodes.\n\n{}", self.episodes.len(), self.markdown());
+        let md = self.report_markdown();
         write_atomic(&dir.join("summary.md"), md.as_bytes())?;
         write_atomic(&dir.join("summary.csv"), self.csv().as_bytes())?;
         write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(self)?.as_bytes())?;

@@ -123,7 +123,10 @@ impl Dataset {
             return Err(invalid(&mpath, format!("format is {:?}, this drbench reads {FORMAT:?}", manifest.format)));
         }
         if (manifest.rows, manifest.columns) != (ROWS, COLUMNS) {
-            return Err(invalid(&mpath, format!("images are {}x{}, the ranker takes {ROWS}x{COLUMNS}", manifest.rows, manifest.columns)));
+            return Err(invalid(
+                &mpath,
+                format!("images are {}x{}, the ranker takes {ROWS}x{COLUMNS}", manifest.rows, manifest.columns),
+            ));
         }
         if let Some((i, s)) = manifest.samples.iter().enumerate().find(|(_, s)| !s.drift_m.is_finite()) {
             return Err(invalid(&mpath, format!("samples[{i}].drift_m is {} (scene {})", s.drift_m, s.scene)));
@@ -141,7 +144,10 @@ impl Dataset {
         let cpath = dir.join(CLASSES);
         let classes = std::fs::read(&cpath).map_err(|error| DatasetError::Io { path: cpath.clone(), error })?;
         if classes.len() != manifest.samples.len() * PIXELS {
-            return Err(invalid(&cpath, format!("{} bytes, the manifest's samples need {}", classes.len(), expected / 2)));
+            return Err(invalid(
+                &cpath,
+                format!("{} bytes, the manifest's samples need {}", classes.len(), expected / 2),
+            ));
         }
         Ok(Self { manifest, images, classes })
     }
@@ -165,9 +171,24 @@ impl Dataset {
         out
     }
 
+    /// The label each image is ordered by: the mean drift over the
+    /// dataset's seeds of its (scene, offset, station). One seed's drift
+    /// over a stretch is mostly sensor noise; the mean keeps what the place
+    /// and the offset cause.
+    pub fn labels(&self) -> Vec<f64> {
+        let key = |s: &Sample| (s.scene.clone(), s.offset_m.to_bits(), s.station);
+        let mut sums: std::collections::BTreeMap<(String, u64, u32), (f64, usize)> = Default::default();
+        for s in &self.manifest.samples {
+            let e = sums.entry(key(s)).or_default();
+            e.0 += s.drift_m;
+            e.1 += 1;
+        }
+        self.manifest.samples.iter().map(|s| sums[&key(s)].0 / sums[&key(s)].1 as f64).collect()
+    }
+
     /// Every triplet of one station (same scene, seed and s, three offsets),
-    /// ordered by drift, with neighbouring drifts at least `min_gap_m`
-    /// apart so the order is more than sensor noise. Grouped by station, in
+    /// ordered by `labels`, with neighbouring labels at least `min_gap_m`
+    /// apart so the order is more than noise. Grouped by station, in
     /// manifest order.
     pub fn triplets(&self, scenes: &[String], min_gap_m: f64) -> Vec<Vec<Triplet>> {
         let mut stations: Vec<((&str, u64, u32), Vec<usize>)> = Vec::new();
@@ -181,7 +202,8 @@ impl Dataset {
                 None => stations.push((key, vec![i])),
             }
         }
-        let drift = |i: usize| self.manifest.samples[i].drift_m;
+        let labels = self.labels();
+        let drift = |i: usize| labels[i];
         stations
             .into_iter()
             .map(|(_, mut idx)| {

@@ -79,9 +79,8 @@ pub fn select(
         }
     }
     let left = left_sum >= right_sum;
-    let mut pixels: Vec<usize> = (0..masked.len())
-        .filter(|&i| ((i % columns < half) == left) && range[i] > 0.0 && masked[i] > 0.0)
-        .collect();
+    let mut pixels: Vec<usize> =
+        (0..masked.len()).filter(|&i| ((i % columns < half) == left) && range[i] > 0.0 && masked[i] > 0.0).collect();
     // Strongest first; ties by index, so the choice never depends on sorting.
     pixels.sort_by(|&a, &b| masked[b].total_cmp(&masked[a]).then(a.cmp(&b)));
     pixels.truncate(config.top_k);

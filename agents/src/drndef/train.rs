@@ -102,7 +102,11 @@ pub fn evaluate(ranker: &DriftRanker, data: &Dataset, stations: &[Vec<Triplet>],
         loss += triplet_loss_value(za, zp, zn, beta);
         right += ordered(za, zp, zn) as usize;
     }
-    Evaluation { loss: loss / triplets.len() as f64, accuracy: right as f64 / triplets.len() as f64, triplets: triplets.len() }
+    Evaluation {
+        loss: loss / triplets.len() as f64,
+        accuracy: right as f64 / triplets.len() as f64,
+        triplets: triplets.len(),
+    }
 }
 
 /// Trains a ranker; returns the one of the epoch with the best validation
