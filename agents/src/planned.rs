@@ -86,7 +86,9 @@ impl<F: FeatureSource> PlannerAgent<F> {
             let lane = ((t.d + obs.road.width / 2.0) / lane_width).floor().clamp(0.0, obs.road.lanes as f64 - 1.0);
             let lo = -obs.road.width / 2.0 + lane * lane_width;
             let keep = v.width / 2.0 + EDGE_MARGIN;
-            if t.d > obs.ego.d {
+            // The plan keeps to the side of that lane with more road.
+            let (right_room, left_room) = (lo + obs.road.width / 2.0, obs.road.width / 2.0 - lo - lane_width);
+            if right_room >= left_room {
                 d_max = d_max.min(lo - keep);
             } else {
                 d_min = d_min.max(lo + lane_width + keep);

@@ -89,6 +89,14 @@ enum Command {
         #[arg(long)]
         test: Option<PathBuf>,
     },
+    /// Pictures of the ranker's GradCAM on a dataset: one PNG per scene.
+    Explain {
+        dataset: PathBuf,
+        #[arg(long)]
+        model: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Check scene files without running them.
     Validate {
         #[arg(required = true)]
@@ -266,6 +274,15 @@ fn real_main() -> Result<ExitCode> {
                         .collect();
                     println!("  GradCAM features by class: {}", shares.join(", "));
                 }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Explain { dataset, model, out } => {
+            let model = model.unwrap_or_else(|| agents::DEFAULT_MODEL.into());
+            let ranker = agents::drndef::DriftRanker::load(&model)?;
+            let data = agents::drndef::Dataset::load(&dataset)?;
+            for p in ranker::explain_pictures(&ranker, &data, &out)? {
+                println!("{}", p.display());
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -262,3 +262,75 @@ fn ape_vs_density(summary: &Summary, path: &Path) -> Result<()> {
     chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(draw_err)?;
     root.present().map_err(draw_err)
 }
+
+/// Colour of a semantic class in the pictures (as the rerun log's classes).
+fn class_color(class: u8) -> RGBColor {
+    match class {
+        1 => RGBColor(90, 90, 90),    // ground
+        2 => RGBColor(150, 150, 150), // sidewalk
+        3 => RGBColor(230, 40, 40),   // pole
+        4 => RGBColor(140, 80, 30),   // trunk
+        5 => RGBColor(60, 180, 60),   // canopy
+        6 => RGBColor(200, 200, 60),  // wall
+        7 => RGBColor(70, 110, 200),  // building
+        8 => RGBColor(230, 130, 230), // platform
+        9 => RGBColor(250, 160, 0),   // sign
+        10 => RGBColor(0, 220, 220),  // vehicle
+        _ => RGBColor(0, 0, 0),       // no return
+    }
+}
+
+/// A heat map colour for v in 0..1 (black, red, yellow, white).
+fn heat(v: f32) -> RGBColor {
+    let v = v.clamp(0.0, 1.0) * 3.0;
+    let c = |x: f32| (x.clamp(0.0, 1.0) * 255.0) as u8;
+    RGBColor(c(v), c(v - 1.0), c(v - 2.0))
+}
+
+/// One image explained: the range image, the GradCAM map with the chosen
+/// feature pixels ringed, and the class each pixel sees, stacked.
+pub fn gradcam_picture(
+    path: &Path,
+    title: &str,
+    input: &[f32],
+    map: &[f32],
+    classes: &[u8],
+    chosen: &[usize],
+    (rows, columns): (usize, usize),
+) -> Result<()> {
+    register_font();
+    const SCALE: usize = 5;
+    let band = rows * SCALE;
+    let root = BitMapBackend::new(path, (columns as u32, (3 * (band + 24) + 30) as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(draw_err)?;
+    root.draw(&Text::new(title.to_string(), (6, 4), ("sans-serif", 18))).map_err(draw_err)?;
+    let labels = ["range image (1 - r / 45 m); left half is the ego's left, column 900 straight ahead", "GradCAM map, chosen pixels ringed", "class seen by each pixel: pole red, trunk brown, canopy green, wall yellow, building blue, platform pink, vehicle cyan"];
+    for (k, label) in labels.iter().enumerate() {
+        let top = 30 + k * (band + 24);
+        root.draw(&Text::new(label.to_string(), (6, top as i32), ("sans-serif", 14))).map_err(draw_err)?;
+        for r in 0..rows {
+            for c in 0..columns {
+                let i = r * columns + c;
+                let color = match k {
+                    0 => {
+                        let g = (input[i] * 255.0) as u8;
+                        RGBColor(g, g, g)
+                    }
+                    1 => heat(map[i]),
+                    _ => class_color(classes[i]),
+                };
+                for y in 0..SCALE {
+                    root.draw_pixel((c as i32, (top + 18 + r * SCALE + y) as i32), &color).map_err(draw_err)?;
+                }
+            }
+        }
+        if k == 1 {
+            for &i in chosen {
+                let (r, c) = (i / columns, i % columns);
+                let centre = (c as i32, (top + 18 + r * SCALE + SCALE / 2) as i32);
+                root.draw(&Circle::new(centre, 4, RGBColor(0, 200, 255).stroke_width(1))).map_err(draw_err)?;
+            }
+        }
+    }
+    root.present().map_err(draw_err)
+}

@@ -39,6 +39,12 @@ pub struct RankerReport {
     pub classes: Vec<ClassShare>,
 }
 
+/// 1 where a pixel has a return (its class is not `None`), else 0: the
+/// range mask `select` needs, also beyond the input's 45 m.
+fn returns_of(classes: &[u8]) -> Vec<f32> {
+    classes.iter().map(|&c| if c != Class::None as u8 { 1.0 } else { 0.0 }).collect()
+}
+
 /// Judges `ranker` on the scenes of `data` given (all if empty).
 pub fn judge(
     ranker: &DriftRanker,
@@ -64,15 +70,13 @@ pub fn judge(
         let classes = data.classes(i);
         let explained = ranker.explain(&image);
         let traffic: Vec<bool> = classes.iter().map(|&c| c == Class::Vehicle as u8).collect();
-        let range: Vec<f32> = image.iter().map(|&v| if v > 0.0 { 1.0 } else { 0.0 }).collect();
+        let range = returns_of(classes);
         let (rows, columns) = (data.manifest.rows, data.manifest.columns);
         for p in select(&explained.map, &range, &traffic, rows, columns, &SelectionConfig::default()).pixels {
             features[classes[p] as usize] += 1;
         }
-        for (&c, &v) in classes.iter().zip(&image) {
-            if v > 0.0 {
-                returns[c as usize] += 1;
-            }
+        for &c in classes.iter().filter(|&&c| c != Class::None as u8) {
+            returns[c as usize] += 1;
         }
     }
     let (fsum, rsum) = (features.iter().sum::<usize>().max(1) as f64, returns.iter().sum::<usize>().max(1) as f64);
@@ -169,4 +173,46 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
     };
     write_atomic(&provenance_path(&opts.out), serde_json::to_string_pretty(&provenance)?.as_bytes())?;
     Ok(provenance)
+}
+
+/// `drbench explain`: for each scene of a dataset, the picture of its
+/// middle station (offset closest to 0, seed 0) with the model's GradCAM.
+pub fn explain_pictures(ranker: &DriftRanker, data: &Dataset, out: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let (rows, columns) = (data.manifest.rows, data.manifest.columns);
+    let mut written = Vec::new();
+    for scene in data.scenes() {
+        let of_scene: Vec<usize> = (0..data.len())
+            .filter(|&i| data.manifest.samples[i].scene == scene && data.manifest.samples[i].seed == 0)
+            .collect();
+        let max_station = of_scene.iter().map(|&i| data.manifest.samples[i].station).max().unwrap_or(0);
+        let Some(&i) = of_scene.iter().min_by(|&&a, &&b| {
+            let key = |i: usize| {
+                let s = &data.manifest.samples[i];
+                (s.station.abs_diff(max_station / 2), (s.offset_m.abs() * 1000.0) as i64)
+            };
+            key(a).cmp(&key(b))
+        }) else {
+            continue;
+        };
+        let image = data.image(i);
+        let classes = data.classes(i);
+        let explained = ranker.explain(&image);
+        let traffic: Vec<bool> = classes.iter().map(|&c| c == Class::Vehicle as u8).collect();
+        let chosen = select(&explained.map, &returns_of(classes), &traffic, rows, columns, &SelectionConfig::default());
+        let s = &data.manifest.samples[i];
+        let title = format!(
+            "{scene}: s = {:.0} m, offset {:+.1} m, rank z = {:.3}, drift over the next {} m {:.3} m; features on the {}",
+            s.s_m,
+            s.offset_m,
+            explained.rank,
+            data.manifest.horizon_m,
+            s.drift_m,
+            if chosen.left { "left" } else { "right" }
+        );
+        let path = out.join(format!("gradcam_{scene}.png"));
+        crate::plots::gradcam_picture(&path, &title, &image, &explained.map, classes, &chosen.pixels, (rows, columns))?;
+        written.push(path);
+    }
+    Ok(written)
 }
