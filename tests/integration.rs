@@ -37,7 +37,7 @@ fn ok(out: &Output) -> String {
     stdout
 }
 
-/// Every file below `dir`, relative path -> bytes, leaving out wall-clock timings.
+/// Every file below `dir`, relative path -> bytes, leaving out wall-clock timings (timing.json, run.json).
 fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
@@ -46,7 +46,7 @@ fn tree(dir: &Path) -> Vec<(String, Vec<u8>)> {
             let p = e.path();
             if p.is_dir() {
                 stack.push(p);
-            } else if p.file_name().unwrap() != "timing.json" {
+            } else if !["timing.json", "run.json"].contains(&p.file_name().unwrap().to_str().unwrap()) {
                 out.push((p.strip_prefix(dir).unwrap().display().to_string(), fs::read(&p).unwrap()));
             }
         }

@@ -41,12 +41,17 @@ pub const HORIZON_M: f64 = 20.0;
 pub const SEEDS: u64 = 3;
 pub const STATION_SPACING_M: f64 = 2.0;
 
+/// One kept image: its sample, the network input and each pixel's class.
+type Kept = (Sample, Vec<f32>, Vec<Class>);
+
 /// One drive's samples, in station order.
-fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<(Sample, Vec<f32>, Vec<Class>)> {
+fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<Kept> {
     let mut scene = scene.clone();
     scene.spec.ego.d = Some(offset);
     let s_start = scene.spec.ego.start_s;
-    let mut kept: Vec<(u32, usize, f64, Vec<f32>, Vec<Class>)> = Vec::new();
+    // (station, frame, s, (input, classes)) of the first frame at each station.
+    type AtStation = (u32, usize, f64, (Vec<f32>, Vec<Class>));
+    let mut kept: Vec<AtStation> = Vec::new();
     let mut frame = 0usize;
     let road = scene.road.clone();
     let out = run_episode(&scene, &mut Stanley::default(), seed, None, &mut |scan| {
@@ -55,7 +60,7 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<(S
         let station = ((s - s_start) / opts.station_spacing_m).floor();
         if station >= 0.0 && kept.last().is_none_or(|k| (k.0 as f64) < station) {
             let (image, class) = range_image_of(scan);
-            kept.push((station as u32, frame, s, image.normalized(R_MAX), class));
+            kept.push((station as u32, frame, s, (image.normalized(R_MAX), class)));
         }
         frame += 1;
     });
@@ -64,7 +69,7 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<(S
     let rpe = drift::rpe_errors(&truth, &est, opts.horizon_m);
     kept.into_iter()
         .filter(|k| k.1 < rpe.len())
-        .map(|(station, k, s, image, class)| {
+        .map(|(station, k, s, (image, class))| {
             let sample = Sample {
                 scene: scene.name.clone(),
                 offset_m: offset,
@@ -118,7 +123,7 @@ pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
     }
     bar.set_style(ProgressStyle::with_template("drives {bar:30} {pos}/{len} {elapsed_precise} eta {eta}").unwrap());
     let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.unwrap_or(0)).build()?;
-    let results: Vec<Vec<(Sample, Vec<f32>, Vec<Class>)>> = pool.install(|| {
+    let results: Vec<Vec<Kept>> = pool.install(|| {
         drives
             .par_iter()
             .map(|(scene, o, seed)| {

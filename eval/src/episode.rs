@@ -74,6 +74,10 @@ pub struct EpisodeMetrics {
     /// a degenerate direction.
     pub median_min_eigenvalue: f64,
     pub degenerate_sweeps: u64,
+    /// FNV-1a hash of the ranker model file `ours` ran (none for the others),
+    /// so that resuming with another model redoes its episodes.
+    #[serde(default)]
+    pub model_hash: Option<String>,
 }
 
 /// Wall-clock cost per frame (`timing.json`): not reproducible, so kept
@@ -297,6 +301,7 @@ pub fn run_episode(
         drift_pct: round(if driven > 0.0 { 100.0 * final_error / driven } else { 0.0 }, 3),
         median_min_eigenvalue: round(ErrorStats::of(&eig).median, 3),
         degenerate_sweeps: diagnostics.iter().filter(|d| d.degenerate_directions > 0).count() as u64,
+        model_hash: None,
     };
     let timing = EpisodeTiming {
         sim_ms_median: ErrorStats::of(&sim_ms).median,

@@ -90,12 +90,15 @@ pub const RERUN: &str = "episode.rrd";
 pub const KITTI: &str = "kitti";
 
 /// The metrics of a finished episode in `dir`, if it is there and was run
-/// on the same scene file by this drbench version. `metrics.json` is written
+/// on the same scene file (and ranker model) by this drbench version. `metrics.json` is written
 /// last, so its presence marks a complete episode.
-pub fn finished_metrics(dir: &Path, scene_hash: &str) -> Option<EpisodeMetrics> {
+pub fn finished_metrics(dir: &Path, scene_hash: &str, model_hash: Option<&str>) -> Option<EpisodeMetrics> {
     let text = fs::read_to_string(dir.join(METRICS)).ok()?;
     let m: EpisodeMetrics = serde_json::from_str(&text).ok()?;
-    (m.scene_hash == scene_hash && m.drbench_version == env!("CARGO_PKG_VERSION")).then_some(m)
+    (m.scene_hash == scene_hash
+        && m.drbench_version == env!("CARGO_PKG_VERSION")
+        && m.model_hash.as_deref() == model_hash)
+        .then_some(m)
 }
 
 /// Every finished episode below a run directory (scene/agent-seedK/metrics.json).

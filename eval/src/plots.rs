@@ -183,7 +183,7 @@ fn ape_vs_drl(summary: &Summary, scenes: &[&str], path: &Path) -> Result<()> {
         }
         let pad = ((x1 - x0) * 0.15).max(0.5);
         let mut chart = ChartBuilder::on(panel)
-            .caption(scene.to_string(), ("sans-serif", 13))
+            .caption(scene, ("sans-serif", 13))
             .margin(8)
             .x_label_area_size(28)
             .y_label_area_size(40)

@@ -120,13 +120,16 @@ fn run_one(
         if opts.rerun { Some(Recorder::create(&dir.join(output::RERUN), opts.rerun_scan_every)?) } else { None };
     let mut kitti = opts.save_scans.then(|| KittiWriter::new(&dir.join(output::KITTI)));
     let mut export: Result<()> = Ok(());
-    let out = run_episode(scene, agent.as_mut(), key.seed, recorder.as_mut(), &mut |scan| {
+    let mut out = run_episode(scene, agent.as_mut(), key.seed, recorder.as_mut(), &mut |scan| {
         frames.inc(1);
         if let (Some(k), Ok(())) = (kitti.as_mut(), &export) {
             export = k.add(scan);
         }
     });
     export?;
+    if key.agent == "ours" {
+        out.metrics.model_hash = ranker.map(|r| r.file_hash.clone());
+    }
     if let Some(k) = kitti {
         k.finish(&out.groundtruth)?;
     }
@@ -162,7 +165,8 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     }
     let list = episode_list(&scenes, &opts.agents, opts.seeds, opts.shard);
     let (todo, done): (Vec<_>, Vec<_>) = list.into_iter().partition(|(scene, key)| {
-        output::finished_metrics(&output::episode_dir(&opts.out, key), &format!("{:016x}", scene.content_hash))
+        let model = ranker.as_ref().filter(|_| key.agent == "ours").map(|r| r.file_hash.as_str());
+        output::finished_metrics(&output::episode_dir(&opts.out, key), &format!("{:016x}", scene.content_hash), model)
             .is_none()
     });
 
@@ -195,7 +199,43 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let summary = Summary::new(output::collect_metrics(&opts.out)?);
     summary.write(&opts.out)?;
     plots::write_all(&summary, std::slice::from_ref(&opts.out), &opts.out)?;
-    Ok(RunReport { summary, ran: timings.len(), skipped: done.len(), wall_s: start.elapsed().as_secs_f64(), timings })
+    let wall_s = start.elapsed().as_secs_f64();
+    write_atomic(&opts.out.join("run.json"), serde_json::to_string_pretty(&provenance(wall_s, &timings))?.as_bytes())?;
+    Ok(RunReport { summary, ran: timings.len(), skipped: done.len(), wall_s, timings })
+}
+
+/// `run.json`: how this invocation ran (not reproducible: kept out of the
+/// summary): the command, the commit, the machine's cores, the wall time.
+fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)]) -> serde_json::Value {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let mean = |f: fn(&EpisodeTiming) -> f64| {
+        if timings.is_empty() {
+            0.0
+        } else {
+            timings.iter().map(|(_, t)| f(t)).sum::<f64>() / timings.len() as f64
+        }
+    };
+    serde_json::json!({
+        "command": std::env::args().collect::<Vec<_>>().join(" "),
+        "commit": git(&["rev-parse", "HEAD"]),
+        "uncommitted_changes": git(&["status", "--porcelain", "--untracked-files=no"]).map(|s| !s.is_empty()),
+        "drbench_version": env!("CARGO_PKG_VERSION"),
+        "cores": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        "episodes_run": timings.len(),
+        "wall_s": (wall_s * 10.0).round() / 10.0,
+        "per_frame_ms_means": {
+            "simulator": mean(|t| t.sim_ms_mean),
+            "odometry": mean(|t| t.odometry_ms_mean),
+            "agent": mean(|t| t.agent_ms_mean),
+        },
+    })
 }
 
 /// `drbench report`: merges the finished episodes of several run (or shard)

@@ -191,7 +191,9 @@ impl Dataset {
     /// apart so the order is more than noise. Grouped by station, in
     /// manifest order.
     pub fn triplets(&self, scenes: &[String], min_gap_m: f64) -> Vec<Vec<Triplet>> {
-        let mut stations: Vec<((&str, u64, u32), Vec<usize>)> = Vec::new();
+        // (scene, seed, station) -> its images, in first-seen order.
+        type Station<'a> = ((&'a str, u64, u32), Vec<usize>);
+        let mut stations: Vec<Station> = Vec::new();
         for (i, s) in self.manifest.samples.iter().enumerate() {
             if !scenes.contains(&s.scene) {
                 continue;

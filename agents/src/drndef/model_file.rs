@@ -25,12 +25,14 @@ pub enum ModelError {
 pub struct DriftRanker {
     model: Ranker,
     device: Device,
+    /// FNV-1a hash of the file it was loaded from ("in-memory" if none).
+    pub file_hash: String,
 }
 
 impl DriftRanker {
     pub fn new(model: &Ranker) -> Self {
         let device = Device::flex();
-        Self { model: model.valid().to_device(&device), device }
+        Self { model: model.valid().to_device(&device), device, file_hash: "in-memory".into() }
     }
 
     pub fn load(path: &Path) -> Result<Self, ModelError> {
@@ -41,7 +43,8 @@ impl DriftRanker {
         let loaded = std::panic::catch_unwind(|| Ranker::new(&device).try_load_file(path))
             .map_err(|_| invalid("the file does not parse".into()))?
             .map_err(|e| invalid(e.to_string()))?;
-        let ranker = Self::new(&loaded);
+        let bytes = std::fs::read(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;
+        let ranker = Self { file_hash: format!("{:016x}", sim::scene::fnv1a(&bytes)), ..Self::new(&loaded) };
         let z = ranker.rank(&[&vec![0.5; ROWS * COLUMNS]]);
         if !z[0].is_finite() {
             return Err(invalid("its weights give a non-finite rank".into()));
