@@ -126,8 +126,8 @@ fn selection_masks_traffic_keeps_the_stronger_half_and_drops_empty_pixels() {
 #[test]
 fn a_pixel_reprojects_to_where_its_point_was() {
     let image = RangeImage::vlp16();
-    for p in [[10.0, 3.0, -1.0], [-4.0, -7.0, 0.5], [0.5, 12.0, -2.0]] {
-        let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2] as f64).sqrt();
+    for p in [[10.0f64, 3.0, -1.0], [-4.0, -7.0, 0.5], [0.5, 12.0, -2.0]] {
+        let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
         let (row, col) = image.pixel_of(p);
         let q = image.point_of(row, col, r);
         let gap = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) + (q[2] - p[2]).powi(2)).sqrt();
