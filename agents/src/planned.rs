@@ -86,12 +86,14 @@ impl<F: FeatureSource> PlannerAgent<F> {
             let lane = ((t.d + obs.road.width / 2.0) / lane_width).floor().clamp(0.0, obs.road.lanes as f64 - 1.0);
             let lo = -obs.road.width / 2.0 + lane * lane_width;
             let keep = v.width / 2.0 + EDGE_MARGIN;
-            // The plan keeps to the side of that lane with more road.
-            let (right_room, left_room) = (lo + obs.road.width / 2.0, obs.road.width / 2.0 - lo - lane_width);
-            if right_room >= left_room {
+            // The plan keeps to the ego's side of that lane, unless the car
+            // does not fit there.
+            let hi = lo + lane_width;
+            let (fits_right, fits_left) = (lo - keep >= -half_road, hi + keep <= half_road);
+            if (obs.ego.d < lo + lane_width / 2.0 && fits_right) || !fits_left {
                 d_max = d_max.min(lo - keep);
             } else {
-                d_min = d_min.max(lo + lane_width + keep);
+                d_min = d_min.max(hi + keep);
             }
         }
         if d_min > d_max {

@@ -32,16 +32,16 @@ fn agent_color(agent: &str) -> RGBColor {
     }
 }
 
-/// (t, x, y) of each pose of a TUM file.
-pub fn read_tum(path: &Path) -> Result<Vec<[f64; 3]>> {
+/// (t, x, y, z) of each pose of a TUM file.
+pub fn read_tum(path: &Path) -> Result<Vec<[f64; 4]>> {
     let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     text.lines()
         .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
         .enumerate()
         .map(|(i, l)| {
-            let v: Vec<f64> = l.split_whitespace().take(3).filter_map(|x| x.parse().ok()).collect();
-            if v.len() == 3 {
-                Ok([v[0], v[1], v[2]])
+            let v: Vec<f64> = l.split_whitespace().take(4).filter_map(|x| x.parse().ok()).collect();
+            if v.len() == 4 {
+                Ok([v[0], v[1], v[2], v[3]])
             } else {
                 Err(anyhow!("{}: line {} is not a TUM pose", path.display(), i + 1))
             }
@@ -139,7 +139,7 @@ fn paths(summary: &Summary, dirs: &[PathBuf], scene: &str, path: &Path) -> Resul
                     if i > 0 {
                         along += (p[1] - t[i - 1][1]).hypot(p[2] - t[i - 1][2]);
                     }
-                    (along, (p[1] - q[1]).hypot(p[2] - q[2]))
+                    (along, ((p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2) + (p[3] - q[3]).powi(2)).sqrt())
                 })
                 .collect();
             (a.clone(), pts)
@@ -148,7 +148,7 @@ fn paths(summary: &Summary, dirs: &[PathBuf], scene: &str, path: &Path) -> Resul
     let xmax = errors.iter().flat_map(|(_, e)| e.iter().map(|p| p.0)).fold(1.0, f64::max);
     let ymax = errors.iter().flat_map(|(_, e)| e.iter().map(|p| p.1)).fold(0.1, f64::max);
     let mut chart = ChartBuilder::on(&bottom)
-        .caption("translation error of the odometry (m) along the path", ("sans-serif", 20))
+        .caption("APE: 3D translation error of the odometry along the path", ("sans-serif", 20))
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(55)
