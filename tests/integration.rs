@@ -370,12 +370,13 @@ fn ours_moves_toward_the_side_its_gradcam_prefers() {
         let out = run_episode(&scene, ours.as_mut(), 0, None, &mut |_| {});
         assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0);
         let get = |f: &Vec<(&str, f64)>, k: &str| f.iter().find(|e| e.0 == k).unwrap().1;
-        // Whichever half the map prefers, y_feat lies on it: the selection
-        // keeps that half, and its pixels re-project to that side of the road.
+        // Whichever half the map prefers, y_feat lies on that side of the
+        // ego: the selection keeps that half, and its pixels re-project there.
         let mut agree = 0;
-        for f in &out.telemetry[10..] {
+        for (f, p) in out.telemetry[10..].iter().zip(&out.groundtruth[10..]) {
             let (share, y) = (get(f, "cam_left_share"), get(f, "y_feat_m"));
-            agree += ((share >= 0.5) == (y > 0.0)) as usize;
+            let (_, d) = scene.road.to_frenet(p.pose.translation.x, p.pose.translation.y);
+            agree += ((share >= 0.5) == (y > d)) as usize;
         }
         let frames = out.telemetry.len() - 10;
         assert!(agree * 10 >= frames * 9, "{side}: y_feat on the preferred half in {agree} of {frames} frames");

@@ -62,7 +62,7 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
         /// Lateral offsets (m, + left) the ego holds, comma-separated.
-        #[arg(long, value_delimiter = ',', allow_negative_numbers = true, default_value = dataset::DEFAULT_OFFSETS)]
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true, default_value = dataset::DEFAULT_OFFSETS)]
         offsets: Vec<f64>,
         /// Seeds per (scene, offset); an image's label is the mean drift over them.
         #[arg(long, default_value_t = dataset::SEEDS)]

@@ -210,6 +210,7 @@ fn ape_vs_drl(summary: &Summary, scenes: &[&str], path: &Path) -> Result<()> {
         }
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
             .label_font(("sans-serif", 10))
             .background_style(WHITE.mix(0.8))
             .draw()

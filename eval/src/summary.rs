@@ -69,6 +69,22 @@ pub struct Summary {
     pub episodes: Vec<EpisodeMetrics>,
 }
 
+/// A scene name with its runs of digits compared as numbers, so that
+/// `pole_spacing_4m` comes before `pole_spacing_10m`.
+fn natural_key(name: &str) -> Vec<(String, u64)> {
+    let mut out = Vec::new();
+    let mut rest = name;
+    while !rest.is_empty() {
+        let text_len = rest.find(|c: char| c.is_ascii_digit()).unwrap_or(rest.len());
+        let (text, tail) = rest.split_at(text_len);
+        let digits_len = tail.find(|c: char| !c.is_ascii_digit()).unwrap_or(tail.len());
+        let (digits, tail) = tail.split_at(digits_len);
+        out.push((text.to_string(), digits.parse().unwrap_or(0)));
+        rest = tail;
+    }
+    out
+}
+
 fn change_pct(ours: Option<f64>, base: Option<f64>) -> Option<f64> {
     match (ours, base) {
         (Some(o), Some(b)) if b > 0.0 => Some(100.0 * (o - b) / b),
@@ -102,7 +118,9 @@ fn pct(v: Option<f64>) -> String {
 impl Summary {
     /// Groups episodes by (scene, agent); the input order does not matter.
     pub fn new(mut episodes: Vec<EpisodeMetrics>) -> Summary {
-        episodes.sort_by(|a, b| (&a.scene, &a.agent, a.seed).cmp(&(&b.scene, &b.agent, b.seed)));
+        episodes.sort_by(|a, b| {
+            natural_key(&a.scene).cmp(&natural_key(&b.scene)).then((&a.agent, a.seed).cmp(&(&b.agent, b.seed)))
+        });
         let mut groups: Vec<GroupRow> = Vec::new();
         for chunk in episodes.chunk_by(|a, b| a.scene == b.scene && a.agent == b.agent) {
             let drl: Vec<f64> = chunk.iter().map(|m| m.drl_m).collect();
