@@ -27,17 +27,8 @@ impl GradCamFeatures {
 /// The scan's range image and the class each pixel sees (the nearest
 /// return's, as the range).
 pub fn range_image_of(scan: &Scan) -> (RangeImage, Vec<Class>) {
-    let returns: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.has_return(i)).collect();
-    let image = RangeImage::vlp16().project(returns.iter().map(|&i| scan.points[i].map(f64::from)));
-    let mut class = vec![Class::None; image.range.len()];
-    for &i in &returns {
-        let (r, c) = image.pixel_of(scan.points[i].map(f64::from));
-        let px = r * image.columns + c;
-        if image.range[px] == scan.range[i] || class[px] == Class::None {
-            class[px] = scan.class[i];
-        }
-    }
-    (image, class)
+    let returns = (0..scan.range.len()).filter(|&i| scan.has_return(i));
+    RangeImage::vlp16().project_labelled(returns.map(|i| (scan.points[i].map(f64::from), scan.class[i])))
 }
 
 impl FeatureSource for GradCamFeatures {

@@ -44,19 +44,30 @@ impl RangeImage {
 
     /// Projects points (sensor frame); where several land on one pixel the
     /// nearest wins.
-    pub fn project(mut self, points: impl IntoIterator<Item = [f64; 3]>) -> RangeImage {
-        for p in points {
+    pub fn project(self, points: impl IntoIterator<Item = [f64; 3]>) -> RangeImage {
+        self.project_labelled(points.into_iter().map(|p| (p, ()))).0
+    }
+
+    /// The same, carrying a label per point: each pixel gets the nearest
+    /// point's (default where there is none).
+    pub fn project_labelled<L: Copy + Default>(
+        mut self,
+        points: impl IntoIterator<Item = ([f64; 3], L)>,
+    ) -> (RangeImage, Vec<L>) {
+        let mut labels = vec![L::default(); self.range.len()];
+        for (p, label) in points {
             let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() as f32;
             if !(r > 0.0 && r.is_finite()) {
                 continue;
             }
             let (row, col) = self.pixel_of(p);
-            let px = &mut self.range[row * self.columns + col];
-            if *px == 0.0 || r < *px {
-                *px = r;
+            let i = row * self.columns + col;
+            if self.range[i] == 0.0 || r < self.range[i] {
+                self.range[i] = r;
+                labels[i] = label;
             }
         }
-        self
+        (self, labels)
     }
 
     /// The network's input (paper eq. 3): 1 - r / r_max where there is a
