@@ -7,9 +7,33 @@ use std::time::Instant;
 use sim::{Class, Scan};
 
 use crate::drndef::network::{COLUMNS, ROWS, R_MAX};
-use crate::drndef::{select, DriftRanker, RangeImage, SelectionConfig};
+use crate::drndef::{select, DriftRanker, Explained, RangeImage, Selection, SelectionConfig};
 use crate::planned::FeatureSource;
 use crate::{GrayImage, Observation, Telemetry};
+
+/// What `ours` makes of one scan.
+pub struct Perception {
+    pub image: RangeImage,
+    /// The network input (eq. 3).
+    pub input: Vec<f32>,
+    pub explained: Explained,
+    pub chosen: Selection,
+    /// Wall time (ms) of the range image, the ranker with GradCAM, and the selection.
+    pub stage_ms: [f64; 3],
+}
+
+/// Scan -> range image -> ranker and GradCAM -> chosen pixels.
+pub fn perceive(ranker: &DriftRanker, selection: &SelectionConfig, scan: &Scan) -> Perception {
+    let t0 = Instant::now();
+    let (image, classes) = range_image_of(scan);
+    let input = image.normalized(R_MAX);
+    let t1 = Instant::now();
+    let explained = ranker.explain(&input);
+    let t2 = Instant::now();
+    let chosen = select(&explained.map, &classes, ROWS, COLUMNS, selection);
+    let stage_ms = [t1 - t0, t2 - t1, t2.elapsed()].map(|d| d.as_secs_f64() * 1e3);
+    Perception { image, input, explained, chosen, stage_ms }
+}
 
 pub struct GradCamFeatures {
     ranker: DriftRanker,
@@ -43,11 +67,7 @@ impl FeatureSource for GradCamFeatures {
     fn y_feat(&mut self, obs: &Observation) -> (f64, Telemetry) {
         let t = Instant::now();
         let scan = obs.scan;
-        let (image, class) = range_image_of(scan);
-        let traffic: Vec<bool> = class.iter().map(|c| *c == Class::Vehicle).collect();
-        let input = image.normalized(R_MAX);
-        let explained = self.ranker.explain(&input);
-        let chosen = select(&explained.map, &image.range, &traffic, ROWS, COLUMNS, &self.selection);
+        let Perception { image, input, explained, chosen, .. } = perceive(&self.ranker, &self.selection, scan);
         let points: Vec<[f64; 3]> = chosen
             .pixels
             .iter()

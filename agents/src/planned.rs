@@ -36,8 +36,10 @@ const MARGIN_D: f64 = 0.6;
 const PLAN_ACCEL: f64 = 2.0;
 /// How far the ego's centre keeps from the curbs (m).
 const EDGE_MARGIN: f64 = 0.4;
-/// An oncoming vehicle this far ahead (m along s) closes its lane to the plan.
-const ONCOMING_LOOKAHEAD: f64 = 60.0;
+/// Traffic this far ahead and behind (m along s) is planned around; an
+/// oncoming vehicle ahead within `AHEAD` also closes its lane to the plan.
+const AHEAD: f64 = 60.0;
+const BEHIND: f64 = 30.0;
 
 pub struct PlannerAgent<F: FeatureSource> {
     pub source: F,
@@ -69,7 +71,7 @@ impl<F: FeatureSource> PlannerAgent<F> {
                 a: (t.length + v.length) / 2.0 + MARGIN_S,
                 b: (t.width + v.width) / 2.0 + MARGIN_D,
             })
-            .filter(|o| o.s > -30.0 && o.s < 60.0)
+            .filter(|o| o.s > -BEHIND && o.s < AHEAD)
             .collect();
         obstacles.sort_by(|a, b| a.s.abs().total_cmp(&b.s.abs()));
         obstacles.truncate(slots);
@@ -77,20 +79,16 @@ impl<F: FeatureSource> PlannerAgent<F> {
         // ahead. Head-on, an ellipse leaves the point-mass plans the choice
         // of braking, which does not avoid a car that keeps coming.
         let (mut d_min, mut d_max) = (-half_road, half_road);
-        let lane_width = obs.road.width / obs.road.lanes.max(1) as f64;
+        let keep = v.width / 2.0 + EDGE_MARGIN;
         for t in obs.traffic.iter().filter(|t| t.speed_s < 0.0) {
-            let ahead = t.s - obs.ego.s;
-            if !(-v.length..ONCOMING_LOOKAHEAD).contains(&ahead) {
+            if !(-v.length..AHEAD).contains(&(t.s - obs.ego.s)) {
                 continue;
             }
-            let lane = ((t.d + obs.road.width / 2.0) / lane_width).floor().clamp(0.0, obs.road.lanes as f64 - 1.0);
-            let lo = -obs.road.width / 2.0 + lane * lane_width;
-            let keep = v.width / 2.0 + EDGE_MARGIN;
             // The plan keeps to the ego's side of that lane, unless the car
             // does not fit there.
-            let hi = lo + lane_width;
+            let (lo, hi) = obs.road.lane_bounds(obs.road.lane_of(t.d));
             let (fits_right, fits_left) = (lo - keep >= -half_road, hi + keep <= half_road);
-            if (obs.ego.d < lo + lane_width / 2.0 && fits_right) || !fits_left {
+            if (obs.ego.d < (lo + hi) / 2.0 && fits_right) || !fits_left {
                 d_max = d_max.min(lo - keep);
             } else {
                 d_min = d_min.max(hi + keep);

@@ -5,7 +5,9 @@ use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
 use agents::drndef::loss::{triplet_loss, triplet_loss_value};
 use agents::drndef::network::{circular_pad_width, Ranker, COLUMNS, ROWS};
 use agents::drndef::train::{evaluate, split_by_scene};
-use agents::drndef::{grad_cam, select, train, DriftRanker, ModelError, RangeImage, SelectionConfig, TrainConfig};
+use agents::drndef::{
+    grad_cam, select, train, DriftRanker, ModelError, RangeImage, SelectionConfig, TrainConfig, Trained,
+};
 use burn::prelude::*;
 use sim::Class;
 
@@ -101,8 +103,7 @@ fn gradcam_lights_up_what_the_head_looks_at() {
 fn selection_masks_traffic_keeps_the_stronger_half_and_drops_empty_pixels() {
     let (rows, columns) = (4, 20);
     let mut map = vec![0.1f32; rows * columns];
-    let mut range = vec![10.0f32; rows * columns];
-    let mut traffic = vec![false; rows * columns];
+    let mut classes = vec![Class::Pole; rows * columns];
     // Right half is stronger overall; its strongest pixel has no return and
     // one strong pixel sits next to traffic.
     for r in 0..rows {
@@ -111,12 +112,12 @@ fn selection_masks_traffic_keeps_the_stronger_half_and_drops_empty_pixels() {
         }
     }
     map[columns + 15] = 1.0;
-    range[columns + 15] = 0.0;
+    classes[columns + 15] = Class::None;
     map[2 * columns + 12] = 0.9;
-    traffic[2 * columns + 13] = true;
+    classes[2 * columns + 13] = Class::Vehicle;
     map[3 * columns + 18] = 0.8;
     let config = SelectionConfig { top_k: 3, traffic_dilation: [3, 3] };
-    let s = select(&map, &range, &traffic, rows, columns, &config);
+    let s = select(&map, &classes, rows, columns, &config);
     assert!(!s.left);
     assert_eq!(s.pixels[0], 3 * columns + 18, "no-return and traffic pixels never chosen: {:?}", s.pixels);
     assert!(s.pixels.iter().all(|&p| p % columns >= 10 && p != columns + 15 && p != 2 * columns + 12));
@@ -187,7 +188,7 @@ fn training_learns_an_order_that_is_there() {
     let val_st = data.triplets(&val_scenes, config.min_gap_m);
     assert_eq!(train_st.iter().map(Vec::len).sum::<usize>(), 60, "6 stations x C(5,3)");
     let untrained = evaluate(&DriftRanker::new(&Ranker::new(&Device::flex())), &data, &val_st, 1.0);
-    let (model, reports) = train(&data, &train_st, &val_st, &config, &mut |_| {});
+    let Trained { model, epochs: reports, .. } = train(&data, &train_st, &val_st, &config, &mut |_| {});
     assert_eq!(reports.len(), 12);
     let trained = evaluate(&DriftRanker::new(&model), &data, &val_st, 1.0);
     // Chance for the order z_p > z_a > z_n of three ranks is 1/6.

@@ -152,8 +152,8 @@ pub fn planner(samples: usize, cycles: usize) -> Result<Vec<serde_json::Value>> 
 pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Vec<serde_json::Value>> {
     use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
     use agents::drndef::network::{COLUMNS, ROWS, R_MAX};
-    use agents::drndef::{select, train, DriftRanker, SelectionConfig, TrainConfig};
-    use agents::ours::range_image_of;
+    use agents::drndef::{train, DriftRanker, SelectionConfig, TrainConfig};
+    use agents::ours::{perceive, range_image_of};
 
     let scene = Scene::load(scene_path)?;
     let mut world = World::new(&scene, 0);
@@ -168,30 +168,17 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
     let mut rows = Vec::new();
     for threads in [threads_all, 1] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-        let mut parts = [0.0; 3];
+        let mut stages = [0.0; 3];
+        let selection = SelectionConfig::default();
         let total = pool.install(|| {
             median_ms(3, runs, || {
-                let t = Instant::now();
-                let (image, class) = range_image_of(&scan);
-                let input = image.normalized(R_MAX);
-                let t1 = Instant::now();
-                let explained = ranker.explain(&input);
-                let t2 = Instant::now();
-                let traffic: Vec<bool> = class.iter().map(|c| *c == sim::Class::Vehicle).collect();
-                std::hint::black_box(select(
-                    &explained.map,
-                    &image.range,
-                    &traffic,
-                    ROWS,
-                    COLUMNS,
-                    &SelectionConfig::default(),
-                ));
-                parts = [t1 - t, t2 - t1, t2.elapsed()].map(|d| d.as_secs_f64() * 1e3);
+                stages = std::hint::black_box(perceive(&ranker, &selection, &scan)).stage_ms;
             })
         });
+        let input = range_image_of(&scan).0.normalized(R_MAX);
         let forward = pool.install(|| {
             median_ms(3, runs, || {
-                std::hint::black_box(ranker.rank(&[&range_image_of(&scan).0.normalized(R_MAX)]));
+                std::hint::black_box(ranker.rank(&[&input]));
             })
         });
         rows.push(json!({
@@ -199,9 +186,9 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
             "threads": threads,
             "median_ms": (total * 1000.0).round() / 1000.0,
             "forward_only_ms": (forward * 1000.0).round() / 1000.0,
-            "last_range_image_ms": (parts[0] * 1000.0).round() / 1000.0,
-            "last_ranker_gradcam_ms": (parts[1] * 1000.0).round() / 1000.0,
-            "last_selection_ms": (parts[2] * 1000.0).round() / 1000.0,
+            "last_range_image_ms": (stages[0] * 1000.0).round() / 1000.0,
+            "last_ranker_gradcam_ms": (stages[1] * 1000.0).round() / 1000.0,
+            "last_selection_ms": (stages[2] * 1000.0).round() / 1000.0,
         }));
     }
     // Training throughput on copies of this scan: 8 stations x 5 images,
@@ -213,8 +200,8 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
         rows: ROWS,
         columns: COLUMNS,
         r_max_m: R_MAX,
-        horizon_m: 15.0,
-        station_spacing_m: 2.0,
+        horizon_m: crate::dataset::HORIZON_M,
+        station_spacing_m: crate::dataset::STATION_SPACING_M,
         offsets_m: vec![0.0; 5],
         command: "bench".into(),
         samples: Vec::new(),
@@ -287,16 +274,16 @@ pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Res
         if t.is_empty() {
             continue;
         }
-        let mean =
-            |f: &dyn Fn(&crate::episode::EpisodeTiming) -> f64| t.iter().map(|x| f(x)).sum::<f64>() / t.len() as f64;
+        let m = crate::episode::EpisodeTiming::mean(t);
+        let ms = |v: f64| (v * 1000.0).round() / 1000.0;
         rows.push(json!({
             "bench": format!("benchmark_frame_{agent}"),
             "threads": 1,
-            "median_ms": (mean(&|x| x.sim_ms_mean + x.odometry_ms_mean + x.agent_ms_mean) * 1000.0).round() / 1000.0,
-            "simulator_ms": (mean(&|x| x.sim_ms_mean) * 1000.0).round() / 1000.0,
-            "odometry_ms": (mean(&|x| x.odometry_ms_mean) * 1000.0).round() / 1000.0,
-            "agent_ms": (mean(&|x| x.agent_ms_mean) * 1000.0).round() / 1000.0,
-            "episode_wall_s": (mean(&|x| x.wall_s) * 10.0).round() / 10.0,
+            "median_ms": ms(m.sim_ms_mean + m.odometry_ms_mean + m.agent_ms_mean),
+            "simulator_ms": ms(m.sim_ms_mean),
+            "odometry_ms": ms(m.odometry_ms_mean),
+            "agent_ms": ms(m.agent_ms_mean),
+            "episode_wall_s": (m.wall_s * 10.0).round() / 10.0,
             "note": "per frame, means over episodes (episodes run in parallel)",
         }));
     }

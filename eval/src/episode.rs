@@ -95,6 +95,33 @@ pub struct EpisodeTiming {
     pub wall_s: f64,
 }
 
+impl EpisodeTiming {
+    /// The field-wise mean over episodes (all zero for none).
+    pub fn mean<'a>(all: impl IntoIterator<Item = &'a EpisodeTiming>) -> EpisodeTiming {
+        let (mut m, mut n) = (EpisodeTiming::default(), 0usize);
+        for t in all {
+            m.sim_ms_median += t.sim_ms_median;
+            m.sim_ms_mean += t.sim_ms_mean;
+            m.odometry_ms_median += t.odometry_ms_median;
+            m.odometry_ms_mean += t.odometry_ms_mean;
+            m.agent_ms_median += t.agent_ms_median;
+            m.agent_ms_mean += t.agent_ms_mean;
+            m.wall_s += t.wall_s;
+            n += 1;
+        }
+        let k = 1.0 / n.max(1) as f64;
+        EpisodeTiming {
+            sim_ms_median: m.sim_ms_median * k,
+            sim_ms_mean: m.sim_ms_mean * k,
+            odometry_ms_median: m.odometry_ms_median * k,
+            odometry_ms_mean: m.odometry_ms_mean * k,
+            agent_ms_median: m.agent_ms_median * k,
+            agent_ms_mean: m.agent_ms_mean * k,
+            wall_s: m.wall_s * k,
+        }
+    }
+}
+
 /// A sensor pose at a time (TUM: t x y z qx qy qz qw).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StampedPose {

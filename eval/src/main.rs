@@ -199,18 +199,10 @@ fn real_main() -> Result<ExitCode> {
             };
             let report = run::run(&opts)?;
             println!("{}\n{}", report.summary.markdown(), report.summary.comparison_markdown());
-            let sim: Vec<f64> = report.timings.iter().map(|(_, t)| t.sim_ms_mean).collect();
-            let agent: Vec<f64> = report.timings.iter().map(|(_, t)| t.agent_ms_mean).collect();
-            let avg = |v: &[f64]| {
-                if v.is_empty() {
-                    0.0
-                } else {
-                    v.iter().sum::<f64>() / v.len() as f64
-                }
-            };
+            let mean = drbench::episode::EpisodeTiming::mean(report.timings.iter().map(|(_, t)| t));
             println!(
                 "{} episodes run, {} already finished; {:.1} s wall; per frame: simulator {:.1} ms, agent {:.2} ms (means)",
-                report.ran, report.skipped, report.wall_s, avg(&sim), avg(&agent)
+                report.ran, report.skipped, report.wall_s, mean.sim_ms_mean, mean.agent_ms_mean
             );
             println!("results in {}", out.display());
             Ok(ExitCode::SUCCESS)

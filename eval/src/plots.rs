@@ -10,6 +10,7 @@ use std::sync::Once;
 use anyhow::{anyhow, Context, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
+use sim::Class;
 
 use crate::output;
 use crate::summary::{GroupRow, Summary};
@@ -264,20 +265,20 @@ fn ape_vs_density(summary: &Summary, path: &Path) -> Result<()> {
     root.present().map_err(draw_err)
 }
 
-/// Colour of a semantic class in the pictures (as the rerun log's classes).
-fn class_color(class: u8) -> RGBColor {
+/// Colour of a semantic class in the pictures.
+fn class_color(class: Class) -> RGBColor {
     match class {
-        1 => RGBColor(90, 90, 90),    // ground
-        2 => RGBColor(150, 150, 150), // sidewalk
-        3 => RGBColor(230, 40, 40),   // pole
-        4 => RGBColor(140, 80, 30),   // trunk
-        5 => RGBColor(60, 180, 60),   // canopy
-        6 => RGBColor(200, 200, 60),  // wall
-        7 => RGBColor(70, 110, 200),  // building
-        8 => RGBColor(230, 130, 230), // platform
-        9 => RGBColor(250, 160, 0),   // sign
-        10 => RGBColor(0, 220, 220),  // vehicle
-        _ => RGBColor(0, 0, 0),       // no return
+        Class::Ground => RGBColor(90, 90, 90),
+        Class::Sidewalk => RGBColor(150, 150, 150),
+        Class::Pole => RGBColor(230, 40, 40),
+        Class::Trunk => RGBColor(140, 80, 30),
+        Class::Canopy => RGBColor(60, 180, 60),
+        Class::Wall => RGBColor(200, 200, 60),
+        Class::Building => RGBColor(70, 110, 200),
+        Class::Platform => RGBColor(230, 130, 230),
+        Class::Sign => RGBColor(250, 160, 0),
+        Class::Vehicle => RGBColor(0, 220, 220),
+        Class::None => RGBColor(0, 0, 0),
     }
 }
 
@@ -295,7 +296,7 @@ pub fn gradcam_picture(
     title: &str,
     input: &[f32],
     map: &[f32],
-    classes: &[u8],
+    classes: &[Class],
     chosen: &[usize],
     (rows, columns): (usize, usize),
 ) -> Result<()> {

@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use agents::drndef::dataset::{Dataset, Triplet};
-use agents::drndef::train::{evaluate, split_by_scene, EpochReport, Evaluation, TrainConfig};
-use agents::drndef::{select, train, DriftRanker, SelectionConfig};
+use agents::drndef::train::{ranks, score, split_by_scene, EpochReport, Evaluation, TrainConfig};
+use agents::drndef::{select, train, DriftRanker, SelectionConfig, Trained};
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use sim::Class;
@@ -39,43 +39,37 @@ pub struct RankerReport {
     pub classes: Vec<ClassShare>,
 }
 
-/// 1 where a pixel has a return (its class is not `None`), else 0: the
-/// range mask `select` needs, also beyond the input's 45 m.
-fn returns_of(classes: &[u8]) -> Vec<f32> {
-    classes.iter().map(|&c| if c != Class::None as u8 { 1.0 } else { 0.0 }).collect()
-}
-
-/// Judges `ranker` on the scenes of `data` given (all if empty).
+/// Judges `ranker` on the scenes of `data` given (all if empty); `hash`
+/// is the dataset's.
 pub fn judge(
     ranker: &DriftRanker,
     data: &Dataset,
     dir: &Path,
+    hash: &str,
     scenes: &[String],
     config: &TrainConfig,
 ) -> RankerReport {
     let scenes = if scenes.is_empty() { data.scenes() } else { scenes.to_vec() };
     let stations = data.triplets(&scenes, config.min_gap_m);
-    let overall = evaluate(ranker, data, &stations, config.beta);
+    // Every image ranked once; each scene scored from the same ranks.
+    let z = ranks(ranker, data, &stations);
+    let overall = score(&z, &stations, config.beta);
     let per_scene = scenes
         .iter()
         .map(|s| {
-            let e = evaluate(ranker, data, &data.triplets(std::slice::from_ref(s), config.min_gap_m), config.beta);
+            let e = score(&z, &data.triplets(std::slice::from_ref(s), config.min_gap_m), config.beta);
             SceneAccuracy { scene: s.clone(), triplets: e.triplets, accuracy: e.accuracy }
         })
         .collect();
     let (mut features, mut returns) = ([0usize; Class::ALL.len()], [0usize; Class::ALL.len()]);
-    let images: Vec<usize> = (0..data.len()).filter(|&i| scenes.contains(&data.manifest.samples[i].scene)).collect();
-    for &i in &images {
-        let image = data.image(i);
+    let (rows, columns) = (data.manifest.rows, data.manifest.columns);
+    for i in (0..data.len()).filter(|&i| scenes.contains(&data.manifest.samples[i].scene)) {
         let classes = data.classes(i);
-        let explained = ranker.explain(&image);
-        let traffic: Vec<bool> = classes.iter().map(|&c| c == Class::Vehicle as u8).collect();
-        let range = returns_of(classes);
-        let (rows, columns) = (data.manifest.rows, data.manifest.columns);
-        for p in select(&explained.map, &range, &traffic, rows, columns, &SelectionConfig::default()).pixels {
+        let explained = ranker.explain(&data.image(i));
+        for p in select(&explained.map, classes, rows, columns, &SelectionConfig::default()).pixels {
             features[classes[p] as usize] += 1;
         }
-        for &c in classes.iter().filter(|&&c| c != Class::None as u8) {
+        for &c in classes.iter().filter(|&&c| c != Class::None) {
             returns[c as usize] += 1;
         }
     }
@@ -89,7 +83,13 @@ pub fn judge(
             returns: returns[*c as usize] as f64 / rsum,
         })
         .collect();
-    RankerReport { dataset: dir.display().to_string(), dataset_hash: data.hash(), overall, scenes: per_scene, classes }
+    RankerReport {
+        dataset: dir.display().to_string(),
+        dataset_hash: hash.to_string(),
+        overall,
+        scenes: per_scene,
+        classes,
+    }
 }
 
 /// The model's provenance, written beside it as `<model>.json`.
@@ -137,30 +137,20 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
     if train_st.is_empty() {
         bail!("{}: no triplet in the training scenes {:?}", opts.dataset.display(), train_scenes);
     }
-    let (model, epochs) = train(&data, &train_st, &val_st, c, on_epoch);
+    let Trained { model, best_epoch, epochs } = train(&data, &train_st, &val_st, c, on_epoch);
     if let Some(dir) = opts.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     DriftRanker::save(&model, &opts.out)?;
     let ranker = DriftRanker::load(&opts.out)?;
-    let best_epoch = epochs
-        .iter()
-        .max_by(|a, b| {
-            a.validation
-                .accuracy
-                .total_cmp(&b.validation.accuracy)
-                .then(b.validation.loss.total_cmp(&a.validation.loss))
-                .then(b.epoch.cmp(&a.epoch))
-        })
-        .map(|e| e.epoch)
-        .unwrap_or(0);
-    let validation = judge(&ranker, &data, &opts.dataset, &validation_scenes, c);
-    let test = test.map(|(dir, t)| judge(&ranker, &t, dir, &[], c));
+    let dataset_hash = data.hash();
+    let validation = judge(&ranker, &data, &opts.dataset, &dataset_hash, &validation_scenes, c);
+    let test = test.map(|(dir, t)| judge(&ranker, &t, dir, &t.hash(), &[], c));
     let provenance = Provenance {
         drbench_version: env!("CARGO_PKG_VERSION").to_string(),
         command: opts.command.clone(),
         dataset: opts.dataset.display().to_string(),
-        dataset_hash: data.hash(),
+        dataset_hash,
         config: c.clone(),
         train_triplets: count(&train_st),
         validation_triplets: count(&val_st),
@@ -198,8 +188,7 @@ pub fn explain_pictures(ranker: &DriftRanker, data: &Dataset, out: &Path) -> Res
         let image = data.image(i);
         let classes = data.classes(i);
         let explained = ranker.explain(&image);
-        let traffic: Vec<bool> = classes.iter().map(|&c| c == Class::Vehicle as u8).collect();
-        let chosen = select(&explained.map, &returns_of(classes), &traffic, rows, columns, &SelectionConfig::default());
+        let chosen = select(&explained.map, classes, rows, columns, &SelectionConfig::default());
         let s = &data.manifest.samples[i];
         let title = format!(
             "{scene}: s = {:.0} m, offset {:+.1} m, rank z = {:.3}, drift over the next {} m {:.3} m; features on the {}",

@@ -215,13 +215,7 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)]) -> serde_jso
             .filter(|o| o.status.success())
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
     };
-    let mean = |f: fn(&EpisodeTiming) -> f64| {
-        if timings.is_empty() {
-            0.0
-        } else {
-            timings.iter().map(|(_, t)| f(t)).sum::<f64>() / timings.len() as f64
-        }
-    };
+    let mean = EpisodeTiming::mean(timings.iter().map(|(_, t)| t));
     serde_json::json!({
         "command": std::env::args().collect::<Vec<_>>().join(" "),
         "commit": git(&["rev-parse", "HEAD"]),
@@ -231,9 +225,9 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)]) -> serde_jso
         "episodes_run": timings.len(),
         "wall_s": (wall_s * 10.0).round() / 10.0,
         "per_frame_ms_means": {
-            "simulator": mean(|t| t.sim_ms_mean),
-            "odometry": mean(|t| t.odometry_ms_mean),
-            "agent": mean(|t| t.agent_ms_mean),
+            "simulator": mean.sim_ms_mean,
+            "odometry": mean.odometry_ms_mean,
+            "agent": mean.agent_ms_mean,
         },
     })
 }

@@ -43,6 +43,13 @@ impl KeyedRng {
         lo + (hi - lo) * self.uniform()
     }
 
+    /// Shuffles `items` in place (Fisher-Yates).
+    pub fn shuffle<T>(&mut self, items: &mut [T]) {
+        for i in (1..items.len()).rev() {
+            items.swap(i, (self.next_u64() % (i as u64 + 1)) as usize);
+        }
+    }
+
     /// Standard normal (Box-Muller).
     #[inline]
     pub fn normal(&mut self) -> f64 {

@@ -110,6 +110,19 @@ impl Road {
         -self.width / 2.0 + (lane as f64 + 0.5) * self.width / self.lanes as f64
     }
 
+    /// Lateral offsets (m) of a lane's right and left edges.
+    pub fn lane_bounds(&self, lane: u32) -> (f64, f64) {
+        let w = self.width / self.lanes.max(1) as f64;
+        let lo = -self.width / 2.0 + lane as f64 * w;
+        (lo, lo + w)
+    }
+
+    /// The lane a lateral offset lies in (clamped to the carriageway).
+    pub fn lane_of(&self, d: f64) -> u32 {
+        let w = self.width / self.lanes.max(1) as f64;
+        ((d + self.width / 2.0) / w).floor().clamp(0.0, self.lanes.saturating_sub(1) as f64) as u32
+    }
+
     fn piece_index(&self, s: f64) -> usize {
         match self.starts.binary_search_by(|(s0, _)| s0.total_cmp(&s)) {
             Ok(i) => i,

@@ -9,7 +9,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use sim::scene::fnv1a;
+use sim::scene::{fnv1a, fnv1a_continue};
 use sim::Class;
 
 use super::network::{COLUMNS, ROWS};
@@ -65,7 +65,7 @@ pub enum DatasetError {
 pub struct Dataset {
     pub manifest: Manifest,
     images: Vec<u16>,
-    classes: Vec<u8>,
+    classes: Vec<Class>,
 }
 
 impl Dataset {
@@ -78,7 +78,7 @@ impl Dataset {
     pub fn push(&mut self, sample: Sample, image: &[f32], classes: &[Class]) {
         assert_eq!(image.len(), PIXELS);
         assert_eq!(classes.len(), PIXELS);
-        self.classes.extend(classes.iter().map(|c| *c as u8));
+        self.classes.extend_from_slice(classes);
         self.manifest.samples.push(sample);
         self.images.extend(image.iter().map(|v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16));
     }
@@ -96,8 +96,8 @@ impl Dataset {
         self.images[i * PIXELS..(i + 1) * PIXELS].iter().map(|&v| v as f32 / 65535.0).collect()
     }
 
-    /// The class (`sim::Class` as u8) of each pixel of image `i`.
-    pub fn classes(&self, i: usize) -> &[u8] {
+    /// The class each pixel of image `i` saw.
+    pub fn classes(&self, i: usize) -> &[Class] {
         &self.classes[i * PIXELS..(i + 1) * PIXELS]
     }
 
@@ -109,7 +109,7 @@ impl Dataset {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
         write_atomic(&dir.join(IMAGES), &bytes)?;
-        write_atomic(&dir.join(CLASSES), &self.classes)?;
+        write_atomic(&dir.join(CLASSES), &self.classes.iter().map(|c| *c as u8).collect::<Vec<u8>>())?;
         let json = serde_json::to_vec_pretty(&self.manifest).expect("a manifest serialises");
         write_atomic(&dir.join(MANIFEST), &json)
     }
@@ -142,22 +142,27 @@ impl Dataset {
         }
         let images = bytes.chunks_exact(2).map(|b| u16::from_le_bytes([b[0], b[1]])).collect();
         let cpath = dir.join(CLASSES);
-        let classes = std::fs::read(&cpath).map_err(|error| DatasetError::Io { path: cpath.clone(), error })?;
-        if classes.len() != manifest.samples.len() * PIXELS {
+        let bytes = std::fs::read(&cpath).map_err(|error| DatasetError::Io { path: cpath.clone(), error })?;
+        if bytes.len() != manifest.samples.len() * PIXELS {
             return Err(invalid(
                 &cpath,
-                format!("{} bytes, the manifest's samples need {}", classes.len(), expected / 2),
+                format!("{} bytes, the manifest's samples need {}", bytes.len(), expected / 2),
             ));
         }
+        let classes = bytes
+            .iter()
+            .map(|&b| Class::ALL.get(b as usize).copied())
+            .collect::<Option<Vec<Class>>>()
+            .ok_or_else(|| invalid(&cpath, "a byte is not a class of sim::Class".into()))?;
         Ok(Self { manifest, images, classes })
     }
 
     /// FNV-1a (64 bit) of the manifest and the images: the dataset's identity
     /// in a model's provenance.
     pub fn hash(&self) -> String {
-        let mut bytes = serde_json::to_vec(&self.manifest).expect("a manifest serialises");
-        bytes.extend(self.images.iter().flat_map(|v| v.to_le_bytes()));
-        format!("{:016x}", fnv1a(&bytes))
+        let manifest = serde_json::to_vec(&self.manifest).expect("a manifest serialises");
+        let hash = self.images.iter().fold(fnv1a(&manifest), |h, v| fnv1a_continue(h, &v.to_le_bytes()));
+        format!("{hash:016x}")
     }
 
     /// The scenes, in first-seen order.
@@ -191,24 +196,21 @@ impl Dataset {
     /// apart so the order is more than noise. Grouped by station, in
     /// manifest order.
     pub fn triplets(&self, scenes: &[String], min_gap_m: f64) -> Vec<Vec<Triplet>> {
-        // (scene, seed, station) -> its images, in first-seen order.
-        type Station<'a> = ((&'a str, u64, u32), Vec<usize>);
-        let mut stations: Vec<Station> = Vec::new();
-        for (i, s) in self.manifest.samples.iter().enumerate() {
-            if !scenes.contains(&s.scene) {
-                continue;
-            }
-            let key = (s.scene.as_str(), s.seed, s.station);
-            match stations.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, v)) => v.push(i),
-                None => stations.push((key, vec![i])),
-            }
+        // The images of each (scene, seed, station), stations in first-seen order.
+        let mut index: std::collections::HashMap<(&str, u64, u32), usize> = Default::default();
+        let mut stations: Vec<Vec<usize>> = Vec::new();
+        for (i, s) in self.manifest.samples.iter().enumerate().filter(|(_, s)| scenes.contains(&s.scene)) {
+            let k = *index.entry((s.scene.as_str(), s.seed, s.station)).or_insert_with(|| {
+                stations.push(Vec::new());
+                stations.len() - 1
+            });
+            stations[k].push(i);
         }
         let labels = self.labels();
         let drift = |i: usize| labels[i];
         stations
             .into_iter()
-            .map(|(_, mut idx)| {
+            .map(|mut idx| {
                 idx.sort_by(|&a, &b| drift(a).total_cmp(&drift(b)).then(a.cmp(&b)));
                 let mut out = Vec::new();
                 for p in 0..idx.len() {

@@ -3,6 +3,8 @@
 //! right) with more activation kept, pixels with no return dropped, the
 //! top-K pixels re-projected to 3D.
 
+use sim::Class;
+
 /// How the map becomes features.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SelectionConfig {
@@ -57,17 +59,12 @@ pub fn dilate(mask: &[bool], rows: usize, columns: usize, size: [usize; 2]) -> V
     out
 }
 
-/// Chooses the feature pixels of a `rows` x `columns` map. `range` is 0
-/// where there is no return; `traffic` marks pixels of moving vehicles.
-pub fn select(
-    map: &[f32],
-    range: &[f32],
-    traffic: &[bool],
-    rows: usize,
-    columns: usize,
-    config: &SelectionConfig,
-) -> Selection {
-    let blocked = dilate(traffic, rows, columns, config.traffic_dilation);
+/// Chooses the feature pixels of a `rows` x `columns` map from the class
+/// each pixel sees: `Class::None` where there is no return, `Class::Vehicle`
+/// on moving traffic.
+pub fn select(map: &[f32], classes: &[Class], rows: usize, columns: usize, config: &SelectionConfig) -> Selection {
+    let traffic: Vec<bool> = classes.iter().map(|c| *c == Class::Vehicle).collect();
+    let blocked = dilate(&traffic, rows, columns, config.traffic_dilation);
     let masked: Vec<f32> = (0..map.len()).map(|i| if blocked[i] { 0.0 } else { map[i] }).collect();
     let half = columns / 2;
     let (mut left_sum, mut right_sum) = (0.0, 0.0);
@@ -79,8 +76,9 @@ pub fn select(
         }
     }
     let left = left_sum >= right_sum;
-    let mut pixels: Vec<usize> =
-        (0..masked.len()).filter(|&i| ((i % columns < half) == left) && range[i] > 0.0 && masked[i] > 0.0).collect();
+    let mut pixels: Vec<usize> = (0..masked.len())
+        .filter(|&i| ((i % columns < half) == left) && classes[i] != Class::None && masked[i] > 0.0)
+        .collect();
     // Strongest first; ties by index, so the choice never depends on sorting.
     pixels.sort_by(|&a, &b| masked[b].total_cmp(&masked[a]).then(a.cmp(&b)));
     pixels.truncate(config.top_k);

@@ -17,4 +17,4 @@ pub use gradcam::{explain, grad_cam, Explained};
 pub use model_file::{DriftRanker, ModelError};
 pub use network::Ranker;
 pub use range_image::RangeImage;
-pub use train::{train, EpochReport, TrainConfig};
+pub use train::{train, EpochReport, TrainConfig, Trained};

@@ -37,13 +37,12 @@ impl DriftRanker {
 
     pub fn load(path: &Path) -> Result<Self, ModelError> {
         let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
-        std::fs::metadata(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;
+        let bytes = std::fs::read(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;
         let device = Device::flex();
         // The loader must not take the process down on a corrupt file.
         let loaded = std::panic::catch_unwind(|| Ranker::new(&device).try_load_file(path))
             .map_err(|_| invalid("the file does not parse".into()))?
             .map_err(|e| invalid(e.to_string()))?;
-        let bytes = std::fs::read(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;
         let ranker = Self { file_hash: format!("{:016x}", sim::scene::fnv1a(&bytes)), ..Self::new(&loaded) };
         let z = ranker.rank(&[&vec![0.5; ROWS * COLUMNS]]);
         if !z[0].is_finite() {
@@ -59,10 +58,6 @@ impl DriftRanker {
         let tmp = path.with_extension("bpk.partial");
         model.valid().save_file(&tmp).map_err(|e| write(e.to_string()))?;
         std::fs::rename(&tmp, path).map_err(|e| write(e.to_string()))
-    }
-
-    pub fn model(&self) -> &Ranker {
-        &self.model
     }
 
     /// Network inputs (each 16 x 1800, eq. 3 values) as one batch.

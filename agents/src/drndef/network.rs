@@ -13,9 +13,8 @@ use burn::nn::pool::{MaxPool2d, MaxPool2dConfig};
 use burn::nn::{BatchNorm, BatchNormConfig, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::prelude::*;
 
-/// Image size the ranker takes.
-pub const ROWS: usize = 16;
-pub const COLUMNS: usize = 1800;
+/// Image size the ranker takes: the VLP-16 range image.
+pub use super::range_image::{COLUMNS, ROWS};
 /// Range normalisation of the input (m), as the reference code.
 pub const R_MAX: f32 = 45.0;
 

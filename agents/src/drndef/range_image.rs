@@ -5,6 +5,10 @@
 
 use std::f64::consts::PI;
 
+/// The VLP-16 image: 16 rings by 1800 columns (0.2 deg).
+pub const ROWS: usize = 16;
+pub const COLUMNS: usize = 1800;
+
 /// A range image: metres, 0 where there is no return.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RangeImage {
@@ -18,15 +22,25 @@ pub struct RangeImage {
 impl RangeImage {
     /// The VLP-16 layout: 16 x 1800 over +15 .. -15 deg.
     pub fn vlp16() -> RangeImage {
-        RangeImage { rows: 16, columns: 1800, fov_up_deg: 15.0, fov_down_deg: -15.0, range: vec![0.0; 16 * 1800] }
+        RangeImage {
+            rows: ROWS,
+            columns: COLUMNS,
+            fov_up_deg: 15.0,
+            fov_down_deg: -15.0,
+            range: vec![0.0; ROWS * COLUMNS],
+        }
+    }
+
+    /// Elevation between neighbouring rows (deg).
+    fn row_step(&self) -> f64 {
+        (self.fov_up_deg - self.fov_down_deg) / (self.rows - 1) as f64
     }
 
     /// (row, column) of a point in the sensor frame, clamped to the image.
     pub fn pixel_of(&self, p: [f64; 3]) -> (usize, usize) {
         let [x, y, z] = p;
         let elevation = z.atan2(x.hypot(y)).to_degrees();
-        let step = (self.fov_up_deg - self.fov_down_deg) / (self.rows - 1) as f64;
-        let row = ((self.fov_up_deg - elevation) / step).round().clamp(0.0, (self.rows - 1) as f64) as usize;
+        let row = ((self.fov_up_deg - elevation) / self.row_step()).round().clamp(0.0, (self.rows - 1) as f64) as usize;
         let phi = -y.atan2(x);
         let col = (0.5 * (phi / PI + 1.0) * self.columns as f64).floor().clamp(0.0, (self.columns - 1) as f64) as usize;
         (row, col)
@@ -35,8 +49,7 @@ impl RangeImage {
     /// The point (sensor frame) a pixel's centre sees at range `r`: the
     /// inverse of `pixel_of`, to the pixel's resolution.
     pub fn point_of(&self, row: usize, column: usize, r: f64) -> [f64; 3] {
-        let step = (self.fov_up_deg - self.fov_down_deg) / (self.rows - 1) as f64;
-        let elevation = (self.fov_up_deg - row as f64 * step).to_radians();
+        let elevation = (self.fov_up_deg - row as f64 * self.row_step()).to_radians();
         let phi = ((column as f64 + 0.5) / self.columns as f64 * 2.0 - 1.0) * PI;
         let (sin_e, cos_e) = elevation.sin_cos();
         [r * cos_e * phi.cos(), -r * cos_e * phi.sin(), r * sin_e]

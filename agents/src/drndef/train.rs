@@ -67,34 +67,47 @@ pub struct EpochReport {
 pub fn split_by_scene(scenes: &[String], seed: u64, validation_share: f64) -> (Vec<String>, Vec<String>) {
     let mut order: Vec<String> = scenes.to_vec();
     order.sort();
-    let mut rng = KeyedRng::new(&[seed, 0x5711]);
-    for i in (1..order.len()).rev() {
-        order.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
-    }
+    KeyedRng::new(&[seed, 0x5711]).shuffle(&mut order);
     let held = if order.len() < 2 { 0 } else { ((order.len() as f64 * validation_share).round() as usize).max(1) };
-    let validation = order.split_off(order.len() - held);
+    let mut validation = order.split_off(order.len() - held);
     order.sort();
-    let mut validation = validation;
     validation.sort();
     (order, validation)
 }
 
-/// The ranker's loss and accuracy on the triplets of `stations`.
-pub fn evaluate(ranker: &DriftRanker, data: &Dataset, stations: &[Vec<Triplet>], beta: f64) -> Evaluation {
-    let triplets: Vec<Triplet> = stations.iter().flatten().copied().collect();
-    if triplets.is_empty() {
-        return Evaluation::default();
-    }
-    let mut images: Vec<usize> = triplets.iter().flat_map(|t| [t.anchor, t.positive, t.negative]).collect();
+/// The images the triplets use, each once, in index order.
+fn images_of<'a>(triplets: impl IntoIterator<Item = &'a Triplet>) -> Vec<usize> {
+    let mut images: Vec<usize> = triplets.into_iter().flat_map(|t| [t.anchor, t.positive, t.negative]).collect();
     images.sort_unstable();
     images.dedup();
+    images
+}
+
+/// The rank z of each image of `data` the stations' triplets use (0 for the
+/// others), in batches of 32.
+pub fn ranks(ranker: &DriftRanker, data: &Dataset, stations: &[Vec<Triplet>]) -> Vec<f64> {
     let mut z = vec![0.0f64; data.len()];
-    for chunk in images.chunks(32) {
+    for chunk in images_of(stations.iter().flatten()).chunks(32) {
         let pixels: Vec<Vec<f32>> = chunk.iter().map(|&i| data.image(i)).collect();
         let refs: Vec<&[f32]> = pixels.iter().map(|p| p.as_slice()).collect();
         for (&i, r) in chunk.iter().zip(ranker.rank(&refs)) {
             z[i] = r as f64;
         }
+    }
+    z
+}
+
+/// The ranker's loss and accuracy on the triplets of `stations`.
+pub fn evaluate(ranker: &DriftRanker, data: &Dataset, stations: &[Vec<Triplet>], beta: f64) -> Evaluation {
+    score(&ranks(ranker, data, stations), stations, beta)
+}
+
+/// Loss and accuracy of the triplets of `stations` under the ranks `z`
+/// (indexed by image).
+pub fn score(z: &[f64], stations: &[Vec<Triplet>], beta: f64) -> Evaluation {
+    let triplets: Vec<Triplet> = stations.iter().flatten().copied().collect();
+    if triplets.is_empty() {
+        return Evaluation::default();
     }
     let (mut loss, mut right) = (0.0, 0usize);
     for t in &triplets {
@@ -109,30 +122,35 @@ pub fn evaluate(ranker: &DriftRanker, data: &Dataset, stations: &[Vec<Triplet>],
     }
 }
 
-/// Trains a ranker; returns the one of the epoch with the best validation
-/// accuracy (lower validation loss breaks ties), and every epoch's report.
-/// Without validation triplets, the training triplets stand in.
+/// A trained ranker: the model of the epoch with the best validation
+/// accuracy (lower validation loss breaks ties, then the earlier epoch), and
+/// every epoch's report.
+pub struct Trained {
+    pub model: Ranker,
+    pub best_epoch: usize,
+    pub epochs: Vec<EpochReport>,
+}
+
+/// Trains a ranker. Without validation triplets, the training triplets
+/// stand in.
 pub fn train(
     data: &Dataset,
     train_stations: &[Vec<Triplet>],
     validation_stations: &[Vec<Triplet>],
     config: &TrainConfig,
     on_epoch: &mut dyn FnMut(&EpochReport),
-) -> (Ranker, Vec<EpochReport>) {
+) -> Trained {
     let device = Device::flex().autodiff();
     device.seed(config.seed);
     let mut model = Ranker::new(&device);
     let mut optimizer: ModuleOptimizer = AdamConfig::new().init();
     let checked = if validation_stations.iter().all(|s| s.is_empty()) { train_stations } else { validation_stations };
-    let mut best: Option<(Ranker, Evaluation)> = None;
+    let mut best: Option<(Ranker, Evaluation, usize)> = None;
     let mut reports = Vec::new();
     for epoch in 1..=config.epochs {
         let start = Instant::now();
         let mut order: Vec<usize> = (0..train_stations.len()).collect();
-        let mut rng = KeyedRng::new(&[config.seed, epoch as u64]);
-        for i in (1..order.len()).rev() {
-            order.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
-        }
+        KeyedRng::new(&[config.seed, epoch as u64]).shuffle(&mut order);
         let (mut loss_sum, mut seen) = (0.0, 0usize);
         let mut batch: Vec<Triplet> = Vec::new();
         for (k, &st) in order.iter().enumerate() {
@@ -159,16 +177,16 @@ pub fn train(
         reports.push(report);
         let better = match &best {
             None => true,
-            Some((_, b)) => {
+            Some((_, b, _)) => {
                 validation.accuracy > b.accuracy || (validation.accuracy == b.accuracy && validation.loss < b.loss)
             }
         };
         if better {
-            best = Some((model.valid(), validation));
+            best = Some((model.valid(), validation, epoch));
         }
     }
-    let best = best.map(|(m, _)| m).unwrap_or_else(|| model.valid());
-    (best, reports)
+    let (model, _, best_epoch) = best.unwrap_or_else(|| (model.valid(), Evaluation::default(), 0));
+    Trained { model, best_epoch, epochs: reports }
 }
 
 /// One Adam step on a batch; returns the model and the batch's mean loss.
@@ -180,9 +198,7 @@ fn step(
     config: &TrainConfig,
     device: &Device,
 ) -> (Ranker, f64) {
-    let mut images: Vec<usize> = batch.iter().flat_map(|t| [t.anchor, t.positive, t.negative]).collect();
-    images.sort_unstable();
-    images.dedup();
+    let images = images_of(batch);
     let slot = |i: usize| images.binary_search(&i).expect("image in batch") as i64;
     let mut pixels = Vec::with_capacity(images.len() * ROWS * COLUMNS);
     for &i in &images {
