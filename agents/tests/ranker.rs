@@ -52,16 +52,22 @@ fn circular_padding_wraps_the_first_and_last_columns_into_each_other() {
     let rows: Vec<&[f32]> = padded.chunks(w + 4).collect();
     assert_eq!(rows[0], &[4.0, 5.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 0.0, 1.0]);
     assert_eq!(rows[1], &[10.0, 11.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 6.0, 7.0]);
-    // A block's output at column 0 sees column 1799: the network is round.
-    let ranker = DriftRanker::new(&Ranker::new(&device));
-    let mut a = vec![0.3f32; ROWS * COLUMNS];
-    let mut b = a.clone();
+    // The network is round: its deep features at column 0 see the image's
+    // last columns (through the circular padding), and not its middle.
+    let model = Ranker::new(&device);
+    let deep_column_0 = |image: &[f32]| -> Vec<f32> {
+        let x = Tensor::<4>::from_data(TensorData::new(image.to_vec(), [1, 1, ROWS, COLUMNS]), &device);
+        values(model.features(x).narrow(3, 0, 1))
+    };
+    let base = vec![0.3f32; ROWS * COLUMNS];
+    let (mut last, mut middle) = (base.clone(), base.clone());
     for r in 0..ROWS {
-        a[r * COLUMNS + 1799] = 0.9;
-        b[r * COLUMNS] = 0.9;
+        last[r * COLUMNS + 1799] = 0.9;
+        middle[r * COLUMNS + 900] = 0.9;
     }
-    let z = ranker.rank(&[&a, &b]);
-    assert!(z[0].is_finite() && z[1].is_finite());
+    let at_base = deep_column_0(&base);
+    assert_ne!(deep_column_0(&last), at_base, "column 1799 must reach deep column 0");
+    assert_eq!(deep_column_0(&middle), at_base, "column 900 is outside deep column 0's field");
 }
 
 #[test]
