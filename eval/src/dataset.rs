@@ -53,10 +53,9 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<Ke
     type AtStation = (u32, usize, f64, (Vec<f32>, Vec<Class>));
     let mut kept: Vec<AtStation> = Vec::new();
     let mut frame = 0usize;
-    let road = scene.road.clone();
     let out = run_episode(&scene, &mut Stanley::default(), seed, None, &mut |scan| {
         let end = scan.column_pose[scan.columns - 1];
-        let s = road.to_frenet(end.x, end.y).0;
+        let s = scene.road.to_frenet(end.x, end.y).0;
         let station = ((s - s_start) / opts.station_spacing_m).floor();
         if station >= 0.0 && kept.last().is_none_or(|k| (k.0 as f64) < station) {
             let (image, class) = range_image_of(scan);
