@@ -74,6 +74,13 @@ pub struct EpisodeMetrics {
     /// a degenerate direction.
     pub median_min_eigenvalue: f64,
     pub degenerate_sweeps: u64,
+    /// Sweeps in which a registration stage failed (too few matches, a
+    /// singular or non-finite system) and kept its prediction, and input
+    /// points dropped as non-finite (see odometry.csv).
+    #[serde(default)]
+    pub odometry_failed_sweeps: u64,
+    #[serde(default)]
+    pub odometry_dropped_points: u64,
     /// FNV-1a hash of the ranker model file `ours` ran (none for the others),
     /// so that resuming with another model redoes its episodes.
     #[serde(default)]
@@ -298,7 +305,7 @@ pub fn run_episode(
     let rpe = ErrorStats::of(&drift::rpe_errors(&truth, &est, 10.0));
     let final_error = (truth[truth.len() - 1].translation.vector - est[est.len() - 1].translation.vector).norm();
     let driven = drift::path_length(&truth);
-    let eig: Vec<f64> = diagnostics.iter().skip(2).map(|d| d.min_eigenvalue).collect();
+    let eig: Vec<f64> = diagnostics.iter().skip(2).map(|d| d.min_eigenvalue).filter(|e| e.is_finite()).collect();
 
     let sim_time = world.time;
     let metrics = EpisodeMetrics {
@@ -328,6 +335,11 @@ pub fn run_episode(
         drift_pct: round(if driven > 0.0 { 100.0 * final_error / driven } else { 0.0 }, 3),
         median_min_eigenvalue: round(ErrorStats::of(&eig).median, 3),
         degenerate_sweeps: diagnostics.iter().filter(|d| d.degenerate_directions > 0).count() as u64,
+        odometry_failed_sweeps: diagnostics
+            .iter()
+            .filter(|d| d.scan_status.is_failure() || d.map_status.is_failure())
+            .count() as u64,
+        odometry_dropped_points: diagnostics.iter().map(|d| d.dropped_points as u64).sum(),
         model_hash: None,
     };
     let timing = EpisodeTiming {

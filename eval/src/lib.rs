@@ -11,4 +11,5 @@ pub mod plots;
 pub mod ranker;
 pub mod recording;
 pub mod run;
+pub mod study;
 pub mod summary;

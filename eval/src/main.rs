@@ -110,6 +110,26 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Experiments on where the odometry's error comes from: `vc` drives
+    /// each scene, the sweeps are replayed through odometry variants, and the
+    /// signed end errors are printed (means over seeds).
+    Study {
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+        #[arg(long, default_value_t = 3)]
+        seeds: u64,
+        /// Sensor variants, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "default")]
+        sensor: Vec<String>,
+        /// Odometry variants, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "default")]
+        odometry: Vec<String>,
+        /// Cut each drive to this run length (m).
+        #[arg(long)]
+        run_length: Option<f64>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Benchmarks: medians on this machine.
     Bench {
         #[command(subcommand)]
@@ -305,6 +325,21 @@ fn real_main() -> Result<ExitCode> {
             let out = out.unwrap_or_else(|| dirs[0].clone());
             let summary = run::report(&dirs, &out)?;
             println!("{}\n{}", summary.markdown(), summary.comparison_markdown());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Study { scenes, seeds, sensor, odometry, run_length, json } => {
+            let rows = drbench::study::study(&drbench::study::StudyOptions {
+                scenes,
+                seeds: seeds.max(1),
+                sensor,
+                odometry,
+                run_length,
+            })?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&rows)?);
+            } else {
+                print!("{}", drbench::study::markdown(&rows));
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { what: BenchCommand::Lidar { scene, scans, json } } => {

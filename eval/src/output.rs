@@ -46,12 +46,12 @@ pub fn tum(poses: &[StampedPose]) -> String {
 /// The odometry's per-sweep diagnostics as CSV (wall-clock times are left
 /// to timing.json, so this file is reproducible).
 pub fn diagnostics_csv(diags: &[Diagnostics]) -> String {
-    let mut out = String::from("frame,points,sharp,less_sharp,flat,less_flat,scan_edge_matches,scan_plane_matches,map_edge_matches,map_plane_matches,scan_iterations,map_iterations,min_eigenvalue,ev_rx,ev_ry,ev_rz,ev_tx,ev_ty,ev_tz,degenerate_directions,map_points\n");
+    let mut out = String::from("frame,points,sharp,less_sharp,flat,less_flat,scan_edge_matches,scan_plane_matches,map_edge_matches,map_plane_matches,scan_iterations,map_iterations,min_eigenvalue,ev_rx,ev_ry,ev_rz,ev_tx,ev_ty,ev_tz,degenerate_directions,map_points,dropped_points,scan_status,map_status\n");
     for (k, d) in diags.iter().enumerate() {
         let v = d.min_eigenvector;
         let _ = writeln!(
             out,
-            "{k},{},{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{}",
+            "{k},{},{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{}",
             d.points,
             d.sharp,
             d.less_sharp,
@@ -72,6 +72,9 @@ pub fn diagnostics_csv(diags: &[Diagnostics]) -> String {
             v[5],
             d.degenerate_directions,
             d.map_points,
+            d.dropped_points,
+            d.scan_status.name(),
+            d.map_status.name(),
         );
     }
     out

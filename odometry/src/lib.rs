@@ -23,10 +23,12 @@ use std::time::Instant;
 use nalgebra::Point3;
 
 pub use features::{FeatureConfig, FeaturePoint, Features};
+pub use registration::SolveStatus;
 use registration::{solve, SolveReport, SolverConfig};
 use scan_to_scan::RingIndex;
 pub use se3::Pose;
 pub use sweep::{Sweep, SweepPoint};
+pub use voxel_map::MapUpdate;
 use voxel_map::VoxelMap;
 
 #[derive(Clone, Copy, Debug)]
@@ -45,6 +47,8 @@ pub struct OdometryConfig {
     pub plane_resolution: f64,
     /// Map points farther than this from the sensor are dropped (m).
     pub map_radius: f64,
+    /// How a new point updates the map points near it.
+    pub map_update: MapUpdate,
     /// Degeneracy thresholds on the eigenvalues of J^T J (LOAM: 10 in
     /// odometry, 100 in mapping); `None` solves in every direction. Off by
     /// default: LOAM's thresholds belong to its own residual weighting, and
@@ -69,6 +73,7 @@ impl Default for OdometryConfig {
             edge_resolution: 0.2,
             plane_resolution: 0.4,
             map_radius: 80.0,
+            map_update: MapUpdate::FirstCome,
             scan_degeneracy: None,
             map_degeneracy: None,
             prior_weight: 10.0,
@@ -80,6 +85,12 @@ impl Default for OdometryConfig {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Diagnostics {
     pub points: usize,
+    /// Input points dropped because a coordinate or the time was not finite.
+    pub dropped_points: usize,
+    /// How each stage's solve ended; a failed stage keeps its starting
+    /// estimate (the constant-velocity prediction, then scan-to-scan's).
+    pub scan_status: SolveStatus,
+    pub map_status: SolveStatus,
     pub sharp: usize,
     pub less_sharp: usize,
     pub flat: usize,
@@ -91,7 +102,7 @@ pub struct Diagnostics {
     pub scan_iterations: usize,
     pub map_iterations: usize,
     /// LOAM's degeneracy measure of the scan-to-map problem (of the
-    /// scan-to-scan one before the map exists).
+    /// scan-to-scan one before the map exists); NaN where no stage solved.
     pub min_eigenvalue: f64,
     pub min_eigenvector: [f64; 6],
     pub degenerate_directions: usize,
@@ -155,8 +166,8 @@ impl Loam {
             pose: Pose::identity(),
             motion: Pose::identity(),
             previous: None,
-            edge_map: VoxelMap::new(config.edge_resolution),
-            plane_map: VoxelMap::new(config.plane_resolution),
+            edge_map: VoxelMap::new(config.edge_resolution, config.map_update),
+            plane_map: VoxelMap::new(config.plane_resolution, config.map_update),
             sweeps: 0,
         }
     }
@@ -169,7 +180,17 @@ impl Loam {
     pub fn process(&mut self, sweep: &Sweep) -> SweepEstimate {
         let cfg = self.config;
         let t_start = Instant::now();
-        let mut diag = Diagnostics { points: sweep.len(), ..Diagnostics::default() };
+        let mut diag = Diagnostics { points: sweep.len(), min_eigenvalue: f64::NAN, ..Diagnostics::default() };
+        // A real driver can hand over NaNs; nothing downstream may see one.
+        let finite = |p: &SweepPoint| p.p.iter().all(|v| v.is_finite()) && p.time.is_finite();
+        let cleaned;
+        let sweep = if sweep.rings.iter().flatten().all(finite) {
+            sweep
+        } else {
+            cleaned = Sweep { rings: sweep.rings.iter().map(|r| r.iter().copied().filter(finite).collect()).collect() };
+            diag.dropped_points = sweep.len() - cleaned.len();
+            &cleaned
+        };
         let raw = features::extract(sweep, &cfg.features);
         diag.sharp = raw.sharp.len();
         diag.less_sharp = raw.less_sharp.len();
@@ -203,9 +224,9 @@ impl Loam {
                 edges
             });
             motion = reg.pose;
-            (diag.scan_edge_matches, diag.scan_plane_matches, diag.scan_iterations) =
-                (reg.edges, reg.planes, reg.iterations);
-            record(&mut diag, &reg.first);
+            (diag.scan_edge_matches, diag.scan_plane_matches, diag.scan_iterations, diag.scan_status) =
+                (reg.edges, reg.planes, reg.iterations, reg.status);
+            record(&mut diag, &reg);
         }
         diag.scan_to_scan_ms = t.elapsed().as_secs_f64() * 1e3;
 
@@ -229,9 +250,10 @@ impl Loam {
                 n
             });
             pose = reg.pose;
-            (diag.map_edge_matches, diag.map_plane_matches, diag.map_iterations) =
-                (reg.edges, reg.planes, reg.iterations);
-            record(&mut diag, &reg.first);
+            diag.min_eigenvalue = f64::NAN;
+            (diag.map_edge_matches, diag.map_plane_matches, diag.map_iterations, diag.map_status) =
+                (reg.edges, reg.planes, reg.iterations, reg.status);
+            record(&mut diag, &reg);
         }
         if self.previous.is_some() {
             motion = self.pose.inverse() * pose;
@@ -264,6 +286,8 @@ struct Registration {
     edges: usize,
     planes: usize,
     iterations: usize,
+    /// The first failure of any round, if one failed (the pose is then `start`).
+    status: SolveStatus,
     /// The first solve's report: LOAM's degeneracy test is at the first iteration.
     first: SolveReport,
 }
@@ -277,7 +301,14 @@ fn register(
     solver: &SolverConfig,
     mut associate: impl FnMut(&Pose, &mut Vec<registration::Correspondence>) -> usize,
 ) -> Registration {
-    let mut reg = Registration { pose: start, edges: 0, planes: 0, iterations: 0, first: SolveReport::default() };
+    let mut reg = Registration {
+        pose: start,
+        edges: 0,
+        planes: 0,
+        iterations: 0,
+        status: SolveStatus::Solved,
+        first: SolveReport::default(),
+    };
     let mut corr = Vec::new();
     for round in 0..outer {
         corr.clear();
@@ -288,12 +319,65 @@ fn register(
         if round == 0 {
             reg.first = rep;
         }
+        if rep.status.is_failure() {
+            // Half-associated rounds are not trusted: back to the prediction.
+            (reg.pose, reg.status) = (start, rep.status);
+            break;
+        }
     }
     reg
 }
 
-fn record(diag: &mut Diagnostics, rep: &SolveReport) {
-    diag.min_eigenvalue = rep.min_eigenvalue;
-    diag.min_eigenvector = rep.min_eigenvector;
-    diag.degenerate_directions = rep.degenerate_directions;
+/// The degeneracy measure of a stage that solved.
+fn record(diag: &mut Diagnostics, reg: &Registration) {
+    if !reg.status.is_failure() {
+        diag.min_eigenvalue = reg.first.min_eigenvalue;
+        diag.min_eigenvector = reg.first.min_eigenvector;
+        diag.degenerate_directions = reg.first.degenerate_directions;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A VLP-16-like sweep from the centre of a 20 m x 16 m room with a
+    /// floor 1.75 m below the sensor, standing still.
+    fn room_sweep() -> Sweep {
+        Sweep::from_organised(16, 1800, |r, c| {
+            let elev = (15.0 - 2.0 * r as f64).to_radians();
+            let az = std::f64::consts::PI * (1.0 - (2 * c + 1) as f64 / 1800.0);
+            let d = [elev.cos() * az.cos(), elev.cos() * az.sin(), elev.sin()];
+            let t = [(10.0 / d[0].abs()), (8.0 / d[1].abs()), if d[2] < 0.0 { 1.75 / -d[2] } else { f64::INFINITY }]
+                .into_iter()
+                .fold(f64::INFINITY, f64::min);
+            Some(([d[0] * t, d[1] * t, d[2] * t], c as f64 / 1800.0))
+        })
+    }
+
+    #[test]
+    fn non_finite_points_are_dropped_and_counted() {
+        let mut loam = Loam::new(OdometryConfig::default());
+        let clean = room_sweep();
+        loam.process(&clean);
+        let mut bad = clean.clone();
+        bad.rings[3][10].p.x = f64::NAN;
+        bad.rings[7][500].time = f64::INFINITY;
+        let est = loam.process(&bad);
+        assert_eq!(est.diagnostics.dropped_points, 2);
+        assert!(est.pose.translation.vector.iter().all(|v| v.is_finite()));
+        assert!(est.pose.translation.vector.norm() < 0.01, "standing still: {:?}", est.pose);
+    }
+
+    #[test]
+    fn an_empty_sweep_keeps_the_prediction_and_says_so() {
+        let mut loam = Loam::new(OdometryConfig::default());
+        for _ in 0..3 {
+            loam.process(&room_sweep());
+        }
+        let est = loam.process(&Sweep { rings: vec![Vec::new(); 16] });
+        assert_eq!(est.diagnostics.scan_status, SolveStatus::TooFewMatches);
+        assert!(est.diagnostics.min_eigenvalue.is_nan(), "no degeneracy measure without a solve");
+        assert!(est.pose.translation.vector.norm() < 0.01);
+    }
 }

@@ -12,7 +12,8 @@ use crate::voxel_map::VoxelMap;
 
 const K: usize = 5;
 /// A-LOAM: a line where the largest eigenvalue exceeds 3x the middle one;
-/// a plane where all five neighbours lie within 0.2 m of it.
+/// a plane where all five neighbours lie within 0.2 m of it (here 0.05 m,
+/// a few range-noise sigmas).
 const LINE_RATIO: f64 = 3.0;
 const PLANE_DEV: f64 = 0.05;
 /// Smallest variance of a plane's neighbours along its second axis (m^2):
@@ -31,6 +32,29 @@ fn neighbours(
     (nn.len() == K).then(|| std::array::from_fn(|i| nn[i].0))
 }
 
+/// Candidates searched for a level point's support, and the largest height
+/// difference (m) of its support from the nearest one: about 3 sigma of
+/// the range noise, well below a curb's 0.15 m, above a 2% crown over 1 m.
+const LEVEL_CANDIDATES: usize = 8;
+const LEVEL_STEP: f64 = 0.05;
+
+/// A level point's support: its 5 nearest map points at the height of the
+/// nearest one. Without the height test, the 5 nearest of a point near a
+/// curb mix road and sidewalk, and five points across a 0.15 m step fit a
+/// tilted plane within a few cm; matched to it, the sidewalk's points pull
+/// the estimate down (see docs/odometry.md).
+fn level_neighbours(
+    map: &VoxelMap,
+    pose: &Pose,
+    p: &Vector3<f64>,
+    nn: &mut Vec<(Vector3<f64>, f64)>,
+) -> Option<[Vector3<f64>; K]> {
+    map.nearest(&(pose * Point3::from(*p)).coords, LEVEL_CANDIDATES, nn);
+    let z0 = nn.first()?.0.z;
+    nn.retain(|(q, _)| (q.z - z0).abs() < LEVEL_STEP);
+    (nn.len() >= K).then(|| std::array::from_fn(|i| nn[i].0))
+}
+
 /// Line correspondences for deskewed edge points at `pose`.
 pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
     let mut nn = Vec::with_capacity(K);
@@ -43,7 +67,8 @@ pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose
 }
 
 /// Plane correspondences for deskewed planar points at `pose`: the
-/// total-least-squares plane through the 5 neighbours. A 16-beam sensor's
+/// total-least-squares plane through the 5 neighbours (for level points,
+/// those at the nearest one's height). A 16-beam sensor's
 /// rings lie more than 1 m apart on the ground, so the neighbours of a
 /// ground point are often one ring's arc, which fits every plane containing
 /// it; for points on level surfaces the level plane through that arc is
@@ -51,7 +76,9 @@ pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose
 pub fn plane_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
     let mut nn = Vec::with_capacity(K);
     for f in points {
-        let Some(support) = neighbours(map, pose, &f.p, &mut nn) else { continue };
+        let support =
+            if f.level { level_neighbours(map, pose, &f.p, &mut nn) } else { neighbours(map, pose, &f.p, &mut nn) };
+        let Some(support) = support else { continue };
         let fit = fit_plane(&support, PLANE_DEV, PLANE_SPREAD2).or_else(|| {
             if f.level {
                 fit_level_plane(&support, PLANE_DEV, LEVEL_SLOPE)

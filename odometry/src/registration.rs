@@ -22,11 +22,40 @@ pub struct Correspondence {
     pub target: Target,
 }
 
+/// How a solve ended. Anything but `Solved` leaves the pose where it started.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SolveStatus {
+    #[default]
+    Solved,
+    /// Fewer than 6 correspondences: the pose is not determined.
+    TooFewMatches,
+    /// The normal equations could not be factorised.
+    Singular,
+    /// A residual, a Jacobian or the step was not finite.
+    NonFinite,
+}
+
+impl SolveStatus {
+    pub fn is_failure(self) -> bool {
+        self != SolveStatus::Solved
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SolveStatus::Solved => "solved",
+            SolveStatus::TooFewMatches => "too_few_matches",
+            SolveStatus::Singular => "singular",
+            SolveStatus::NonFinite => "non_finite",
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SolveReport {
+    pub status: SolveStatus,
     pub iterations: usize,
     /// Smallest eigenvalue of J^T J at the first iteration, and its
-    /// eigenvector (rotation x y z, translation x y z).
+    /// eigenvector (rotation x y z, translation x y z); NaN if not solved.
     pub min_eigenvalue: f64,
     pub min_eigenvector: [f64; 6],
     /// Directions with eigenvalues below the threshold (frozen if projecting).
@@ -116,15 +145,30 @@ fn linearise(pose: &Pose, corr: &[Correspondence], huber: f64) -> (Matrix6<f64>,
     (h, g, cost / corr.len().max(1) as f64)
 }
 
-/// Refines `pose` so that the correspondences' residuals shrink.
+/// Refines `pose` so that the correspondences' residuals shrink. On a
+/// failure (see `SolveStatus`) the pose is left where it started.
 pub fn solve(pose: &mut Pose, corr: &[Correspondence], anchor: &Pose, cfg: &SolverConfig) -> SolveReport {
-    let mut report = SolveReport::default();
+    let start = *pose;
+    let report = solve_from(pose, corr, anchor, cfg);
+    if report.status.is_failure() {
+        *pose = start;
+    }
+    report
+}
+
+fn solve_from(pose: &mut Pose, corr: &[Correspondence], anchor: &Pose, cfg: &SolverConfig) -> SolveReport {
+    let mut report = SolveReport { min_eigenvalue: f64::NAN, ..SolveReport::default() };
     if corr.len() < 6 {
+        report.status = SolveStatus::TooFewMatches;
         return report;
     }
     let mut projection: Option<Matrix6<f64>> = None;
     for it in 0..cfg.iterations {
         let (h, g, cost) = linearise(pose, corr, cfg.huber);
+        if !(h.iter().all(|v| v.is_finite()) && g.iter().all(|v| v.is_finite())) {
+            report.status = SolveStatus::NonFinite;
+            return report;
+        }
         report.cost = cost;
         if it == 0 {
             let eig = SymmetricEigen::new(h);
@@ -148,11 +192,16 @@ pub fn solve(pose: &mut Pose, corr: &[Correspondence], anchor: &Pose, cfg: &Solv
             (h, g)
         };
         let Some(chol) = (h + Matrix6::identity() * 1e-9).cholesky() else {
-            break;
+            report.status = SolveStatus::Singular;
+            return report;
         };
         let mut delta = -chol.solve(&g);
         if let Some(p) = &projection {
             delta = p * delta;
+        }
+        if !delta.iter().all(|v| v.is_finite()) {
+            report.status = SolveStatus::NonFinite;
+            return report;
         }
         *pose = apply_delta(pose, &delta);
         report.iterations = it + 1;
@@ -195,6 +244,26 @@ mod tests {
         assert!((pose.translation.vector - truth.translation.vector).norm() < 1e-6, "{pose:?}");
         assert!(pose.rotation.angle_to(&truth.rotation) < 1e-6);
         assert!(rep.min_eigenvalue > 1.0);
+    }
+
+    /// Too few matches, a singular system and a non-finite match all leave
+    /// the pose where it started, and say so.
+    #[test]
+    fn failed_solves_keep_the_start_pose() {
+        let start = Isometry3::new(Vector3::new(0.5, 0.2, 0.0), Vector3::new(0.0, 0.0, 0.1));
+        let cfg = SolverConfig { iterations: 5, huber: 1.0, degeneracy_threshold: None, prior_weight: 0.0 };
+        let plane = |p: Vector3<f64>| Correspondence { p, target: Target::Plane { n: Vector3::z(), d: 1.75 } };
+        let few: Vec<_> = (0..5).map(|i| plane(Vector3::new(i as f64, 0.0, -1.7))).collect();
+        let mut nan = few.clone();
+        nan.extend((0..5).map(|i| plane(Vector3::new(f64::NAN, i as f64, -1.7))));
+        let cases = [(few, SolveStatus::TooFewMatches), (nan, SolveStatus::NonFinite)];
+        for (corr, status) in cases {
+            let mut pose = start;
+            let rep = solve(&mut pose, &corr, &start, &cfg);
+            assert_eq!(rep.status, status);
+            assert_eq!(pose, start);
+            assert!(rep.min_eigenvalue.is_nan(), "no degeneracy measure without a solve");
+        }
     }
 
     /// Only the ground plane: x, y and yaw are unobservable, and with the

@@ -32,21 +32,39 @@ impl Hasher for KeyHasher {
     }
 }
 
+/// What a new point does to the map points within `resolution` of it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MapUpdate {
+    /// Nothing: the first point of a spot stays forever.
+    FirstCome,
+    /// The nearest such point moves toward the new one, as a running mean
+    /// over at most `memory` + 1 observations (0: the new point replaces it).
+    Average { memory: u32 },
+}
+
+/// A map point: the position and how many observations it averages.
+#[derive(Clone, Copy, Debug)]
+struct MapPoint {
+    p: Vector3<f64>,
+    n: u32,
+}
+
 pub struct VoxelMap {
     /// Minimum spacing between points kept in the map (m).
     resolution: f64,
+    update: MapUpdate,
     max_per_voxel: usize,
-    voxels: HashMap<VoxelKey, Vec<Vector3<f64>>, BuildHasherDefault<KeyHasher>>,
+    voxels: HashMap<VoxelKey, Vec<MapPoint>, BuildHasherDefault<KeyHasher>>,
 }
 
 /// Side of the hashing voxels (m): the neighbour search radius is 1 m.
 const CELL: f64 = 1.0;
 
 impl VoxelMap {
-    pub fn new(resolution: f64) -> Self {
+    pub fn new(resolution: f64, update: MapUpdate) -> Self {
         let per_axis = (CELL / resolution).ceil() as usize;
         // A surface crosses a cell in about per_axis^2 spaced points.
-        Self { resolution, max_per_voxel: (per_axis * per_axis).clamp(4, 40), voxels: HashMap::default() }
+        Self { resolution, update, max_per_voxel: (per_axis * per_axis).clamp(4, 40), voxels: HashMap::default() }
     }
 
     pub fn len(&self) -> usize {
@@ -57,13 +75,32 @@ impl VoxelMap {
         self.voxels.is_empty()
     }
 
-    /// Adds points that are at least `resolution` from those in their voxel.
+    /// Adds points that are at least `resolution` from those in their voxel;
+    /// a point closer than that updates its nearest map point as `update` says.
     pub fn insert(&mut self, points: impl IntoIterator<Item = Vector3<f64>>) {
         let r2 = self.resolution * self.resolution;
         for p in points {
-            let v = self.voxels.entry(voxel_key(&p, CELL)).or_default();
-            if v.len() < self.max_per_voxel && v.iter().all(|q| (q - p).norm_squared() >= r2) {
-                v.push(p);
+            let key = voxel_key(&p, CELL);
+            let v = self.voxels.entry(key).or_default();
+            let nearest = v
+                .iter()
+                .enumerate()
+                .map(|(i, q)| (i, (q.p - p).norm_squared()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .filter(|&(_, d2)| d2 < r2);
+            match (nearest, self.update) {
+                (None, _) if v.len() < self.max_per_voxel => v.push(MapPoint { p, n: 1 }),
+                (Some((i, _)), MapUpdate::Average { memory }) => {
+                    let m = &mut v[i];
+                    let w = m.n.min(memory) as f64;
+                    let moved = (m.p * w + p) / (w + 1.0);
+                    // A point stays in the cell it is filed under.
+                    if voxel_key(&moved, CELL) == key {
+                        m.p = moved;
+                        m.n = m.n.saturating_add(1);
+                    }
+                }
+                _ => {}
             }
         }
     }
@@ -100,11 +137,11 @@ impl VoxelMap {
                 continue;
             }
             let Some(v) = self.voxels.get(&(c.0 + dx, c.1 + dy, c.2 + dz)) else { continue };
-            for p in v {
-                let d2 = (p - q).norm_squared();
+            for m in v {
+                let d2 = (m.p - q).norm_squared();
                 if d2 <= CELL * CELL && (out.len() < k || d2 < out[k - 1].1) {
                     let pos = out.partition_point(|e| e.1 <= d2);
-                    out.insert(pos, (*p, d2));
+                    out.insert(pos, (m.p, d2));
                     out.truncate(k);
                 }
             }

@@ -1,0 +1,238 @@
+//! `drbench study odometry`: where the odometry's error comes from. `vc`
+//! drives a scene once per (sensor variant, seed); the recorded sweeps are
+//! then replayed through odometry variants, and the signed end error is
+//! reported in the frame of the true end pose (along the direction of
+//! travel, to its left, up) with the rotation error (roll, pitch, yaw).
+//!
+//! The variants are experiments, not settings: the benchmark always runs
+//! `OdometryConfig::default()` on the default sensor.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Result};
+use nalgebra::Point3;
+use odometry::{Loam, OdometryConfig, Sweep};
+use rayon::prelude::*;
+use serde::Serialize;
+use sim::{Scan, Scene};
+
+use crate::drift::{self, Pose};
+use crate::episode::run_episode;
+
+/// A sensor variant: the default VLP-16 model or one cause removed.
+pub const SENSOR_VARIANTS: [&str; 4] = ["default", "no-noise", "no-dropouts", "ideal"];
+
+/// An odometry variant: the default, or one part changed or removed.
+pub const ODOMETRY_VARIANTS: [&str; 10] = [
+    "default",
+    "true-deskew",
+    "no-deskew",
+    "no-prior",
+    "scan-to-scan",
+    "no-scan-to-scan",
+    "more-iterations",
+    "map-newest",
+    "map-mean",
+    "map-mean4",
+];
+
+fn sensor_variant(scene: &mut Scene, name: &str) -> Result<()> {
+    match name {
+        "default" => {}
+        "no-noise" => scene.lidar.range_noise_sigma = 0.0,
+        "no-dropouts" => scene.lidar.dropout_probability = 0.0,
+        "ideal" => {
+            scene.lidar.range_noise_sigma = 0.0;
+            scene.lidar.dropout_probability = 0.0;
+        }
+        _ => bail!("unknown sensor variant {name:?} (one of {})", SENSOR_VARIANTS.join(", ")),
+    }
+    Ok(())
+}
+
+/// One recorded drive: the sweeps as the odometry reads them, the same
+/// deskewed with the true motion, and the true sensor pose at each sweep's end.
+pub struct Drive {
+    pub sweeps: Vec<Sweep>,
+    pub deskewed: Vec<Sweep>,
+    pub truth: Vec<Pose>,
+}
+
+/// Each point of `scan` moved into the sensor frame at the sweep's end
+/// through the true per-column poses, all with sweep time 1.
+fn true_deskew(scan: &Scan, end: &Pose) -> Sweep {
+    let inv = end.inverse();
+    Sweep::from_organised(scan.rings, scan.columns, |r, c| {
+        let i = scan.index(r, c);
+        scan.has_return(i).then(|| {
+            let w = scan.world_point(i);
+            let p = inv * Point3::new(w[0], w[1], w[2]);
+            ([p.x, p.y, p.z], 1.0)
+        })
+    })
+}
+
+pub fn record(scene: &Scene, seed: u64) -> Drive {
+    let mut scans = Vec::new();
+    let mut vc = agents::by_name("vc", None).expect("vc exists");
+    let out = run_episode(scene, vc.as_mut(), seed, None, &mut |s| scans.push(s.clone()));
+    let truth: Vec<Pose> = out.groundtruth.iter().map(|p| p.pose).collect();
+    let sweeps = scans.iter().map(agents::lidar_input::sweep_of).collect();
+    let deskewed = scans.iter().zip(&truth).map(|(s, t)| true_deskew(s, t)).collect();
+    Drive { sweeps, deskewed, truth }
+}
+
+/// The odometry's poses over a drive, anchored at the true start pose.
+pub fn replay(drive: &Drive, variant: &str) -> Result<Vec<Pose>> {
+    let mut config = OdometryConfig::default();
+    let mut sweeps = &drive.sweeps;
+    let mut no_deskew = false;
+    match variant {
+        "default" => {}
+        "true-deskew" => sweeps = &drive.deskewed,
+        "no-deskew" => no_deskew = true,
+        "no-prior" => config.prior_weight = 0.0,
+        "scan-to-scan" => config.map_outer = 0,
+        "no-scan-to-scan" => config.scan_outer = 0,
+        "more-iterations" => (config.map_outer, config.map_inner) = (4, 10),
+        "map-newest" => config.map_update = odometry::MapUpdate::Average { memory: 0 },
+        "map-mean" => config.map_update = odometry::MapUpdate::Average { memory: u32::MAX },
+        "map-mean4" => config.map_update = odometry::MapUpdate::Average { memory: 4 },
+        _ => bail!("unknown odometry variant {variant:?} (one of {})", ODOMETRY_VARIANTS.join(", ")),
+    }
+    let mut loam = Loam::new(config);
+    let start = drive.truth[0];
+    Ok(sweeps
+        .iter()
+        .map(|s| {
+            let pose = if no_deskew {
+                let mut s = s.clone();
+                s.rings.iter_mut().flatten().for_each(|p| p.time = 1.0);
+                loam.process(&s).pose
+            } else {
+                loam.process(s).pose
+            };
+            start * pose
+        })
+        .collect())
+}
+
+/// The estimate's error at the end of a drive, in the true end pose's frame.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct EndError {
+    /// Along the direction of travel, to its left, and up (m).
+    pub along_m: f64,
+    pub lateral_m: f64,
+    pub height_m: f64,
+    /// Rotation error (estimate relative to truth) as roll, pitch, yaw (mrad);
+    /// a negative pitch is nose up (REP 103: pitch about +y).
+    pub roll_mrad: f64,
+    pub pitch_mrad: f64,
+    pub yaw_mrad: f64,
+    /// APE in the ground plane and in 3D, mean over frames (m).
+    pub ape_xy_m: f64,
+    pub ape_m: f64,
+    pub distance_m: f64,
+}
+
+pub fn end_error(truth: &[Pose], est: &[Pose]) -> EndError {
+    let (t, e) = (truth[truth.len() - 1], est[est.len() - 1]);
+    let d = t.rotation.inverse() * (e.translation.vector - t.translation.vector);
+    let (roll, pitch, yaw) = (t.rotation.inverse() * e.rotation).euler_angles();
+    let xy: Vec<f64> =
+        truth.iter().zip(est).map(|(a, b)| (a.translation.vector - b.translation.vector).xy().norm()).collect();
+    let n = xy.len().max(1) as f64;
+    EndError {
+        along_m: d.x,
+        lateral_m: d.y,
+        height_m: d.z,
+        roll_mrad: roll * 1e3,
+        pitch_mrad: pitch * 1e3,
+        yaw_mrad: yaw * 1e3,
+        ape_xy_m: xy.iter().sum::<f64>() / n,
+        ape_m: drift::ape_errors(truth, est).iter().sum::<f64>() / n,
+        distance_m: drift::path_length(truth),
+    }
+}
+
+/// One row of the study: a (scene, sensor, odometry) variant over seeds.
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyRow {
+    pub scene: String,
+    pub sensor: String,
+    pub odometry: String,
+    /// Per seed, in seed order.
+    pub errors: Vec<EndError>,
+}
+
+impl StudyRow {
+    fn mean(&self, f: impl Fn(&EndError) -> f64) -> (f64, f64) {
+        let v: Vec<f64> = self.errors.iter().map(f).collect();
+        let s = drift::ErrorStats::of(&v);
+        (s.mean, s.std)
+    }
+}
+
+pub struct StudyOptions {
+    pub scenes: Vec<PathBuf>,
+    pub seeds: u64,
+    pub sensor: Vec<String>,
+    pub odometry: Vec<String>,
+    /// Cuts every drive to this run length (m), if given.
+    pub run_length: Option<f64>,
+}
+
+pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
+    for v in &opts.odometry {
+        if !ODOMETRY_VARIANTS.contains(&v.as_str()) {
+            bail!("unknown odometry variant {v:?} (one of {})", ODOMETRY_VARIANTS.join(", "));
+        }
+    }
+    let mut rows = Vec::new();
+    for path in &opts.scenes {
+        let base = Scene::load(path)?;
+        for sv in &opts.sensor {
+            let mut scene = base.clone();
+            sensor_variant(&mut scene, sv)?;
+            if let Some(l) = opts.run_length {
+                scene.spec.ego.run_length = scene.spec.ego.run_length.min(l);
+            }
+            let drives: Vec<Drive> = (0..opts.seeds).into_par_iter().map(|seed| record(&scene, seed)).collect();
+            for ov in &opts.odometry {
+                let errors = drives
+                    .par_iter()
+                    .map(|d| replay(d, ov).map(|est| end_error(&d.truth, &est)))
+                    .collect::<Result<Vec<_>>>()?;
+                rows.push(StudyRow { scene: scene.name.clone(), sensor: sv.clone(), odometry: ov.clone(), errors });
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// The rows as a Markdown table: means over seeds, with their spread.
+pub fn markdown(rows: &[StudyRow]) -> String {
+    let mut s = String::from(
+        "| scene | sensor | odometry | seeds | along (m) | lateral (m) | height (m) | pitch (mrad) | yaw (mrad) | APE xy (m) | along %/dist |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let f = |(m, sd): (f64, f64)| format!("{m:+.3} ± {sd:.3}");
+        let (along, _) = r.mean(|e| e.along_m);
+        let (dist, _) = r.mean(|e| e.distance_m);
+        s += &format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} | {:+.2} |\n",
+            r.scene,
+            r.sensor,
+            r.odometry,
+            r.errors.len(),
+            f(r.mean(|e| e.along_m)),
+            f(r.mean(|e| e.lateral_m)),
+            f(r.mean(|e| e.height_m)),
+            f(r.mean(|e| e.pitch_mrad)),
+            f(r.mean(|e| e.yaw_mrad)),
+            r.mean(|e| e.ape_xy_m).0,
+            100.0 * along / dist.max(1e-9),
+        );
+    }
+    s
+}
