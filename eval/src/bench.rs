@@ -95,7 +95,6 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
         "threads": 1,
         "median_ms": median(|d| d.total_ms),
         "features_ms": median(|d| d.features_ms),
-        "scan_to_scan_ms": median(|d| d.scan_to_scan_ms),
         "mapping_ms": median(|d| d.mapping_ms),
         "sweeps": diags.len(),
         "scene": scene.name,

@@ -74,8 +74,8 @@ pub struct EpisodeMetrics {
     /// a degenerate direction.
     pub median_min_eigenvalue: f64,
     pub degenerate_sweeps: u64,
-    /// Sweeps in which a registration stage failed (too few matches, a
-    /// singular or non-finite system) and kept its prediction, and input
+    /// Sweeps whose registration failed (too few matches, a singular or
+    /// non-finite system) and kept the constant-velocity prediction, and input
     /// points dropped as non-finite (see odometry.csv).
     #[serde(default)]
     pub odometry_failed_sweeps: u64,
@@ -335,10 +335,7 @@ pub fn run_episode(
         drift_pct: round(if driven > 0.0 { 100.0 * final_error / driven } else { 0.0 }, 3),
         median_min_eigenvalue: round(ErrorStats::of(&eig).median, 3),
         degenerate_sweeps: diagnostics.iter().filter(|d| d.degenerate_directions > 0).count() as u64,
-        odometry_failed_sweeps: diagnostics
-            .iter()
-            .filter(|d| d.scan_status.is_failure() || d.map_status.is_failure())
-            .count() as u64,
+        odometry_failed_sweeps: diagnostics.iter().filter(|d| d.map_status.is_failure()).count() as u64,
         odometry_dropped_points: diagnostics.iter().map(|d| d.dropped_points as u64).sum(),
         model_hash: None,
     };

@@ -46,22 +46,19 @@ pub fn tum(poses: &[StampedPose]) -> String {
 /// The odometry's per-sweep diagnostics as CSV (wall-clock times are left
 /// to timing.json, so this file is reproducible).
 pub fn diagnostics_csv(diags: &[Diagnostics]) -> String {
-    let mut out = String::from("frame,points,sharp,less_sharp,flat,less_flat,scan_edge_matches,scan_plane_matches,map_edge_matches,map_plane_matches,scan_iterations,map_iterations,min_eigenvalue,ev_rx,ev_ry,ev_rz,ev_tx,ev_ty,ev_tz,degenerate_directions,map_points,dropped_points,scan_status,map_status\n");
+    let mut out = String::from("frame,points,sharp,less_sharp,flat,less_flat,map_edge_matches,map_plane_matches,map_iterations,min_eigenvalue,ev_rx,ev_ry,ev_rz,ev_tx,ev_ty,ev_tz,degenerate_directions,map_points,dropped_points,map_status\n");
     for (k, d) in diags.iter().enumerate() {
         let v = d.min_eigenvector;
         let _ = writeln!(
             out,
-            "{k},{},{},{},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{},{}",
+            "{k},{},{},{},{},{},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{},{},{}",
             d.points,
             d.sharp,
             d.less_sharp,
             d.flat,
             d.less_flat,
-            d.scan_edge_matches,
-            d.scan_plane_matches,
             d.map_edge_matches,
             d.map_plane_matches,
-            d.scan_iterations,
             d.map_iterations,
             d.min_eigenvalue,
             v[0],
@@ -73,7 +70,6 @@ pub fn diagnostics_csv(diags: &[Diagnostics]) -> String {
             d.degenerate_directions,
             d.map_points,
             d.dropped_points,
-            d.scan_status.name(),
             d.map_status.name(),
         );
     }

@@ -23,17 +23,15 @@ use crate::episode::run_episode;
 pub const SENSOR_VARIANTS: [&str; 4] = ["default", "no-noise", "no-dropouts", "ideal"];
 
 /// An odometry variant: the default, or one part changed or removed.
-pub const ODOMETRY_VARIANTS: [&str; 10] = [
+pub const ODOMETRY_VARIANTS: [&str; 8] = [
     "default",
     "true-deskew",
     "no-deskew",
     "no-prior",
-    "scan-to-scan",
-    "no-scan-to-scan",
     "more-iterations",
+    "two-associations",
     "map-newest",
     "map-mean",
-    "map-mean4",
 ];
 
 fn sensor_variant(scene: &mut Scene, name: &str) -> Result<()> {
@@ -92,12 +90,10 @@ pub fn replay(drive: &Drive, variant: &str) -> Result<Vec<Pose>> {
         "true-deskew" => sweeps = &drive.deskewed,
         "no-deskew" => no_deskew = true,
         "no-prior" => config.prior_weight = 0.0,
-        "scan-to-scan" => config.map_outer = 0,
-        "no-scan-to-scan" => config.scan_outer = 0,
         "more-iterations" => (config.map_outer, config.map_inner) = (4, 10),
+        "two-associations" => (config.map_outer, config.map_inner) = (2, 5),
         "map-newest" => config.map_update = odometry::MapUpdate::Average { memory: 0 },
         "map-mean" => config.map_update = odometry::MapUpdate::Average { memory: u32::MAX },
-        "map-mean4" => config.map_update = odometry::MapUpdate::Average { memory: 4 },
         _ => bail!("unknown odometry variant {variant:?} (one of {})", ODOMETRY_VARIANTS.join(", ")),
     }
     let mut loam = Loam::new(config);

@@ -228,7 +228,7 @@ fn suppress(picked: &mut [bool], pts: &[crate::sweep::SweepPoint], i: usize) {
 
 /// Keeps the first point per voxel of `v[start..]`, in order.
 fn voxel_filter_tail(v: &mut Vec<FeaturePoint>, start: usize, voxel: f64) {
-    let mut seen = std::collections::HashSet::new();
+    let mut seen = crate::voxel_map::KeySet::default();
     let mut keep = start;
     for i in start..v.len() {
         let key = crate::voxel_map::voxel_key(&v[i].p, voxel);

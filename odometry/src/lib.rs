@@ -1,19 +1,20 @@
-//! LOAM-style lidar odometry (Zhang & Singh 2014, after A-LOAM's structure)
-//! for organised sweeps such as a VLP-16's. It knows nothing of the
-//! simulator: give it `Sweep`s, get poses.
+//! LOAM-style lidar odometry (Zhang & Singh 2014, after A-LOAM's features
+//! and mapping) for organised sweeps such as a VLP-16's. It knows nothing of
+//! the simulator: give it `Sweep`s, get poses.
 //!
-//! Per sweep: feature extraction (`features`), deskewing with the
-//! constant-velocity motion (`se3`), scan-to-scan matching against the
-//! previous sweep (`scan_to_scan`), and scan-to-map refinement against a
-//! local voxel map (`mapping`, `voxel_map`), both solved by Gauss-Newton with
-//! a Huber loss and LOAM's degeneracy test (`registration`).
+//! Per sweep (`Loam::process`): feature extraction (`features`), deskewing
+//! with the constant-velocity motion (`se3`), and scan-to-map registration
+//! against a local voxel map (`mapping`, `voxel_map`) from the
+//! constant-velocity prediction, solved by Gauss-Newton with a Huber loss
+//! and LOAM's degeneracy test (`registration`). A-LOAM's scan-to-scan stage
+//! is left out: it exists to bridge A-LOAM's slow mapping; with mapping every
+//! sweep it did not lower the error on any benchmark scene and cost a fifth
+//! of the time (docs/odometry.md).
 
 pub mod features;
 pub mod fit;
-pub mod kdtree;
 pub mod mapping;
 pub mod registration;
-pub mod scan_to_scan;
 pub mod se3;
 pub mod sweep;
 pub mod voxel_map;
@@ -25,7 +26,6 @@ use nalgebra::Point3;
 pub use features::{FeatureConfig, FeaturePoint, Features};
 pub use registration::SolveStatus;
 use registration::{solve, SolveReport, SolverConfig};
-use scan_to_scan::RingIndex;
 pub use se3::Pose;
 pub use sweep::{Sweep, SweepPoint};
 pub use voxel_map::MapUpdate;
@@ -34,10 +34,10 @@ use voxel_map::VoxelMap;
 #[derive(Clone, Copy, Debug)]
 pub struct OdometryConfig {
     pub features: FeatureConfig,
-    /// Scan-to-scan: re-associations x solver iterations (A-LOAM: 2 x 4).
-    pub scan_outer: usize,
-    pub scan_inner: usize,
-    /// Scan-to-map likewise (A-LOAM: 2 x 4 ... 10).
+    /// Scan-to-map: associations x solver iterations (A-LOAM: 2 x 4 ... 10).
+    /// One association from the 10 Hz constant-velocity prediction, whose
+    /// error is millimetres against the 1 m neighbourhood, gave the same
+    /// errors as two at half the search cost (docs/odometry.md).
     pub map_outer: usize,
     pub map_inner: usize,
     /// Huber threshold (m), as A-LOAM's HuberLoss(0.1).
@@ -49,14 +49,12 @@ pub struct OdometryConfig {
     pub map_radius: f64,
     /// How a new point updates the map points near it.
     pub map_update: MapUpdate,
-    /// Degeneracy thresholds on the eigenvalues of J^T J (LOAM: 10 in
-    /// odometry, 100 in mapping); `None` solves in every direction. Off by
-    /// default: LOAM's thresholds belong to its own residual weighting, and
-    /// with ours they freeze well-observed directions at the prediction.
-    pub scan_degeneracy: Option<f64>,
+    /// Degeneracy threshold on the eigenvalues of J^T J (LOAM: 100 in
+    /// mapping); `None` solves in every direction. Off by default: LOAM's
+    /// thresholds belong to its own residual weighting, and with ours they
+    /// freeze well-observed directions at the prediction.
     pub map_degeneracy: Option<f64>,
-    /// Weight of the prior toward each stage's starting estimate (the
-    /// constant-velocity prediction, then scan-to-scan's result); see
+    /// Weight of the prior toward the constant-velocity prediction; see
     /// `SolverConfig::prior_weight`.
     pub prior_weight: f64,
 }
@@ -65,16 +63,13 @@ impl Default for OdometryConfig {
     fn default() -> Self {
         Self {
             features: FeatureConfig::default(),
-            scan_outer: 2,
-            scan_inner: 4,
-            map_outer: 2,
-            map_inner: 5,
+            map_outer: 1,
+            map_inner: 10,
             huber: 0.1,
             edge_resolution: 0.2,
             plane_resolution: 0.4,
             map_radius: 80.0,
             map_update: MapUpdate::FirstCome,
-            scan_degeneracy: None,
             map_degeneracy: None,
             prior_weight: 10.0,
         }
@@ -87,28 +82,23 @@ pub struct Diagnostics {
     pub points: usize,
     /// Input points dropped because a coordinate or the time was not finite.
     pub dropped_points: usize,
-    /// How each stage's solve ended; a failed stage keeps its starting
-    /// estimate (the constant-velocity prediction, then scan-to-scan's).
-    pub scan_status: SolveStatus,
+    /// How the registration ended; a failed one keeps the constant-velocity
+    /// prediction.
     pub map_status: SolveStatus,
     pub sharp: usize,
     pub less_sharp: usize,
     pub flat: usize,
     pub less_flat: usize,
-    pub scan_edge_matches: usize,
-    pub scan_plane_matches: usize,
     pub map_edge_matches: usize,
     pub map_plane_matches: usize,
-    pub scan_iterations: usize,
     pub map_iterations: usize,
-    /// LOAM's degeneracy measure of the scan-to-map problem (of the
-    /// scan-to-scan one before the map exists); NaN where no stage solved.
+    /// LOAM's degeneracy measure of the scan-to-map problem; NaN where it
+    /// did not solve (the first sweep, a failure).
     pub min_eigenvalue: f64,
     pub min_eigenvector: [f64; 6],
     pub degenerate_directions: usize,
     pub map_points: usize,
     pub features_ms: f64,
-    pub scan_to_scan_ms: f64,
     pub mapping_ms: f64,
     pub total_ms: f64,
 }
@@ -126,17 +116,10 @@ pub struct SweepEstimate {
     pub diagnostics: Diagnostics,
 }
 
-/// The previous sweep's features, deskewed to its end, indexed.
-struct Previous {
-    less_sharp: RingIndex,
-    less_flat: RingIndex,
-}
-
 pub struct Loam {
     pub config: OdometryConfig,
     pose: Pose,
     motion: Pose,
-    previous: Option<Previous>,
     edge_map: VoxelMap,
     plane_map: VoxelMap,
     sweeps: u64,
@@ -155,7 +138,7 @@ fn deskew(points: &mut [FeaturePoint], motion: &Pose) {
 
 /// The first point of each voxel, in order.
 fn downsample(points: &[FeaturePoint], voxel: f64) -> Vec<FeaturePoint> {
-    let mut seen = std::collections::HashSet::new();
+    let mut seen = crate::voxel_map::KeySet::default();
     points.iter().filter(|f| seen.insert(voxel_map::voxel_key(&f.p, voxel))).copied().collect()
 }
 
@@ -165,7 +148,6 @@ impl Loam {
             config,
             pose: Pose::identity(),
             motion: Pose::identity(),
-            previous: None,
             edge_map: VoxelMap::new(config.edge_resolution, config.map_update),
             plane_map: VoxelMap::new(config.plane_resolution, config.map_update),
             sweeps: 0,
@@ -207,32 +189,9 @@ impl Loam {
             deskew(set, &self.motion);
         }
 
-        // Scan-to-scan, from the prediction.
+        // Scan-to-map, from the constant-velocity prediction.
         let t = Instant::now();
-        let mut motion = self.motion;
-        if let Some(prev) = &self.previous {
-            let solver = SolverConfig {
-                iterations: cfg.scan_inner,
-                huber: cfg.huber,
-                degeneracy_threshold: cfg.scan_degeneracy,
-                prior_weight: cfg.prior_weight,
-            };
-            let reg = register(motion, cfg.scan_outer, &solver, |m, corr| {
-                scan_to_scan::edge_correspondences(&feats.sharp, &prev.less_sharp, m, corr);
-                let edges = corr.len();
-                scan_to_scan::plane_correspondences(&feats.flat, &prev.less_flat, m, corr);
-                edges
-            });
-            motion = reg.pose;
-            (diag.scan_edge_matches, diag.scan_plane_matches, diag.scan_iterations, diag.scan_status) =
-                (reg.edges, reg.planes, reg.iterations, reg.status);
-            record(&mut diag, &reg);
-        }
-        diag.scan_to_scan_ms = t.elapsed().as_secs_f64() * 1e3;
-
-        // Scan-to-map, from scan-to-scan's pose.
-        let t = Instant::now();
-        let mut pose = self.pose * motion;
+        let mut pose = self.pose * self.motion;
         let edges = downsample(&feats.less_sharp, cfg.edge_resolution);
         let planes = downsample(&feats.less_flat, cfg.plane_resolution);
         if self.edge_map.len() > 10 && self.plane_map.len() > 50 {
@@ -250,14 +209,15 @@ impl Loam {
                 n
             });
             pose = reg.pose;
-            diag.min_eigenvalue = f64::NAN;
             (diag.map_edge_matches, diag.map_plane_matches, diag.map_iterations, diag.map_status) =
                 (reg.edges, reg.planes, reg.iterations, reg.status);
-            record(&mut diag, &reg);
+            if !reg.status.is_failure() {
+                diag.min_eigenvalue = reg.first.min_eigenvalue;
+                diag.min_eigenvector = reg.first.min_eigenvector;
+                diag.degenerate_directions = reg.first.degenerate_directions;
+            }
         }
-        if self.previous.is_some() {
-            motion = self.pose.inverse() * pose;
-        }
+        let motion = if self.sweeps == 0 { Pose::identity() } else { self.pose.inverse() * pose };
         let to_map = |v: &Vec<FeaturePoint>| v.iter().map(|f| (pose * Point3::from(f.p)).coords).collect::<Vec<_>>();
         self.edge_map.insert(to_map(&edges));
         self.plane_map.insert(to_map(&planes));
@@ -273,13 +233,12 @@ impl Loam {
         // The next prediction: this sweep's refined motion.
         self.motion = motion;
         self.pose = pose;
-        self.previous = Some(Previous { less_sharp: RingIndex::new(&edges), less_flat: RingIndex::new(&planes) });
         diag.total_ms = t_start.elapsed().as_secs_f64() * 1e3;
         SweepEstimate { pose, motion, features: feats, diagnostics: diag }
     }
 }
 
-/// One registration stage's outcome.
+/// The registration's outcome.
 struct Registration {
     pose: Pose,
     /// Matches of the last association, and solver iterations in all.
@@ -328,15 +287,6 @@ fn register(
     reg
 }
 
-/// The degeneracy measure of a stage that solved.
-fn record(diag: &mut Diagnostics, reg: &Registration) {
-    if !reg.status.is_failure() {
-        diag.min_eigenvalue = reg.first.min_eigenvalue;
-        diag.min_eigenvector = reg.first.min_eigenvector;
-        diag.degenerate_directions = reg.first.degenerate_directions;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -376,7 +326,7 @@ mod tests {
             loam.process(&room_sweep());
         }
         let est = loam.process(&Sweep { rings: vec![Vec::new(); 16] });
-        assert_eq!(est.diagnostics.scan_status, SolveStatus::TooFewMatches);
+        assert_eq!(est.diagnostics.map_status, SolveStatus::TooFewMatches);
         assert!(est.diagnostics.min_eigenvalue.is_nan(), "no degeneracy measure without a solve");
         assert!(est.pose.translation.vector.norm() < 0.01);
     }

@@ -8,7 +8,7 @@ use crate::features::FeaturePoint;
 use crate::fit::{fit_level_plane, fit_line, fit_plane};
 use crate::registration::{Correspondence, Target};
 use crate::se3::Pose;
-use crate::voxel_map::VoxelMap;
+use crate::voxel_map::{Searcher, VoxelMap};
 
 const K: usize = 5;
 /// A-LOAM: a line where the largest eigenvalue exceeds 3x the middle one;
@@ -23,7 +23,7 @@ const PLANE_SPREAD2: f64 = 0.01;
 const LEVEL_SLOPE: f64 = 0.1745;
 
 fn neighbours(
-    map: &VoxelMap,
+    map: &mut Searcher,
     pose: &Pose,
     p: &Vector3<f64>,
     nn: &mut Vec<(Vector3<f64>, f64)>,
@@ -44,7 +44,7 @@ const LEVEL_STEP: f64 = 0.05;
 /// tilted plane within a few cm; matched to it, the sidewalk's points pull
 /// the estimate down (see docs/odometry.md).
 fn level_neighbours(
-    map: &VoxelMap,
+    map: &mut Searcher,
     pose: &Pose,
     p: &Vector3<f64>,
     nn: &mut Vec<(Vector3<f64>, f64)>,
@@ -57,9 +57,9 @@ fn level_neighbours(
 
 /// Line correspondences for deskewed edge points at `pose`.
 pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
-    let mut nn = Vec::with_capacity(K);
+    let (mut nn, mut map) = (Vec::with_capacity(K), Searcher::new(map));
     for f in points {
-        let Some(support) = neighbours(map, pose, &f.p, &mut nn) else { continue };
+        let Some(support) = neighbours(&mut map, pose, &f.p, &mut nn) else { continue };
         if let Some((a, u)) = fit_line(&support, LINE_RATIO) {
             out.push(Correspondence { p: f.p, target: Target::Line { a, u } });
         }
@@ -74,10 +74,13 @@ pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose
 /// it; for points on level surfaces the level plane through that arc is
 /// taken (a sensor mounted roughly level, as LeGO-LOAM assumes).
 pub fn plane_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
-    let mut nn = Vec::with_capacity(K);
+    let (mut nn, mut map) = (Vec::with_capacity(LEVEL_CANDIDATES), Searcher::new(map));
     for f in points {
-        let support =
-            if f.level { level_neighbours(map, pose, &f.p, &mut nn) } else { neighbours(map, pose, &f.p, &mut nn) };
+        let support = if f.level {
+            level_neighbours(&mut map, pose, &f.p, &mut nn)
+        } else {
+            neighbours(&mut map, pose, &f.p, &mut nn)
+        };
         let Some(support) = support else { continue };
         let fit = fit_plane(&support, PLANE_DEV, PLANE_SPREAD2).or_else(|| {
             if f.level {

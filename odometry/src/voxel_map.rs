@@ -44,10 +44,13 @@ pub enum MapUpdate {
 
 /// A map point: the position and how many observations it averages.
 #[derive(Clone, Copy, Debug)]
-struct MapPoint {
+pub struct MapPoint {
     p: Vector3<f64>,
     n: u32,
 }
+
+/// A set of voxel keys with the fast hash.
+pub type KeySet = std::collections::HashSet<VoxelKey, BuildHasherDefault<KeyHasher>>;
 
 pub struct VoxelMap {
     /// Minimum spacing between points kept in the map (m).
@@ -116,10 +119,36 @@ impl VoxelMap {
     }
 
     /// The `k` nearest map points within 1 m, nearest first, as
-    /// (point, squared distance).
+    /// (point, squared distance). For many queries, `Searcher` is faster.
     pub fn nearest(&self, q: &Vector3<f64>, k: usize, out: &mut Vec<(Vector3<f64>, f64)>) {
+        Searcher::new(self).nearest(q, k, out);
+    }
+}
+
+/// Nearest-neighbour queries that remember the cells they looked up while
+/// consecutive queries fall in the same cell, as a sweep's points in ring
+/// order mostly do: the hash lookups were most of a query's cost.
+pub struct Searcher<'a> {
+    map: &'a VoxelMap,
+    home: Option<VoxelKey>,
+    /// Per neighbouring cell: not looked up yet, or its points.
+    cells: [Option<&'a [MapPoint]>; 27],
+}
+
+impl<'a> Searcher<'a> {
+    pub fn new(map: &'a VoxelMap) -> Self {
+        Searcher { map, home: None, cells: [None; 27] }
+    }
+
+    /// The `k` nearest map points within 1 m, nearest first, as
+    /// (point, squared distance).
+    pub fn nearest(&mut self, q: &Vector3<f64>, k: usize, out: &mut Vec<(Vector3<f64>, f64)>) {
         out.clear();
         let c = voxel_key(q, CELL);
+        if self.home != Some(c) {
+            self.home = Some(c);
+            self.cells = [None; 27];
+        }
         // q's offset inside its cell, per axis, to bound the distance to each
         // neighbouring cell; the home cell first, so the bound tightens early.
         let frac = [q.x / CELL - c.0 as f64, q.y / CELL - c.1 as f64, q.z / CELL - c.2 as f64];
@@ -130,14 +159,16 @@ impl VoxelMap {
                 _ => 0.0,
             }
         };
-        for (dx, dy, dz) in NEIGHBOURS {
+        for (i, (dx, dy, dz)) in NEIGHBOURS.into_iter().enumerate() {
             let lower = gap(0, dx).powi(2) + gap(1, dy).powi(2) + gap(2, dz).powi(2);
             let bound = if out.len() < k { CELL * CELL } else { out[k - 1].1 };
             if lower > bound {
                 continue;
             }
-            let Some(v) = self.voxels.get(&(c.0 + dx, c.1 + dy, c.2 + dz)) else { continue };
-            for m in v {
+            let map = self.map;
+            let cell = *self.cells[i]
+                .get_or_insert_with(|| map.voxels.get(&(c.0 + dx, c.1 + dy, c.2 + dz)).map_or(&[][..], Vec::as_slice));
+            for m in cell {
                 let d2 = (m.p - q).norm_squared();
                 if d2 <= CELL * CELL && (out.len() < k || d2 < out[k - 1].1) {
                     let pos = out.partition_point(|e| e.1 <= d2);
@@ -149,25 +180,79 @@ impl VoxelMap {
     }
 }
 
-/// The 27 cells around a point's own, its own first.
+/// The 27 cells around a point's own: its own first, then the 6 sharing a
+/// face, the 12 sharing an edge and the 8 sharing a corner, so that the
+/// bound on the k-th distance tightens before the far cells are reached.
 const NEIGHBOURS: [(i32, i32, i32); 27] = {
     let mut out = [(0, 0, 0); 27];
     let mut i = 1;
-    let mut dx = -1;
-    while dx <= 1 {
-        let mut dy = -1;
-        while dy <= 1 {
-            let mut dz = -1;
-            while dz <= 1 {
-                if !(dx == 0 && dy == 0 && dz == 0) {
-                    out[i] = (dx, dy, dz);
-                    i += 1;
+    let mut offsets = 1;
+    while offsets <= 3 {
+        let mut dx = -1;
+        while dx <= 1 {
+            let mut dy = -1;
+            while dy <= 1 {
+                let mut dz = -1;
+                while dz <= 1 {
+                    if (dx != 0) as i32 + (dy != 0) as i32 + (dz != 0) as i32 == offsets {
+                        out[i] = (dx, dy, dz);
+                        i += 1;
+                    }
+                    dz += 1;
                 }
-                dz += 1;
+                dy += 1;
             }
-            dy += 1;
+            dx += 1;
         }
-        dx += 1;
+        offsets += 1;
     }
     out
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The k nearest within 1 m, against a brute-force search.
+    #[test]
+    fn nearest_matches_brute_force() {
+        let mut seed = 7u64;
+        let mut rand = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let points: Vec<Vector3<f64>> =
+            (0..3000).map(|_| Vector3::new(rand() * 8.0, rand() * 8.0, rand() * 2.0)).collect();
+        let mut map = VoxelMap::new(0.1, MapUpdate::FirstCome);
+        map.insert(points.iter().copied());
+        let kept: Vec<Vector3<f64>> = map.voxels.values().flatten().map(|m| m.p).collect();
+        let mut out = Vec::new();
+        for _ in 0..500 {
+            let q = Vector3::new(rand() * 8.0, rand() * 8.0, rand() * 2.0);
+            for k in [1, 5, 8] {
+                map.nearest(&q, k, &mut out);
+                let mut d2: Vec<f64> = kept.iter().map(|p| (p - q).norm_squared()).filter(|&d| d <= 1.0).collect();
+                d2.sort_by(f64::total_cmp);
+                d2.truncate(k);
+                let got: Vec<f64> = out.iter().map(|e| e.1).collect();
+                assert_eq!(got, d2, "query {q:?}, k {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn updates_keep_replace_or_average() {
+        let a = Vector3::new(0.5, 0.5, 0.5);
+        let b = Vector3::new(0.6, 0.5, 0.5);
+        let only = |update| {
+            let mut map = VoxelMap::new(0.4, update);
+            map.insert([a, b]);
+            let v: Vec<Vector3<f64>> = map.voxels.values().flatten().map(|m| m.p).collect();
+            assert_eq!(v.len(), 1);
+            v[0]
+        };
+        assert_eq!(only(MapUpdate::FirstCome), a);
+        assert_eq!(only(MapUpdate::Average { memory: 0 }), b);
+        assert!((only(MapUpdate::Average { memory: u32::MAX }) - (a + b) / 2.0).norm() < 1e-12);
+    }
+}
