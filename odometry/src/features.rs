@@ -66,6 +66,8 @@ pub struct Features {
 }
 
 const NEIGHBOURS: usize = 5;
+/// Flat candidates sorted at a time (a sector takes 4 of some 150).
+const FLAT_CHUNK: usize = 24;
 
 pub fn extract(sweep: &Sweep, cfg: &FeatureConfig) -> Features {
     let mut out = Features::default();
@@ -157,13 +159,14 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
     for sector in 0..cfg.sectors {
         let sp = first + (last - first) * sector / cfg.sectors;
         let ep = first + (last - first) * (sector + 1) / cfg.sectors;
+        let by_curvature = |a: &usize, b: &usize| curvature[*a].total_cmp(&curvature[*b]).then(a.cmp(b));
+        // Edge candidates, sharpest first.
         order.clear();
-        order.extend(sp..ep);
-        order.sort_unstable_by(|&a, &b| curvature[a].total_cmp(&curvature[b]).then(a.cmp(&b)));
-
+        order.extend((sp..ep).filter(|&i| !level[i] && curvature[i] > cfg.edge_threshold));
+        order.sort_unstable_by(|a, b| by_curvature(b, a));
         let mut sharp_count = 0;
-        for &i in order.iter().rev() {
-            if picked[i] || level[i] || curvature[i] <= cfg.edge_threshold {
+        for &i in &order {
+            if picked[i] {
                 continue;
             }
             sharp_count += 1;
@@ -179,17 +182,28 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
             suppress(&mut picked, pts, i);
         }
 
-        let mut flat_count = 0;
-        for &i in order.iter() {
-            if picked[i] || curvature[i] >= cfg.flat_threshold {
+        // Flat candidates, flattest first; only the first few unpicked ones
+        // are taken, so they are sorted a chunk at a time.
+        order.clear();
+        order.extend((sp..ep).filter(|&i| curvature[i] < cfg.flat_threshold));
+        let (mut sorted, mut next, mut flat_count) = (0, 0, 0);
+        while flat_count < cfg.flat_per_sector && next < order.len() {
+            if next == sorted {
+                let end = (sorted + FLAT_CHUNK).min(order.len());
+                if end < order.len() {
+                    order[sorted..].select_nth_unstable_by(end - sorted - 1, by_curvature);
+                }
+                order[sorted..end].sort_unstable_by(by_curvature);
+                sorted = end;
+            }
+            let i = order[next];
+            next += 1;
+            if picked[i] {
                 continue;
             }
             out.flat.push(FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column, level: level[i] });
             flat_count += 1;
             suppress(&mut picked, pts, i);
-            if flat_count >= cfg.flat_per_sector {
-                break;
-            }
         }
         // Everything that is not an edge is less-flat, downsampled below.
         let start = out.less_flat.len();

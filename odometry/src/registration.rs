@@ -205,7 +205,7 @@ fn solve_from(pose: &mut Pose, corr: &[Correspondence], anchor: &Pose, cfg: &Sol
         }
         *pose = apply_delta(pose, &delta);
         report.iterations = it + 1;
-        if delta.norm() < 1e-6 {
+        if delta.norm() < 1e-5 {
             break;
         }
     }
