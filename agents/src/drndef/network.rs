@@ -106,7 +106,7 @@ impl Ranker {
         self.blocks.iter().fold(x, |x, b| b.forward(x))
     }
 
-    /// The head: activations -> rank z [B].
+    /// The head: activations -> rank z, shape \[B\].
     pub fn head(&self, a: Tensor<4>) -> Tensor<1> {
         let x = self.pool.forward(a).flatten::<2>(1, 3);
         let x = self.act.forward(self.fc1.forward(x));
