@@ -232,3 +232,33 @@ pub fn markdown(rows: &[StudyRow]) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Isometry3, Vector3};
+
+    /// An estimate 0.5 m behind, 0.2 m right and 0.1 m low of a truth
+    /// heading 90 degrees left, pitched 2 mrad nose down.
+    #[test]
+    fn end_error_is_in_the_frame_of_the_true_end_pose() {
+        let start = Isometry3::identity();
+        let truth_end = Isometry3::new(Vector3::new(10.0, 20.0, 1.75), Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
+        let offset = Isometry3::new(Vector3::new(-0.5, -0.2, -0.1), Vector3::new(0.0, 0.002, 0.0));
+        let est_end = truth_end * offset;
+        let e = end_error(&[start, truth_end], &[start, est_end]);
+        assert!((e.along_m + 0.5).abs() < 1e-9 && (e.lateral_m + 0.2).abs() < 1e-9 && (e.height_m + 0.1).abs() < 1e-9, "{e:?}");
+        assert!((e.pitch_mrad - 2.0).abs() < 1e-6 && e.roll_mrad.abs() < 1e-6 && e.yaw_mrad.abs() < 1e-6, "{e:?}");
+        // The world-frame offset is (0.2, -0.5): the APE averages it with the exact start.
+        assert!((e.ape_xy_m - 0.5 * (0.2f64.hypot(0.5))).abs() < 1e-9);
+    }
+
+    #[test]
+    fn unknown_variants_are_refused_by_name() {
+        let drive = Drive { sweeps: Vec::new(), deskewed: Vec::new(), truth: vec![Isometry3::identity()] };
+        let err = replay(&drive, "no-such").unwrap_err().to_string();
+        assert!(err.contains("no-such") && err.contains("true-deskew"), "{err}");
+        let mut scene = Scene::from_yaml("seed: 1\nroad: { pieces: [ { straight: 60 } ] }\nego: { run_length: 20 }\n", "x.yaml".as_ref()).unwrap();
+        assert!(sensor_variant(&mut scene, "perfect").unwrap_err().to_string().contains("ideal"));
+    }
+}
