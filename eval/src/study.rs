@@ -19,32 +19,56 @@ use sim::{Scan, Scene};
 use crate::drift::{self, Pose};
 use crate::episode::run_episode;
 
-/// A sensor variant: the default VLP-16 model or one cause removed.
-pub const SENSOR_VARIANTS: [&str; 4] = ["default", "no-noise", "no-dropouts", "ideal"];
+/// A named change to a setting.
+type Variant<T> = (&'static str, fn(&mut T));
 
-/// An odometry variant: the default, or one part changed or removed.
-pub const ODOMETRY_VARIANTS: [&str; 8] = [
-    "default",
-    "true-deskew",
-    "no-deskew",
-    "no-prior",
-    "more-iterations",
-    "two-associations",
-    "map-newest",
-    "map-mean",
+/// The sensor variants: the default VLP-16 model or one cause removed.
+const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 4] = [
+    ("default", |_| {}),
+    ("no-noise", |l| l.range_noise_sigma = 0.0),
+    ("no-dropouts", |l| l.dropout_probability = 0.0),
+    ("ideal", |l| (l.range_noise_sigma, l.dropout_probability) = (0.0, 0.0)),
 ];
 
-fn sensor_variant(scene: &mut Scene, name: &str) -> Result<()> {
-    match name {
-        "default" => {}
-        "no-noise" => scene.lidar.range_noise_sigma = 0.0,
-        "no-dropouts" => scene.lidar.dropout_probability = 0.0,
-        "ideal" => {
-            scene.lidar.range_noise_sigma = 0.0;
-            scene.lidar.dropout_probability = 0.0;
+/// How a drive is replayed: the odometry's settings and which sweeps it reads.
+struct Replay {
+    config: OdometryConfig,
+    /// The sweeps deskewed with the true motion.
+    true_deskew: bool,
+    /// Every point taken as fired at the sweep's end.
+    no_deskew: bool,
+}
+
+/// The odometry variants: the default, or one part changed or removed.
+const ODOMETRY_VARIANTS: [Variant<Replay>; 9] = [
+    ("default", |_| {}),
+    ("true-deskew", |r| r.true_deskew = true),
+    ("no-deskew", |r| r.no_deskew = true),
+    ("no-prior", |r| r.config.prior_weight = 0.0),
+    ("more-iterations", |r| (r.config.map_outer, r.config.map_inner) = (4, 10)),
+    ("two-associations", |r| (r.config.map_outer, r.config.map_inner) = (2, 5)),
+    ("no-edges", |r| r.config.features.edge_threshold = f64::INFINITY),
+    ("map-newest", |r| r.config.map_update = odometry::MapUpdate::Average { memory: 0 }),
+    ("map-mean", |r| r.config.map_update = odometry::MapUpdate::Average { memory: u32::MAX }),
+];
+
+fn odometry_variant(name: &str) -> Result<fn(&mut Replay)> {
+    lookup(&ODOMETRY_VARIANTS, "odometry", name)
+}
+
+/// The entry of `table` called `name`, or an error listing the names.
+fn lookup<T: Copy>(table: &[(&str, T)], what: &str, name: &str) -> Result<T> {
+    match table.iter().find(|(n, _)| *n == name) {
+        Some((_, v)) => Ok(*v),
+        None => {
+            let names: Vec<&str> = table.iter().map(|(n, _)| *n).collect();
+            bail!("unknown {what} variant {name:?} (one of {})", names.join(", "))
         }
-        _ => bail!("unknown sensor variant {name:?} (one of {})", SENSOR_VARIANTS.join(", ")),
     }
+}
+
+fn sensor_variant(scene: &mut Scene, name: &str) -> Result<()> {
+    lookup(&SENSOR_VARIANTS, "sensor", name)?(&mut scene.lidar);
     Ok(())
 }
 
@@ -82,21 +106,10 @@ pub fn record(scene: &Scene, seed: u64) -> Drive {
 
 /// The odometry's poses over a drive, anchored at the true start pose.
 pub fn replay(drive: &Drive, variant: &str) -> Result<Vec<Pose>> {
-    let mut config = OdometryConfig::default();
-    let mut sweeps = &drive.sweeps;
-    let mut no_deskew = false;
-    match variant {
-        "default" => {}
-        "true-deskew" => sweeps = &drive.deskewed,
-        "no-deskew" => no_deskew = true,
-        "no-prior" => config.prior_weight = 0.0,
-        "more-iterations" => (config.map_outer, config.map_inner) = (4, 10),
-        "two-associations" => (config.map_outer, config.map_inner) = (2, 5),
-        "map-newest" => config.map_update = odometry::MapUpdate::Average { memory: 0 },
-        "map-mean" => config.map_update = odometry::MapUpdate::Average { memory: u32::MAX },
-        _ => bail!("unknown odometry variant {variant:?} (one of {})", ODOMETRY_VARIANTS.join(", ")),
-    }
-    let mut loam = Loam::new(config);
+    let mut r = Replay { config: OdometryConfig::default(), true_deskew: false, no_deskew: false };
+    odometry_variant(variant)?(&mut r);
+    let (sweeps, no_deskew) = (if r.true_deskew { &drive.deskewed } else { &drive.sweeps }, r.no_deskew);
+    let mut loam = Loam::new(r.config);
     let start = drive.truth[0];
     Ok(sweeps
         .iter()
@@ -180,9 +193,7 @@ pub struct StudyOptions {
 
 pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
     for v in &opts.odometry {
-        if !ODOMETRY_VARIANTS.contains(&v.as_str()) {
-            bail!("unknown odometry variant {v:?} (one of {})", ODOMETRY_VARIANTS.join(", "));
-        }
+        odometry_variant(v)?;
     }
     let mut rows = Vec::new();
     for path in &opts.scenes {
@@ -243,11 +254,15 @@ mod tests {
     #[test]
     fn end_error_is_in_the_frame_of_the_true_end_pose() {
         let start = Isometry3::identity();
-        let truth_end = Isometry3::new(Vector3::new(10.0, 20.0, 1.75), Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
+        let truth_end =
+            Isometry3::new(Vector3::new(10.0, 20.0, 1.75), Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
         let offset = Isometry3::new(Vector3::new(-0.5, -0.2, -0.1), Vector3::new(0.0, 0.002, 0.0));
         let est_end = truth_end * offset;
         let e = end_error(&[start, truth_end], &[start, est_end]);
-        assert!((e.along_m + 0.5).abs() < 1e-9 && (e.lateral_m + 0.2).abs() < 1e-9 && (e.height_m + 0.1).abs() < 1e-9, "{e:?}");
+        assert!(
+            (e.along_m + 0.5).abs() < 1e-9 && (e.lateral_m + 0.2).abs() < 1e-9 && (e.height_m + 0.1).abs() < 1e-9,
+            "{e:?}"
+        );
         assert!((e.pitch_mrad - 2.0).abs() < 1e-6 && e.roll_mrad.abs() < 1e-6 && e.yaw_mrad.abs() < 1e-6, "{e:?}");
         // The world-frame offset is (0.2, -0.5): the APE averages it with the exact start.
         assert!((e.ape_xy_m - 0.5 * (0.2f64.hypot(0.5))).abs() < 1e-9);
@@ -258,7 +273,11 @@ mod tests {
         let drive = Drive { sweeps: Vec::new(), deskewed: Vec::new(), truth: vec![Isometry3::identity()] };
         let err = replay(&drive, "no-such").unwrap_err().to_string();
         assert!(err.contains("no-such") && err.contains("true-deskew"), "{err}");
-        let mut scene = Scene::from_yaml("seed: 1\nroad: { pieces: [ { straight: 60 } ] }\nego: { run_length: 20 }\n", "x.yaml".as_ref()).unwrap();
+        let mut scene = Scene::from_yaml(
+            "seed: 1\nroad: { pieces: [ { straight: 60 } ] }\nego: { run_length: 20 }\n",
+            "x.yaml".as_ref(),
+        )
+        .unwrap();
         assert!(sensor_variant(&mut scene, "perfect").unwrap_err().to_string().contains("ideal"));
     }
 }

@@ -194,7 +194,7 @@ impl Loam {
         let mut pose = self.pose * self.motion;
         let edges = downsample(&feats.less_sharp, cfg.edge_resolution);
         let planes = downsample(&feats.less_flat, cfg.plane_resolution);
-        if self.edge_map.len() > 10 && self.plane_map.len() > 50 {
+        if self.edge_map.len() + self.plane_map.len() > 60 {
             let solver = SolverConfig {
                 iterations: cfg.map_inner,
                 huber: cfg.huber,
