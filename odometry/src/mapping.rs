@@ -22,36 +22,29 @@ const PLANE_SPREAD2: f64 = 0.01;
 /// Steepest arc taken as lying on a level surface (rad): the level test's 10 deg.
 const LEVEL_SLOPE: f64 = 0.1745;
 
-fn neighbours(
-    map: &mut Searcher,
-    pose: &Pose,
-    p: &Vector3<f64>,
-    nn: &mut Vec<(Vector3<f64>, f64)>,
-) -> Option<[Vector3<f64>; K]> {
-    map.nearest(&(pose * Point3::from(*p)).coords, K, nn);
-    (nn.len() == K).then(|| std::array::from_fn(|i| nn[i].0))
-}
-
 /// Candidates searched for a level point's support, and the largest height
 /// difference (m) of its support from the nearest one: about 3 sigma of
 /// the range noise, well below a curb's 0.15 m, above a 2% crown over 1 m.
 const LEVEL_CANDIDATES: usize = 8;
 const LEVEL_STEP: f64 = 0.05;
 
-/// A level point's support: its 5 nearest map points at the height of the
-/// nearest one. Without the height test, the 5 nearest of a point near a
-/// curb mix road and sidewalk, and five points across a 0.15 m step fit a
-/// tilted plane within a few cm; matched to it, the sidewalk's points pull
-/// the estimate down (see docs/odometry.md).
-fn level_neighbours(
+/// The 5 nearest map points of `p` at `pose`. A level point's are those at
+/// the height of the nearest one: otherwise the 5 nearest of a point near a
+/// curb mix road and sidewalk, five points across a 0.15 m step fit a tilted
+/// plane within a few cm, and the sidewalk's points matched to it pull the
+/// estimate down (docs/odometry.md, experiment 2).
+fn neighbours(
     map: &mut Searcher,
     pose: &Pose,
     p: &Vector3<f64>,
+    level: bool,
     nn: &mut Vec<(Vector3<f64>, f64)>,
 ) -> Option<[Vector3<f64>; K]> {
-    map.nearest(&(pose * Point3::from(*p)).coords, LEVEL_CANDIDATES, nn);
-    let z0 = nn.first()?.0.z;
-    nn.retain(|(q, _)| (q.z - z0).abs() < LEVEL_STEP);
+    map.nearest(&(pose * Point3::from(*p)).coords, if level { LEVEL_CANDIDATES } else { K }, nn);
+    if level {
+        let z0 = nn.first()?.0.z;
+        nn.retain(|(q, _)| (q.z - z0).abs() < LEVEL_STEP);
+    }
     (nn.len() >= K).then(|| std::array::from_fn(|i| nn[i].0))
 }
 
@@ -59,7 +52,7 @@ fn level_neighbours(
 pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
     let (mut nn, mut map) = (Vec::with_capacity(K), Searcher::new(map));
     for f in points {
-        let Some(support) = neighbours(&mut map, pose, &f.p, &mut nn) else { continue };
+        let Some(support) = neighbours(&mut map, pose, &f.p, false, &mut nn) else { continue };
         if let Some((a, u)) = fit_line(&support, LINE_RATIO) {
             out.push(Correspondence { p: f.p, target: Target::Line { a, u } });
         }
@@ -76,12 +69,7 @@ pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose
 pub fn plane_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
     let (mut nn, mut map) = (Vec::with_capacity(LEVEL_CANDIDATES), Searcher::new(map));
     for f in points {
-        let support = if f.level {
-            level_neighbours(&mut map, pose, &f.p, &mut nn)
-        } else {
-            neighbours(&mut map, pose, &f.p, &mut nn)
-        };
-        let Some(support) = support else { continue };
+        let Some(support) = neighbours(&mut map, pose, &f.p, f.level, &mut nn) else { continue };
         let fit = fit_plane(&support, PLANE_DEV, PLANE_SPREAD2).or_else(|| {
             if f.level {
                 fit_level_plane(&support, PLANE_DEV, LEVEL_SLOPE)
