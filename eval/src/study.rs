@@ -40,7 +40,7 @@ struct Replay {
 }
 
 /// The odometry variants: the default, or one part changed or removed.
-const ODOMETRY_VARIANTS: [Variant<Replay>; 9] = [
+const ODOMETRY_VARIANTS: [Variant<Replay>; 10] = [
     ("default", |_| {}),
     ("true-deskew", |r| r.true_deskew = true),
     ("no-deskew", |r| r.no_deskew = true),
@@ -48,6 +48,7 @@ const ODOMETRY_VARIANTS: [Variant<Replay>; 9] = [
     ("more-iterations", |r| (r.config.map_outer, r.config.map_inner) = (4, 10)),
     ("two-associations", |r| (r.config.map_outer, r.config.map_inner) = (2, 5)),
     ("no-edges", |r| r.config.features.edge_threshold = f64::INFINITY),
+    ("thin-lines", |r| r.config.line_max_dev = 0.05),
     ("map-newest", |r| r.config.map_update = odometry::MapUpdate::Average { memory: 0 }),
     ("map-mean", |r| r.config.map_update = odometry::MapUpdate::Average { memory: u32::MAX }),
 ];

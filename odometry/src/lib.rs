@@ -49,6 +49,9 @@ pub struct OdometryConfig {
     pub map_radius: f64,
     /// How a new point updates the map points near it.
     pub map_update: MapUpdate,
+    /// Largest distance (m) of a map line's support from the line; A-LOAM
+    /// has no such test (infinity).
+    pub line_max_dev: f64,
     /// Degeneracy threshold on the eigenvalues of J^T J (LOAM: 100 in
     /// mapping); `None` solves in every direction. Off by default: LOAM's
     /// thresholds belong to its own residual weighting, and with ours they
@@ -70,6 +73,7 @@ impl Default for OdometryConfig {
             plane_resolution: 0.4,
             map_radius: 80.0,
             map_update: MapUpdate::FirstCome,
+            line_max_dev: f64::INFINITY,
             map_degeneracy: None,
             prior_weight: 10.0,
         }
@@ -203,7 +207,7 @@ impl Loam {
             };
             let (edge_map, plane_map) = (&self.edge_map, &self.plane_map);
             let reg = register(pose, cfg.map_outer, &solver, |p, corr| {
-                mapping::edge_correspondences(&edges, edge_map, p, corr);
+                mapping::edge_correspondences(&edges, edge_map, p, cfg.line_max_dev, corr);
                 let n = corr.len();
                 mapping::plane_correspondences(&planes, plane_map, p, corr);
                 n

@@ -49,11 +49,21 @@ fn neighbours(
 }
 
 /// Line correspondences for deskewed edge points at `pose`.
-pub fn edge_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pose, out: &mut Vec<Correspondence>) {
+/// `max_dev` (m) bounds the support's distance from the line (A-LOAM: none).
+pub fn edge_correspondences(
+    points: &[FeaturePoint],
+    map: &VoxelMap,
+    pose: &Pose,
+    max_dev: f64,
+    out: &mut Vec<Correspondence>,
+) {
     let (mut nn, mut map) = (Vec::with_capacity(K), Searcher::new(map));
     for f in points {
         let Some(support) = neighbours(&mut map, pose, &f.p, false, &mut nn) else { continue };
-        if let Some((a, u)) = fit_line(&support, LINE_RATIO) {
+        let thin = |(a, u): &(Vector3<f64>, Vector3<f64>)| {
+            support.iter().all(|q| ((q - a) - u * u.dot(&(q - a))).norm() < max_dev)
+        };
+        if let Some((a, u)) = fit_line(&support, LINE_RATIO).filter(thin) {
             out.push(Correspondence { p: f.p, target: Target::Line { a, u } });
         }
     }
