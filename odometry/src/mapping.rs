@@ -92,3 +92,61 @@ pub fn plane_correspondences(points: &[FeaturePoint], map: &VoxelMap, pose: &Pos
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::voxel_map::MapUpdate;
+
+    /// A road (z = 0) and a sidewalk 0.15 m up beyond y = 7, sampled at
+    /// the plane map's spacing with a jitter, and level points along the
+    /// sidewalk's edge: each is matched to a level plane through its own
+    /// surface. As non-level points (the plain 5 nearest), some of the same
+    /// points get planes tilted across the step.
+    #[test]
+    fn a_level_point_beside_a_curb_gets_the_plane_of_its_own_surface() {
+        let mut seed = 3u64;
+        let mut jitter = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.3
+        };
+        let mut points = Vec::new();
+        for i in 0..60 {
+            for j in 0..20 {
+                let (x, y) = (i as f64 * 0.35 + jitter(), 4.0 + j as f64 * 0.35 + jitter());
+                points.push(Vector3::new(x, y, if y < 7.0 { 0.0 } else { 0.15 }));
+            }
+        }
+        let mut map = VoxelMap::new(0.4, MapUpdate::FirstCome);
+        map.insert(points.iter().copied());
+        let queries: Vec<FeaturePoint> = (0..40)
+            .map(|i| {
+                let y = 7.05 + 0.3 * (i % 4) as f64 / 4.0;
+                FeaturePoint {
+                    p: Vector3::new(2.0 + 0.4 * i as f64, y, 0.15),
+                    time: 1.0,
+                    ring: 0,
+                    column: 0,
+                    level: true,
+                }
+            })
+            .collect();
+        // (matched, of them tilted or off the point's own surface)
+        let tilted = |level: bool| {
+            let q: Vec<FeaturePoint> = queries.iter().map(|f| FeaturePoint { level, ..*f }).collect();
+            let mut out = Vec::new();
+            plane_correspondences(&q, &map, &Pose::identity(), &mut out);
+            let bad = out
+                .iter()
+                .filter(|c| match c.target {
+                    Target::Plane { n, d } => n.z.abs() < 0.999 || (n.dot(&c.p) + d).abs() > 0.01,
+                    Target::Line { .. } => true,
+                })
+                .count();
+            (out.len(), bad)
+        };
+        let (level, plain) = (tilted(true), tilted(false));
+        assert!(level.0 >= 30 && level.1 == 0, "level support: {level:?} (matched, straddling) of 40");
+        assert!(plain.1 > 0, "the plain 5 nearest straddle the step, or the test could not fail: {plain:?}");
+    }
+}
