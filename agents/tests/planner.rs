@@ -172,3 +172,24 @@ fn residuals_fall_with_the_inner_iterations() {
     assert!(means[5].1 <= means[0].1 && means[5].2 < means[0].2, "{means:?}");
     assert!(means[3].2 < means[0].2, "{means:?}");
 }
+
+/// A NaN target spoils the CEM distribution; the planner must come back
+/// (it once looped forever factorising a NaN covariance) and say it reset.
+#[test]
+fn a_nan_target_does_not_hang_the_planner() {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut planner = CemPlanner::new(PlannerConfig { samples: 50, ..PlannerConfig::default() });
+        for _ in 0..3 {
+            planner.plan(&problem(f64::NAN, vec![]));
+        }
+        let resets = planner.resets;
+        // And it plans normally again once the input is finite.
+        let plan = planner.plan(&problem(1.0, vec![]));
+        tx.send((resets, plan.best.s.iter().all(|v| v.is_finite()))).unwrap();
+    });
+    let (resets, finite) =
+        rx.recv_timeout(std::time::Duration::from_secs(60)).expect("the planner hung on a NaN target");
+    assert!(resets > 0, "the spoilt distribution was not reset");
+    assert!(finite, "no finite plan after the input became finite");
+}

@@ -99,18 +99,29 @@ pub struct CemPlanner {
     /// The Gaussian over (c_s, c_d) kept between cycles.
     mean: Option<DVector<f64>>,
     cov: DMatrix<f64>,
+    /// Cycles whose sampling distribution was not finite or not
+    /// positive semi-definite and was reset to the straight line.
+    pub resets: u64,
     cycle: u64,
 }
 
-fn cholesky_psd(m: &DMatrix<f64>) -> DMatrix<f64> {
+/// The lower Cholesky factor of a positive semi-definite matrix, with the
+/// least diagonal jitter (1e-9, 1e-8, ...) that makes it definite; `None`
+/// if the matrix is not finite or stays indefinite (no unbounded loop).
+fn cholesky_psd(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    if !m.iter().all(|v| v.is_finite()) {
+        return None;
+    }
     let n = m.nrows();
     let mut jitter = 1e-9;
-    loop {
+    // A covariance of coefficients in metres needs far less than 1e3.
+    while jitter <= 1e3 {
         if let Some(c) = (m + DMatrix::identity(n, n) * jitter).cholesky() {
-            return c.l();
+            return Some(c.l());
         }
         jitter *= 10.0;
     }
+    None
 }
 
 impl CemPlanner {
@@ -131,8 +142,8 @@ impl CemPlanner {
         let r_inv = (a.transpose() * a).try_inverse().expect("A^T A is positive definite");
         let peak = (0..n).map(|i| r_inv[(i, i)]).fold(0.0, f64::max);
         let cov_c = &fit * (r_inv / peak) * fit.transpose();
-        let stomp_s = cholesky_psd(&(&cov_c * config.noise_s.powi(2)));
-        let stomp_d = cholesky_psd(&(&cov_c * config.noise_d.powi(2)));
+        let stomp_s = cholesky_psd(&(&cov_c * config.noise_s.powi(2))).expect("the STOMP covariance is definite");
+        let stomp_d = cholesky_psd(&(&cov_c * config.noise_d.powi(2))).expect("the STOMP covariance is definite");
         let ramp = &fit
             * DVector::from_iterator(
                 n,
@@ -151,6 +162,7 @@ impl CemPlanner {
             ramp,
             mean: None,
             cov: DMatrix::zeros(2 * nc, 2 * nc),
+            resets: 0,
             cycle: 0,
         }
     }
@@ -302,7 +314,17 @@ impl CemPlanner {
         };
         let mut result = None;
         for it in 0..cfg.cem_iterations {
-            let cov_l = cholesky_psd(&self.cov);
+            let cov_l = match cholesky_psd(&self.cov) {
+                Some(l) => l,
+                None => {
+                    // A non-finite problem (a NaN target, say) spoilt the
+                    // distribution: start again from the straight line.
+                    self.resets += 1;
+                    self.cov = DMatrix::zeros(2 * nc, 2 * nc);
+                    mean = self.straight_line(pr);
+                    DMatrix::zeros(2 * nc, 2 * nc)
+                }
+            };
             let mut batch = self.sample(pr, &mean, &cov_l, it, cfg.samples);
             self.optimize(pr, &mut batch, cfg.inner_iterations);
             let scores = self.optimizer.score(pr, &batch, cfg.kappa_max);
