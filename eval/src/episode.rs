@@ -36,8 +36,8 @@ pub struct EpisodeMetrics {
     pub scene: String,
     pub agent: String,
     pub seed: u64,
-    /// Hash of the scene file's bytes and the drbench version that ran it,
-    /// to tell a stale episode on resume.
+    /// FNV-1a hash of the scene file's bytes, and the drbench version that
+    /// ran it, to tell a stale episode on resume.
     pub scene_hash: String,
     pub drbench_version: String,
     /// The run length was covered.
