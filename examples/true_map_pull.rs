@@ -11,17 +11,12 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 use nalgebra::Point3;
-use odometry::features::{extract, FeaturePoint};
+use odometry::features::{extract, first_per_voxel, FeaturePoint};
 use odometry::mapping;
 use odometry::registration::{solve, Correspondence, SolverConfig, Target};
-use odometry::voxel_map::{voxel_key, KeySet, MapUpdate, VoxelMap};
+use odometry::voxel_map::{MapUpdate, VoxelMap};
 use odometry::Pose;
 use sim::Scene;
-
-fn downsample(points: &[FeaturePoint], voxel: f64) -> Vec<FeaturePoint> {
-    let mut seen = KeySet::default();
-    points.iter().filter(|f| seen.insert(voxel_key(&f.p, voxel))).copied().collect()
-}
 
 fn residual(c: &Correspondence, pose: &Pose) -> f64 {
     let q = (pose * Point3::from(c.p)).coords;
@@ -56,8 +51,10 @@ fn main() -> Result<()> {
     let (mut edge_r, mut plane_r) = ((0.0, 0usize), (0.0, 0usize));
     for (k, sweep) in drive.deskewed.iter().enumerate() {
         let f = extract(sweep, &config.features);
-        let (edges, planes) =
-            (downsample(&f.less_sharp, config.edge_resolution), downsample(&f.less_flat, config.plane_resolution));
+        let (edges, planes) = (
+            first_per_voxel(&f.less_sharp, config.edge_resolution),
+            first_per_voxel(&f.less_flat, config.plane_resolution),
+        );
         let truth = drive.truth[k];
         // After 2 s, so the map holds what the sensor saw behind it too.
         if k > 20 {

@@ -1,4 +1,4 @@
-//! `drbench study odometry`: where the odometry's error comes from. `vc`
+//! `drbench study`: where the odometry's error comes from. `vc`
 //! drives a scene once per (sensor variant, seed); the recorded sweeps are
 //! then replayed through odometry variants, and the signed end error is
 //! reported in the frame of the true end pose (along the direction of
@@ -81,27 +81,29 @@ pub struct Drive {
     pub truth: Vec<Pose>,
 }
 
-/// Each point of `scan` moved into the sensor frame at the sweep's end
-/// through the true per-column poses, all with sweep time 1.
-fn true_deskew(scan: &Scan, end: &Pose) -> Sweep {
-    let inv = end.inverse();
+/// The scan's points in the world, through the true per-column poses, each
+/// with sweep time 1 (moved into the sweep-end frame by `record`).
+fn world_points(scan: &Scan) -> Sweep {
     Sweep::from_organised(scan.rings, scan.columns, |r, c| {
         let i = scan.index(r, c);
-        scan.has_return(i).then(|| {
-            let w = scan.world_point(i);
-            let p = inv * Point3::new(w[0], w[1], w[2]);
-            ([p.x, p.y, p.z], 1.0)
-        })
+        scan.has_return(i).then(|| (scan.world_point(i), 1.0))
     })
 }
 
 pub fn record(scene: &Scene, seed: u64) -> Drive {
-    let mut scans = Vec::new();
+    // Both forms of each scan as it comes: a whole drive of scans is
+    // hundreds of MB (0.55 MB a sweep).
+    let (mut sweeps, mut deskewed) = (Vec::new(), Vec::new());
     let mut vc = agents::by_name("vc", None).expect("vc exists");
-    let out = run_episode(scene, vc.as_mut(), seed, None, &mut |s| scans.push(s.clone()));
+    let out = run_episode(scene, vc.as_mut(), seed, None, &mut |s| {
+        sweeps.push(agents::lidar_input::sweep_of(s));
+        deskewed.push(world_points(s));
+    });
     let truth: Vec<Pose> = out.groundtruth.iter().map(|p| p.pose).collect();
-    let sweeps = scans.iter().map(agents::lidar_input::sweep_of).collect();
-    let deskewed = scans.iter().zip(&truth).map(|(s, t)| true_deskew(s, t)).collect();
+    for (sweep, end) in deskewed.iter_mut().zip(&truth) {
+        let inv = end.inverse();
+        sweep.rings.iter_mut().flatten().for_each(|p| p.p = (inv * Point3::from(p.p)).coords);
+    }
     Drive { sweeps, deskewed, truth }
 }
 

@@ -66,7 +66,8 @@ pub struct Features {
 }
 
 const NEIGHBOURS: usize = 5;
-/// Flat candidates sorted at a time (a sector takes 4 of some 150).
+/// Flat candidates sorted at a time: a sector takes 4 flat points of its
+/// at most 300 (1800 columns / 6 sectors).
 const FLAT_CHUNK: usize = 24;
 
 pub fn extract(sweep: &Sweep, cfg: &FeatureConfig) -> Features {
@@ -218,7 +219,9 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
                 });
             }
         }
-        voxel_filter_tail(&mut out.less_flat, start, cfg.less_flat_voxel);
+        let kept = first_per_voxel(&out.less_flat[start..], cfg.less_flat_voxel);
+        out.less_flat.truncate(start);
+        out.less_flat.extend(kept);
     }
 }
 
@@ -240,18 +243,11 @@ fn suppress(picked: &mut [bool], pts: &[crate::sweep::SweepPoint], i: usize) {
     }
 }
 
-/// Keeps the first point per voxel of `v[start..]`, in order.
-fn voxel_filter_tail(v: &mut Vec<FeaturePoint>, start: usize, voxel: f64) {
+/// The first point of each voxel (side `voxel`, m), in order: LOAM's
+/// downsampling of feature sets, here without averaging.
+pub fn first_per_voxel(points: &[FeaturePoint], voxel: f64) -> Vec<FeaturePoint> {
     let mut seen = crate::voxel_map::KeySet::default();
-    let mut keep = start;
-    for i in start..v.len() {
-        let key = crate::voxel_map::voxel_key(&v[i].p, voxel);
-        if seen.insert(key) {
-            v[keep] = v[i];
-            keep += 1;
-        }
-    }
-    v.truncate(keep);
+    points.iter().filter(|f| seen.insert(crate::voxel_map::voxel_key(&f.p, voxel))).copied().collect()
 }
 
 #[cfg(test)]

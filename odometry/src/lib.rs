@@ -8,8 +8,9 @@
 //! constant-velocity prediction, solved by Gauss-Newton with a Huber loss
 //! and LOAM's degeneracy test (`registration`). A-LOAM's scan-to-scan stage
 //! is left out: it exists to bridge A-LOAM's slow mapping; with mapping every
-//! sweep it did not lower the error on any benchmark scene and cost a fifth
-//! of the time (docs/odometry.md).
+//! sweep, leaving it out lowered the APE on 8 of 10 benchmark scenes, raised
+//! it by at most 0.005 m on the other 2 (2 seeds), and saved a fifth of the
+//! time (docs/odometry.md).
 
 pub mod features;
 pub mod fit;
@@ -17,6 +18,8 @@ pub mod mapping;
 pub mod registration;
 pub mod se3;
 pub mod sweep;
+#[cfg(test)]
+mod test_rng;
 pub mod voxel_map;
 
 use std::time::Instant;
@@ -35,9 +38,9 @@ use voxel_map::VoxelMap;
 pub struct OdometryConfig {
     pub features: FeatureConfig,
     /// Scan-to-map: associations x solver iterations (A-LOAM: 2 x 4 ... 10).
-    /// One association from the 10 Hz constant-velocity prediction, whose
-    /// error is millimetres against the 1 m neighbourhood, gave the same
-    /// errors as two at half the search cost (docs/odometry.md).
+    /// One association from the constant-velocity prediction showed no
+    /// consistent difference from two on 4 scenes (2 seeds), at half the
+    /// search cost (docs/odometry.md).
     pub map_outer: usize,
     pub map_inner: usize,
     /// Huber threshold (m), as A-LOAM's HuberLoss(0.1).
@@ -140,12 +143,6 @@ fn deskew(points: &mut [FeaturePoint], motion: &Pose) {
     }
 }
 
-/// The first point of each voxel, in order.
-fn downsample(points: &[FeaturePoint], voxel: f64) -> Vec<FeaturePoint> {
-    let mut seen = crate::voxel_map::KeySet::default();
-    points.iter().filter(|f| seen.insert(voxel_map::voxel_key(&f.p, voxel))).copied().collect()
-}
-
 impl Loam {
     pub fn new(config: OdometryConfig) -> Loam {
         Loam {
@@ -196,8 +193,8 @@ impl Loam {
         // Scan-to-map, from the constant-velocity prediction.
         let t = Instant::now();
         let mut pose = self.pose * self.motion;
-        let edges = downsample(&feats.less_sharp, cfg.edge_resolution);
-        let planes = downsample(&feats.less_flat, cfg.plane_resolution);
+        let edges = features::first_per_voxel(&feats.less_sharp, cfg.edge_resolution);
+        let planes = features::first_per_voxel(&feats.less_flat, cfg.plane_resolution);
         if self.edge_map.len() + self.plane_map.len() > 60 {
             let solver = SolverConfig {
                 iterations: cfg.map_inner,

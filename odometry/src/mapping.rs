@@ -60,8 +60,9 @@ pub fn edge_correspondences(
     let (mut nn, mut map) = (Vec::with_capacity(K), Searcher::new(map));
     for f in points {
         let Some(support) = neighbours(&mut map, pose, &f.p, false, &mut nn) else { continue };
+        // Off (infinite) by default: then no distance is computed.
         let thin = |(a, u): &(Vector3<f64>, Vector3<f64>)| {
-            support.iter().all(|q| ((q - a) - u * u.dot(&(q - a))).norm() < max_dev)
+            max_dev == f64::INFINITY || support.iter().all(|q| ((q - a) - u * u.dot(&(q - a))).norm() < max_dev)
         };
         if let Some((a, u)) = fit_line(&support, LINE_RATIO).filter(thin) {
             out.push(Correspondence { p: f.p, target: Target::Line { a, u } });
@@ -105,11 +106,8 @@ mod tests {
     /// points get planes tilted across the step.
     #[test]
     fn a_level_point_beside_a_curb_gets_the_plane_of_its_own_surface() {
-        let mut seed = 3u64;
-        let mut jitter = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.3
-        };
+        let mut uniform = crate::test_rng::uniform(3);
+        let mut jitter = move || (uniform() - 0.5) * 0.3;
         let mut points = Vec::new();
         for i in 0..60 {
             for j in 0..20 {

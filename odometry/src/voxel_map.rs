@@ -44,7 +44,7 @@ pub enum MapUpdate {
 
 /// A map point: the position and how many observations it averages.
 #[derive(Clone, Copy, Debug)]
-pub struct MapPoint {
+struct MapPoint {
     p: Vector3<f64>,
     n: u32,
 }
@@ -85,6 +85,9 @@ impl VoxelMap {
         for p in points {
             let key = voxel_key(&p, CELL);
             let v = self.voxels.entry(key).or_default();
+            if self.update == MapUpdate::FirstCome && v.len() >= self.max_per_voxel {
+                continue; // nothing a new point could change
+            }
             let nearest = v
                 .iter()
                 .enumerate()
@@ -216,11 +219,7 @@ mod tests {
     /// The k nearest within 1 m, against a brute-force search.
     #[test]
     fn nearest_matches_brute_force() {
-        let mut seed = 7u64;
-        let mut rand = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rand = crate::test_rng::uniform(7);
         let points: Vec<Vector3<f64>> =
             (0..3000).map(|_| Vector3::new(rand() * 8.0, rand() * 8.0, rand() * 2.0)).collect();
         let mut map = VoxelMap::new(0.1, MapUpdate::FirstCome);

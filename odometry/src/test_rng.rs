@@ -1,0 +1,9 @@
+//! A seeded uniform generator in [0, 1) for the tests (Knuth's MMIX LCG).
+
+pub fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
