@@ -326,7 +326,7 @@ fn collisions_are_detected_and_vc_keeps_its_distance() {
 fn the_planner_drives_through_traffic_within_its_limits() {
     use agents::planned::{LaneCentre, PlannerAgent};
     let scene = Scene::load(&test_scene("overtake.yaml")).unwrap();
-    let mut agent = PlannerAgent::new(LaneCentre, agents::planner::PlannerConfig::default());
+    let mut agent = PlannerAgent::new(LaneCentre, planner::PlannerConfig::default());
     let out = run_episode(&scene, &mut agent, 0, None, &mut |_| {});
     let m = &out.metrics;
     assert!(m.finished, "{m:?}");

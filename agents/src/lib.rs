@@ -7,8 +7,8 @@ pub mod edge;
 pub mod lidar_input;
 pub mod ours;
 pub mod planned;
-pub mod planner;
 pub mod stanley;
+pub mod tracking;
 
 use sim::{Control, Road, Scan, TrafficState, VehicleParams, VehicleState};
 

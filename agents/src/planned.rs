@@ -4,7 +4,9 @@
 
 use std::time::Instant;
 
-use crate::planner::{tracking, CemPlanner, Obstacle, PlannerConfig, Problem};
+use planner::{CemPlanner, Obstacle, PlannerConfig, Problem};
+
+use crate::tracking;
 use crate::{Action, Agent, Observation, Telemetry};
 
 /// Perception: where the planner should take the ego laterally.

@@ -104,7 +104,7 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
 /// One full CEM-MPC cycle (all CEM and optimizer iterations) with
 /// `samples` samples and 5 moving obstacles, on all cores and on one.
 pub fn planner(samples: usize, cycles: usize) -> Result<Vec<serde_json::Value>> {
-    use agents::planner::{CemPlanner, Obstacle, PlannerConfig, Problem};
+    use planner::{CemPlanner, Obstacle, PlannerConfig, Problem};
     let obstacle = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
     let problem = Problem {
         s0: [0.0, 3.0, 0.0],

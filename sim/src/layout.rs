@@ -3,10 +3,10 @@
 
 use glam::Vec3;
 
-use crate::rng::KeyedRng;
 use crate::road::Road;
 use crate::scene::{At, ObjectSpec, Scene};
 use crate::shapes::{Class, Primitive, Shape};
+use util::KeyedRng;
 
 /// Longest box laid along a straight piece / an arc (m): arcs are followed
 /// by short chords so curved walls and curbs stay within a few mm of the arc.

@@ -3,7 +3,6 @@
 
 pub mod layout;
 pub mod lidar;
-pub mod rng;
 pub mod road;
 pub mod scene;
 pub mod shapes;

@@ -10,11 +10,11 @@ use glam::Vec3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::rng::KeyedRng;
 use crate::road::{wrap_angle, Road};
 use crate::shapes::{Class, Primitive, RayHit, Shape};
 use crate::traffic::TrafficVehicle;
 use crate::vehicle::Pose2;
+use util::KeyedRng;
 
 /// The sensor's physical parameters. Defaults follow the VLP-16 datasheet;
 /// they are the same for every scene and agent unless a scene overrides them.

@@ -396,17 +396,8 @@ impl Scene {
         let name = spec.name.clone().unwrap_or_else(|| {
             path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into())
         });
-        Ok(Scene { name, file: path.into(), content_hash: fnv1a(text.as_bytes()), spec, road, lidar })
+        Ok(Scene { name, file: path.into(), content_hash: util::fnv1a(text.as_bytes()), spec, road, lidar })
     }
-}
-
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    fnv1a_continue(0xcbf2_9ce4_8422_2325, bytes)
-}
-
-/// FNV-1a of more bytes after those that gave `hash`: hashes a stream in pieces.
-pub fn fnv1a_continue(hash: u64, bytes: &[u8]) -> u64 {
-    bytes.iter().fold(hash, |h, &b| (h ^ b as u64).wrapping_mul(0x100_0000_01b3))
 }
 
 /// Collects every problem of a parsed scene: (field path, problem).

@@ -5,11 +5,11 @@
 use glam::Vec3;
 use serde::Serialize;
 
-use crate::rng::KeyedRng;
 use crate::road::Road;
 use crate::scene::{Scene, SpeedPoint};
 use crate::shapes::Shape;
 use crate::vehicle::Pose2;
+use util::KeyedRng;
 
 #[derive(Clone, Debug)]
 pub struct TrafficVehicle {

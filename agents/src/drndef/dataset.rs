@@ -9,8 +9,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use sim::scene::{fnv1a, fnv1a_continue};
 use sim::Class;
+use util::{fnv1a, fnv1a_continue};
 
 use super::network::{COLUMNS, ROWS};
 

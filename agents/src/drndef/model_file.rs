@@ -43,7 +43,7 @@ impl DriftRanker {
         let loaded = std::panic::catch_unwind(|| Ranker::new(&device).try_load_file(path))
             .map_err(|_| invalid("the file does not parse".into()))?
             .map_err(|e| invalid(e.to_string()))?;
-        let ranker = Self { file_hash: format!("{:016x}", sim::scene::fnv1a(&bytes)), ..Self::new(&loaded) };
+        let ranker = Self { file_hash: format!("{:016x}", util::fnv1a(&bytes)), ..Self::new(&loaded) };
         let z = ranker.rank(&[&vec![0.5; ROWS * COLUMNS]]);
         if !z[0].is_finite() {
             return Err(invalid("its weights give a non-finite rank".into()));

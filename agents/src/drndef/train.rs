@@ -11,7 +11,7 @@ use std::time::Instant;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use serde::{Deserialize, Serialize};
-use sim::rng::KeyedRng;
+use util::KeyedRng;
 
 use super::dataset::{Dataset, Triplet};
 use super::loss::{ordered, triplet_loss, triplet_loss_value, BETA};

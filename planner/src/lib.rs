@@ -1,11 +1,11 @@
 //! The planner shared by `ladfn` and `ours` (paper section IV): Bernstein
-//! polynomial trajectories in the Frenet frame, a batch non-convex optimizer,
-//! CEM around it, and tracking of the chosen trajectory.
+//! polynomial trajectories in an ego-centred Frenet frame, a batch
+//! non-convex optimizer, and CEM around it. Pure maths: it knows nothing of
+//! the simulator (the agents turn a plan into a control).
 
 pub mod batch;
 pub mod bernstein;
 pub mod cem;
-pub mod tracking;
 
 pub use batch::{Obstacle, Problem, Weights};
 pub use cem::{CemPlanner, Plan, PlannerConfig, Trajectory};

@@ -8,7 +8,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::bernstein::Basis;
+use crate::bernstein::Basis;
 
 /// A traffic vehicle, predicted at constant velocity, in the ego-centred
 /// Frenet frame (s relative to the ego's, d as the road's), with the

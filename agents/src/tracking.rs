@@ -4,7 +4,7 @@
 
 use sim::{Control, Road};
 
-use super::cem::Trajectory;
+use planner::Trajectory;
 
 /// Sample `v` of a trajectory at time `t` (linear between steps).
 pub fn sample_at(traj: &Trajectory, v: &[f64], t: f64) -> f64 {

@@ -18,6 +18,7 @@ pub struct KeyedRng {
 }
 
 impl KeyedRng {
+    /// The generator of `key`: the same key always gives the same stream.
     pub fn new(key: &[u64]) -> Self {
         let mut state = 0x5EED_D12B_E4C8_0001;
         for &k in key {
@@ -26,6 +27,7 @@ impl KeyedRng {
         Self { state }
     }
 
+    /// The next 64 uniformly distributed bits.
     #[inline]
     pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);

@@ -5,10 +5,10 @@
 
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
-use sim::rng::KeyedRng;
+use util::KeyedRng;
 
-use super::batch::{Batch, BatchOptimizer, Problem, Weights};
-use super::bernstein::Basis;
+use crate::batch::{Batch, BatchOptimizer, Problem, Weights};
+use crate::bernstein::Basis;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlannerConfig {
@@ -288,7 +288,7 @@ impl CemPlanner {
         self.plan_of(&batch, &scores, &meta, &[0])
     }
 
-    fn plan_of(&self, batch: &Batch, scores: &super::batch::Scores, meta: &[f64], order: &[usize]) -> Plan {
+    fn plan_of(&self, batch: &Batch, scores: &crate::batch::Scores, meta: &[f64], order: &[usize]) -> Plan {
         let k = order[0];
         Plan {
             best: self.trajectory(batch, k),
@@ -389,7 +389,7 @@ impl CemPlanner {
 /// Paper eq. 5: cost + curvature excess + road-boundary excess, plus the
 /// constraint residuals, which dominate so that a feasible plan always
 /// ranks above an infeasible one.
-fn meta_costs(s: &super::batch::Scores) -> Vec<f64> {
+fn meta_costs(s: &crate::batch::Scores) -> Vec<f64> {
     (0..s.cost.len())
         .map(|k| s.cost[k] + s.curvature[k] + 1e3 * (s.obstacle[k] + s.road[k]) + 1e2 * s.dynamics[k])
         .collect()

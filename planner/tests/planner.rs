@@ -1,6 +1,6 @@
 //! The CEM-MPC planner on fixed scenarios.
 
-use agents::planner::{CemPlanner, Obstacle, Plan, PlannerConfig, Problem, Trajectory};
+use planner::{CemPlanner, Obstacle, Plan, PlannerConfig, Problem, Trajectory};
 
 fn problem(y_feat: f64, obstacles: Vec<Obstacle>) -> Problem {
     Problem {
