@@ -4,15 +4,19 @@
 pub mod layout;
 pub mod lidar;
 pub mod road;
+pub mod scan;
 pub mod scene;
+pub mod sensor;
 pub mod shapes;
 pub mod traffic;
 pub mod vehicle;
 pub mod world;
 
-pub use lidar::{Lidar, LidarConfig, Scan, SensorPose};
+pub use lidar::Lidar;
 pub use road::Road;
+pub use scan::{Scan, SensorPose};
 pub use scene::{Scene, SceneError};
+pub use sensor::LidarConfig;
 pub use shapes::{Class, Primitive, Shape};
 pub use traffic::TrafficState;
 pub use vehicle::{Control, Pose2, VehicleParams, VehicleState};

@@ -11,7 +11,8 @@ use rapier3d::parry::query::distance;
 use rapier3d::prelude::*;
 
 use crate::layout::static_primitives;
-use crate::lidar::{Lidar, Scan, SweepInput};
+use crate::lidar::{Lidar, SweepInput};
+use crate::scan::Scan;
 use crate::scene::Scene;
 use crate::shapes::{Class, Primitive, Shape};
 use crate::traffic::{traffic, TrafficState, TrafficVehicle};

@@ -1,0 +1,68 @@
+//! One organised sweep as the sensor delivers it: ranges, points in the
+//! sensor frame at their firing times, each point's class, and the true
+//! sensor pose per column (for evaluation and deskew studies only).
+
+use serde::Serialize;
+
+use crate::shapes::Class;
+
+/// Ground-truth sensor pose when one column fired.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct SensorPose {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub yaw: f64,
+}
+
+impl SensorPose {
+    /// A point of the sensor frame (m) in world coordinates.
+    pub fn to_world(&self, p: [f64; 3]) -> [f64; 3] {
+        let (s, c) = self.yaw.sin_cos();
+        [self.x + c * p[0] - s * p[1], self.y + s * p[0] + c * p[1], self.z + p[2]]
+    }
+}
+
+/// One organised sweep, row-major: index = ring * columns + column.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scan {
+    pub frame: u64,
+    /// Simulation time at the sweep's start (s).
+    pub stamp: f64,
+    pub rings: usize,
+    pub columns: usize,
+    /// Sweep period (s).
+    pub period: f64,
+    /// Measured range (m); 0 where there is no return.
+    pub range: Vec<f32>,
+    /// Point in the sensor frame at its column's firing time (m); zero
+    /// where there is no return.
+    pub points: Vec<[f32; 3]>,
+    pub class: Vec<Class>,
+    /// Firing time of each column after `stamp` (s).
+    pub column_time: Vec<f32>,
+    /// Ground-truth sensor pose at each column's firing time.
+    pub column_pose: Vec<SensorPose>,
+}
+
+impl Scan {
+    pub fn index(&self, ring: usize, column: usize) -> usize {
+        ring * self.columns + column
+    }
+    pub fn ring_of(&self, i: usize) -> usize {
+        i / self.columns
+    }
+    pub fn column_of(&self, i: usize) -> usize {
+        i % self.columns
+    }
+    pub fn has_return(&self, i: usize) -> bool {
+        self.range[i] > 0.0
+    }
+    pub fn returns(&self) -> usize {
+        self.range.iter().filter(|r| **r > 0.0).count()
+    }
+    /// A point in world coordinates, through its column's ground-truth pose.
+    pub fn world_point(&self, i: usize) -> [f64; 3] {
+        self.column_pose[self.column_of(i)].to_world(self.points[i].map(f64::from))
+    }
+}

@@ -1,0 +1,240 @@
+//! The scene's validation: every problem of a parsed scene at once, each
+//! as (field path, problem), e.g. `objects[3].row.spacing: must be positive`.
+
+use super::schema::*;
+
+/// Collects every problem of a parsed scene: (field path, problem).
+struct Checker {
+    problems: Vec<(String, String)>,
+}
+
+impl Checker {
+    fn fail(&mut self, field: impl Into<String>, problem: impl Into<String>) {
+        self.problems.push((field.into(), problem.into()));
+    }
+    /// Finite and > 0.
+    fn positive(&mut self, field: String, v: f64) {
+        if !v.is_finite() {
+            self.fail(field, format!("must be a finite number, got {v}"));
+        } else if v <= 0.0 {
+            self.fail(field, format!("must be positive, got {v}"));
+        }
+    }
+    fn non_negative(&mut self, field: String, v: f64) {
+        if !v.is_finite() || v < 0.0 {
+            self.fail(field, format!("must be a finite number >= 0, got {v}"));
+        }
+    }
+    fn finite(&mut self, field: String, v: f64) -> bool {
+        let ok = v.is_finite();
+        if !ok {
+            self.fail(field, format!("must be a finite number, got {v}"));
+        }
+        ok
+    }
+}
+
+pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
+    let mut c = Checker { problems: Vec::new() };
+    let r = &spec.road;
+    c.positive("road.width".into(), r.width);
+    c.non_negative("road.curb_height".into(), r.curb_height);
+    c.non_negative("road.sidewalk_width".into(), r.sidewalk_width);
+    if r.lanes == 0 {
+        c.fail("road.lanes", "must be at least 1");
+    }
+    if r.pieces.is_empty() {
+        c.fail("road.pieces", "needs at least one piece");
+    }
+    let mut road_length = 0.0;
+    for (i, p) in r.pieces.iter().enumerate() {
+        match *p {
+            PieceSpec::Straight(l) => {
+                c.positive(format!("road.pieces[{i}].straight"), l);
+                road_length += l;
+            }
+            PieceSpec::Arc { radius, angle_deg } => {
+                c.positive(format!("road.pieces[{i}].arc.radius"), radius);
+                if c.finite(format!("road.pieces[{i}].arc.angle_deg"), angle_deg)
+                    && (angle_deg == 0.0 || angle_deg.abs() > 180.0)
+                {
+                    c.fail(
+                        format!("road.pieces[{i}].arc.angle_deg"),
+                        format!("must be in [-180, 180] and not 0, got {angle_deg}"),
+                    );
+                }
+                let half_span = r.width / 2.0 + r.sidewalk_width;
+                if radius.is_finite() && radius <= half_span {
+                    c.fail(
+                        format!("road.pieces[{i}].arc.radius"),
+                        format!("{radius} m is tighter than the road's half width with sidewalk ({half_span} m)"),
+                    );
+                }
+                road_length += radius * angle_deg.abs().to_radians();
+            }
+        }
+    }
+
+    let e = &spec.ego;
+    c.non_negative("ego.start_s".into(), e.start_s);
+    c.positive("ego.run_length".into(), e.run_length);
+    if !(e.v_des.is_finite() && e.v_des > 0.0 && e.v_des <= 20.0) {
+        c.fail("ego.v_des", format!("must be in (0, 20] m/s, got {}", e.v_des));
+    }
+    if let Some(t) = e.time_limit {
+        c.positive("ego.time_limit".into(), t);
+    }
+    if e.lane >= r.lanes && e.d.is_none() {
+        c.fail("ego.lane", format!("lane {} does not exist: the road has {} lanes", e.lane, r.lanes));
+    }
+    if let Some(d) = e.d {
+        if c.finite("ego.d".into(), d) && d.abs() > r.width / 2.0 - 1.0 {
+            c.fail("ego.d", format!("{d} m puts the ego off the carriageway (half width {} m)", r.width / 2.0));
+        }
+    }
+    // Leave the vehicle's length of road beyond the finish.
+    let end = e.start_s + e.run_length + 5.0;
+    if end.is_finite() && road_length.is_finite() && end > road_length {
+        c.fail(
+            "ego.run_length",
+            format!("start_s + run_length + 5 m = {end:.1} m runs past the road's end at {road_length:.1} m"),
+        );
+    }
+
+    for (i, o) in spec.objects.iter().enumerate() {
+        check_object(&mut c, &format!("objects[{i}]"), o, r.width / 2.0);
+    }
+
+    for (i, t) in spec.traffic.iter().enumerate() {
+        let f = format!("traffic[{i}]");
+        c.finite(format!("{f}.start_s"), t.start_s);
+        c.non_negative(format!("{f}.start_jitter"), t.start_jitter);
+        c.positive(format!("{f}.length"), t.length);
+        c.positive(format!("{f}.width"), t.width);
+        c.positive(format!("{f}.height"), t.height);
+        if t.lane >= r.lanes && t.d.is_none() {
+            c.fail(format!("{f}.lane"), format!("lane {} does not exist: the road has {} lanes", t.lane, r.lanes));
+        }
+        if let Some(d) = t.d {
+            c.finite(format!("{f}.d"), d);
+        }
+        match (&t.speed, &t.profile) {
+            (Some(v), None) => c.non_negative(format!("{f}.speed"), *v),
+            (None, Some(p)) => {
+                if p.is_empty() {
+                    c.fail(format!("{f}.profile"), "needs at least one point");
+                }
+                for (j, sp) in p.iter().enumerate() {
+                    c.non_negative(format!("{f}.profile[{j}].t"), sp.t);
+                    c.non_negative(format!("{f}.profile[{j}].v"), sp.v);
+                    if j > 0 && sp.t <= p[j - 1].t {
+                        c.fail(format!("{f}.profile[{j}].t"), "times must increase");
+                    }
+                }
+            }
+            _ => c.fail(f, "give exactly one of `speed` and `profile`"),
+        }
+    }
+
+    let s = &spec.sensor;
+    let opt = |c: &mut Checker, name: &str, v: Option<f64>, lo: f64, hi: f64| {
+        if let Some(v) = v {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                c.fail(format!("sensor.{name}"), format!("must be in [{lo}, {hi}], got {v}"));
+            }
+        }
+    };
+    opt(&mut c, "range_noise_sigma", s.range_noise_sigma, 0.0, 1.0);
+    opt(&mut c, "dropout_probability", s.dropout_probability, 0.0, 1.0);
+    opt(&mut c, "max_range", s.max_range, 1.0, 300.0);
+    opt(&mut c, "min_range", s.min_range, 0.0, 10.0);
+    opt(&mut c, "mount_height", s.mount_height, 0.5, 5.0);
+    c.problems
+}
+
+/// Checks one object (or row): its one shape, its one placement, and that
+/// its nearest edge stays off the carriageway.
+fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
+    let shapes = [
+        o.pole.is_some(),
+        o.tree.is_some(),
+        o.wall.is_some(),
+        o.building.is_some(),
+        o.platform.is_some(),
+        o.sign.is_some(),
+    ];
+    if shapes.iter().filter(|&&b| b).count() != 1 {
+        c.fail(f, "give exactly one of pole, tree, wall, building, platform, sign");
+        return;
+    }
+    // How far the object reaches toward the road from its `d`.
+    let reach = if let Some(p) = &o.pole {
+        c.positive(format!("{f}.pole.radius"), p.radius);
+        c.positive(format!("{f}.pole.height"), p.height);
+        p.radius
+    } else if let Some(t) = &o.tree {
+        c.positive(format!("{f}.tree.trunk_radius"), t.trunk_radius);
+        c.positive(format!("{f}.tree.trunk_height"), t.trunk_height);
+        c.positive(format!("{f}.tree.canopy_radius"), t.canopy_radius);
+        c.positive(format!("{f}.tree.foliage_density"), t.foliage_density);
+        t.trunk_radius // the canopy may overhang the road, above the traffic
+    } else if let Some(w) = &o.wall {
+        c.positive(format!("{f}.wall.length"), w.length);
+        c.positive(format!("{f}.wall.height"), w.height);
+        c.positive(format!("{f}.wall.thickness"), w.thickness);
+        for (name, rel) in [("pillars", w.pillars), ("recesses", w.recesses)] {
+            if let Some(rel) = rel {
+                c.positive(format!("{f}.wall.{name}.spacing"), rel.spacing);
+                c.positive(format!("{f}.wall.{name}.width"), rel.width);
+                c.positive(format!("{f}.wall.{name}.depth"), rel.depth);
+                if rel.width >= rel.spacing {
+                    c.fail(format!("{f}.wall.{name}.width"), "must be smaller than the spacing");
+                }
+            }
+        }
+        w.pillars.map_or(0.0, |p| p.depth)
+    } else if let Some(b) = &o.building {
+        c.positive(format!("{f}.building.length"), b.length);
+        c.positive(format!("{f}.building.depth"), b.depth);
+        c.positive(format!("{f}.building.height"), b.height);
+        0.0
+    } else if let Some(p) = &o.platform {
+        c.positive(format!("{f}.platform.length"), p.length);
+        c.positive(format!("{f}.platform.depth"), p.depth);
+        c.positive(format!("{f}.platform.height"), p.height);
+        0.0
+    } else if let Some(s) = &o.sign {
+        c.positive(format!("{f}.sign.height"), s.height);
+        c.positive(format!("{f}.sign.width"), s.width);
+        s.width / 2.0
+    } else {
+        unreachable!()
+    };
+    let nearest = match (&o.at, &o.row) {
+        (Some(at), None) => {
+            c.finite(format!("{f}.at.s"), at.s);
+            if !c.finite(format!("{f}.at.d"), at.d) {
+                return;
+            }
+            at.d.abs() - reach
+        }
+        (None, Some(row)) => {
+            c.positive(format!("{f}.row.offset"), row.offset);
+            c.finite(format!("{f}.row.start"), row.start);
+            c.positive(format!("{f}.row.spacing"), row.spacing);
+            c.non_negative(format!("{f}.row.jitter"), row.jitter);
+            c.non_negative(format!("{f}.row.lateral_jitter"), row.lateral_jitter);
+            if c.finite(format!("{f}.row.end"), row.end) && row.end < row.start {
+                c.fail(format!("{f}.row.end"), format!("{} is before start {}", row.end, row.start));
+            }
+            row.offset - row.lateral_jitter - reach
+        }
+        _ => {
+            c.fail(f, "give exactly one of `at` (one object) and `row` (a row of them)");
+            return;
+        }
+    };
+    if nearest.is_finite() && nearest < half_width {
+        c.fail(f, format!("stands on the road: its nearest edge is {nearest:.2} m from the centreline, inside the carriageway's half width {half_width} m"));
+    }
+}

@@ -1,0 +1,79 @@
+//! The VLP-16's physical parameters and the geometry of its organised
+//! sweep (which ring looks where, which column fires when). Plain data: the
+//! scene schema and the ray caster both read it.
+
+use std::f64::consts::PI;
+
+use serde::Serialize;
+
+/// The sensor's physical parameters. Defaults follow the VLP-16 datasheet;
+/// they are the same for every scene and agent unless a scene overrides them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct LidarConfig {
+    pub rings: usize,
+    pub columns: usize,
+    /// Elevation of the top and bottom beams (deg).
+    pub fov_up_deg: f64,
+    pub fov_down_deg: f64,
+    /// Sweep period (s): 10 Hz.
+    pub period: f64,
+    pub max_range: f64,
+    /// Returns closer than this are not reported (the sensor's own blind zone).
+    pub min_range: f64,
+    /// Gaussian range noise (m). The datasheet's "+-3 cm typical accuracy",
+    /// read as a 2-sigma bound: sigma = 1.5 cm.
+    pub range_noise_sigma: f64,
+    /// Probability that a return is lost (dark or specular surfaces, ...).
+    pub dropout_probability: f64,
+    /// Sensor height above the ground, on the ego's rear axle (m).
+    pub mount_height: f64,
+}
+
+impl Default for LidarConfig {
+    fn default() -> Self {
+        Self {
+            rings: 16,
+            columns: 1800,
+            fov_up_deg: 15.0,
+            fov_down_deg: -15.0,
+            period: 0.1,
+            max_range: 100.0,
+            min_range: 1.0,
+            range_noise_sigma: 0.015,
+            dropout_probability: 0.01,
+            mount_height: 1.75,
+        }
+    }
+}
+
+impl LidarConfig {
+    /// Elevation of ring `r` (rad); ring 0 is the top beam.
+    pub fn elevation(&self, ring: usize) -> f64 {
+        let step = (self.fov_up_deg - self.fov_down_deg) / (self.rings - 1) as f64;
+        (self.fov_up_deg - step * ring as f64).to_radians()
+    }
+
+    /// Azimuth atan2(y, x) of column `c`'s centre in the sensor frame (rad):
+    /// column 0 looks backwards from the left, 900 straight ahead, and
+    /// columns 0..899 cover the left half (DESIGN.md's range-image layout).
+    pub fn azimuth(&self, column: usize) -> f64 {
+        PI * (1.0 - (2 * column + 1) as f64 / self.columns as f64)
+    }
+
+    /// The column that sees azimuth `az` (rad), clamped to the image:
+    /// c = floor(0.5 (phi / pi + 1) w) with phi = -az.
+    pub fn column_of(&self, az: f64) -> usize {
+        let c = (0.5 * (-az / PI + 1.0) * self.columns as f64).floor();
+        c.clamp(0.0, (self.columns - 1) as f64) as usize
+    }
+
+    /// Firing time of column `c` after the sweep's start (s). The head spins
+    /// clockwise seen from above, so column order is firing order.
+    pub fn column_time(&self, column: usize) -> f64 {
+        self.period * column as f64 / self.columns as f64
+    }
+
+    pub fn rays(&self) -> usize {
+        self.rings * self.columns
+    }
+}
