@@ -265,7 +265,7 @@ fn validate_refuses_a_bad_scene_with_a_clear_message() {
 
 /// Signed lateral error of the ground-truth path against the lane centre,
 /// after the first `settle` metres.
-fn lane_errors(scene: &Scene, poses: &[drbench::episode::StampedPose], settle: f64) -> Vec<f64> {
+fn lane_errors(scene: &Scene, poses: &[drbench::drift::StampedPose], settle: f64) -> Vec<f64> {
     let lane = scene.road.lane_center(scene.spec.ego.lane);
     poses
         .iter()
@@ -281,7 +281,7 @@ fn stanley_holds_the_lane_centre_on_straight_and_curved_roads() {
     for (name, tol) in [("short_poles.yaml", 0.05), ("short_curve.yaml", 0.15)] {
         let scene = Scene::load(&test_scene(name)).unwrap();
         let mut agent = agents::by_name("vc", None).unwrap();
-        let out = run_episode(&scene, agent.as_mut(), 0, None, &mut |_| {});
+        let out = run_episode(&scene, agent.as_mut(), 0);
         assert!(
             out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0,
             "{name}: {:?}",
@@ -309,13 +309,13 @@ impl Agent for Rammer {
 #[test]
 fn collisions_are_detected_and_vc_keeps_its_distance() {
     let scene = Scene::load(&test_scene("parked_car.yaml")).unwrap();
-    let out = run_episode(&scene, &mut Rammer, 0, None, &mut |_| {});
+    let out = run_episode(&scene, &mut Rammer, 0);
     assert_eq!(out.metrics.collisions, 1, "{:?}", out.metrics);
     assert_eq!(out.metrics.collision_classes, vec!["vehicle".to_string()]);
     assert_eq!(out.metrics.min_traffic_clearance_m, Some(0.0));
     // The baseline stops behind the parked car instead, and runs out of time.
     let mut vc = agents::by_name("vc", None).unwrap();
-    let out = run_episode(&scene, vc.as_mut(), 0, None, &mut |_| {});
+    let out = run_episode(&scene, vc.as_mut(), 0);
     assert_eq!(out.metrics.collisions, 0);
     assert!(!out.metrics.finished && out.metrics.sim_time_s >= 25.0 - 1e-9);
     let gap = out.metrics.min_traffic_clearance_m.unwrap();
@@ -327,7 +327,7 @@ fn the_planner_drives_through_traffic_within_its_limits() {
     use agents::planned::{LaneCentre, PlannerAgent};
     let scene = Scene::load(&test_scene("overtake.yaml")).unwrap();
     let mut agent = PlannerAgent::new(LaneCentre, planner::PlannerConfig::default());
-    let out = run_episode(&scene, &mut agent, 0, None, &mut |_| {});
+    let out = run_episode(&scene, &mut agent, 0);
     let m = &out.metrics;
     assert!(m.finished, "{m:?}");
     assert_eq!((m.collisions, m.road_departures), (0, 0), "{m:?}");
@@ -348,7 +348,7 @@ fn ladfn_moves_toward_the_side_with_more_edges() {
     for (text, sign) in [(left.clone(), 1.0), (left.replace("side: left", "side: right"), -1.0)] {
         let scene = Scene::from_yaml(&text, Path::new("poles.yaml")).unwrap();
         let mut ladfn = agents::by_name("ladfn", None).unwrap();
-        let out = run_episode(&scene, ladfn.as_mut(), 0, None, &mut |_| {});
+        let out = run_episode(&scene, ladfn.as_mut(), 0);
         assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0);
         let last = out.groundtruth.last().unwrap().pose.translation;
         let (_, d) = scene.road.to_frenet(last.x, last.y);
@@ -367,7 +367,7 @@ fn ours_moves_toward_the_side_its_gradcam_prefers() {
     for (text, side) in [(left.clone(), "left"), (left.replace("side: left", "side: right"), "right")] {
         let scene = Scene::from_yaml(&text, Path::new("poles.yaml")).unwrap();
         let mut ours = agents::by_name("ours", None).unwrap();
-        let out = run_episode(&scene, ours.as_mut(), 0, None, &mut |_| {});
+        let out = run_episode(&scene, ours.as_mut(), 0);
         assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0);
         let get = |f: &Vec<(&str, f64)>, k: &str| f.iter().find(|e| e.0 == k).unwrap().1;
         // Whichever half the map prefers, y_feat lies on that side of the

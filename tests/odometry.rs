@@ -14,7 +14,7 @@ fn scene(name: &str) -> Scene {
 
 fn drive(name: &str, seed: u64) -> EpisodeOutput {
     let mut vc = agents::by_name("vc", None).unwrap();
-    run_episode(&scene(name), vc.as_mut(), seed, None, &mut |_| {})
+    run_episode(&scene(name), vc.as_mut(), seed)
 }
 
 /// Brakes to a stop and stays there.
@@ -34,7 +34,7 @@ fn a_standing_ego_stays_within_a_few_centimetres() {
     // No traffic: a passing car would be taken for moving world.
     let mut s = scene("poles_rows.yaml");
     s.spec.ego.time_limit = Some(8.0);
-    let out = run_episode(&s, &mut Standstill, 0, None, &mut |_| {});
+    let out = run_episode(&s, &mut Standstill, 0);
     assert_eq!(out.odometry.len(), 81);
     assert!(out.metrics.ape_m.max < 0.03, "standing still drifted {:?}", out.metrics.ape_m);
 }

@@ -21,7 +21,7 @@ pub struct EdgeCount {
 
 impl FeatureSource for EdgeCount {
     fn name(&self) -> &'static str {
-        "ladfn"
+        crate::AgentKind::Ladfn.name()
     }
 
     fn reset(&mut self) {

@@ -73,34 +73,82 @@ pub trait Agent: Send {
     fn act(&mut self, obs: &Observation) -> Action;
 }
 
-/// The agents this build knows, by their command-line names.
-pub const AGENT_NAMES: &[&str] = &["vc", "ladfn", "ours"];
-
 /// The ranker model shipped in the repository, trained by `drbench train`
 /// on `scenes/train/` (its provenance beside it).
 pub const DEFAULT_MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/ranker.bpk");
 
 #[derive(Debug, thiserror::Error)]
 pub enum AgentError {
-    #[error("unknown agent {0:?} (known: vc, ladfn, ours)")]
+    #[error("unknown agent `{0}` (known: {known})", known = AgentKind::names().join(", "))]
     Unknown(String),
     #[error(transparent)]
     Model(#[from] drndef::ModelError),
 }
 
-/// Builds an agent by name; `ours` runs `ranker`.
-pub fn by_name(name: &str, ranker: Option<&drndef::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
-    let planner = planner::PlannerConfig::default;
-    match name {
-        "vc" => Ok(Box::new(Stanley::default())),
-        "ladfn" => Ok(Box::new(planned::PlannerAgent::new(edge::EdgeCount::default(), planner()))),
-        "ours" => {
-            let ranker = match ranker {
-                Some(r) => r.clone(),
-                None => drndef::DriftRanker::load(std::path::Path::new(DEFAULT_MODEL))?,
-            };
-            Ok(Box::new(planned::PlannerAgent::new(ours::GradCamFeatures::new(ranker), planner())))
+/// The agents this build knows, by their command-line names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum AgentKind {
+    /// Stanley lane keeping: the vanilla controller.
+    Vc,
+    /// The planner toward the side with more lidar edges (LADFN-like).
+    Ladfn,
+    /// The planner toward the ranker's GradCAM features (DRNDEF).
+    Ours,
+}
+
+impl AgentKind {
+    /// Every agent, in the order reports list them.
+    pub const ALL: [AgentKind; 3] = [AgentKind::Vc, AgentKind::Ladfn, AgentKind::Ours];
+
+    /// The command-line name, also the `agent` of its metrics.
+    pub fn name(self) -> &'static str {
+        match self {
+            AgentKind::Vc => "vc",
+            AgentKind::Ladfn => "ladfn",
+            AgentKind::Ours => "ours",
         }
-        _ => Err(AgentError::Unknown(name.to_string())),
     }
+
+    pub fn names() -> Vec<&'static str> {
+        Self::ALL.iter().map(|k| k.name()).collect()
+    }
+
+    /// Whether the agent runs the drift ranker (and its model file).
+    pub fn uses_ranker(self) -> bool {
+        self == AgentKind::Ours
+    }
+
+    /// A fresh agent; `ours` runs `ranker`, or the repository's model if none.
+    pub fn build(self, ranker: Option<&drndef::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
+        let planner = planner::PlannerConfig::default;
+        Ok(match self {
+            AgentKind::Vc => Box::new(Stanley::default()),
+            AgentKind::Ladfn => Box::new(planned::PlannerAgent::new(edge::EdgeCount::default(), planner())),
+            AgentKind::Ours => {
+                let ranker = match ranker {
+                    Some(r) => r.clone(),
+                    None => drndef::DriftRanker::load(std::path::Path::new(DEFAULT_MODEL))?,
+                };
+                Box::new(planned::PlannerAgent::new(ours::GradCamFeatures::new(ranker), planner()))
+            }
+        })
+    }
+}
+
+impl std::str::FromStr for AgentKind {
+    type Err = AgentError;
+    fn from_str(s: &str) -> Result<Self, AgentError> {
+        Self::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| AgentError::Unknown(s.to_string()))
+    }
+}
+
+impl std::fmt::Display for AgentKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Builds an agent by its command-line name; `ours` runs `ranker`.
+pub fn by_name(name: &str, ranker: Option<&drndef::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
+    name.parse::<AgentKind>()?.build(ranker)
 }

@@ -57,7 +57,7 @@ pub fn range_image_of(scan: &Scan) -> (RangeImage, Vec<Class>) {
 
 impl FeatureSource for GradCamFeatures {
     fn name(&self) -> &'static str {
-        "ours"
+        crate::AgentKind::Ours.name()
     }
 
     fn reset(&mut self) {

@@ -70,7 +70,7 @@ impl Stanley {
 
 impl Agent for Stanley {
     fn name(&self) -> &'static str {
-        "vc"
+        crate::AgentKind::Vc.name()
     }
 
     fn reset(&mut self) {

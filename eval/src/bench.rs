@@ -73,8 +73,9 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
     let mut scene = Scene::load(scene_path)?;
     scene.spec.ego.time_limit = Some(sweeps as f64 * scene.lidar.period);
     let mut scans = Vec::new();
-    let mut vc = agents::by_name("vc", None).expect("vc exists");
-    crate::episode::run_episode(&scene, vc.as_mut(), 0, None, &mut |s| scans.push(agents::lidar_input::sweep_of(s)));
+    let mut vc = agents::AgentKind::Vc.build(None)?;
+    let mut keep = crate::episode::OnScan(|s: &sim::Scan| scans.push(agents::lidar_input::sweep_of(s)));
+    crate::episode::run_observed(&scene, vc.as_mut(), 0, &mut [&mut keep])?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let diags = pool.install(|| {
         let mut loam = odometry::Loam::new(odometry::OdometryConfig::default());
@@ -240,13 +241,35 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
     Ok(rows)
 }
 
+/// Every benchmark in one table (`drbench bench all`): the lidar, the
+/// odometry on two scenes, the planner, the ranker, and unless `no_run` the
+/// default benchmark run end to end with `seeds` seeds.
+pub fn all(no_run: bool, seeds: u64) -> Result<Vec<serde_json::Value>> {
+    let scene = Path::new("scenes/poles_platforms_dense_vs_trees.yaml");
+    let mut rows = lidar(scene, 30)?;
+    rows.extend(odometry(scene, 200)?);
+    rows.extend(odometry(Path::new("scenes/traffic_mixed_buildings.yaml"), 200)?);
+    rows.extend(planner(1000, 20)?);
+    rows.extend(ranker(scene, None, 30)?);
+    if !no_run {
+        let mut scenes: Vec<std::path::PathBuf> = std::fs::read_dir("scenes")?
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+            .collect();
+        scenes.sort();
+        rows.extend(benchmark(scenes, seeds, &crate::run::default_out_dir())?);
+    }
+    Ok(rows)
+}
+
 /// The default benchmark (`drbench run scenes/*.yaml`, all agents, default
 /// seeds) timed end to end into `out`, and where its time went: per agent,
 /// the mean per-frame cost of the simulator, the odometry and the agent.
 pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Result<Vec<serde_json::Value>> {
     let opts = crate::run::RunOptions {
         scenes,
-        agents: agents::AGENT_NAMES.iter().map(|a| a.to_string()).collect(),
+        agents: agents::AgentKind::ALL.to_vec(),
         seeds,
         out: out.to_path_buf(),
         jobs: None,
@@ -268,12 +291,12 @@ pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Res
         "episodes_skipped": report.skipped,
         "out": out.display().to_string(),
     })];
-    for agent in agents::AGENT_NAMES {
-        let t: Vec<_> = report.timings.iter().filter(|(k, _)| k.agent == *agent).map(|(_, t)| t).collect();
+    for agent in agents::AgentKind::ALL {
+        let t: Vec<_> = report.timings.iter().filter(|(k, _)| k.agent == agent.name()).map(|(_, t)| t).collect();
         if t.is_empty() {
             continue;
         }
-        let m = crate::episode::EpisodeTiming::mean(t);
+        let m = crate::metrics::EpisodeTiming::mean(t);
         let ms = |v: f64| (v * 1000.0).round() / 1000.0;
         rows.push(json!({
             "bench": format!("benchmark_frame_{agent}"),

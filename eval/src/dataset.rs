@@ -17,22 +17,40 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use sim::{Class, Scene};
 
+use crate::drift::round;
 use crate::drift::{self, Pose};
-use crate::episode::run_episode;
+use crate::episode::{run_observed, OnScan};
 use crate::run::load_scenes;
 
-#[derive(Clone, Debug)]
+/// What `drbench dataset` generates (also its command-line arguments).
+#[derive(Clone, Debug, clap::Args)]
 pub struct DatasetOptions {
+    /// Scene files.
+    #[arg(required = true)]
     pub scenes: Vec<PathBuf>,
+    /// The dataset's directory.
+    #[arg(long)]
     pub out: PathBuf,
+    /// Lateral offsets (m, + left) the ego holds, comma-separated.
+    #[arg(long = "offsets", value_delimiter = ',', allow_hyphen_values = true, default_value = DEFAULT_OFFSETS)]
     pub offsets_m: Vec<f64>,
-    /// Seeds per (scene, offset): sensor noise and traffic jitter.
+    /// Seeds per (scene, offset); an image's label is the mean drift over them.
+    #[arg(long, default_value_t = SEEDS)]
     pub seeds: u64,
+    /// Road length over which the drift label is measured (m).
+    #[arg(long = "horizon", default_value_t = HORIZON_M)]
     pub horizon_m: f64,
+    /// Distance between the stations images are kept at (m).
+    #[arg(long = "spacing", default_value_t = STATION_SPACING_M)]
     pub station_spacing_m: f64,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
     pub jobs: Option<usize>,
+    /// Draw a progress bar on the terminal.
+    #[arg(skip = true)]
     pub show_progress: bool,
     /// The command line, for the manifest.
+    #[arg(skip)]
     pub command: String,
 }
 
@@ -45,7 +63,7 @@ pub const STATION_SPACING_M: f64 = 2.0;
 type Kept = (Sample, Vec<f32>, Vec<Class>);
 
 /// One drive's samples, in station order.
-fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<Kept> {
+fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result<Vec<Kept>> {
     let mut scene = scene.clone();
     scene.spec.ego.d = Some(offset);
     let s_start = scene.spec.ego.start_s;
@@ -53,7 +71,7 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<Ke
     type AtStation = (u32, usize, f64, (Vec<f32>, Vec<Class>));
     let mut kept: Vec<AtStation> = Vec::new();
     let mut frame = 0usize;
-    let out = run_episode(&scene, &mut Stanley::default(), seed, None, &mut |scan| {
+    let mut capture = OnScan(|scan: &sim::Scan| {
         let end = scan.column_pose[scan.columns - 1];
         let s = scene.road.to_frenet(end.x, end.y).0;
         let station = ((s - s_start) / opts.station_spacing_m).floor();
@@ -63,10 +81,12 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<Ke
         }
         frame += 1;
     });
+    let out = run_observed(&scene, &mut Stanley::default(), seed, &mut [&mut capture])?;
     let truth: Vec<Pose> = out.groundtruth.iter().map(|p| p.pose).collect();
     let est: Vec<Pose> = out.odometry.iter().map(|p| p.pose).collect();
     let rpe = drift::rpe_errors(&truth, &est, opts.horizon_m);
-    kept.into_iter()
+    Ok(kept
+        .into_iter()
         .filter(|k| k.1 < rpe.len())
         .map(|(station, k, s, (image, class))| {
             let sample = Sample {
@@ -74,12 +94,12 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Vec<Ke
                 offset_m: offset,
                 seed,
                 station,
-                s_m: crate::episode::round(s, 3),
-                drift_m: crate::episode::round(rpe[k], 5),
+                s_m: round(s, 3),
+                drift_m: round(rpe[k], 5),
             };
             (sample, image, class)
         })
-        .collect()
+        .collect())
 }
 
 pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
@@ -130,8 +150,8 @@ pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
                 bar.inc(1);
                 r
             })
-            .collect()
-    });
+            .collect::<Result<_>>()
+    })?;
     bar.finish_and_clear();
     let mut data = Dataset::new(Manifest {
         format: FORMAT.to_string(),

@@ -8,6 +8,19 @@ use serde::{Deserialize, Serialize};
 
 pub type Pose = Isometry3<f64>;
 
+/// A sensor pose at a time (TUM: t x y z qx qy qz qw).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StampedPose {
+    pub t: f64,
+    pub pose: Pose,
+}
+
+/// Rounds to `digits` decimals, so printed metrics do not carry float noise.
+pub fn round(v: f64, digits: i32) -> f64 {
+    let k = 10f64.powi(digits);
+    (v * k).round() / k
+}
+
 /// evo's statistics of a set of errors (population std); all 0 when empty.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ErrorStats {
@@ -44,7 +57,7 @@ impl ErrorStats {
 
     /// The same statistics rounded for reports (`digits` decimals).
     pub fn rounded(self, digits: i32) -> ErrorStats {
-        let r = |v: f64| crate::episode::round(v, digits);
+        let r = |v: f64| round(v, digits);
         ErrorStats {
             mean: r(self.mean),
             rmse: r(self.rmse),

@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use sim::Scan;
 
-use crate::episode::StampedPose;
+use crate::drift::StampedPose;
+use crate::episode::EpisodeObserver;
 use crate::output::write_atomic;
 
 pub struct KittiWriter {
@@ -52,5 +53,11 @@ impl KittiWriter {
         write_atomic(&self.dir.join("poses.txt"), poses.as_bytes())?;
         write_atomic(&self.dir.join("times.txt"), times.as_bytes())?;
         write_atomic(&self.dir.join("calib.txt"), calib.as_bytes())
+    }
+}
+
+impl EpisodeObserver for KittiWriter {
+    fn on_scan(&mut self, scan: &Scan) -> Result<()> {
+        self.add(scan)
     }
 }

@@ -2,10 +2,12 @@
 //! on top of the `sim` world and the `agents`.
 
 pub mod bench;
+pub mod cli;
 pub mod dataset;
 pub mod drift;
 pub mod episode;
 pub mod kitti;
+pub mod metrics;
 pub mod output;
 pub mod plots;
 pub mod ranker;
@@ -13,3 +15,4 @@ pub mod recording;
 pub mod run;
 pub mod study;
 pub mod summary;
+pub mod tally;

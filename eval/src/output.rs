@@ -10,7 +10,23 @@ use anyhow::{Context, Result};
 
 use odometry::Diagnostics;
 
-use crate::episode::{EpisodeKey, EpisodeMetrics, StampedPose};
+use crate::drift::StampedPose;
+use crate::metrics::EpisodeMetrics;
+
+/// Identifies an episode: what `drbench run` iterates over.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct EpisodeKey {
+    pub scene: String,
+    pub agent: String,
+    pub seed: u64,
+}
+
+impl EpisodeKey {
+    /// Directory of the episode's outputs below the run's directory.
+    pub fn dir_name(&self) -> String {
+        format!("{}/{}-seed{}", self.scene, self.agent, self.seed)
+    }
+}
 
 /// Writes `bytes` to `path` through a temporary file in the same directory
 /// and a rename, so a reader never sees a half-written file.

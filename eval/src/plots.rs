@@ -25,11 +25,11 @@ fn register_font() {
 }
 
 fn agent_color(agent: &str) -> RGBColor {
-    match agent {
-        "vc" => RGBColor(31, 119, 180),
-        "ladfn" => RGBColor(255, 127, 14),
-        "ours" => RGBColor(44, 160, 44),
-        _ => RGBColor(120, 120, 120),
+    match agent.parse::<agents::AgentKind>() {
+        Ok(agents::AgentKind::Vc) => RGBColor(31, 119, 180),
+        Ok(agents::AgentKind::Ladfn) => RGBColor(255, 127, 14),
+        Ok(agents::AgentKind::Ours) => RGBColor(44, 160, 44),
+        Err(_) => RGBColor(120, 120, 120),
     }
 }
 
@@ -52,7 +52,7 @@ pub fn read_tum(path: &Path) -> Result<Vec<[f64; 4]>> {
 
 /// The directory of an episode among several run directories.
 fn find_episode(dirs: &[PathBuf], scene: &str, agent: &str, seed: u64) -> Option<PathBuf> {
-    let key = crate::episode::EpisodeKey { scene: scene.into(), agent: agent.into(), seed };
+    let key = crate::output::EpisodeKey { scene: scene.into(), agent: agent.into(), seed };
     dirs.iter().map(|d| output::episode_dir(d, &key)).find(|d| d.join(output::METRICS).is_file())
 }
 

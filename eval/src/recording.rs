@@ -4,14 +4,13 @@
 
 use std::path::{Path, PathBuf};
 
-use agents::Telemetry;
 use anyhow::{Context, Result};
 use nalgebra::Point3;
-use odometry::SweepEstimate;
-
-use crate::episode::StampedPose;
 use rerun::{RecordingStream, RecordingStreamBuilder};
-use sim::{Class, Scan, Shape, World};
+use sim::{Class, Shape, World};
+
+use crate::drift::StampedPose;
+use crate::episode::{EpisodeObserver, Frame};
 
 /// rerun colour of each semantic class.
 fn class_color(c: Class) -> [u8; 3] {
@@ -38,14 +37,6 @@ pub struct Recorder {
     scan_every: u64,
     truth_path: Vec<[f32; 3]>,
     odometry_path: Vec<[f32; 3]>,
-}
-
-/// The odometry's side of a frame: its estimate, and the true and
-/// estimated sensor poses in the world.
-pub struct OdometryView<'a> {
-    pub estimate: &'a SweepEstimate,
-    pub truth: &'a StampedPose,
-    pub odometry: &'a StampedPose,
 }
 
 fn xyz(p: &StampedPose) -> [f32; 3] {
@@ -135,13 +126,14 @@ impl Recorder {
 
     /// One frame: the ego, the traffic, the scan (every `scan_every` frames),
     /// the agent's telemetry.
-    pub fn log_frame(&mut self, world: &World, scan: &Scan, telemetry: &Telemetry, odo: &OdometryView) {
+    pub fn log_frame(&mut self, frame: &Frame) {
+        let Frame { world, scan, telemetry, .. } = *frame;
         let rec = &self.rec;
         rec.set_duration_secs("sim_time", world.time);
         let ego = world.ego.center();
         let p = world.ego.params;
-        self.truth_path.push(xyz(odo.truth));
-        self.odometry_path.push(xyz(odo.odometry));
+        self.truth_path.push(xyz(frame.truth));
+        self.odometry_path.push(xyz(frame.odometry));
         let q = glam::Quat::from_rotation_z(ego.yaw as f32);
         let _ = rec.log(
             "world/ego/body",
@@ -164,18 +156,18 @@ impl Recorder {
                 );
             }
         }
-        let drift = (odo.truth.pose.translation.vector - odo.odometry.pose.translation.vector).norm();
+        let drift = (frame.truth.pose.translation.vector - frame.odometry.pose.translation.vector).norm();
         let _ = rec.log("odometry/drift_m", &rerun::Scalars::single(drift));
-        let d = &odo.estimate.diagnostics;
+        let d = &frame.estimate.diagnostics;
         let _ = rec.log("odometry/min_eigenvalue", &rerun::Scalars::single(d.min_eigenvalue));
         let _ = rec.log("odometry/ms", &rerun::Scalars::single(d.total_ms));
         // This sweep's features, deskewed to its end, placed by the true pose.
-        let f = &odo.estimate.features;
+        let f = &frame.estimate.features;
         for (name, set, rgb) in [("edges", &f.less_sharp, [255, 40, 40]), ("planes", &f.flat, [40, 120, 255])] {
             let pts: Vec<[f32; 3]> = set
                 .iter()
                 .map(|p| {
-                    let w = odo.truth.pose * Point3::from(p.p);
+                    let w = frame.truth.pose * Point3::from(p.p);
                     [w.x as f32, w.y as f32, w.z as f32]
                 })
                 .collect();
@@ -234,5 +226,16 @@ impl Recorder {
             let _ = rec
                 .log(format!("agent/{name}"), &rerun::Image::from_l8(bytes, [image.columns as u32, image.rows as u32]));
         }
+    }
+}
+
+impl EpisodeObserver for Recorder {
+    fn on_start(&mut self, world: &World) -> Result<()> {
+        self.log_scene(world);
+        Ok(())
+    }
+    fn on_frame(&mut self, frame: &Frame) -> Result<()> {
+        self.log_frame(frame);
+        Ok(())
     }
 }

@@ -6,14 +6,16 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use agents::drndef::DriftRanker;
+use agents::AgentKind;
 use anyhow::{bail, Context, Result};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use sim::Scene;
 
-use crate::episode::{run_episode, EpisodeKey, EpisodeTiming};
+use crate::episode::{run_observed, EpisodeObserver, OnScan};
 use crate::kitti::KittiWriter;
-use crate::output::{self, write_atomic};
+use crate::metrics::{EpisodeMetrics, EpisodeTiming};
+use crate::output::{self, write_atomic, EpisodeKey};
 use crate::plots;
 use crate::recording::Recorder;
 use crate::summary::Summary;
@@ -22,23 +24,41 @@ use crate::summary::Summary;
 /// episodes fit in the benchmark's 10-minute budget on 2 cores.
 pub const DEFAULT_SEEDS: u64 = 2;
 
-#[derive(Clone, Debug)]
+/// What `drbench run` runs, and how (also its command-line arguments).
+#[derive(Clone, Debug, clap::Args)]
 pub struct RunOptions {
+    /// Scene files.
+    #[arg(required = true)]
     pub scenes: Vec<PathBuf>,
-    pub agents: Vec<String>,
+    /// Comma-separated agents.
+    #[arg(long, value_delimiter = ',', default_value = "vc,ladfn,ours")]
+    pub agents: Vec<AgentKind>,
+    /// Seeds per (scene, agent): 0..N.
+    #[arg(long, default_value_t = DEFAULT_SEEDS, value_parser = clap::value_parser!(u64).range(1..))]
     pub seeds: u64,
+    /// Output directory [default: results/runs/<UTC timestamp>].
+    #[arg(long, default_value_os_t = default_out_dir(), hide_default_value = true)]
     pub out: PathBuf,
-    /// Worker threads; `None` = all cores.
+    /// Worker threads [default: all cores].
+    #[arg(long)]
     pub jobs: Option<usize>,
+    /// Write an episode.rrd per episode for the rerun viewer.
+    #[arg(long)]
     pub rerun: bool,
-    /// With `rerun`: log the lidar points every this many frames.
+    /// With --rerun, log the lidar points every N frames.
+    #[arg(long, default_value_t = 5)]
     pub rerun_scan_every: u64,
-    /// (K, N): run the K-th (1-based) of N parts of the episode list.
+    /// Run only the K-th of N parts of the episode list (1-based).
+    #[arg(long, value_parser = parse_shard)]
     pub shard: Option<(usize, usize)>,
+    /// Draw progress bars on the terminal.
+    #[arg(skip = true)]
     pub show_progress: bool,
-    /// Also write each episode's sweeps in the KITTI odometry layout.
+    /// Also write each episode's sweeps in the KITTI odometry layout (kitti/).
+    #[arg(long)]
     pub save_scans: bool,
-    /// The ranker model of `ours`; `None` = the repository's default.
+    /// The ranker model of `ours` [default: models/ranker.bpk].
+    #[arg(long)]
     pub model: Option<PathBuf>,
 }
 
@@ -82,21 +102,29 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     Ok((k, n))
 }
 
+/// One episode to run.
+pub struct Episode {
+    pub scene: Arc<Scene>,
+    pub agent: AgentKind,
+    pub key: EpisodeKey,
+}
+
 /// The episode list in a fixed order (scene name, agent order given, seed),
 /// then the shard's share of it: every N-th episode from the K-th.
 pub fn episode_list(
     scenes: &[Arc<Scene>],
-    agents: &[String],
+    agents: &[AgentKind],
     seeds: u64,
     shard: Option<(usize, usize)>,
-) -> Vec<(Arc<Scene>, EpisodeKey)> {
+) -> Vec<Episode> {
     let mut sorted: Vec<&Arc<Scene>> = scenes.iter().collect();
     sorted.sort_by(|a, b| a.name.cmp(&b.name));
     let mut list = Vec::new();
     for scene in sorted {
         for agent in agents {
             for seed in 0..seeds {
-                list.push((scene.clone(), EpisodeKey { scene: scene.name.clone(), agent: agent.clone(), seed }));
+                let key = EpisodeKey { scene: scene.name.clone(), agent: agent.name().to_string(), seed };
+                list.push(Episode { scene: scene.clone(), agent: *agent, key });
             }
         }
     }
@@ -107,27 +135,28 @@ pub fn episode_list(
 }
 
 fn run_one(
-    scene: &Scene,
-    key: &EpisodeKey,
+    Episode { scene, agent, key }: &Episode,
     opts: &RunOptions,
     ranker: Option<&DriftRanker>,
     frames: &ProgressBar,
 ) -> Result<EpisodeTiming> {
     let dir = output::episode_dir(&opts.out, key);
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut agent = agents::by_name(&key.agent, ranker)?;
+    let kind = *agent;
+    let mut agent = kind.build(ranker)?;
     let mut recorder =
         if opts.rerun { Some(Recorder::create(&dir.join(output::RERUN), opts.rerun_scan_every)?) } else { None };
     let mut kitti = opts.save_scans.then(|| KittiWriter::new(&dir.join(output::KITTI)));
-    let mut export: Result<()> = Ok(());
-    let mut out = run_episode(scene, agent.as_mut(), key.seed, recorder.as_mut(), &mut |scan| {
-        frames.inc(1);
-        if let (Some(k), Ok(())) = (kitti.as_mut(), &export) {
-            export = k.add(scan);
-        }
-    });
-    export?;
-    if key.agent == "ours" {
+    let mut progress = OnScan(|_| frames.inc(1));
+    let mut observers: Vec<&mut dyn EpisodeObserver> = vec![&mut progress];
+    if let Some(r) = recorder.as_mut() {
+        observers.push(r);
+    }
+    if let Some(k) = kitti.as_mut() {
+        observers.push(k);
+    }
+    let mut out = run_observed(scene, agent.as_mut(), key.seed, &mut observers)?;
+    if kind.uses_ranker() {
         out.metrics.model_hash = ranker.map(|r| r.file_hash.clone());
     }
     if let Some(k) = kitti {
@@ -148,13 +177,8 @@ fn run_one(
 pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let start = Instant::now();
     let scenes = load_scenes(&opts.scenes)?;
-    for a in &opts.agents {
-        if !agents::AGENT_NAMES.contains(&a.as_str()) {
-            bail!("unknown agent `{a}`; known agents: {}", agents::AGENT_NAMES.join(", "));
-        }
-    }
     // Loaded once, before any episode, so a bad model file stops the run at once.
-    let ranker = if opts.agents.iter().any(|a| a == "ours") {
+    let ranker = if opts.agents.iter().any(|a| a.uses_ranker()) {
         let path = opts.model.clone().unwrap_or_else(|| PathBuf::from(agents::DEFAULT_MODEL));
         Some(DriftRanker::load(&path)?)
     } else {
@@ -164,10 +188,10 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
         bail!("--seeds must be at least 1");
     }
     let list = episode_list(&scenes, &opts.agents, opts.seeds, opts.shard);
-    let (todo, done): (Vec<_>, Vec<_>) = list.into_iter().partition(|(scene, key)| {
-        let model = ranker.as_ref().filter(|_| key.agent == "ours").map(|r| r.file_hash.as_str());
-        output::finished_metrics(&output::episode_dir(&opts.out, key), &format!("{:016x}", scene.content_hash), model)
-            .is_none()
+    let (todo, done): (Vec<_>, Vec<_>) = list.into_iter().partition(|e| {
+        let model = ranker.as_ref().filter(|_| e.agent.uses_ranker()).map(|r| r.file_hash.as_str());
+        let hash = format!("{:016x}", e.scene.content_hash);
+        output::finished_metrics(&output::episode_dir(&opts.out, &e.key), &hash, model).is_none()
     });
 
     let multi = MultiProgress::new();
@@ -177,19 +201,21 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let episodes = multi.add(ProgressBar::new(todo.len() as u64));
     episodes
         .set_style(ProgressStyle::with_template("episodes {bar:30} {pos}/{len} {elapsed_precise} eta {eta}").unwrap());
-    let total_frames: u64 =
-        todo.iter().map(|(s, _)| (s.spec.ego.run_length / s.spec.ego.v_des / s.lidar.period * 1.1) as u64).sum();
+    let total_frames: u64 = todo
+        .iter()
+        .map(|e| (e.scene.spec.ego.run_length / e.scene.spec.ego.v_des / e.scene.lidar.period * 1.1) as u64)
+        .sum();
     let frames = multi.add(ProgressBar::new(total_frames));
     frames.set_style(ProgressStyle::with_template("frames   {bar:30} {pos}/~{len} {per_sec}").unwrap());
 
     let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.unwrap_or(0)).build()?;
     let timings: Vec<(EpisodeKey, EpisodeTiming)> = pool.install(|| {
         todo.par_iter()
-            .map(|(scene, key)| {
-                let t = run_one(scene, key, opts, ranker.as_ref(), &frames)
-                    .with_context(|| format!("episode {}", key.dir_name()))?;
+            .map(|e| {
+                let t = run_one(e, opts, ranker.as_ref(), &frames)
+                    .with_context(|| format!("episode {}", e.key.dir_name()))?;
                 episodes.inc(1);
-                Ok((key.clone(), t))
+                Ok((e.key.clone(), t))
             })
             .collect::<Result<Vec<_>>>()
     })?;
@@ -238,10 +264,7 @@ pub fn report(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
     let mut all = Vec::new();
     for d in dirs {
         for m in output::collect_metrics(d)? {
-            if !all
-                .iter()
-                .any(|o: &crate::episode::EpisodeMetrics| o.scene == m.scene && o.agent == m.agent && o.seed == m.seed)
-            {
+            if !all.iter().any(|o: &EpisodeMetrics| o.scene == m.scene && o.agent == m.agent && o.seed == m.seed) {
                 all.push(m);
             }
         }

@@ -17,7 +17,7 @@ use serde::Serialize;
 use sim::{Scan, Scene};
 
 use crate::drift::{self, Pose};
-use crate::episode::run_episode;
+use crate::episode::{run_observed, OnScan};
 
 /// A named change to a setting.
 type Variant<T> = (&'static str, fn(&mut T));
@@ -90,21 +90,22 @@ fn world_points(scan: &Scan) -> Sweep {
     })
 }
 
-pub fn record(scene: &Scene, seed: u64) -> Drive {
+pub fn record(scene: &Scene, seed: u64) -> Result<Drive> {
     // Both forms of each scan as it comes: a whole drive of scans is
     // hundreds of MB (0.55 MB a sweep).
     let (mut sweeps, mut deskewed) = (Vec::new(), Vec::new());
-    let mut vc = agents::by_name("vc", None).expect("vc exists");
-    let out = run_episode(scene, vc.as_mut(), seed, None, &mut |s| {
+    let mut vc = agents::AgentKind::Vc.build(None)?;
+    let mut keep = OnScan(|s: &Scan| {
         sweeps.push(agents::lidar_input::sweep_of(s));
         deskewed.push(world_points(s));
     });
+    let out = run_observed(scene, vc.as_mut(), seed, &mut [&mut keep])?;
     let truth: Vec<Pose> = out.groundtruth.iter().map(|p| p.pose).collect();
     for (sweep, end) in deskewed.iter_mut().zip(&truth) {
         let inv = end.inverse();
         sweep.rings.iter_mut().flatten().for_each(|p| p.p = (inv * Point3::from(p.p)).coords);
     }
-    Drive { sweeps, deskewed, truth }
+    Ok(Drive { sweeps, deskewed, truth })
 }
 
 /// The odometry's poses over a drive, anchored at the true start pose.
@@ -185,12 +186,23 @@ impl StudyRow {
     }
 }
 
+/// What `drbench study` compares (also its command-line arguments).
+#[derive(Clone, Debug, clap::Args)]
 pub struct StudyOptions {
+    /// Scene files.
+    #[arg(required = true)]
     pub scenes: Vec<PathBuf>,
+    /// Seeds per (scene, sensor variant).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..))]
     pub seeds: u64,
+    /// Sensor variants, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "default")]
     pub sensor: Vec<String>,
+    /// Odometry variants, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "default")]
     pub odometry: Vec<String>,
-    /// Cuts every drive to this run length (m), if given.
+    /// Cut each drive to this run length (m).
+    #[arg(long)]
     pub run_length: Option<f64>,
 }
 
@@ -207,7 +219,8 @@ pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
             if let Some(l) = opts.run_length {
                 scene.spec.ego.run_length = scene.spec.ego.run_length.min(l);
             }
-            let drives: Vec<Drive> = (0..opts.seeds).into_par_iter().map(|seed| record(&scene, seed)).collect();
+            let drives: Vec<Drive> =
+                (0..opts.seeds).into_par_iter().map(|seed| record(&scene, seed)).collect::<Result<_>>()?;
             for ov in &opts.odometry {
                 let errors = drives
                     .par_iter()

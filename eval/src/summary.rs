@@ -5,10 +5,11 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use agents::AgentKind;
 use anyhow::Result;
 use serde::Serialize;
 
-use crate::episode::EpisodeMetrics;
+use crate::metrics::EpisodeMetrics;
 use crate::output::write_atomic;
 
 /// Mean and population standard deviation.
@@ -95,17 +96,18 @@ fn change_pct(ours: Option<f64>, base: Option<f64>) -> Option<f64> {
 fn comparisons(groups: &[GroupRow]) -> Vec<SceneComparison> {
     let mut out = Vec::new();
     for chunk in groups.chunk_by(|a, b| a.scene == b.scene) {
-        let find = |a: &str| chunk.iter().find(|g| g.agent == a);
-        let ape = |a: &str| find(a).map(|g| g.ape_mean_m.mean);
-        let drl = |a: &str| find(a).map(|g| g.drl_m.mean);
+        let find = |a: AgentKind| chunk.iter().find(|g| g.agent == a.name());
+        let ape = |a: AgentKind| find(a).map(|g| g.ape_mean_m.mean);
+        let drl = |a: AgentKind| find(a).map(|g| g.drl_m.mean);
+        let (ours, ladfn, vc) = (AgentKind::Ours, AgentKind::Ladfn, AgentKind::Vc);
         out.push(SceneComparison {
             scene: chunk[0].scene.clone(),
             traffic: chunk[0].scene.starts_with("traffic_"),
             agents: chunk.iter().map(|g| (g.agent.clone(), g.ape_mean_m, g.drl_m.mean, g.collisions)).collect(),
-            ape_ours_vs_ladfn_pct: change_pct(ape("ours"), ape("ladfn")),
-            ape_ours_vs_vc_pct: change_pct(ape("ours"), ape("vc")),
-            drl_ours_vs_ladfn_pct: change_pct(drl("ours"), drl("ladfn")),
-            drl_ours_vs_vc_pct: change_pct(drl("ours"), drl("vc")),
+            ape_ours_vs_ladfn_pct: change_pct(ape(ours), ape(ladfn)),
+            ape_ours_vs_vc_pct: change_pct(ape(ours), ape(vc)),
+            drl_ours_vs_ladfn_pct: change_pct(drl(ours), drl(ladfn)),
+            drl_ours_vs_vc_pct: change_pct(drl(ours), drl(vc)),
         });
     }
     out
@@ -152,9 +154,7 @@ impl Summary {
     /// The agents in the order the tables show them.
     fn agents(&self) -> Vec<String> {
         let mut agents: Vec<String> = Vec::new();
-        for known in
-            agents::AGENT_NAMES.iter().map(|a| a.to_string()).chain(self.groups.iter().map(|g| g.agent.clone()))
-        {
+        for known in AgentKind::ALL.iter().map(|a| a.to_string()).chain(self.groups.iter().map(|g| g.agent.clone())) {
             if self.groups.iter().any(|g| g.agent == known) && !agents.contains(&known) {
                 agents.push(known);
             }

@@ -1,0 +1,138 @@
+//! The command line's grammar: every subcommand and its arguments. The
+//! options of `run`, `dataset` and `study` are their modules' own option
+//! types, so a flag is declared once.
+
+use std::path::PathBuf;
+
+use agents::drndef::TrainConfig;
+use clap::{Parser, Subcommand};
+
+use crate::dataset::DatasetOptions;
+use crate::run::{RunOptions, DEFAULT_SEEDS};
+use crate::study::StudyOptions;
+
+#[derive(Parser)]
+#[command(name = "drbench", version, about = "Simulator and benchmark harness for drift-aware lidar navigation")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Run every (scene, agent, seed) episode and write the summary.
+    Run(RunOptions),
+    /// Generate the ranker's dataset: drive each scene at several lateral
+    /// offsets with `vc`, keep range images and the drift ahead.
+    Dataset(DatasetOptions),
+    /// Train the drift ranker on a dataset; saves the best model and its provenance.
+    Train(TrainArgs),
+    /// Pictures of the ranker's GradCAM on a dataset: one PNG per scene.
+    Explain {
+        dataset: PathBuf,
+        /// The ranker model [default: models/ranker.bpk].
+        #[arg(long)]
+        model: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Check scene files without running them.
+    Validate {
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+    },
+    /// Rebuild (and merge) the summary from finished episodes.
+    Report {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Where to write the summary [default: the first DIR].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Experiments on where the odometry's error comes from: `vc` drives
+    /// each scene, the sweeps are replayed through odometry variants, and the
+    /// signed end errors are printed (means over seeds).
+    Study {
+        #[command(flatten)]
+        options: StudyOptions,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Benchmarks: medians on this machine.
+    Bench {
+        #[command(subcommand)]
+        what: BenchCommand,
+    },
+}
+
+#[derive(clap::Args)]
+pub struct TrainArgs {
+    pub dataset: PathBuf,
+    /// Where the model goes (its provenance beside it).
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, default_value_t = TrainConfig::default().epochs)]
+    pub epochs: usize,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// A dataset of scenes never trained on, to report the model's accuracy on.
+    #[arg(long)]
+    pub test: Option<PathBuf>,
+}
+
+/// The scene the single-scene benchmarks use by default.
+const BENCH_SCENE: &str = "scenes/poles_platforms_dense_vs_trees.yaml";
+
+#[derive(Subcommand)]
+pub enum BenchCommand {
+    /// Time per VLP-16 sweep, ours against rapier's query pipeline.
+    Lidar {
+        #[arg(long, default_value = BENCH_SCENE)]
+        scene: PathBuf,
+        #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..))]
+        scans: u64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Time per CEM-MPC cycle, on all cores and on one.
+    Planner {
+        #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(2..))]
+        samples: u64,
+        #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..))]
+        cycles: u64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Time per scan of ours's perception (range image, ranker, GradCAM) and training throughput.
+    Ranker {
+        #[arg(long, default_value = BENCH_SCENE)]
+        scene: PathBuf,
+        #[arg(long)]
+        model: Option<PathBuf>,
+        #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..))]
+        runs: u64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Every benchmark in one table, and the wall time of the default benchmark.
+    All {
+        /// Skip the default benchmark run (minutes).
+        #[arg(long)]
+        no_run: bool,
+        /// Seeds of the default benchmark run.
+        #[arg(long, default_value_t = DEFAULT_SEEDS, value_parser = clap::value_parser!(u64).range(1..))]
+        seeds: u64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Time per sweep of the whole odometry, on one core.
+    Odometry {
+        #[arg(long, default_value = BENCH_SCENE)]
+        scene: PathBuf,
+        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(3..))]
+        sweeps: u64,
+        #[arg(long)]
+        json: bool,
+    },
+}
