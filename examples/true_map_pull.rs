@@ -1,4 +1,4 @@
-//! The pull of the scan-to-map matches at the truth (docs/odometry.md,
+//! The pull of the scan-to-map matches at the truth (docs/odometry-study.md,
 //! experiments 2 and 3): `vc` drives a scene; the map is built from the
 //! sweeps deskewed and placed with the *true* poses; each sweep is then
 //! matched to it at its true pose and solved from there. A correct set of

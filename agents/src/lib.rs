@@ -2,6 +2,8 @@
 //! Agents never touch files, rerun or the CLI; what they want shown goes in
 //! their `Telemetry`, and the harness logs it.
 
+#![warn(missing_docs)]
+
 pub mod drndef;
 pub mod edge;
 pub mod lidar_input;

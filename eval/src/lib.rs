@@ -1,6 +1,8 @@
 //! drbench: episodes, metrics, reports, benchmarks and the command line,
 //! on top of the `sim` world and the `agents`.
 
+#![warn(missing_docs)]
+
 pub mod bench;
 pub mod cli;
 pub mod dataset;

@@ -8,8 +8,10 @@ use nalgebra::Vector3;
 
 use crate::sweep::Sweep;
 
+/// LOAM's feature selection (A-LOAM's values unless a field says otherwise).
 #[derive(Clone, Copy, Debug)]
 pub struct FeatureConfig {
+    /// Sectors per ring, each picking its own features (A-LOAM: 6).
     pub sectors: usize,
     /// Curvature below which a point may be planar (A-LOAM: 0.1).
     pub flat_threshold: f64,
@@ -20,8 +22,11 @@ pub struct FeatureConfig {
     /// 99.95% quantile of that noise; a 90-degree corner still passes it
     /// beyond about 7 m, poles and canopies everywhere.
     pub edge_threshold: f64,
+    /// Sharpest points per sector kept as `sharp` (A-LOAM: 2).
     pub sharp_per_sector: usize,
+    /// Points per sector kept as `less_sharp` (A-LOAM: 20).
     pub less_sharp_per_sector: usize,
+    /// Flattest points per sector kept as `flat` (A-LOAM: 4).
     pub flat_per_sector: usize,
     /// Voxel size of the less-flat set (m).
     pub less_flat_voxel: f64,
@@ -47,9 +52,13 @@ impl Default for FeatureConfig {
 /// A feature point: position, sweep-time fraction, ring, and column.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FeaturePoint {
+    /// In the sensor frame at its firing time (m).
     pub p: Vector3<f64>,
+    /// Fraction of the sweep elapsed when it fired, in [0, 1].
     pub time: f64,
+    /// Ring (beam) it came from, top beam 0.
     pub ring: u16,
+    /// Column in the organised sweep.
     pub column: u32,
     /// On a level surface (see `level_surfaces`).
     pub level: bool,
@@ -59,9 +68,13 @@ pub struct FeaturePoint {
 /// deskewed). `sharp` is a subset of `less_sharp`, `flat` of `less_flat`.
 #[derive(Clone, Debug, Default)]
 pub struct Features {
+    /// The sharpest edge points (a subset of `less_sharp`).
     pub sharp: Vec<FeaturePoint>,
+    /// Edge points: what the map's lines are built from.
     pub less_sharp: Vec<FeaturePoint>,
+    /// The flattest planar points (a subset of `less_flat`).
     pub flat: Vec<FeaturePoint>,
+    /// Planar points, voxel-downsampled: what the map's planes are built from.
     pub less_flat: Vec<FeaturePoint>,
 }
 
@@ -70,6 +83,7 @@ const NEIGHBOURS: usize = 5;
 /// at most 300 (1800 columns / 6 sectors).
 const FLAT_CHUNK: usize = 24;
 
+/// LOAM's curvature-based features of one sweep.
 pub fn extract(sweep: &Sweep, cfg: &FeatureConfig) -> Features {
     let mut out = Features::default();
     let level = level_surfaces(sweep, cfg.level_angle_deg.to_radians());

@@ -10,7 +10,9 @@
 //! is left out: it exists to bridge A-LOAM's slow mapping; with mapping every
 //! sweep, leaving it out lowered the APE on 8 of 10 benchmark scenes, raised
 //! it by at most 0.005 m on the other 2 (2 seeds), and saved a fifth of the
-//! time (docs/odometry.md).
+//! time (docs/odometry-study.md).
+
+#![warn(missing_docs)]
 
 pub mod features;
 pub mod fit;
@@ -34,19 +36,23 @@ pub use sweep::{Sweep, SweepPoint};
 pub use voxel_map::MapUpdate;
 use voxel_map::VoxelMap;
 
+/// The odometry's settings: the same for every scene and agent (`Default`).
 #[derive(Clone, Copy, Debug)]
 pub struct OdometryConfig {
+    /// Feature selection.
     pub features: FeatureConfig,
     /// Scan-to-map: associations x solver iterations (A-LOAM: 2 x 4 ... 10).
     /// One association from the constant-velocity prediction showed no
     /// consistent difference from two on 4 scenes (2 seeds), at half the
-    /// search cost (docs/odometry.md).
+    /// search cost (docs/odometry-study.md).
     pub map_outer: usize,
+    /// Solver iterations per association.
     pub map_inner: usize,
     /// Huber threshold (m), as A-LOAM's HuberLoss(0.1).
     pub huber: f64,
     /// Map resolutions (m): A-LOAM's 0.2 for edges and 0.4 for planes.
     pub edge_resolution: f64,
+    /// Map resolution of planar points (m).
     pub plane_resolution: f64,
     /// Map points farther than this from the sensor are dropped (m).
     pub map_radius: f64,
@@ -86,27 +92,41 @@ impl Default for OdometryConfig {
 /// What happened in one sweep.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Diagnostics {
+    /// Points in the sweep, after the dropped ones.
     pub points: usize,
     /// Input points dropped because a coordinate or the time was not finite.
     pub dropped_points: usize,
     /// How the registration ended; a failed one keeps the constant-velocity
     /// prediction.
     pub map_status: SolveStatus,
+    /// Features found: sharp edges.
     pub sharp: usize,
+    /// Features found: edges.
     pub less_sharp: usize,
+    /// Features found: flattest planar points.
     pub flat: usize,
+    /// Features found: planar points (downsampled).
     pub less_flat: usize,
+    /// Edge points matched to a map line.
     pub map_edge_matches: usize,
+    /// Planar points matched to a map plane.
     pub map_plane_matches: usize,
+    /// Solver iterations run.
     pub map_iterations: usize,
     /// LOAM's degeneracy measure of the scan-to-map problem; NaN where it
     /// did not solve (the first sweep, a failure).
     pub min_eigenvalue: f64,
+    /// Its eigenvector (rotation x y z, translation x y z).
     pub min_eigenvector: [f64; 6],
+    /// Directions whose eigenvalue is below the degeneracy threshold.
     pub degenerate_directions: usize,
+    /// Points in the local map after the update.
     pub map_points: usize,
+    /// Wall time of the feature extraction (ms).
     pub features_ms: f64,
+    /// Wall time of the scan-to-map registration and map update (ms).
     pub mapping_ms: f64,
+    /// Wall time of the whole sweep (ms).
     pub total_ms: f64,
 }
 
@@ -120,10 +140,13 @@ pub struct SweepEstimate {
     pub motion: Pose,
     /// The sweep's features, deskewed to its end, in the sensor frame.
     pub features: Features,
+    /// What happened in the sweep.
     pub diagnostics: Diagnostics,
 }
 
+/// The odometry: feed it sweeps in order, get each sweep's end pose.
 pub struct Loam {
+    /// Its settings.
     pub config: OdometryConfig,
     pose: Pose,
     motion: Pose,
@@ -144,6 +167,7 @@ fn deskew(points: &mut [FeaturePoint], motion: &Pose) {
 }
 
 impl Loam {
+    /// An odometry at the identity, with an empty map.
     pub fn new(config: OdometryConfig) -> Loam {
         Loam {
             config,
@@ -155,6 +179,7 @@ impl Loam {
         }
     }
 
+    /// The latest sweep's end pose in the odometry frame.
     pub fn pose(&self) -> &Pose {
         &self.pose
     }

@@ -32,7 +32,7 @@ const LEVEL_STEP: f64 = 0.05;
 /// the height of the nearest one: otherwise the 5 nearest of a point near a
 /// curb mix road and sidewalk, five points across a 0.15 m step fit a tilted
 /// plane within a few cm, and the sidewalk's points matched to it pull the
-/// estimate down (docs/odometry.md, experiment 2).
+/// estimate down (docs/odometry-study.md, experiment 2).
 fn neighbours(
     map: &mut Searcher,
     pose: &Pose,

@@ -11,20 +11,34 @@ use crate::se3::{apply_delta, Pose};
 #[derive(Clone, Copy, Debug)]
 pub enum Target {
     /// n . q + d = 0 with unit n.
-    Plane { n: Vector3<f64>, d: f64 },
+    Plane {
+        /// Unit normal.
+        n: Vector3<f64>,
+        /// Offset (m).
+        d: f64,
+    },
     /// The line through `a` along the unit `u`.
-    Line { a: Vector3<f64>, u: Vector3<f64> },
+    Line {
+        /// A point on the line (m).
+        a: Vector3<f64>,
+        /// Unit direction.
+        u: Vector3<f64>,
+    },
 }
 
+/// A source point and the target it should lie on.
 #[derive(Clone, Copy, Debug)]
 pub struct Correspondence {
+    /// The point in the body frame (m).
     pub p: Vector3<f64>,
+    /// Its plane or line.
     pub target: Target,
 }
 
 /// How a solve ended. Anything but `Solved` leaves the pose where it started.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SolveStatus {
+    /// The solver converged or ran its iterations.
     #[default]
     Solved,
     /// Fewer than 6 correspondences: the pose is not determined.
@@ -36,10 +50,12 @@ pub enum SolveStatus {
 }
 
 impl SolveStatus {
+    /// Whether the solve failed (the pose stays at the start).
     pub fn is_failure(self) -> bool {
         self != SolveStatus::Solved
     }
 
+    /// The status's name in `odometry.csv`.
     pub fn name(self) -> &'static str {
         match self {
             SolveStatus::Solved => "solved",
@@ -50,13 +66,17 @@ impl SolveStatus {
     }
 }
 
+/// How a solve went.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SolveReport {
+    /// How it ended.
     pub status: SolveStatus,
+    /// Gauss-Newton iterations run.
     pub iterations: usize,
     /// Smallest eigenvalue of J^T J at the first iteration, and its
     /// eigenvector (rotation x y z, translation x y z); NaN if not solved.
     pub min_eigenvalue: f64,
+    /// Its eigenvector (rotation x y z, translation x y z).
     pub min_eigenvector: [f64; 6],
     /// Directions with eigenvalues below the threshold (frozen if projecting).
     pub degenerate_directions: usize,
@@ -64,8 +84,10 @@ pub struct SolveReport {
     pub cost: f64,
 }
 
+/// The Gauss-Newton solver's settings.
 #[derive(Clone, Copy, Debug)]
 pub struct SolverConfig {
+    /// Largest number of iterations (it stops earlier at a step below 1e-5).
     pub iterations: usize,
     /// Huber threshold (m).
     pub huber: f64,

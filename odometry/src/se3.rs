@@ -3,6 +3,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3, Vector6};
 
+/// A rigid transform in 3D (m, rad).
 pub type Pose = Isometry3<f64>;
 
 /// The SE(3) left Jacobian V(w): t = V(w) rho for the twist (w, rho).
@@ -25,6 +26,7 @@ pub struct Twist {
 }
 
 impl Twist {
+    /// The twist whose exponential is `t`.
     pub fn of(t: &Pose) -> Twist {
         let w = t.rotation.scaled_axis();
         let rho = left_jacobian(&w).try_inverse().unwrap_or_else(Matrix3::identity) * t.translation.vector;

@@ -4,6 +4,7 @@
 
 use nalgebra::Vector3;
 
+/// One lidar return as a driver gives it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SweepPoint {
     /// In the sensor frame at the point's firing time (m).
@@ -14,6 +15,7 @@ pub struct SweepPoint {
     pub column: u32,
 }
 
+/// One revolution of a multi-beam lidar, organised by ring.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Sweep {
     /// One entry per ring (beam), top beam first, points in firing order.
@@ -40,10 +42,12 @@ impl Sweep {
         Sweep { rings }
     }
 
+    /// Number of points.
     pub fn len(&self) -> usize {
         self.rings.iter().map(Vec::len).sum()
     }
 
+    /// Whether there are no points.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

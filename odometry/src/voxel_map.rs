@@ -7,8 +7,10 @@ use std::hash::{BuildHasherDefault, Hasher};
 
 use nalgebra::Vector3;
 
+/// Integer coordinates of a voxel.
 pub type VoxelKey = (i32, i32, i32);
 
+/// The voxel of `p` for voxels of `size` (m).
 pub fn voxel_key(p: &Vector3<f64>, size: f64) -> VoxelKey {
     ((p.x / size).floor() as i32, (p.y / size).floor() as i32, (p.z / size).floor() as i32)
 }
@@ -39,7 +41,10 @@ pub enum MapUpdate {
     FirstCome,
     /// The nearest such point moves toward the new one, as a running mean
     /// over at most `memory` + 1 observations (0: the new point replaces it).
-    Average { memory: u32 },
+    Average {
+        /// Observations remembered besides the new one.
+        memory: u32,
+    },
 }
 
 /// A map point: the position and how many observations it averages.
@@ -52,6 +57,7 @@ struct MapPoint {
 /// A set of voxel keys with the fast hash.
 pub type KeySet = std::collections::HashSet<VoxelKey, BuildHasherDefault<KeyHasher>>;
 
+/// A point map in voxels of its resolution: at most a few points per voxel, found by their neighbourhood.
 pub struct VoxelMap {
     /// Minimum spacing between points kept in the map (m).
     resolution: f64,
@@ -64,16 +70,19 @@ pub struct VoxelMap {
 const CELL: f64 = 1.0;
 
 impl VoxelMap {
+    /// An empty map keeping points `resolution` (m) apart, updated by `update`.
     pub fn new(resolution: f64, update: MapUpdate) -> Self {
         let per_axis = (CELL / resolution).ceil() as usize;
         // A surface crosses a cell in about per_axis^2 spaced points.
         Self { resolution, update, max_per_voxel: (per_axis * per_axis).clamp(4, 40), voxels: HashMap::default() }
     }
 
+    /// Number of points.
     pub fn len(&self) -> usize {
         self.voxels.values().map(Vec::len).sum()
     }
 
+    /// Whether the map has no points.
     pub fn is_empty(&self) -> bool {
         self.voxels.is_empty()
     }
@@ -139,6 +148,7 @@ pub struct Searcher<'a> {
 }
 
 impl<'a> Searcher<'a> {
+    /// A searcher over `map`, with its lookups cached.
     pub fn new(map: &'a VoxelMap) -> Self {
         Searcher { map, home: None, cells: [None; 27] }
     }

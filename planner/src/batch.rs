@@ -15,11 +15,17 @@ use crate::bernstein::Basis;
 /// semi-axes (m) of the axis-aligned ellipse the ego's centre must stay out of.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Obstacle {
+    /// Position along s relative to the ego (m).
     pub s: f64,
+    /// Lateral position (m).
     pub d: f64,
+    /// Velocity along s (m/s).
     pub vs: f64,
+    /// Lateral velocity (m/s).
     pub vd: f64,
+    /// Semi-axis along s (m).
     pub a: f64,
+    /// Semi-axis along d (m).
     pub b: f64,
 }
 
@@ -28,28 +34,41 @@ pub struct Obstacle {
 pub struct Problem {
     /// Initial (position, velocity, acceleration) along s and d.
     pub s0: [f64; 3],
+    /// Initial (position, velocity, acceleration) along d.
     pub d0: [f64; 3],
+    /// Desired speed (m/s).
     pub v_des: f64,
     /// Lateral offset to go to (the features' side).
     pub y_feat: f64,
     /// Road edges for the ego's centre (m).
     pub d_min: f64,
+    /// Road edge for the ego's centre on the left (m).
     pub d_max: f64,
+    /// Speed bound (m/s).
     pub v_max: f64,
+    /// Acceleration bound (m/s^2).
     pub a_max: f64,
+    /// Vehicles to keep out of, predicted at constant velocity.
     pub obstacles: Vec<Obstacle>,
 }
 
+/// Weights of the cost terms and penalties of the constraint groups.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Weights {
+    /// Weight of the squared acceleration.
     pub acceleration: f64,
+    /// Weight of the squared lateral offset from `y_feat`.
     pub lateral: f64,
+    /// Weight of the squared speed error.
     pub speed: f64,
     /// Penalty parameters of the constraint groups (fixed, so the KKT
     /// factorisation is fixed).
     pub rho_obstacle: f64,
+    /// Penalty of the speed bound.
     pub rho_velocity: f64,
+    /// Penalty of the acceleration bound.
     pub rho_acceleration: f64,
+    /// Penalty of the road edges.
     pub rho_lane: f64,
 }
 
@@ -89,7 +108,9 @@ impl AxisQp {
 
 /// The factorised problem structure shared by every sample and cycle.
 pub struct BatchOptimizer {
+    /// The trajectories' Bernstein basis.
     pub basis: Basis,
+    /// Cost weights and penalties.
     pub weights: Weights,
     qp_s: AxisQp,
     qp_d: AxisQp,
@@ -103,7 +124,9 @@ pub struct BatchOptimizer {
 /// A batch of samples: coefficient columns along s and d.
 #[derive(Clone, Debug)]
 pub struct Batch {
+    /// Coefficients along s, one column per sample.
     pub cs: DMatrix<f64>,
+    /// Coefficients along d, one column per sample.
     pub cd: DMatrix<f64>,
 }
 
@@ -114,7 +137,9 @@ pub struct Scores {
     pub cost: Vec<f64>,
     /// Constraint residuals per sample: obstacle, road, speed and acceleration.
     pub obstacle: Vec<f64>,
+    /// Road-edge residual per sample.
     pub road: Vec<f64>,
+    /// Speed and acceleration residual per sample.
     pub dynamics: Vec<f64>,
     /// Curvature excess over kappa_max, summed over steps.
     pub curvature: Vec<f64>,

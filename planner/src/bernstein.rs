@@ -3,12 +3,17 @@
 
 use nalgebra::DMatrix;
 
+/// Bernstein polynomials sampled over the horizon: position = `p c`, velocity = `pdot c`, acceleration = `pddot c`.
 pub struct Basis {
     /// N x (degree + 1): position, velocity (1/s) and acceleration (1/s^2).
     pub p: DMatrix<f64>,
+    /// Velocity matrix (1/s).
     pub pdot: DMatrix<f64>,
+    /// Acceleration matrix (1/s^2).
     pub pddot: DMatrix<f64>,
+    /// Horizon (s).
     pub horizon: f64,
+    /// Sample times (s).
     pub times: Vec<f64>,
 }
 
@@ -48,10 +53,12 @@ impl Basis {
         Basis { p, pdot, pddot, horizon, times }
     }
 
+    /// Number of sample times.
     pub fn steps(&self) -> usize {
         self.p.nrows()
     }
 
+    /// Number of coefficients (degree + 1).
     pub fn coefficients(&self) -> usize {
         self.p.ncols()
     }

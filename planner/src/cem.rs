@@ -10,28 +10,37 @@ use util::KeyedRng;
 use crate::batch::{Batch, BatchOptimizer, Problem, Weights};
 use crate::bernstein::Basis;
 
+/// The planner's settings (paper section IV; `Default` is the benchmark's).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlannerConfig {
+    /// Degree of the Bernstein polynomials.
     pub degree: usize,
+    /// Sample times over the horizon.
     pub steps: usize,
     /// Planning horizon (s).
     pub horizon: f64,
+    /// Samples per CEM iteration.
     pub samples: usize,
+    /// Elites refitted per CEM iteration.
     pub elites: usize,
     /// CEM iterations per cycle, and optimizer iterations per CEM iteration.
     pub cem_iterations: usize,
+    /// Optimizer iterations per CEM iteration.
     pub inner_iterations: usize,
     /// Obstacle slots of the factorisation: the nearest this many vehicles.
     pub max_obstacles: usize,
+    /// Cost weights and penalties.
     pub weights: Weights,
     /// Curvature bound of the meta-cost (1/m), the reference code's 0.23.
     pub kappa_max: f64,
     /// Standard deviation of the smooth (STOMP) exploration noise along s
     /// and d (m), mixed into every refit so exploration does not collapse.
     pub noise_s: f64,
+    /// Standard deviation of the exploration noise along d (m).
     pub noise_d: f64,
     /// Share of the samples sent to a random lateral offset (see `sample`).
     pub lateral_share: f64,
+    /// Seed of the sampling; with the cycle it keys every draw.
     pub seed: u64,
 }
 
@@ -60,23 +69,36 @@ impl Default for PlannerConfig {
 /// basis' steps.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Trajectory {
+    /// Sample times (s).
     pub t: Vec<f64>,
+    /// Position along s, from the ego's rear axle (m).
     pub s: Vec<f64>,
+    /// Lateral position (m).
     pub d: Vec<f64>,
+    /// Velocity along s (m/s).
     pub vs: Vec<f64>,
+    /// Lateral velocity (m/s).
     pub vd: Vec<f64>,
+    /// Acceleration along s (m/s^2).
     pub as_: Vec<f64>,
+    /// Lateral acceleration (m/s^2).
     pub ad: Vec<f64>,
 }
 
+/// One cycle's result.
 #[derive(Clone, Debug, Default)]
 pub struct Plan {
+    /// The plan to follow.
     pub best: Trajectory,
+    /// The elites, for telemetry.
     pub elites: Vec<Trajectory>,
     /// The best sample's meta-cost, cost and constraint residuals.
     pub meta_cost: f64,
+    /// Its cost (eq. 4's objective).
     pub cost: f64,
+    /// Its obstacle residual.
     pub obstacle_residual: f64,
+    /// Its road-edge residual.
     pub road_residual: f64,
     /// False when even the best plan violates an obstacle ellipse or the road
     /// edge by more than the tolerance: the least-bad plan is returned anyway.
@@ -86,7 +108,9 @@ pub struct Plan {
 /// Residual (summed over steps) above which a plan counts as infeasible.
 pub const FEASIBILITY_TOLERANCE: f64 = 0.05;
 
+/// The CEM-MPC planner: samples, optimises and refits each cycle, warm-starting the next.
 pub struct CemPlanner {
+    /// Its settings.
     pub config: PlannerConfig,
     optimizer: BatchOptimizer,
     /// Least-squares fit of coefficients to a sampled trajectory.
@@ -125,6 +149,7 @@ fn cholesky_psd(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
 }
 
 impl CemPlanner {
+    /// A planner with `config`, its factorisation built once.
     pub fn new(config: PlannerConfig) -> CemPlanner {
         let basis = Basis::new(config.degree, config.steps, config.horizon);
         let nc = basis.coefficients();
@@ -167,10 +192,12 @@ impl CemPlanner {
         }
     }
 
+    /// The trajectories' basis.
     pub fn basis(&self) -> &Basis {
         &self.optimizer.basis
     }
 
+    /// Forgets the warm start: the next cycle starts from the straight line.
     pub fn reset(&mut self) {
         self.mean = None;
         self.cycle = 0;

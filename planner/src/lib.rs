@@ -3,6 +3,8 @@
 //! non-convex optimizer, and CEM around it. Pure maths: it knows nothing of
 //! the simulator (the agents turn a plan into a control).
 
+#![warn(missing_docs)]
+
 pub mod batch;
 pub mod bernstein;
 pub mod cem;

@@ -1,6 +1,6 @@
 # km_two_bends: a 1 km drive at 8 m/s, two 60-degree bends, poles every 4 m
 # on the left, trees every 5 m on the right, bus stops: the odometry's drift
-# at speed and scale (docs/odometry.md), not part of the benchmark.
+# at speed and scale (docs/odometry-study.md), not part of the benchmark.
 seed: 301
 road:
   width: 14

@@ -1,6 +1,6 @@
 # boxes_only: square pillars (1 m buildings)
 # every 8 m on both sides: flat faces and sharp corners that look the same
-# from any side, for the odometry study (docs/odometry.md).
+# from any side, for the odometry study (docs/odometry-study.md).
 seed: 203
 road:
   width: 14

@@ -1,6 +1,6 @@
 # open_road: the benchmark's road (curbs, sidewalks) and nothing beside it:
 # only the ground constrains the odometry (z, roll, pitch), for the
-# odometry study (docs/odometry.md), not the benchmark.
+# odometry study (docs/odometry-study.md), not the benchmark.
 seed: 201
 road:
   width: 14

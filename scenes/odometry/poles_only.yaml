@@ -1,6 +1,6 @@
 # poles_only: poles every 4 m on both sides and nothing else: thin vertical
 # cylinders whose visible face turns with the sensor, for the odometry
-# study (docs/odometry.md), not the benchmark.
+# study (docs/odometry-study.md), not the benchmark.
 seed: 202
 road:
   width: 14

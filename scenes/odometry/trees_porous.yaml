@@ -1,5 +1,5 @@
 # trees_porous: tree rows on both sides, the benchmark's default trees
-# (porous canopies), for the odometry study (docs/odometry.md).
+# (porous canopies), for the odometry study (docs/odometry-study.md).
 seed: 205
 road:
   width: 14

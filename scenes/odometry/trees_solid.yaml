@@ -1,5 +1,5 @@
 # trees_solid: trees_porous.yaml with solid canopies (foliage density
-# 1000 /m), for the odometry study (docs/odometry.md).
+# 1000 /m), for the odometry study (docs/odometry-study.md).
 seed: 205
 road:
   width: 14

@@ -1,5 +1,5 @@
 # walls_only: structured walls on both sides (pillars, recesses), no poles,
-# for the odometry study (docs/odometry.md), not the benchmark.
+# for the odometry study (docs/odometry-study.md), not the benchmark.
 seed: 204
 road:
   width: 14

@@ -1,6 +1,8 @@
 //! drbench's world: the scene schema, the road and its Frenet frame, the
 //! rapier world, the VLP-16 ray caster, the ego vehicle and the traffic.
 
+#![warn(missing_docs)]
+
 pub mod layout;
 pub mod lidar;
 pub mod road;

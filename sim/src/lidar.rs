@@ -18,14 +18,18 @@ use util::KeyedRng;
 
 /// What a sweep needs from the world.
 pub struct SweepInput<'a> {
+    /// The static primitives (the ground is implicit).
     pub statics: &'a [Primitive],
+    /// The traffic, moved to each column's firing time.
     pub traffic: &'a [TrafficVehicle],
+    /// The road whose curbs and sidewalks the rays hit.
     pub road: &'a Road,
     /// Ego rear-axle poses at equal time steps over the sweep, start and end
     /// included.
     pub ego_path: &'a [Pose2],
     /// Time at the sweep's start (s).
     pub t0: f64,
+    /// The frame number, part of every ray's random key.
     pub frame: u64,
     /// (scene seed, episode seed): with frame and ray, the noise key.
     pub seeds: [u64; 2],
@@ -44,8 +48,10 @@ struct ColumnBins {
     items: Vec<u32>,
 }
 
+/// The VLP-16 ray caster: sweeps the world column by column.
 #[derive(Clone, Debug)]
 pub struct Lidar {
+    /// The sensor's physical parameters.
     pub config: LidarConfig,
     /// Per ring: (cos elevation, sin elevation).
     elev: Vec<(f32, f32)>,
@@ -54,6 +60,7 @@ pub struct Lidar {
 }
 
 impl Lidar {
+    /// A caster with these parameters.
     pub fn new(config: LidarConfig) -> Self {
         assert!(config.rings <= 16, "a sweep holds at most 16 rings per column");
         let elev = (0..config.rings)

@@ -7,22 +7,28 @@ use std::f64::consts::PI;
 /// One piece of centreline, in the order driven.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Piece {
+    /// A straight piece.
     Straight {
+        /// Length (m).
         length: f64,
     },
     /// Constant curvature; `curvature > 0` turns left. Length in metres.
     Arc {
+        /// Signed curvature (1/m).
         curvature: f64,
+        /// Arc length (m).
         length: f64,
     },
 }
 
 impl Piece {
+    /// Length along the centreline (m).
     pub fn length(&self) -> f64 {
         match *self {
             Piece::Straight { length } | Piece::Arc { length, .. } => length,
         }
     }
+    /// Signed curvature (1/m); 0 on a straight.
     pub fn curvature(&self) -> f64 {
         match *self {
             Piece::Straight { .. } => 0.0,
@@ -34,9 +40,13 @@ impl Piece {
 /// A point on the centreline: position, heading (rad) and curvature (1/m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CenterPoint {
+    /// Position (m).
     pub x: f64,
+    /// Position (m).
     pub y: f64,
+    /// Heading (rad, from +x).
     pub heading: f64,
+    /// Signed curvature (1/m).
     pub curvature: f64,
 }
 
@@ -49,8 +59,11 @@ pub struct Road {
     length: f64,
     /// Carriageway width between the curbs (m).
     pub width: f64,
+    /// Lanes across the carriageway; lane 0 is the rightmost.
     pub lanes: u32,
+    /// Height of the curbs above the carriageway (m).
     pub curb_height: f64,
+    /// Width of the raised sidewalk beyond each curb (m).
     pub sidewalk_width: f64,
 }
 
@@ -89,6 +102,7 @@ fn advance(p0: &CenterPoint, piece: &Piece, sl: f64) -> CenterPoint {
 }
 
 impl Road {
+    /// A road of `pieces` with this cross-section (widths and heights in m).
     pub fn new(pieces: Vec<Piece>, width: f64, lanes: u32, curb_height: f64, sidewalk_width: f64) -> Self {
         let mut starts = Vec::with_capacity(pieces.len());
         let mut p = CenterPoint { x: 0.0, y: 0.0, heading: 0.0, curvature: 0.0 };
@@ -101,6 +115,7 @@ impl Road {
         Self { pieces, starts, length: s, width, lanes, curb_height, sidewalk_width }
     }
 
+    /// Length of the centreline (m).
     pub fn length(&self) -> f64 {
         self.length
     }

@@ -9,9 +9,13 @@ use crate::shapes::Class;
 /// Ground-truth sensor pose when one column fired.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct SensorPose {
+    /// Position in the world (m).
     pub x: f64,
+    /// Position in the world (m).
     pub y: f64,
+    /// Height of the sensor above the ground plane (m).
     pub z: f64,
+    /// Heading (rad).
     pub yaw: f64,
 }
 
@@ -26,10 +30,13 @@ impl SensorPose {
 /// One organised sweep, row-major: index = ring * columns + column.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scan {
+    /// Sweep number in the episode; 0 is the sweep taken standing at the start.
     pub frame: u64,
     /// Simulation time at the sweep's start (s).
     pub stamp: f64,
+    /// Rows of the sweep (beams).
     pub rings: usize,
+    /// Columns of the sweep (firings per revolution).
     pub columns: usize,
     /// Sweep period (s).
     pub period: f64,
@@ -38,6 +45,7 @@ pub struct Scan {
     /// Point in the sensor frame at its column's firing time (m); zero
     /// where there is no return.
     pub points: Vec<[f32; 3]>,
+    /// Semantic class of what each ray hit (`Class::None` where nothing).
     pub class: Vec<Class>,
     /// Firing time of each column after `stamp` (s).
     pub column_time: Vec<f32>,
@@ -46,18 +54,23 @@ pub struct Scan {
 }
 
 impl Scan {
+    /// Row-major index of (ring, column).
     pub fn index(&self, ring: usize, column: usize) -> usize {
         ring * self.columns + column
     }
+    /// Ring of index `i`.
     pub fn ring_of(&self, i: usize) -> usize {
         i / self.columns
     }
+    /// Column of index `i`.
     pub fn column_of(&self, i: usize) -> usize {
         i % self.columns
     }
+    /// Whether ray `i` returned.
     pub fn has_return(&self, i: usize) -> bool {
         self.range[i] > 0.0
     }
+    /// Number of rays that returned.
     pub fn returns(&self) -> usize {
         self.range.iter().filter(|r| **r > 0.0).count()
     }

@@ -10,13 +10,17 @@ use serde::Serialize;
 /// they are the same for every scene and agent unless a scene overrides them.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct LidarConfig {
+    /// Beams: 16.
     pub rings: usize,
+    /// Firings per revolution: 1800 (0.2 deg apart).
     pub columns: usize,
     /// Elevation of the top and bottom beams (deg).
     pub fov_up_deg: f64,
+    /// Elevation of the bottom beam (deg).
     pub fov_down_deg: f64,
     /// Sweep period (s): 10 Hz.
     pub period: f64,
+    /// Returns beyond this range are not reported (m).
     pub max_range: f64,
     /// Returns closer than this are not reported (the sensor's own blind zone).
     pub min_range: f64,
@@ -55,7 +59,7 @@ impl LidarConfig {
 
     /// Azimuth atan2(y, x) of column `c`'s centre in the sensor frame (rad):
     /// column 0 looks backwards from the left, 900 straight ahead, and
-    /// columns 0..899 cover the left half (DESIGN.md's range-image layout).
+    /// columns 0..899 cover the left half (docs/DESIGN.md's range-image layout).
     pub fn azimuth(&self, column: usize) -> f64 {
         PI * (1.0 - (2 * column + 1) as f64 / self.columns as f64)
     }
@@ -73,6 +77,7 @@ impl LidarConfig {
         self.period * column as f64 / self.columns as f64
     }
 
+    /// Rays per sweep (rings x columns).
     pub fn rays(&self) -> usize {
         self.rings * self.columns
     }

@@ -10,21 +10,33 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
 #[repr(u8)]
 pub enum Class {
+    /// No return.
     #[default]
     None = 0,
+    /// The carriageway.
     Ground = 1,
+    /// Curbs and sidewalks.
     Sidewalk = 2,
+    /// Street-light and sign poles.
     Pole = 3,
+    /// Tree trunks.
     Trunk = 4,
+    /// Porous tree crowns.
     Canopy = 5,
+    /// Walls, their pillars and recesses.
     Wall = 6,
+    /// Buildings.
     Building = 7,
+    /// Bus-stop platforms.
     Platform = 8,
+    /// Sign boards.
     Sign = 9,
+    /// Traffic vehicles.
     Vehicle = 10,
 }
 
 impl Class {
+    /// Every class, in the order of their numbers.
     pub const ALL: [Class; 11] = [
         Class::None,
         Class::Ground,
@@ -38,6 +50,7 @@ impl Class {
         Class::Sign,
         Class::Vehicle,
     ];
+    /// The class's lower-case name, as in outputs and rerun.
     pub fn name(self) -> &'static str {
         match self {
             Class::None => "none",
@@ -55,20 +68,45 @@ impl Class {
     }
 }
 
+/// The geometry of a primitive, in world coordinates (m, rad).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Shape {
     /// Upright box: centre, half extents in its own frame, yaw about z (rad).
-    Cuboid { center: Vec3, half: Vec3, yaw: f32 },
+    Cuboid {
+        /// Centre (m).
+        center: Vec3,
+        /// Half extents along its own axes (m).
+        half: Vec3,
+        /// Rotation about z (rad).
+        yaw: f32,
+    },
     /// Vertical cylinder standing on `base` (its bottom centre).
-    Cylinder { base: Vec3, radius: f32, height: f32 },
+    Cylinder {
+        /// Centre of the bottom face (m).
+        base: Vec3,
+        /// Radius (m).
+        radius: f32,
+        /// Height (m).
+        height: f32,
+    },
     /// Porous sphere: a ray inside it returns after a Beer-Lambert distributed
     /// depth, P(hit within l) = 1 - exp(-density l), or passes through.
-    Canopy { center: Vec3, radius: f32, density: f32 },
+    Canopy {
+        /// Centre (m).
+        center: Vec3,
+        /// Radius (m).
+        radius: f32,
+        /// Beer-Lambert extinction coefficient (1/m).
+        density: f32,
+    },
 }
 
+/// One piece of static geometry and what it is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Primitive {
+    /// Its geometry.
     pub shape: Shape,
+    /// Its semantic class.
     pub class: Class,
 }
 
@@ -78,7 +116,14 @@ pub enum RayHit {
     /// A solid surface at this distance.
     Solid(f32),
     /// A porous volume between these distances.
-    Porous { enter: f32, exit: f32, density: f32 },
+    Porous {
+        /// Distance along the ray where it enters the foliage (m).
+        enter: f32,
+        /// Distance along the ray where it leaves (m).
+        exit: f32,
+        /// Extinction coefficient (1/m).
+        density: f32,
+    },
 }
 
 impl Shape {

@@ -11,15 +11,22 @@ use crate::shapes::Shape;
 use crate::vehicle::Pose2;
 use util::KeyedRng;
 
+/// A traffic vehicle as the scene gives it, after the episode's jitter.
 #[derive(Clone, Debug)]
 pub struct TrafficVehicle {
+    /// Lateral offset of its centre (m, + left).
     pub d: f64,
+    /// Arc length of its centre at t = 0 (m).
     pub start_s: f64,
+    /// Drives toward decreasing s.
     pub oncoming: bool,
     /// Piecewise-linear speed over time, held beyond its ends.
     pub profile: Vec<SpeedPoint>,
+    /// Length (m).
     pub length: f64,
+    /// Width (m).
     pub width: f64,
+    /// Height (m).
     pub height: f64,
 }
 
@@ -28,12 +35,17 @@ pub struct TrafficVehicle {
 pub struct TrafficState {
     /// Geometric centre and heading.
     pub pose: Pose2,
+    /// Arc length of the centre (m).
     pub s: f64,
+    /// Lateral offset of the centre (m, + left).
     pub d: f64,
     /// Signed speed along s (m/s): negative for oncoming traffic.
     pub speed_s: f64,
+    /// Length (m).
     pub length: f64,
+    /// Width (m).
     pub width: f64,
+    /// Height (m).
     pub height: f64,
 }
 
@@ -69,6 +81,7 @@ impl TrafficVehicle {
         p[p.len() - 1].v
     }
 
+    /// Where the vehicle is at time `t` (s) on `road`.
     pub fn state(&self, road: &Road, t: f64) -> TrafficState {
         let sign = if self.oncoming { -1.0 } else { 1.0 };
         let s = self.start_s + sign * self.distance(t);

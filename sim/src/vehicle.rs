@@ -8,8 +8,11 @@ use crate::road::wrap_angle;
 /// A planar pose: position (m) and yaw (rad).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Pose2 {
+    /// Position (m).
     pub x: f64,
+    /// Position (m).
     pub y: f64,
+    /// Heading (rad, from +x).
     pub yaw: f64,
 }
 
@@ -28,24 +31,34 @@ impl Pose2 {
 /// front-wheel steering angle it wants (rad). The vehicle applies its limits.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Control {
+    /// Longitudinal acceleration (m/s^2; negative brakes).
     pub accel: f64,
+    /// Front-wheel steering angle (rad, + left).
     pub steer: f64,
 }
 
+/// The ego car's dimensions (m) and limits.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct VehicleParams {
+    /// Front to rear axle (m).
     pub wheelbase: f64,
+    /// Body length (m).
     pub length: f64,
+    /// Body width (m).
     pub width: f64,
+    /// Body height (m).
     pub height: f64,
     /// Rear axle to the car's geometric centre, forward (m).
     pub rear_axle_to_center: f64,
+    /// Steering lock (rad).
     pub max_steer: f64,
     /// rad/s
     pub max_steer_rate: f64,
+    /// Acceleration limit (m/s^2).
     pub max_accel: f64,
     /// Braking limit, positive (m/s^2).
     pub max_decel: f64,
+    /// Top speed (m/s).
     pub max_speed: f64,
 }
 
@@ -70,19 +83,27 @@ impl Default for VehicleParams {
 /// Ground-truth state of the ego: rear-axle pose, speed, wheel angle.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct VehicleState {
+    /// Rear-axle pose.
     pub pose: Pose2,
+    /// Speed (m/s).
     pub speed: f64,
+    /// Front-wheel angle (rad).
     pub steer: f64,
+    /// Acceleration applied in the last step (m/s^2).
     pub accel: f64,
 }
 
+/// The ego: a kinematic bicycle with steering-rate and acceleration limits.
 #[derive(Clone, Debug)]
 pub struct Vehicle {
+    /// Dimensions and limits.
     pub params: VehicleParams,
+    /// Where it is and how it moves.
     pub state: VehicleState,
 }
 
 impl Vehicle {
+    /// A car at `pose` moving at `speed` (m/s), wheels straight.
     pub fn new(params: VehicleParams, pose: Pose2, speed: f64) -> Self {
         Self { params, state: VehicleState { pose, speed, steer: 0.0, accel: 0.0 } }
     }

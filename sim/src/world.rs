@@ -61,20 +61,29 @@ pub struct StepEvents {
     pub traffic_clearance: Option<f64>,
 }
 
+/// The simulated world of one episode: static geometry, traffic, the ego, the lidar and rapier.
 pub struct World {
+    /// The scene it was built from.
     pub scene: Scene,
+    /// The episode's seed: sensor noise and traffic jitter.
     pub episode_seed: u64,
+    /// Static geometry, as the lidar sees it.
     pub statics: Vec<Primitive>,
+    /// The traffic vehicles.
     pub traffic: Vec<TrafficVehicle>,
+    /// The ego car.
     pub ego: Vehicle,
+    /// The lidar on the ego's roof.
     pub lidar: Lidar,
-    /// Simulation time (s) and frames stepped.
+    /// Simulation time (s).
     pub time: f64,
+    /// Frames stepped.
     pub frame: u64,
     physics: Physics,
 }
 
 impl World {
+    /// Builds the world of `scene` for episode seed `episode_seed`, the ego at its start.
     pub fn new(scene: &Scene, episode_seed: u64) -> World {
         let statics = static_primitives(scene);
         let traffic = traffic(scene, episode_seed);
@@ -142,10 +151,12 @@ impl World {
         world
     }
 
+    /// The frame period: one sweep (s).
     pub fn period(&self) -> f64 {
         self.lidar.config.period
     }
 
+    /// The ego's ground-truth state.
     pub fn ego_state(&self) -> VehicleState {
         self.ego.state
     }
@@ -156,6 +167,7 @@ impl World {
         self.scene.road.to_frenet(p.x, p.y)
     }
 
+    /// Every traffic vehicle's state now.
     pub fn traffic_states(&self) -> Vec<TrafficState> {
         self.traffic.iter().map(|v| v.state(&self.scene.road, self.time)).collect()
     }

@@ -1,5 +1,5 @@
 //! Any point cloud to the 16 x 1800 range image of paper eq. 2 and 3, with
-//! DESIGN.md's layout: row 0 is the top beam (+15 deg); column
+//! docs/DESIGN.md's layout: row 0 is the top beam (+15 deg); column
 //! c = floor(0.5 (phi / pi + 1) w) with phi = -atan2(y, x), so column 900
 //! looks straight ahead and columns 0..899 are the left half.
 

@@ -13,34 +13,60 @@ pub use schema::*;
 use crate::road::{Piece, Road};
 use crate::sensor::LidarConfig;
 
+/// Why a scene was refused; each variant names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
+    /// The file cannot be read.
     #[error("{file}: cannot read the scene: {error}")]
-    Io { file: PathBuf, error: std::io::Error },
+    Io {
+        /// The scene file.
+        file: PathBuf,
+        /// Why it cannot be read.
+        error: std::io::Error,
+    },
+    /// The file is not YAML of the schema (with line and column where YAML gives them).
     #[error("{file}: {message}")]
-    Parse { file: PathBuf, message: String },
+    Parse {
+        /// The scene file.
+        file: PathBuf,
+        /// serde_yaml's message.
+        message: String,
+    },
+    /// The scene parses but is impossible: every (field, problem) at once.
     #[error("{file}: invalid scene:\n{}", problems.iter().map(|(f, p)| format!("  - {f}: {p}")).collect::<Vec<_>>().join("\n"))]
-    Invalid { file: PathBuf, problems: Vec<(String, String)> },
+    Invalid {
+        /// The scene file.
+        file: PathBuf,
+        /// (field path, problem) of every problem.
+        problems: Vec<(String, String)>,
+    },
 }
 
 /// A validated scene, ready to build a world from.
 #[derive(Clone, Debug)]
 pub struct Scene {
+    /// The scene's name: `name` in the file, else the file's stem.
     pub name: String,
+    /// The file it was loaded from.
     pub file: PathBuf,
     /// FNV-1a hash of the file's bytes, to tell a changed scene on resume.
     pub content_hash: u64,
+    /// The file as parsed.
     pub spec: SceneSpec,
+    /// The road built from the schema.
     pub road: Road,
+    /// The sensor: the VLP-16 defaults with the scene's overrides.
     pub lidar: LidarConfig,
 }
 
 impl Scene {
+    /// Reads, parses, validates and builds the scene at `path`.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|error| SceneError::Io { file: path.into(), error })?;
         Self::from_yaml(&text, path)
     }
 
+    /// Parses, validates and builds a scene from YAML text; `path` names it in errors.
     pub fn from_yaml(text: &str, path: &Path) -> Result<Scene, SceneError> {
         let spec: SceneSpec =
             serde_yaml::from_str(text).map_err(|e| SceneError::Parse { file: path.into(), message: e.to_string() })?;

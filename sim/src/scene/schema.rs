@@ -5,31 +5,41 @@
 
 use serde::Deserialize;
 
+/// A scene file as written: the road, the ego's drive, the objects, the traffic and sensor overrides.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneSpec {
     /// Defaults to the file stem.
     #[serde(default)]
     pub name: Option<String>,
+    /// Seed of the layout's jitter; episode seeds add sensor noise and traffic jitter.
     pub seed: u64,
+    /// The road's cross-section and centreline.
     pub road: RoadSpec,
+    /// Where the ego starts and how far it drives.
     pub ego: EgoSpec,
+    /// Static objects, singly or in rows.
     #[serde(default)]
     pub objects: Vec<ObjectSpec>,
+    /// Traffic vehicles.
     #[serde(default)]
     pub traffic: Vec<TrafficSpec>,
+    /// Overrides of the sensor model (none in the benchmark scenes).
     #[serde(default)]
     pub sensor: SensorOverrides,
 }
 
+/// The road: cross-section and centreline.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RoadSpec {
     /// Carriageway width between the curbs (m).
     pub width: f64,
+    /// Lanes across the carriageway; lane 0 is the rightmost.
     pub lanes: u32,
     /// Curb height above the carriageway (m).
     pub curb_height: f64,
+    /// Width of the raised sidewalk beyond each curb (m).
     pub sidewalk_width: f64,
     /// `- straight: 40` or `- arc: { radius: 60, angle_deg: 45 }`; none
     /// given is refused by the validation.
@@ -43,25 +53,35 @@ impl Default for RoadSpec {
     }
 }
 
+/// One piece of centreline.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum PieceSpec {
     /// Length in metres.
     Straight(f64),
     /// `angle_deg > 0` turns left.
-    Arc { radius: f64, angle_deg: f64 },
+    Arc {
+        /// Radius of the centreline (m).
+        radius: f64,
+        /// Angle turned (deg); positive turns left.
+        angle_deg: f64,
+    },
 }
 
+/// The ego's drive.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EgoSpec {
+    /// Arc length of the rear axle at the start (m).
     #[serde(default = "d_start_s")]
     pub start_s: f64,
     /// Lane to start in (0 = rightmost); `d` overrides it.
     #[serde(default)]
     pub lane: u32,
+    /// Lateral offset to hold instead of a lane centre (m, + left).
     #[serde(default)]
     pub d: Option<f64>,
+    /// Desired speed (m/s).
     #[serde(default = "d_vdes")]
     pub v_des: f64,
     /// Distance along the road to cover (m).
@@ -69,6 +89,7 @@ pub struct EgoSpec {
     /// Simulated seconds before the episode is cut; default 3x the nominal time + 20 s.
     #[serde(default)]
     pub time_limit: Option<f64>,
+    /// End the episode at the first collision.
     #[serde(default)]
     pub stop_on_collision: bool,
 }
@@ -80,6 +101,7 @@ fn d_vdes() -> f64 {
 }
 
 impl EgoSpec {
+    /// The time limit (s): `time_limit`, or 3x the nominal time + 20 s.
     pub fn time_limit(&self) -> f64 {
         self.time_limit.unwrap_or(3.0 * self.run_length / self.v_des + 20.0)
     }
@@ -90,13 +112,21 @@ impl EgoSpec {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectSpec {
+    /// A street-light pole.
     pub pole: Option<PoleSpec>,
+    /// A tree: trunk and porous crown.
     pub tree: Option<TreeSpec>,
+    /// A wall, optionally with pillars or recesses.
     pub wall: Option<WallSpec>,
+    /// A building block.
     pub building: Option<BuildingSpec>,
+    /// A bus stop.
     pub platform: Option<PlatformSpec>,
+    /// A sign on a post.
     pub sign: Option<SignSpec>,
+    /// One object at (s, d).
     pub at: Option<At>,
+    /// A row of objects along the road.
     pub row: Option<RowSpec>,
 }
 
@@ -106,18 +136,24 @@ pub struct ObjectSpec {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct At {
+    /// Arc length along the road (m).
     pub s: f64,
+    /// Lateral offset (m, + left).
     pub d: f64,
 }
 
+/// A side of the road.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Side {
+    /// Left of the centreline (d > 0).
     Left,
+    /// Right of the centreline (d < 0).
     Right,
 }
 
 impl Side {
+    /// +1 on the left, -1 on the right.
     pub fn sign(self) -> f64 {
         match self {
             Side::Left => 1.0,
@@ -126,14 +162,19 @@ impl Side {
     }
 }
 
+/// A row of objects along one side of the road.
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RowSpec {
+    /// The side of the road.
     pub side: Side,
     /// Unsigned lateral distance from the centreline (m).
     pub offset: f64,
+    /// Arc length of the first object (m).
     pub start: f64,
+    /// Arc length past which no object stands (m).
     pub end: f64,
+    /// Distance between objects along the road (m).
     pub spacing: f64,
     /// Seeded uniform jitter along the road, +- this (m).
     #[serde(default)]
@@ -143,10 +184,13 @@ pub struct RowSpec {
     pub lateral_jitter: f64,
 }
 
+/// A pole.
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PoleSpec {
+    /// Radius (m).
     pub radius: f64,
+    /// Height (m).
     pub height: f64,
 }
 
@@ -156,12 +200,15 @@ impl Default for PoleSpec {
     }
 }
 
+/// A tree.
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TreeSpec {
+    /// Radius of the trunk (m).
     pub trunk_radius: f64,
     /// Height of the canopy's underside (m).
     pub trunk_height: f64,
+    /// Radius of the spherical crown (m).
     pub canopy_radius: f64,
     /// Beer-Lambert extinction coefficient of the canopy (1/m).
     pub foliage_density: f64,
@@ -173,16 +220,22 @@ impl Default for TreeSpec {
     }
 }
 
+/// A wall along the road.
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WallSpec {
+    /// Length along the road (m).
     pub length: f64,
+    /// Height (m).
     #[serde(default = "d_wall_h")]
     pub height: f64,
+    /// Thickness (m).
     #[serde(default = "d_wall_t")]
     pub thickness: f64,
+    /// Pillars standing out of the face.
     #[serde(default)]
     pub pillars: Option<Relief>,
+    /// Recesses set into the face.
     #[serde(default)]
     pub recesses: Option<Relief>,
 }
@@ -197,9 +250,12 @@ fn d_wall_t() -> f64 {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Relief {
+    /// Distance between pillars or recesses along the wall (m).
     pub spacing: f64,
+    /// Width along the wall (m).
     #[serde(default = "d_relief_w")]
     pub width: f64,
+    /// Depth out of or into the face (m).
     #[serde(default = "d_relief_d")]
     pub depth: f64,
 }
@@ -210,12 +266,16 @@ fn d_relief_d() -> f64 {
     0.3
 }
 
+/// A building block.
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BuildingSpec {
+    /// Length along the road (m).
     pub length: f64,
+    /// Depth away from the road (m).
     #[serde(default = "d_bld_depth")]
     pub depth: f64,
+    /// Height (m).
     #[serde(default = "d_bld_h")]
     pub height: f64,
 }
@@ -230,8 +290,11 @@ fn d_bld_h() -> f64 {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlatformSpec {
+    /// Length along the road (m).
     pub length: f64,
+    /// Depth away from the road (m).
     pub depth: f64,
+    /// Height of the roof (m).
     pub height: f64,
 }
 
@@ -241,10 +304,13 @@ impl Default for PlatformSpec {
     }
 }
 
+/// A sign board on a post.
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SignSpec {
+    /// Height of the board's top (m).
     pub height: f64,
+    /// Width of the board (m).
     pub width: f64,
 }
 
@@ -254,14 +320,17 @@ impl Default for SignSpec {
     }
 }
 
+/// A traffic vehicle.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrafficSpec {
     /// Lane to drive in (0 = rightmost); `d` overrides it.
     #[serde(default)]
     pub lane: u32,
+    /// Lateral offset of its centre instead of a lane centre (m, + left).
     #[serde(default)]
     pub d: Option<f64>,
+    /// Arc length of its centre at t = 0 (m).
     pub start_s: f64,
     /// Seeded uniform jitter of `start_s`, +- this (m), drawn per episode.
     #[serde(default)]
@@ -269,15 +338,19 @@ pub struct TrafficSpec {
     /// Constant speed (m/s), or a piecewise-linear `profile` over time.
     #[serde(default)]
     pub speed: Option<f64>,
+    /// Piecewise-linear speed over time, held beyond its ends.
     #[serde(default)]
     pub profile: Option<Vec<SpeedPoint>>,
     /// Drives toward decreasing s.
     #[serde(default)]
     pub oncoming: bool,
+    /// Length (m).
     #[serde(default = "d_car_l")]
     pub length: f64,
+    /// Width (m).
     #[serde(default = "d_car_w")]
     pub width: f64,
+    /// Height (m).
     #[serde(default = "d_car_h")]
     pub height: f64,
 }
@@ -291,19 +364,28 @@ fn d_car_h() -> f64 {
     1.6
 }
 
+/// One point of a speed profile.
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpeedPoint {
+    /// Time (s).
     pub t: f64,
+    /// Speed (m/s).
     pub v: f64,
 }
 
+/// Overrides of the VLP-16 model; each defaults to `LidarConfig::default()`.
 #[derive(Clone, Copy, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorOverrides {
+    /// Gaussian range noise (m).
     pub range_noise_sigma: Option<f64>,
+    /// Probability that a return is lost.
     pub dropout_probability: Option<f64>,
+    /// Largest range reported (m).
     pub max_range: Option<f64>,
+    /// Smallest range reported (m).
     pub min_range: Option<f64>,
+    /// Sensor height above the ground (m).
     pub mount_height: Option<f64>,
 }
