@@ -12,6 +12,7 @@ use crate::{Observation, Telemetry};
 /// The window ahead of the rear axle in which edges count (m along s).
 pub const WINDOW_AHEAD: (f64, f64) = (0.0, 30.0);
 
+/// `ladfn`'s perception: the side of the road with more LOAM edge points.
 #[derive(Default)]
 pub struct EdgeCount {
     config: FeatureConfig,

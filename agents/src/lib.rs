@@ -19,9 +19,11 @@ pub use stanley::Stanley;
 /// The ego's ground-truth state, also in the road's Frenet frame.
 #[derive(Clone, Copy, Debug)]
 pub struct EgoObservation {
+    /// The vehicle's state (rear-axle pose, speed, steering).
     pub state: VehicleState,
-    /// Rear axle's arc length and lateral offset (m).
+    /// Rear axle's arc length (m).
     pub s: f64,
+    /// Rear axle's lateral offset (m, + left).
     pub d: f64,
     /// Road heading minus ego heading at s (rad).
     pub heading_error: f64,
@@ -32,14 +34,21 @@ pub struct EgoObservation {
 pub struct Observation<'a> {
     /// Simulation time (s) and the control period (s).
     pub time: f64,
+    /// The control period (s).
     pub dt: f64,
+    /// The latest sweep.
     pub scan: &'a Scan,
+    /// The ego's ground-truth state.
     pub ego: EgoObservation,
+    /// The ego's dimensions and limits.
     pub vehicle: &'a VehicleParams,
+    /// Every traffic vehicle's state.
     pub traffic: &'a [TrafficState],
+    /// The road.
     pub road: &'a Road,
     /// Desired speed (m/s) and the lane the scene starts the ego in.
     pub v_des: f64,
+    /// Lateral offset of the lane the scene starts the ego in (m).
     pub lane_d: f64,
 }
 
@@ -48,30 +57,43 @@ pub struct Observation<'a> {
 /// coordinates, and named images (range image, GradCAM map).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Telemetry {
+    /// Named values per frame.
     pub scalars: Vec<(&'static str, f64)>,
+    /// Named polylines in the world (m).
     pub paths: Vec<(&'static str, Vec<[f64; 3]>)>,
+    /// Named point sets in the world (m).
     pub points: Vec<(&'static str, Vec<[f64; 3]>)>,
+    /// Named images.
     pub images: Vec<(&'static str, GrayImage)>,
 }
 
 /// A row-major single-channel image with values in 0..1.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct GrayImage {
+    /// Rows.
     pub rows: usize,
+    /// Columns.
     pub columns: usize,
+    /// Values in 0..1, row-major.
     pub data: Vec<f32>,
 }
 
+/// What an agent does at one frame.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Action {
+    /// Acceleration and steering.
     pub control: Control,
+    /// What to show beside the drive.
     pub telemetry: Telemetry,
 }
 
 /// A driving policy. Stateful: `reset` starts a new episode.
 pub trait Agent: Send {
+    /// The agent's name in outputs.
     fn name(&self) -> &'static str;
+    /// Forgets everything of the last episode.
     fn reset(&mut self);
+    /// The control for this frame.
     fn act(&mut self, obs: &Observation) -> Action;
 }
 
@@ -79,10 +101,13 @@ pub trait Agent: Send {
 /// on `scenes/train/` (its provenance beside it).
 pub const DEFAULT_MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/ranker.bpk");
 
+/// Why an agent cannot be built.
 #[derive(Debug, thiserror::Error)]
 pub enum AgentError {
+    /// No agent of that name.
     #[error("unknown agent `{0}` (known: {known})", known = AgentKind::names().join(", "))]
     Unknown(String),
+    /// The ranker model of `ours` cannot be loaded.
     #[error(transparent)]
     Model(#[from] drndef::ModelError),
 }
@@ -111,6 +136,7 @@ impl AgentKind {
         }
     }
 
+    /// Every agent's command-line name.
     pub fn names() -> Vec<&'static str> {
         Self::ALL.iter().map(|k| k.name()).collect()
     }

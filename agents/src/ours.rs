@@ -13,10 +13,13 @@ use crate::{GrayImage, Observation, Telemetry};
 
 /// What `ours` makes of one scan.
 pub struct Perception {
+    /// The scan's range image.
     pub image: RangeImage,
     /// The network input (eq. 3).
     pub input: Vec<f32>,
+    /// The ranker's rank and GradCAM map.
     pub explained: Explained,
+    /// The pixels chosen as features, and their side.
     pub chosen: Selection,
     /// Wall time (ms) of the range image, the ranker with GradCAM, and the selection.
     pub stage_ms: [f64; 3],
@@ -35,6 +38,7 @@ pub fn perceive(ranker: &DriftRanker, selection: &SelectionConfig, scan: &Scan) 
     Perception { image, input, explained, chosen, stage_ms }
 }
 
+/// `ours`'s perception: the ranker's GradCAM features of the better side.
 pub struct GradCamFeatures {
     ranker: DriftRanker,
     selection: SelectionConfig,
@@ -43,6 +47,7 @@ pub struct GradCamFeatures {
 }
 
 impl GradCamFeatures {
+    /// The perception around `ranker`.
     pub fn new(ranker: DriftRanker) -> Self {
         Self { ranker, selection: SelectionConfig::default(), last: None }
     }

@@ -11,9 +11,11 @@ use crate::{Action, Agent, Observation, Telemetry};
 
 /// Perception: where the planner should take the ego laterally.
 pub trait FeatureSource: Send {
+    /// The agent's name in outputs.
     fn name(&self) -> &'static str;
     /// y_feat (m, Frenet d), and what to show for it.
     fn y_feat(&mut self, obs: &Observation) -> (f64, Telemetry);
+    /// Forgets everything of the last episode.
     fn reset(&mut self) {}
 }
 
@@ -43,12 +45,15 @@ const EDGE_MARGIN: f64 = 0.4;
 const AHEAD: f64 = 60.0;
 const BEHIND: f64 = 30.0;
 
+/// An agent that plans with CEM-MPC toward its perception's lateral target.
 pub struct PlannerAgent<F: FeatureSource> {
+    /// Its perception.
     pub source: F,
     planner: CemPlanner,
 }
 
 impl<F: FeatureSource> PlannerAgent<F> {
+    /// An agent with perception `source` and planner settings `config`.
     pub fn new(source: F, config: PlannerConfig) -> Self {
         Self { source, planner: CemPlanner::new(config) }
     }

@@ -7,13 +7,16 @@ use sim::Control;
 
 use crate::{Action, Agent, Observation, Telemetry};
 
+/// `vc`: Stanley lane keeping with a PI speed loop and gap keeping.
 #[derive(Clone, Debug)]
 pub struct Stanley {
-    /// Cross-track gain (1/s) and softening speed (m/s) of the Stanley law.
+    /// Cross-track gain of the Stanley law (1/s).
     pub k: f64,
+    /// Softening speed of the Stanley law (m/s).
     pub k_soft: f64,
-    /// PI gains of the speed loop.
+    /// Proportional gain of the speed loop.
     pub kp: f64,
+    /// Integral gain of the speed loop.
     pub ki: f64,
     /// Lateral offset to hold; `None` holds the starting lane's centre.
     pub target_d: Option<f64>,
@@ -30,6 +33,7 @@ impl Default for Stanley {
 }
 
 impl Stanley {
+    /// A Stanley controller holding lateral offset `target_d` (m).
     pub fn holding(target_d: f64) -> Self {
         Self { target_d: Some(target_d), ..Self::default() }
     }

@@ -11,13 +11,16 @@ use crate::dataset::DatasetOptions;
 use crate::run::{RunOptions, DEFAULT_SEEDS};
 use crate::study::StudyOptions;
 
+/// The `drbench` command line.
 #[derive(Parser)]
 #[command(name = "drbench", version, about = "Simulator and benchmark harness for drift-aware lidar navigation")]
 pub struct Cli {
+    /// The subcommand.
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// The subcommands.
 #[derive(Subcommand)]
 pub enum Command {
     /// Run every (scene, agent, seed) episode and write the summary.
@@ -29,20 +32,24 @@ pub enum Command {
     Train(TrainArgs),
     /// Pictures of the ranker's GradCAM on a dataset: one PNG per scene.
     Explain {
+        /// The dataset's directory.
         dataset: PathBuf,
         /// The ranker model [default: models/ranker.bpk].
         #[arg(long)]
         model: Option<PathBuf>,
+        /// Directory of the pictures.
         #[arg(long)]
         out: PathBuf,
     },
     /// Check scene files without running them.
     Validate {
+        /// Scene files.
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
     },
     /// Rebuild (and merge) the summary from finished episodes.
     Report {
+        /// Run (or shard) directories with finished episodes.
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
         /// Where to write the summary [default: the first DIR].
@@ -53,6 +60,7 @@ pub enum Command {
     /// each scene, the sweeps are replayed through odometry variants, and the
     /// signed end errors are printed (means over seeds).
     Study {
+        /// Scenes, seeds and variants.
         #[command(flatten)]
         options: StudyOptions,
         /// Print JSON instead of a table.
@@ -61,19 +69,24 @@ pub enum Command {
     },
     /// Benchmarks: medians on this machine.
     Bench {
+        /// Which benchmark.
         #[command(subcommand)]
         what: BenchCommand,
     },
 }
 
+/// The arguments of `drbench train`.
 #[derive(clap::Args)]
 pub struct TrainArgs {
+    /// The dataset's directory.
     pub dataset: PathBuf,
     /// Where the model goes (its provenance beside it).
     #[arg(long)]
     pub out: PathBuf,
+    /// Epochs to train (the best is kept).
     #[arg(long, default_value_t = TrainConfig::default().epochs)]
     pub epochs: usize,
+    /// Seed of the split, the initialisation and the batch order.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// A dataset of scenes never trained on, to report the model's accuracy on.
@@ -84,34 +97,45 @@ pub struct TrainArgs {
 /// The scene the single-scene benchmarks use by default.
 const BENCH_SCENE: &str = "scenes/poles_platforms_dense_vs_trees.yaml";
 
+/// The benchmarks.
 #[derive(Subcommand)]
 pub enum BenchCommand {
     /// Time per VLP-16 sweep, ours against rapier's query pipeline.
     Lidar {
+        /// The scene to sweep.
         #[arg(long, default_value = BENCH_SCENE)]
         scene: PathBuf,
+        /// Sweeps timed.
         #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..))]
         scans: u64,
+        /// Print JSON, one object per line.
         #[arg(long)]
         json: bool,
     },
     /// Time per CEM-MPC cycle, on all cores and on one.
     Planner {
+        /// Samples per CEM iteration.
         #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u64).range(2..))]
         samples: u64,
+        /// Cycles timed.
         #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..))]
         cycles: u64,
+        /// Print JSON, one object per line.
         #[arg(long)]
         json: bool,
     },
     /// Time per scan of ours's perception (range image, ranker, GradCAM) and training throughput.
     Ranker {
+        /// The scene whose scans are perceived.
         #[arg(long, default_value = BENCH_SCENE)]
         scene: PathBuf,
+        /// The ranker model [default: models/ranker.bpk].
         #[arg(long)]
         model: Option<PathBuf>,
+        /// Scans timed.
         #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..))]
         runs: u64,
+        /// Print JSON, one object per line.
         #[arg(long)]
         json: bool,
     },
@@ -123,15 +147,19 @@ pub enum BenchCommand {
         /// Seeds of the default benchmark run.
         #[arg(long, default_value_t = DEFAULT_SEEDS, value_parser = clap::value_parser!(u64).range(1..))]
         seeds: u64,
+        /// Print JSON, one object per line.
         #[arg(long)]
         json: bool,
     },
     /// Time per sweep of the whole odometry, on one core.
     Odometry {
+        /// The scene `vc` drives to record the sweeps.
         #[arg(long, default_value = BENCH_SCENE)]
         scene: PathBuf,
+        /// Sweeps timed.
         #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(3..))]
         sweeps: u64,
+        /// Print JSON, one object per line.
         #[arg(long)]
         json: bool,
     },

@@ -54,9 +54,13 @@ pub struct DatasetOptions {
     pub command: String,
 }
 
+/// Lateral offsets driven by default (m).
 pub const DEFAULT_OFFSETS: &str = "-5,-2.5,0,2.5,5";
+/// Road length over which the drift label is measured by default (m).
 pub const HORIZON_M: f64 = 20.0;
+/// Seeds per (scene, offset) by default.
 pub const SEEDS: u64 = 3;
+/// Distance between stations by default (m).
 pub const STATION_SPACING_M: f64 = 2.0;
 
 /// One kept image: its sample, the network input and each pixel's class.
@@ -102,6 +106,7 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
         .collect())
 }
 
+/// Drives every (scene, offset, seed), keeps the images and labels, and saves the dataset.
 pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
     let scenes = load_scenes(&opts.scenes)?;
     if opts.offsets_m.len() < 3 {

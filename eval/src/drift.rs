@@ -6,12 +6,15 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
+/// A rigid transform in 3D (m, rad).
 pub type Pose = Isometry3<f64>;
 
 /// A sensor pose at a time (TUM: t x y z qx qy qz qw).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StampedPose {
+    /// Time (s).
     pub t: f64,
+    /// The pose.
     pub pose: Pose,
 }
 
@@ -24,16 +27,24 @@ pub fn round(v: f64, digits: i32) -> f64 {
 /// evo's statistics of a set of errors (population std); all 0 when empty.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ErrorStats {
+    /// Mean.
     pub mean: f64,
+    /// Root mean square.
     pub rmse: f64,
+    /// Median.
     pub median: f64,
+    /// Largest.
     pub max: f64,
+    /// Smallest.
     pub min: f64,
+    /// Population standard deviation.
     pub std: f64,
+    /// Number of errors.
     pub count: usize,
 }
 
 impl ErrorStats {
+    /// The statistics of `errors`.
     pub fn of(errors: &[f64]) -> ErrorStats {
         if errors.is_empty() {
             return ErrorStats::default();

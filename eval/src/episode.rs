@@ -23,14 +23,18 @@ use crate::tally::{Tally, Verdict};
 
 /// What an observer is shown of a frame, after the agent has acted on it.
 pub struct Frame<'a> {
+    /// The world after the frame's step (for the ego, traffic and time).
     pub world: &'a World,
     /// The sweep the agent acted on.
     pub scan: &'a Scan,
+    /// What the agent wants shown.
     pub telemetry: &'a Telemetry,
     /// The odometry's estimate for that sweep, and the true and estimated
     /// sensor poses in the world at its end.
     pub estimate: &'a SweepEstimate,
+    /// The true sensor pose.
     pub truth: &'a StampedPose,
+    /// The odometry's sensor pose.
     pub odometry: &'a StampedPose,
 }
 
@@ -62,15 +66,20 @@ impl<F: FnMut(&Scan)> EpisodeObserver for OnScan<F> {
     }
 }
 
+/// What an episode leaves behind.
 pub struct EpisodeOutput {
+    /// The reproducible figures (`metrics.json`).
     pub metrics: EpisodeMetrics,
     /// Sensor poses at each frame's end: the truth, and the odometry's
     /// estimate anchored at the true start pose.
     pub groundtruth: Vec<StampedPose>,
+    /// The odometry's sensor poses at the same times.
     pub odometry: Vec<StampedPose>,
+    /// The odometry's diagnostics per sweep.
     pub diagnostics: Vec<Diagnostics>,
     /// The agent's telemetry scalars, per frame.
     pub telemetry: Vec<Vec<(&'static str, f64)>>,
+    /// Wall-clock costs (`timing.json`).
     pub timing: EpisodeTiming,
 }
 

@@ -15,12 +15,14 @@ use crate::drift::StampedPose;
 use crate::episode::EpisodeObserver;
 use crate::output::write_atomic;
 
+/// Writes an episode's sweeps in the KITTI odometry layout below a directory.
 pub struct KittiWriter {
     dir: PathBuf,
     frames: usize,
 }
 
 impl KittiWriter {
+    /// A writer into `dir`.
     pub fn new(dir: &Path) -> KittiWriter {
         KittiWriter { dir: dir.to_path_buf(), frames: 0 }
     }

@@ -14,19 +14,26 @@ use crate::tally::Tally;
 /// inputs and seeds give the same bytes, whatever the thread count.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeMetrics {
+    /// The scene's name.
     pub scene: String,
+    /// The agent's name.
     pub agent: String,
+    /// The episode seed.
     pub seed: u64,
     /// FNV-1a hash of the scene file's bytes, and the drbench version that
     /// ran it, to tell a stale episode on resume.
     pub scene_hash: String,
+    /// The drbench version that ran it.
     pub drbench_version: String,
     /// The run length was covered.
     pub finished: bool,
+    /// Frames stepped.
     pub frames: u64,
+    /// Simulated time when the episode ended (s).
     pub sim_time_s: f64,
     /// Simulated time to cover the run length, if it was covered.
     pub time_to_finish_s: Option<f64>,
+    /// Distance along the road to cover (m).
     pub run_length_m: f64,
     /// Distance covered along the road (m).
     pub progress_m: f64,
@@ -35,31 +42,41 @@ pub struct EpisodeMetrics {
     pub drl_m: f64,
     /// Collision events (onsets of contact with anything solid).
     pub collisions: u32,
+    /// Classes of what was hit, in order of first contact.
     pub collision_classes: Vec<String>,
     /// Smallest distance from the ego's body to a traffic vehicle (m).
     pub min_traffic_clearance_m: Option<f64>,
     /// Times the body's footprint left the carriageway, and time off it (s).
     pub road_departures: u32,
+    /// Time the footprint spent off the carriageway (s).
     pub time_off_road_s: f64,
+    /// Mean speed: DRL over the time to finish, or over the whole time (m/s).
     pub mean_speed_mps: f64,
+    /// Largest |d| of the rear axle (m).
     pub max_abs_d_m: f64,
     /// Drift of the odometry: APE per frame without alignment (both start
     /// at the same pose), the same after Umeyama SE(3) alignment, RPE over
     /// 10 m of travel, and the final error in percent of the distance driven.
     pub ape_m: ErrorStats,
+    /// APE after Umeyama SE(3) alignment (m).
     pub ape_aligned_m: ErrorStats,
+    /// RPE over 10 m of travelled path (m).
     pub rpe_10m_m: ErrorStats,
+    /// Distance between the true and estimated end positions (m).
     pub final_error_m: f64,
+    /// Final error in percent of the distance driven.
     pub drift_pct: f64,
     /// Median over sweeps of LOAM's degeneracy measure, and the sweeps with
     /// a degenerate direction.
     pub median_min_eigenvalue: f64,
+    /// Sweeps with at least one degenerate direction.
     pub degenerate_sweeps: u64,
     /// Sweeps whose registration failed (too few matches, a singular or
     /// non-finite system) and kept the constant-velocity prediction, and input
     /// points dropped as non-finite (see odometry.csv).
     #[serde(default)]
     pub odometry_failed_sweeps: u64,
+    /// Input points the odometry dropped as non-finite.
     #[serde(default)]
     pub odometry_dropped_points: u64,
     /// FNV-1a hash of the ranker model file `ours` ran (none for the others),
@@ -74,12 +91,17 @@ pub struct EpisodeMetrics {
 pub struct EpisodeTiming {
     /// Simulator (vehicle, traffic, rapier, lidar sweep) per frame, ms.
     pub sim_ms_median: f64,
+    /// Simulator per frame, mean (ms).
     pub sim_ms_mean: f64,
     /// Odometry per sweep, ms.
     pub odometry_ms_median: f64,
+    /// Odometry per sweep, mean (ms).
     pub odometry_ms_mean: f64,
+    /// Agent per frame, median (ms).
     pub agent_ms_median: f64,
+    /// Agent per frame, mean (ms).
     pub agent_ms_mean: f64,
+    /// The episode's wall time (s).
     pub wall_s: f64,
 }
 
@@ -113,14 +135,23 @@ impl EpisodeTiming {
 /// What an episode leaves to be measured: the tally's counts and the drift of
 /// the odometry against the truth (sensor poses at each frame's end).
 pub struct EpisodeTrace<'a> {
+    /// The scene driven.
     pub scene: &'a Scene,
+    /// The agent's name.
     pub agent: &'a str,
+    /// The episode seed.
     pub seed: u64,
+    /// Frames stepped.
     pub frames: u64,
+    /// Simulated time at the end (s).
     pub sim_time_s: f64,
+    /// Progress and safety counts.
     pub tally: &'a Tally,
+    /// True sensor poses, one per frame's end.
     pub groundtruth: &'a [StampedPose],
+    /// The odometry's sensor poses at the same times.
     pub odometry: &'a [StampedPose],
+    /// The odometry's diagnostics per sweep.
     pub diagnostics: &'a [Diagnostics],
 }
 
@@ -179,8 +210,11 @@ impl EpisodeMetrics {
 /// Wall-clock samples of the stages of an episode (ms), per frame.
 #[derive(Clone, Debug, Default)]
 pub struct StageTimes {
+    /// Simulator step per frame (ms).
     pub sim_ms: Vec<f64>,
+    /// Agent per frame (ms).
     pub agent_ms: Vec<f64>,
+    /// Odometry per sweep (ms).
     pub odometry_ms: Vec<f64>,
 }
 

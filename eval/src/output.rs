@@ -16,8 +16,11 @@ use crate::metrics::EpisodeMetrics;
 /// Identifies an episode: what `drbench run` iterates over.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct EpisodeKey {
+    /// The scene's name.
     pub scene: String,
+    /// The agent's name.
     pub agent: String,
+    /// The seed.
     pub seed: u64,
 }
 
@@ -92,16 +95,24 @@ pub fn diagnostics_csv(diags: &[Diagnostics]) -> String {
     out
 }
 
+/// The episode's directory below `run_dir`.
 pub fn episode_dir(run_dir: &Path, key: &EpisodeKey) -> PathBuf {
     run_dir.join(key.dir_name())
 }
 
+/// The episode's metrics: written last, its presence marks the episode complete.
 pub const METRICS: &str = "metrics.json";
+/// True sensor poses (TUM).
 pub const GROUNDTRUTH: &str = "groundtruth.tum";
+/// The odometry's sensor poses (TUM).
 pub const ODOMETRY: &str = "odometry.tum";
+/// The odometry's diagnostics per sweep (CSV).
 pub const DIAGNOSTICS: &str = "odometry.csv";
+/// Wall-clock costs (not reproducible).
 pub const TIMING: &str = "timing.json";
+/// The rerun log, with `--rerun`.
 pub const RERUN: &str = "episode.rrd";
+/// The KITTI export's directory, with `--save-scans`.
 pub const KITTI: &str = "kitti";
 
 /// The metrics of a finished episode in `dir`, if it is there and was run

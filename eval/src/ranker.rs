@@ -12,10 +12,14 @@ use sim::Class;
 
 use crate::output::write_atomic;
 
+/// The ranker's accuracy on one scene.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SceneAccuracy {
+    /// The scene.
     pub scene: String,
+    /// Triplets evaluated.
     pub triplets: usize,
+    /// Share ordered right.
     pub accuracy: f64,
 }
 
@@ -23,6 +27,7 @@ pub struct SceneAccuracy {
 /// class is seen at all.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ClassShare {
+    /// The class.
     pub class: String,
     /// Share of the selected feature pixels.
     pub features: f64,
@@ -30,12 +35,18 @@ pub struct ClassShare {
     pub returns: f64,
 }
 
+/// How a model does on one dataset.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RankerReport {
+    /// The dataset's directory.
     pub dataset: String,
+    /// The dataset's FNV-1a hash.
     pub dataset_hash: String,
+    /// Loss and accuracy over all triplets.
     pub overall: Evaluation,
+    /// Accuracy per scene.
     pub scenes: Vec<SceneAccuracy>,
+    /// Where the GradCAM features fall, by class.
     pub classes: Vec<ClassShare>,
 }
 
@@ -95,34 +106,54 @@ pub fn judge(
 /// The model's provenance, written beside it as `<model>.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Provenance {
+    /// The drbench version that trained it.
     pub drbench_version: String,
+    /// The command that trained it.
     pub command: String,
+    /// The training dataset's directory.
     pub dataset: String,
+    /// The training dataset's FNV-1a hash.
     pub dataset_hash: String,
+    /// The training settings.
     pub config: TrainConfig,
+    /// Scenes trained on.
     pub train_scenes: Vec<String>,
+    /// Scenes held out for validation.
     pub validation_scenes: Vec<String>,
+    /// Training triplets.
     pub train_triplets: usize,
+    /// Validation triplets.
     pub validation_triplets: usize,
+    /// Every epoch's figures.
     pub epochs: Vec<EpochReport>,
+    /// The epoch whose model was kept.
     pub best_epoch: usize,
+    /// How the kept model does on the validation scenes.
     pub validation: RankerReport,
     /// Scenes of their own, never trained on (the benchmark's, for the default model).
     pub test: Option<RankerReport>,
 }
 
+/// Where the provenance of `model` is written: beside it, `.json`.
 pub fn provenance_path(model: &Path) -> PathBuf {
     model.with_extension("json")
 }
 
+/// What `drbench train` trains.
 pub struct TrainOptions {
+    /// The training dataset's directory.
     pub dataset: PathBuf,
+    /// Where the model goes.
     pub out: PathBuf,
+    /// A dataset of scenes never trained on, to report on.
     pub test: Option<PathBuf>,
+    /// The training settings.
     pub config: TrainConfig,
+    /// The command line, for the provenance.
     pub command: String,
 }
 
+/// Trains, keeps the best epoch's model, and writes it with its provenance.
 pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport)) -> Result<Provenance> {
     let data = Dataset::load(&opts.dataset)?;
     let test = opts.test.as_ref().map(|d| Dataset::load(d).map(|t| (d, t))).transpose()?;

@@ -29,6 +29,7 @@ fn class_color(c: Class) -> [u8; 3] {
     }
 }
 
+/// Writes an episode's rerun log; an `EpisodeObserver`.
 pub struct Recorder {
     rec: RecordingStream,
     tmp: PathBuf,

@@ -62,11 +62,17 @@ pub struct RunOptions {
     pub model: Option<PathBuf>,
 }
 
+/// What a `drbench run` did.
 pub struct RunReport {
+    /// The summary over every finished episode in the directory.
     pub summary: Summary,
+    /// Episodes run now.
     pub ran: usize,
+    /// Episodes already finished and skipped.
     pub skipped: usize,
+    /// The run's wall time (s).
     pub wall_s: f64,
+    /// Wall-clock costs of the episodes run now.
     pub timings: Vec<(EpisodeKey, EpisodeTiming)>,
 }
 
@@ -104,8 +110,11 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 
 /// One episode to run.
 pub struct Episode {
+    /// The scene.
     pub scene: Arc<Scene>,
+    /// The agent.
     pub agent: AgentKind,
+    /// Where its outputs go.
     pub key: EpisodeKey,
 }
 
@@ -174,6 +183,7 @@ fn run_one(
     Ok(out.timing)
 }
 
+/// Runs every episode not yet finished, then writes the summary, figures and `run.json`.
 pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let start = Instant::now();
     let scenes = load_scenes(&opts.scenes)?;

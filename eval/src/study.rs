@@ -76,8 +76,11 @@ fn sensor_variant(scene: &mut Scene, name: &str) -> Result<()> {
 /// One recorded drive: the sweeps as the odometry reads them, the same
 /// deskewed with the true motion, and the true sensor pose at each sweep's end.
 pub struct Drive {
+    /// The sweeps as fired.
     pub sweeps: Vec<Sweep>,
+    /// The sweeps deskewed with the true per-column poses.
     pub deskewed: Vec<Sweep>,
+    /// True sensor poses at each sweep's end.
     pub truth: Vec<Pose>,
 }
 
@@ -90,6 +93,7 @@ fn world_points(scan: &Scan) -> Sweep {
     })
 }
 
+/// `vc` drives `scene` with `seed`; its sweeps and truth are kept.
 pub fn record(scene: &Scene, seed: u64) -> Result<Drive> {
     // Both forms of each scan as it comes: a whole drive of scans is
     // hundreds of MB (0.55 MB a sweep).
@@ -135,19 +139,26 @@ pub fn replay(drive: &Drive, variant: &str) -> Result<Vec<Pose>> {
 pub struct EndError {
     /// Along the direction of travel, to its left, and up (m).
     pub along_m: f64,
+    /// To the left of the direction of travel (m).
     pub lateral_m: f64,
+    /// Up (m).
     pub height_m: f64,
     /// Rotation error (estimate relative to truth) as roll, pitch, yaw (mrad);
     /// a negative pitch is nose up (REP 103: pitch about +y).
     pub roll_mrad: f64,
+    /// Pitch error (mrad).
     pub pitch_mrad: f64,
+    /// Yaw error (mrad).
     pub yaw_mrad: f64,
     /// APE in the ground plane and in 3D, mean over frames (m).
     pub ape_xy_m: f64,
+    /// APE in 3D, mean over frames (m).
     pub ape_m: f64,
+    /// Distance driven (m).
     pub distance_m: f64,
 }
 
+/// The error of `est` at the end of `truth`, in the true end pose's frame.
 pub fn end_error(truth: &[Pose], est: &[Pose]) -> EndError {
     let (t, e) = (truth[truth.len() - 1], est[est.len() - 1]);
     let d = t.rotation.inverse() * (e.translation.vector - t.translation.vector);
@@ -171,8 +182,11 @@ pub fn end_error(truth: &[Pose], est: &[Pose]) -> EndError {
 /// One row of the study: a (scene, sensor, odometry) variant over seeds.
 #[derive(Clone, Debug, Serialize)]
 pub struct StudyRow {
+    /// The scene.
     pub scene: String,
+    /// The sensor variant.
     pub sensor: String,
+    /// The odometry variant.
     pub odometry: String,
     /// Per seed, in seed order.
     pub errors: Vec<EndError>,
@@ -206,6 +220,7 @@ pub struct StudyOptions {
     pub run_length: Option<f64>,
 }
 
+/// Runs every (scene, sensor variant) drive and replays it through every odometry variant.
 pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
     for v in &opts.odometry {
         odometry_variant(v)?;

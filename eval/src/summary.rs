@@ -15,36 +15,53 @@ use crate::output::write_atomic;
 /// Mean and population standard deviation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Spread {
+    /// Mean.
     pub mean: f64,
+    /// Population standard deviation.
     pub std: f64,
 }
 
 impl Spread {
+    /// The spread of `v`.
     pub fn of(v: &[f64]) -> Spread {
         let s = crate::drift::ErrorStats::of(v);
         Spread { mean: s.mean, std: s.std }
     }
 }
 
+/// One (scene, agent) over its seeds.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct GroupRow {
+    /// The scene.
     pub scene: String,
+    /// The agent.
     pub agent: String,
+    /// Episodes.
     pub episodes: usize,
+    /// Episodes that covered the run length.
     pub finished: usize,
-    /// Per-episode APE mean and RMSE (no alignment), RPE over 10 m, and the
-    /// final error in percent of the distance: mean and spread over seeds.
+    /// APE mean per episode (no alignment, m). This and the spreads below
+    /// are the mean and spread over seeds.
     pub ape_mean_m: Spread,
+    /// APE RMSE per episode (m).
     pub ape_rmse_m: Spread,
+    /// RPE over 10 m (m).
     pub rpe_10m_m: Spread,
+    /// Final error in percent of the distance.
     pub drift_pct: Spread,
+    /// Distance driven (m).
     pub drl_m: Spread,
+    /// Distance to cover (m).
     pub run_length_m: f64,
     /// DRL relative to the run length, minus one (percent): the detour.
     pub drl_excess_pct: f64,
+    /// Collision events over all episodes.
     pub collisions: u32,
+    /// Smallest clearance to traffic over all episodes (m).
     pub min_traffic_clearance_m: Option<f64>,
+    /// Road departures over all episodes.
     pub road_departures: u32,
+    /// Time to cover the run length (s).
     pub time_to_finish_s: Spread,
 }
 
@@ -52,21 +69,30 @@ pub struct GroupRow {
 /// change of `ours` against each baseline (percent; negative = less).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SceneComparison {
+    /// The scene.
     pub scene: String,
     /// Scenes named `traffic_*` have moving traffic.
     pub traffic: bool,
     /// (agent, APE mean over seeds, its spread, DRL mean, collisions).
     pub agents: Vec<(String, Spread, f64, u32)>,
+    /// APE of `ours` against `ladfn` (percent).
     pub ape_ours_vs_ladfn_pct: Option<f64>,
+    /// APE of `ours` against `vc` (percent).
     pub ape_ours_vs_vc_pct: Option<f64>,
+    /// DRL of `ours` against `ladfn` (percent).
     pub drl_ours_vs_ladfn_pct: Option<f64>,
+    /// DRL of `ours` against `vc` (percent).
     pub drl_ours_vs_vc_pct: Option<f64>,
 }
 
+/// A run's summary: per (scene, agent), per scene, and every episode.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
+    /// Per (scene, agent), over seeds.
     pub groups: Vec<GroupRow>,
+    /// Per scene, the agents against each other.
     pub comparisons: Vec<SceneComparison>,
+    /// Every episode's metrics.
     pub episodes: Vec<EpisodeMetrics>,
 }
 
@@ -264,6 +290,7 @@ impl Summary {
         s
     }
 
+    /// Every episode's metrics as CSV, one line each.
     pub fn csv(&self) -> String {
         let mut s = String::from("scene,agent,seed,finished,frames,run_length_m,progress_m,drl_m,ape_mean_m,ape_rmse_m,ape_median_m,ape_max_m,ape_std_m,ape_aligned_rmse_m,rpe_10m_mean_m,final_error_m,drift_pct,median_min_eigenvalue,collisions,min_traffic_clearance_m,road_departures,time_off_road_s,time_to_finish_s,mean_speed_mps,max_abs_d_m\n");
         for m in &self.episodes {

@@ -17,12 +17,14 @@ pub struct Tally {
     pub time_to_finish_s: Option<f64>,
     /// Onsets of contact with anything solid, and the classes touched.
     pub collisions: u32,
+    /// Classes touched, in order of first contact.
     pub collision_classes: Vec<String>,
     in_contact: bool,
     /// Smallest distance from the body to a traffic vehicle (m).
     pub min_traffic_clearance_m: Option<f64>,
     /// Times the footprint left the carriageway, and the time off it (s).
     pub road_departures: u32,
+    /// Time off the carriageway (s).
     pub time_off_road_s: f64,
     off_road: bool,
     /// Largest |d| of the rear axle (m).
@@ -32,6 +34,7 @@ pub struct Tally {
 /// Whether the episode goes on after a step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Verdict {
+    /// Not finished yet.
     Continue,
     /// The run length was covered.
     Finished,

@@ -14,61 +14,98 @@ use util::{fnv1a, fnv1a_continue};
 
 use super::network::{COLUMNS, ROWS};
 
+/// The format tag in every manifest.
 pub const FORMAT: &str = "drbench-ranker-dataset/1";
+/// File of the manifest in a dataset's directory.
 pub const MANIFEST: &str = "manifest.json";
+/// File of the images: u16 per pixel.
 pub const IMAGES: &str = "images.bin";
+/// File of the classes each pixel saw.
 pub const CLASSES: &str = "classes.bin";
 const PIXELS: usize = ROWS * COLUMNS;
 
+/// One image's provenance and label.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
+    /// The scene it was taken in.
     pub scene: String,
     /// The lateral offset the ego held (m, Frenet d).
     pub offset_m: f64,
+    /// The episode seed of the drive.
     pub seed: u64,
-    /// Station index and the arc length the image was taken at (m).
+    /// Index of the station (every `station_spacing_m` from the start).
     pub station: u32,
+    /// Arc length of the station (m).
     pub s_m: f64,
     /// Drift the odometry accumulated over the next `horizon_m` of road (m).
     pub drift_m: f64,
 }
 
+/// A dataset's `manifest.json`: how it was made and every sample.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
+    /// The format tag (`FORMAT`).
     pub format: String,
+    /// Image rows.
     pub rows: usize,
+    /// Image columns.
     pub columns: usize,
+    /// Range that maps to pixel 0 (m).
     pub r_max_m: f32,
+    /// Road length over which the drift label is measured (m).
     pub horizon_m: f64,
+    /// Distance between stations (m).
     pub station_spacing_m: f64,
+    /// The lateral offsets driven (m).
     pub offsets_m: Vec<f64>,
+    /// The command that made it.
     pub command: String,
+    /// Every image's sample, in file order.
     pub samples: Vec<Sample>,
 }
 
 /// Image indices of a triplet: drift(positive) < drift(anchor) < drift(negative).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Triplet {
+    /// Index of the anchor image.
     pub anchor: usize,
+    /// Index of the image with less drift than the anchor.
     pub positive: usize,
+    /// Index of the image with more drift than the anchor.
     pub negative: usize,
 }
 
+/// Why a dataset cannot be read or written; each names the path.
 #[derive(Debug, thiserror::Error)]
 pub enum DatasetError {
+    /// The file cannot be read or written.
     #[error("{path}: {error}")]
-    Io { path: PathBuf, error: std::io::Error },
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        error: std::io::Error,
+    },
+    /// The file is not a dataset of this format.
     #[error("{path}: {reason}")]
-    Invalid { path: PathBuf, reason: String },
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
 }
 
+/// A ranker dataset in memory: the manifest, the images and their classes.
 pub struct Dataset {
+    /// How it was made, and every sample.
     pub manifest: Manifest,
     images: Vec<u16>,
     classes: Vec<Class>,
 }
 
 impl Dataset {
+    /// An empty dataset with `manifest`'s settings (its samples are replaced).
     pub fn new(manifest: Manifest) -> Self {
         Self { manifest, images: Vec::new(), classes: Vec::new() }
     }
@@ -83,10 +120,12 @@ impl Dataset {
         self.images.extend(image.iter().map(|v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16));
     }
 
+    /// Number of images.
     pub fn len(&self) -> usize {
         self.manifest.samples.len()
     }
 
+    /// Whether it has no images.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -114,6 +153,7 @@ impl Dataset {
         write_atomic(&dir.join(MANIFEST), &json)
     }
 
+    /// Loads the dataset in `dir`, checking its files agree.
     pub fn load(dir: &Path) -> Result<Self, DatasetError> {
         let mpath = dir.join(MANIFEST);
         let invalid = |path: &Path, reason: String| DatasetError::Invalid { path: path.to_path_buf(), reason };

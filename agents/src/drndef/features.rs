@@ -27,8 +27,9 @@ pub struct Selection {
     pub left: bool,
     /// Pixel indices (row-major), strongest first.
     pub pixels: Vec<usize>,
-    /// Sum of the masked activation on the left and the right half.
+    /// Sum of the masked activation on the left half.
     pub left_sum: f64,
+    /// Sum of the masked activation on the right half.
     pub right_sum: f64,
 }
 

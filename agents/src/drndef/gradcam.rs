@@ -10,6 +10,7 @@ use super::network::{Ranker, COLUMNS, ROWS};
 /// The rank of one image and where it came from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Explained {
+    /// The ranker's output: higher is less drift.
     pub rank: f32,
     /// 16 x 1800, row-major, 0..1.
     pub map: Vec<f32>,

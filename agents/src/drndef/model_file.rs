@@ -9,14 +9,33 @@ use burn::prelude::*;
 use super::gradcam::{explain, Explained};
 use super::network::{Ranker, COLUMNS, ROWS};
 
+/// Why a ranker model cannot be read or written; each names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
+    /// The file cannot be read.
     #[error("{path}: cannot read the ranker model: {error}")]
-    Missing { path: PathBuf, error: std::io::Error },
+    Missing {
+        /// The file.
+        path: PathBuf,
+        /// Why it cannot be read.
+        error: std::io::Error,
+    },
+    /// The file is not a ranker model of this drbench.
     #[error("{path}: not a drift ranker model of this drbench ({reason})")]
-    Invalid { path: PathBuf, reason: String },
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// The file cannot be written.
     #[error("{path}: cannot write the ranker model: {reason}")]
-    Write { path: PathBuf, reason: String },
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why it cannot be written.
+        reason: String,
+    },
 }
 
 /// A ranker ready for inference: evaluation mode (BatchNorm's running
@@ -30,11 +49,13 @@ pub struct DriftRanker {
 }
 
 impl DriftRanker {
+    /// A ranker around a trained network (with no file behind it).
     pub fn new(model: &Ranker) -> Self {
         let device = Device::flex();
         Self { model: model.valid().to_device(&device), device, file_hash: "in-memory".into() }
     }
 
+    /// Loads and checks the model at `path`.
     pub fn load(path: &Path) -> Result<Self, ModelError> {
         let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
         let bytes = std::fs::read(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;

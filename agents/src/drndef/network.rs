@@ -56,11 +56,13 @@ impl ConvBlock {
         }
     }
 
+    /// Conv, BatchNorm and LeakyReLU of `x`, padded circularly along the width.
     pub fn forward(&self, x: Tensor<4>) -> Tensor<4> {
         self.act.forward(self.norm.forward(self.conv.forward(circular_pad_width(x, self.width_pad))))
     }
 }
 
+/// The drift ranker (paper Fig. 2): five conv blocks, max-pool and three fully connected layers to one rank.
 #[derive(Module, Debug)]
 pub struct Ranker {
     blocks: Vec<ConvBlock>,
@@ -79,6 +81,7 @@ pub const DEEP_COLUMNS: usize = COLUMNS / 8;
 const FLAT: usize = CHANNELS[4] * (ROWS / POOL[0]) * (DEEP_COLUMNS / POOL[1]);
 
 impl Ranker {
+    /// A network with freshly initialised weights on `device`.
     pub fn new(device: &Device) -> Self {
         let c = CHANNELS;
         let blocks = vec![
@@ -114,6 +117,7 @@ impl Ranker {
         self.fc3.forward(x).flatten::<1>(0, 1)
     }
 
+    /// The rank of each image of `x` (batch x 1 x rows x columns).
     pub fn forward(&self, x: Tensor<4>) -> Tensor<1> {
         self.head(self.features(x))
     }

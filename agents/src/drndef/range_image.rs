@@ -7,15 +7,21 @@ use std::f64::consts::PI;
 
 /// The VLP-16 image: 16 rings by 1800 columns (0.2 deg).
 pub const ROWS: usize = 16;
+/// Columns of the range image.
 pub const COLUMNS: usize = 1800;
 
 /// A range image: metres, 0 where there is no return.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RangeImage {
+    /// Rows (beams).
     pub rows: usize,
+    /// Columns.
     pub columns: usize,
+    /// Elevation of the top row (deg).
     pub fov_up_deg: f64,
+    /// Elevation of the bottom row (deg).
     pub fov_down_deg: f64,
+    /// Range per pixel, row-major (m; 0 = no return).
     pub range: Vec<f32>,
 }
 

@@ -18,12 +18,18 @@ use super::loss::{ordered, triplet_loss, triplet_loss_value, BETA};
 use super::model_file::DriftRanker;
 use super::network::{Ranker, COLUMNS, ROWS};
 
+/// Training settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrainConfig {
+    /// Epochs to train.
     pub epochs: usize,
+    /// Adam's learning rate.
     pub learning_rate: f64,
+    /// Triplets per batch (whole stations are kept together).
     pub batch_triplets: usize,
+    /// Seed of the split, the initialisation and the batch order.
     pub seed: u64,
+    /// The margin beta of the loss (eq. 1).
     pub beta: f64,
     /// Smallest drift difference between neighbours of a triplet (m).
     pub min_gap_m: f64,
@@ -48,17 +54,26 @@ impl Default for TrainConfig {
 /// Loss and triplet ordering accuracy (share with z_p > z_a > z_n).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
+    /// Mean loss over the triplets.
     pub loss: f64,
+    /// Share of triplets ordered right (z_p > z_a > z_n).
     pub accuracy: f64,
+    /// Triplets evaluated.
     pub triplets: usize,
 }
 
+/// One epoch's figures.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpochReport {
+    /// Epoch number, from 1.
     pub epoch: usize,
+    /// Mean training loss.
     pub train_loss: f64,
+    /// Loss and accuracy on the validation scenes.
     pub validation: Evaluation,
+    /// Training throughput (triplets/s).
     pub triplets_per_s: f64,
+    /// Wall time of the epoch (s).
     pub seconds: f64,
 }
 
@@ -126,8 +141,11 @@ pub fn score(z: &[f64], stations: &[Vec<Triplet>], beta: f64) -> Evaluation {
 /// accuracy (lower validation loss breaks ties, then the earlier epoch), and
 /// every epoch's report.
 pub struct Trained {
+    /// The best epoch's network.
     pub model: Ranker,
+    /// Which epoch that was.
     pub best_epoch: usize,
+    /// Every epoch's figures.
     pub epochs: Vec<EpochReport>,
 }
 
