@@ -180,3 +180,19 @@ impl std::fmt::Display for AgentKind {
 pub fn by_name(name: &str, ranker: Option<&drndef::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
     name.parse::<AgentKind>()?.build(ranker)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn agent_kinds_parse_by_name_and_unknown_names_list_the_known() {
+        for kind in AgentKind::ALL {
+            assert_eq!(kind.name().parse::<AgentKind>().unwrap(), kind);
+            assert_eq!(kind.to_string(), kind.name());
+        }
+        let err = "nope".parse::<AgentKind>().unwrap_err().to_string();
+        assert_eq!(err, "unknown agent `nope` (known: vc, ladfn, ours)");
+        assert!(AgentKind::ALL.iter().filter(|k| k.uses_ranker()).eq([&AgentKind::Ours]));
+    }
+}

@@ -234,3 +234,72 @@ fn notify_frame(
     };
     observers.iter_mut().try_for_each(|o| o.on_frame(&frame))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Counts what it is shown; fails at the `fail_at`-th sweep if given.
+    #[derive(Default)]
+    struct Counter {
+        starts: usize,
+        scans: usize,
+        frames: usize,
+        fail_at: Option<usize>,
+    }
+
+    impl EpisodeObserver for Counter {
+        fn on_start(&mut self, _: &World) -> Result<()> {
+            self.starts += 1;
+            Ok(())
+        }
+        fn on_scan(&mut self, _: &Scan) -> Result<()> {
+            self.scans += 1;
+            match self.fail_at {
+                Some(n) if self.scans == n => anyhow::bail!("disk full at sweep {n}"),
+                _ => Ok(()),
+            }
+        }
+        fn on_frame(&mut self, _: &Frame) -> Result<()> {
+            self.frames += 1;
+            Ok(())
+        }
+    }
+
+    fn short_scene() -> Scene {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scenes/short_poles.yaml");
+        let mut scene = Scene::load(std::path::Path::new(path)).unwrap();
+        scene.spec.ego.run_length = 4.0;
+        scene
+    }
+
+    #[test]
+    fn observers_see_every_sweep_and_frame_and_change_nothing() {
+        let scene = short_scene();
+        let mut a = Counter::default();
+        let mut b = Counter::default();
+        let watched = run_observed(&scene, &mut agents::Stanley::default(), 0, &mut [&mut a, &mut b]).unwrap();
+        let frames = watched.metrics.frames as usize;
+        assert!(watched.metrics.finished && frames > 10, "{:?}", watched.metrics);
+        for c in [&a, &b] {
+            // The standing sweep and one per frame; one frame per step and the end.
+            assert_eq!((c.starts, c.scans, c.frames), (1, frames + 1, frames + 1));
+        }
+        let alone = run_episode(&scene, &mut agents::Stanley::default(), 0);
+        assert_eq!(alone.metrics, watched.metrics);
+        assert_eq!(alone.odometry, watched.odometry);
+    }
+
+    #[test]
+    fn an_observer_error_stops_the_episode_at_once() {
+        let scene = short_scene();
+        let mut failing = Counter { fail_at: Some(3), ..Counter::default() };
+        let mut after = Counter::default();
+        let err = run_observed(&scene, &mut agents::Stanley::default(), 0, &mut [&mut failing, &mut after])
+            .err()
+            .expect("the observer's error ends the episode");
+        assert!(err.to_string().contains("disk full at sweep 3"), "{err}");
+        // Nothing after the failure: the later observer never saw the third sweep.
+        assert_eq!((failing.scans, after.scans), (3, 2));
+    }
+}
