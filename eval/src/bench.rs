@@ -33,10 +33,10 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> 
         let v = world.ego.state.speed;
         world.step(Control { accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0), steer: 0.0 });
     }
-    let p = world.ego.state.pose;
+    let p = world.ego_body();
     let dt = world.period();
     let v = world.ego.state.speed;
-    let moved = sim::Pose2 { x: p.x + v * dt * p.yaw.cos(), y: p.y + v * dt * p.yaw.sin(), yaw: p.yaw };
+    let moved = sim::Pose3 { x: p.x + v * dt * p.yaw.cos(), y: p.y + v * dt * p.yaw.sin(), ..p };
     let path = [p, moved];
     let rays = world.lidar.config.rays() as f64;
     let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);

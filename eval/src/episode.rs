@@ -12,7 +12,7 @@ use std::time::Instant;
 use agents::lidar_input::sweep_of;
 use agents::{Agent, EgoObservation, Observation, Telemetry};
 use anyhow::Result;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use odometry::{Diagnostics, Loam, OdometryConfig, SweepEstimate};
 use sim::road::wrap_angle;
 use sim::{Scan, Scene, TrafficState, World};
@@ -156,12 +156,11 @@ pub fn run_observed(
     })
 }
 
-/// The true sensor pose at the end of the latest sweep (the ride is planar:
-/// the sensor sits `mount_height` above the rear axle).
+/// The true sensor pose at the end of the latest sweep.
 fn sensor_pose(world: &World) -> StampedPose {
-    let p = world.ego.state.pose;
-    let z = world.lidar.config.mount_height;
-    StampedPose { t: world.time, pose: Isometry3::new(Vector3::new(p.x, p.y, z), Vector3::new(0.0, 0.0, p.yaw)) }
+    let p = world.sensor_pose();
+    let rotation = UnitQuaternion::from_euler_angles(p.roll, p.pitch, p.yaw);
+    StampedPose { t: world.time, pose: Isometry3::from_parts(Translation3::new(p.x, p.y, p.z), rotation) }
 }
 
 /// What the agent sees at this frame.

@@ -3,8 +3,10 @@
 
 #![warn(missing_docs)]
 
+pub mod ground;
 pub mod layout;
 pub mod lidar;
+pub mod ride;
 pub mod road;
 pub mod scan;
 pub mod scene;
@@ -21,5 +23,5 @@ pub use scene::{Scene, SceneError};
 pub use sensor::LidarConfig;
 pub use shapes::{Class, Primitive, Shape};
 pub use traffic::TrafficState;
-pub use vehicle::{Control, Pose2, VehicleParams, VehicleState};
+pub use vehicle::{Control, Pose2, Pose3, VehicleParams, VehicleState};
 pub use world::{StepEvents, World};

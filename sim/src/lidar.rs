@@ -6,12 +6,13 @@
 
 use std::f64::consts::PI;
 
+use crate::ground::Ground;
 use crate::road::{wrap_angle, Road};
 use crate::scan::{Scan, SensorPose};
 use crate::sensor::LidarConfig;
 use crate::shapes::{Class, Primitive, RayHit, Shape};
 use crate::traffic::TrafficVehicle;
-use crate::vehicle::Pose2;
+use crate::vehicle::Pose3;
 use glam::Vec3;
 use rayon::prelude::*;
 use util::KeyedRng;
@@ -22,11 +23,13 @@ pub struct SweepInput<'a> {
     pub statics: &'a [Primitive],
     /// The traffic, moved to each column's firing time.
     pub traffic: &'a [TrafficVehicle],
-    /// The road whose curbs and sidewalks the rays hit.
+    /// The road (for the traffic's poses).
     pub road: &'a Road,
+    /// The ground under everything.
+    pub ground: &'a Ground,
     /// Ego rear-axle poses at equal time steps over the sweep, start and end
     /// included.
-    pub ego_path: &'a [Pose2],
+    pub ego_path: &'a [Pose3],
     /// Time at the sweep's start (s).
     pub t0: f64,
     /// The frame number, part of every ray's random key.
@@ -78,13 +81,14 @@ impl Lidar {
         Self { config, elev, azim }
     }
 
-    /// Sensor pose at sweep fraction `u` in [0, 1].
-    fn sensor_pose(&self, path: &[Pose2], u: f64) -> SensorPose {
+    /// Sensor pose at sweep fraction `u` in [0, 1]: `mount_height` above
+    /// the body frame's origin, along the body's z.
+    fn sensor_pose(&self, path: &[Pose3], u: f64) -> SensorPose {
         let n = path.len() - 1;
         let x = (u * n as f64).clamp(0.0, n as f64);
         let i = (x.floor() as usize).min(n.saturating_sub(1));
-        let p = if n == 0 { path[0] } else { path[i].lerp(&path[i + 1], x - i as f64) };
-        SensorPose { x: p.x, y: p.y, z: self.config.mount_height, yaw: p.yaw }
+        let body = if n == 0 { path[0] } else { path[i].lerp(&path[i + 1], x - i as f64) };
+        body.offset([0.0, 0.0, self.config.mount_height])
     }
 
     /// Which primitives each column can see: every primitive's bounding
@@ -94,8 +98,13 @@ impl Lidar {
         let cfg = &self.config;
         let path = input.ego_path;
         let o = path[0];
-        let travel = path.iter().map(|p| (p.x - o.x).hypot(p.y - o.y)).fold(0.0, f64::max) + 0.05;
-        let turn = path.iter().map(|p| wrap_angle(p.yaw - o.yaw).abs()).fold(0.0, f64::max);
+        // Roll and pitch move the sensor sideways over its mount and turn a
+        // beam's azimuth by at most tilt x tan(elevation).
+        let tilt = path.iter().map(|p| p.roll.abs() + p.pitch.abs()).fold(0.0, f64::max);
+        let steepest = cfg.fov_up_deg.abs().max(cfg.fov_down_deg.abs()).to_radians().tan();
+        let travel =
+            path.iter().map(|p| (p.x - o.x).hypot(p.y - o.y)).fold(0.0, f64::max) + 0.05 + cfg.mount_height * tilt;
+        let turn = path.iter().map(|p| wrap_angle(p.yaw - o.yaw).abs()).fold(0.0, f64::max) + tilt * steepest;
         let w = cfg.columns as i64;
         let col_width = 2.0 * PI / w as f64;
         let mut spans: Vec<(u32, i64, i64)> = Vec::with_capacity(input.statics.len() + movers.len());
@@ -182,16 +191,18 @@ impl Lidar {
                 };
                 let local: Vec<(Shape, Class)> = cands.iter().map(|&k| shape_of(k)).collect();
                 let origin = Vec3::new(pose.x as f32, pose.y as f32, pose.z as f32);
-                let (ys, yc) = (pose.yaw as f32).sin_cos();
+                let rot = pose.rotation().map(|row| Vec3::new(row[0] as f32, row[1] as f32, row[2] as f32));
                 let (ac, as_) = self.azim[c];
                 let mut rays = [Ray::default(); 16];
                 for (r, ray) in rays.iter_mut().enumerate().take(cfg.rings) {
                     let (ec, es) = self.elev[r];
                     let dir_s = Vec3::new(ec * ac, ec * as_, es);
-                    let dir = Vec3::new(yc * dir_s.x - ys * dir_s.y, ys * dir_s.x + yc * dir_s.y, dir_s.z);
+                    let dir = Vec3::new(rot[0].dot(dir_s), rot[1].dot(dir_s), rot[2].dot(dir_s));
                     let ray_index = (r * cfg.columns + c) as u64;
                     let mut rng = KeyedRng::new(&[input.seeds[0], input.seeds[1], input.frame, ray_index]);
-                    if let Some((t_hit, class)) = cast_ray(&local, origin, dir, cfg.max_range as f32 * 1.2, &mut rng) {
+                    if let Some((t_hit, class)) =
+                        cast_ray(input.ground, &local, origin, dir, cfg.max_range as f32 * 1.2, &mut rng)
+                    {
                         if rng.uniform() < cfg.dropout_probability {
                             continue;
                         }
@@ -234,17 +245,18 @@ impl Lidar {
 }
 
 /// The first return along one ray: the nearest solid surface (the ground
-/// plane z = 0 included), unless a canopy in front of it stops the beam
-/// first. Canopies are tried nearest first, each with its own draw.
+/// included), unless a canopy in front of it stops the beam first.
+/// Canopies are tried nearest first, each with its own draw.
 #[inline]
-fn cast_ray(cands: &[(Shape, Class)], o: Vec3, dir: Vec3, t_max: f32, rng: &mut KeyedRng) -> Option<(f32, Class)> {
+fn cast_ray(
+    ground: &Ground,
+    cands: &[(Shape, Class)],
+    o: Vec3,
+    dir: Vec3,
+    t_max: f32,
+    rng: &mut KeyedRng,
+) -> Option<(f32, Class)> {
     let mut best = (t_max, Class::None);
-    if dir.z < 0.0 {
-        let t = -o.z / dir.z;
-        if t < best.0 {
-            best = (t, Class::Ground);
-        }
-    }
     let mut porous: [(f32, f32, f32); 8] = [(0.0, 0.0, 0.0); 8];
     let mut n_porous = 0;
     for (shape, class) in cands {
@@ -256,6 +268,10 @@ fn cast_ray(cands: &[(Shape, Class)], o: Vec3, dir: Vec3, t_max: f32, rng: &mut 
             }
             _ => {}
         }
+    }
+    // The ground last: only up to the nearest solid surface.
+    if let Some(t) = ground.cast(o, dir, best.0) {
+        best = (t, Class::Ground);
     }
     let porous = &mut porous[..n_porous];
     porous.sort_by(|a, b| a.0.total_cmp(&b.0));

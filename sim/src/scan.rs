@@ -2,30 +2,11 @@
 //! sensor frame at their firing times, each point's class, and the true
 //! sensor pose per column (for evaluation and deskew studies only).
 
-use serde::Serialize;
-
 use crate::shapes::Class;
+use crate::vehicle::Pose3;
 
 /// Ground-truth sensor pose when one column fired.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
-pub struct SensorPose {
-    /// Position in the world (m).
-    pub x: f64,
-    /// Position in the world (m).
-    pub y: f64,
-    /// Height of the sensor above the ground plane (m).
-    pub z: f64,
-    /// Heading (rad).
-    pub yaw: f64,
-}
-
-impl SensorPose {
-    /// A point of the sensor frame (m) in world coordinates.
-    pub fn to_world(&self, p: [f64; 3]) -> [f64; 3] {
-        let (s, c) = self.yaw.sin_cos();
-        [self.x + c * p[0] - s * p[1], self.y + s * p[0] + c * p[1], self.z + p[2]]
-    }
-}
+pub type SensorPose = Pose3;
 
 /// One organised sweep, row-major: index = ring * columns + column.
 #[derive(Clone, Debug, PartialEq)]

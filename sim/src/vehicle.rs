@@ -27,6 +27,64 @@ impl Pose2 {
     }
 }
 
+/// A pose in 3D: position (m) and roll, pitch, yaw (rad), rotating as
+/// R = Rz(yaw) Ry(pitch) Rx(roll) (REP 103: x forward, y left, z up).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Pose3 {
+    /// Position (m).
+    pub x: f64,
+    /// Position (m).
+    pub y: f64,
+    /// Position (m).
+    pub z: f64,
+    /// Rotation about x (rad): positive lifts the left side.
+    pub roll: f64,
+    /// Rotation about y (rad): positive dips the nose.
+    pub pitch: f64,
+    /// Heading (rad, from +x).
+    pub yaw: f64,
+}
+
+impl Pose3 {
+    /// The rotation's matrix, row-major.
+    pub fn rotation(&self) -> [[f64; 3]; 3] {
+        let (sr, cr) = self.roll.sin_cos();
+        let (sp, cp) = self.pitch.sin_cos();
+        let (sy, cy) = self.yaw.sin_cos();
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    }
+
+    /// A point of this frame (m) in the parent's coordinates.
+    pub fn to_world(&self, p: [f64; 3]) -> [f64; 3] {
+        let r = self.rotation();
+        let row = |i: usize| r[i][0] * p[0] + r[i][1] * p[1] + r[i][2] * p[2];
+        [self.x + row(0), self.y + row(1), self.z + row(2)]
+    }
+
+    /// The frame moved by `offset` (m) along its own axes, same attitude.
+    pub fn offset(&self, offset: [f64; 3]) -> Pose3 {
+        let [x, y, z] = self.to_world(offset);
+        Pose3 { x, y, z, ..*self }
+    }
+
+    /// Linear interpolation of every coordinate, yaw along the short way.
+    pub fn lerp(&self, o: &Pose3, u: f64) -> Pose3 {
+        let l = |a: f64, b: f64| a + (b - a) * u;
+        Pose3 {
+            x: l(self.x, o.x),
+            y: l(self.y, o.y),
+            z: l(self.z, o.z),
+            roll: l(self.roll, o.roll),
+            pitch: l(self.pitch, o.pitch),
+            yaw: self.yaw + wrap_angle(o.yaw - self.yaw) * u,
+        }
+    }
+}
+
 /// What an agent commands: longitudinal acceleration (m/s^2) and the
 /// front-wheel steering angle it wants (rad). The vehicle applies its limits.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -161,6 +219,19 @@ mod tests {
         let p = v.state.pose;
         let r = p.x.hypot(p.y - radius);
         assert!((r - radius).abs() < 1e-3, "r {r} vs {radius}");
+    }
+
+    #[test]
+    fn pose3_rotates_as_roll_pitch_yaw() {
+        let p = Pose3 { x: 1.0, y: 2.0, z: 3.0, roll: 0.0, pitch: 0.0, yaw: std::f64::consts::FRAC_PI_2 };
+        let w = p.to_world([1.0, 0.0, 0.0]);
+        assert!((w[0] - 1.0).abs() < 1e-12 && (w[1] - 3.0).abs() < 1e-12 && (w[2] - 3.0).abs() < 1e-12);
+        // Positive pitch dips the nose: forward points down.
+        let nose = Pose3 { pitch: 0.1, ..Pose3::default() }.to_world([1.0, 0.0, 0.0]);
+        assert!(nose[2] < 0.0 && (nose[2] + 0.1f64.sin()).abs() < 1e-12);
+        // Positive roll lifts the left side.
+        let left = Pose3 { roll: 0.1, ..Pose3::default() }.to_world([0.0, 1.0, 0.0]);
+        assert!(left[2] > 0.0);
     }
 
     #[test]

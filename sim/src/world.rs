@@ -10,13 +10,15 @@ use glam::{Quat, Vec3};
 use rapier3d::parry::query::distance;
 use rapier3d::prelude::*;
 
+use crate::ground::Ground;
 use crate::layout::static_primitives;
 use crate::lidar::{Lidar, SweepInput};
+use crate::ride::{road_plane, Ride, RideParams};
 use crate::scan::Scan;
 use crate::scene::Scene;
 use crate::shapes::{Class, Primitive, Shape};
 use crate::traffic::{traffic, TrafficState, TrafficVehicle};
-use crate::vehicle::{Control, Pose2, Vehicle, VehicleParams, VehicleState};
+use crate::vehicle::{Control, Pose2, Pose3, Vehicle, VehicleParams, VehicleState};
 
 /// Sub-steps of the vehicle model per 0.1 s frame.
 pub const SUBSTEPS: usize = 10;
@@ -73,6 +75,12 @@ pub struct World {
     pub traffic: Vec<TrafficVehicle>,
     /// The ego car.
     pub ego: Vehicle,
+    /// The ground: the road's crown and roughness.
+    pub ground: Ground,
+    /// The ego's suspension.
+    pub ride_params: RideParams,
+    /// The ego's heave, roll and pitch.
+    pub ride: Ride,
     /// The lidar on the ego's roof.
     pub lidar: Lidar,
     /// Simulation time (s).
@@ -92,19 +100,22 @@ impl World {
         let (x, y) = scene.road.to_xy(e.start_s, d0);
         let ego =
             Vehicle::new(VehicleParams::default(), Pose2 { x, y, yaw: scene.road.center(e.start_s).heading }, 0.0);
+        let ground = Ground::new(&scene.road, scene.spec.seed);
+        let ride_params = RideParams::default();
+        let ride = Ride::at_rest(road_plane(&ground, ego.state.pose, &ego.params, &ride_params));
 
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
-        let ground = bodies.insert(RigidBodyBuilder::fixed());
+        let fixed = bodies.insert(RigidBodyBuilder::fixed());
         colliders.insert_with_parent(
             ColliderBuilder::cuboid(5000.0, 5000.0, 0.5)
                 .translation(Vec3::new(0.0, 0.0, -0.5))
                 .user_data(Class::Ground as u128),
-            ground,
+            fixed,
             &mut bodies,
         );
         for p in &statics {
-            colliders.insert_with_parent(collider_of(&p.shape).user_data(p.class as u128), ground, &mut bodies);
+            colliders.insert_with_parent(collider_of(&p.shape).user_data(p.class as u128), fixed, &mut bodies);
         }
         let mut traffic_bodies = Vec::new();
         for v in &traffic {
@@ -142,6 +153,9 @@ impl World {
             statics,
             traffic,
             ego,
+            ground,
+            ride_params,
+            ride,
             lidar: Lidar::new(scene.lidar),
             time: 0.0,
             frame: 0,
@@ -172,12 +186,24 @@ impl World {
         self.traffic.iter().map(|v| v.state(&self.scene.road, self.time)).collect()
     }
 
-    /// Casts the sweep taken while the ego followed `path` from `t0`.
-    pub fn sweep(&self, path: &[Pose2], t0: f64, frame: u64) -> Scan {
+    /// The ego's body frame: the rear axle on the ground, with the ride's
+    /// heave, roll and pitch.
+    pub fn ego_body(&self) -> Pose3 {
+        self.ride.body(self.ego.state.pose)
+    }
+
+    /// The lidar's true pose now.
+    pub fn sensor_pose(&self) -> Pose3 {
+        self.ego_body().offset([0.0, 0.0, self.lidar.config.mount_height])
+    }
+
+    /// Casts the sweep taken while the ego's body followed `path` from `t0`.
+    pub fn sweep(&self, path: &[Pose3], t0: f64, frame: u64) -> Scan {
         self.lidar.sweep(&SweepInput {
             statics: &self.statics,
             traffic: &self.traffic,
             road: &self.scene.road,
+            ground: &self.ground,
             ego_path: path,
             t0,
             frame,
@@ -187,7 +213,7 @@ impl World {
 
     /// The sweep taken before the first step, standing at the start.
     pub fn initial_scan(&self) -> Scan {
-        let p = self.ego.state.pose;
+        let p = self.ego_body();
         self.sweep(&[p, p], -self.period(), 0)
     }
 
@@ -195,7 +221,19 @@ impl World {
     /// sweeps meanwhile, and the ego's contacts are checked at the end.
     pub fn step(&mut self, control: Control) -> (Scan, StepEvents) {
         let dt = self.period();
-        let path = self.ego.step(control, dt, SUBSTEPS);
+        let h = dt / SUBSTEPS as f64;
+        let mut path = Vec::with_capacity(SUBSTEPS + 1);
+        path.push(self.ego_body());
+        for _ in 0..SUBSTEPS {
+            // The car in the plane, then its body on the suspension over the
+            // ground now under its wheels.
+            self.ego.step(control, h, 1);
+            let (st, params) = (self.ego.state, &self.ego.params);
+            let lateral = st.speed * st.speed * st.steer.tan() / params.wheelbase;
+            let plane = road_plane(&self.ground, st.pose, params, &self.ride_params);
+            self.ride.step(plane, st.accel, lateral, h, &self.ride_params);
+            path.push(self.ego_body());
+        }
         let scan = self.sweep(&path, self.time, self.frame + 1);
         self.time += dt;
         self.frame += 1;

@@ -2,9 +2,10 @@
 
 use std::path::Path;
 
+use sim::ground::Ground;
 use sim::lidar::SweepInput;
 use sim::shapes::{Class, Primitive, Shape};
-use sim::{Control, Lidar, LidarConfig, Pose2, Scene, World};
+use sim::{Control, Lidar, LidarConfig, Pose3, Scene, World};
 
 fn noiseless() -> LidarConfig {
     LidarConfig { range_noise_sigma: 0.0, dropout_probability: 0.0, ..LidarConfig::default() }
@@ -14,8 +15,19 @@ fn scene(yaml: &str) -> Scene {
     Scene::from_yaml(yaml, Path::new("test.yaml")).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn sweep(lidar: &Lidar, statics: &[Primitive], road: &sim::Road, path: &[Pose2], frame: u64) -> sim::Scan {
-    lidar.sweep(&SweepInput { statics, traffic: &[], road, ego_path: path, t0: 0.0, frame, seeds: [1, 2] })
+/// A sweep over the flat plane z = 0, whose answers are exact.
+fn sweep(lidar: &Lidar, statics: &[Primitive], road: &sim::Road, path: &[Pose3], frame: u64) -> sim::Scan {
+    let ground = Ground::flat();
+    lidar.sweep(&SweepInput {
+        statics,
+        traffic: &[],
+        road,
+        ground: &ground,
+        ego_path: path,
+        t0: 0.0,
+        frame,
+        seeds: [1, 2],
+    })
 }
 
 fn straight_road() -> sim::Road {
@@ -35,7 +47,7 @@ fn box_ahead_gives_exact_ranges_rows_and_columns() {
         },
         class: Class::Wall,
     }];
-    let still = [Pose2::default(), Pose2::default()];
+    let still = [Pose3::default(), Pose3::default()];
     let scan = sweep(&lidar, &statics, &straight_road(), &still, 1);
     let mut hits = 0;
     for ring in 0..16 {
@@ -92,7 +104,7 @@ fn canopies_vary_between_scans_while_solid_returns_repeat() {
         "seed: 5\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nobjects:\n  - tree: { foliage_density: 0.6 }\n    at: { s: 14, d: 7 }\n  - pole: {}\n    at: { s: 12, d: -8 }\n",
     );
     let world = World::new(&s, 0);
-    let p = world.ego.state.pose;
+    let p = world.ego_body();
     let a = world.sweep(&[p, p], 0.0, 1);
     let b = world.sweep(&[p, p], 0.1, 2);
     let sigma = s.lidar.range_noise_sigma;
@@ -135,7 +147,7 @@ fn motion_during_the_sweep_bends_a_wall_as_predicted() {
         class: Class::Wall,
     }];
     let v = 10.0; // m/s, forward
-    let path = [Pose2::default(), Pose2 { x: v * cfg.period, y: 0.0, yaw: 0.0 }];
+    let path = [Pose3::default(), Pose3 { x: v * cfg.period, ..Pose3::default() }];
     let scan = sweep(&lidar, &statics, &straight_road(), &path, 1);
     let ring = 8; // -1 deg
     let mut slope_samples = Vec::new();
@@ -166,8 +178,8 @@ fn a_sweep_is_the_same_on_one_thread_and_on_two() {
     for _ in 0..20 {
         world.step(Control { accel: 1.0, steer: 0.0 });
     }
-    let p = world.ego.state.pose;
-    let q = Pose2 { x: p.x + 0.3, ..p };
+    let p = world.ego_body();
+    let q = Pose3 { x: p.x + 0.3, ..p };
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| world.sweep(&[p, q], 2.0, 21));
     let two = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap().install(|| world.sweep(&[p, q], 2.0, 21));
     assert_eq!(one, two);
@@ -185,14 +197,21 @@ fn dropouts_and_noise_follow_the_configured_rates() {
     let ground: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.ring_of(i) >= 9).collect();
     let lost = ground.iter().filter(|&&i| !scan.has_return(i)).count() as f64 / ground.len() as f64;
     assert!((lost - 0.1).abs() < 0.02, "dropout rate {lost}");
-    // Ground returns: range error against the exact plane intersection.
+    // Ground returns: range error against the ray's exact intersection
+    // with the ground.
     let cfg = s.lidar;
     let errs: Vec<f64> = ground
         .iter()
         .filter(|&&i| scan.class[i] == Class::Ground)
         .map(|&i| {
-            let e = cfg.elevation(scan.ring_of(i));
-            scan.range[i] as f64 - cfg.mount_height / (-e).sin()
+            let (e, a) = (cfg.elevation(scan.ring_of(i)), cfg.azimuth(scan.column_of(i)));
+            let pose = scan.column_pose[scan.column_of(i)];
+            let o = pose.to_world([0.0; 3]);
+            let tip = pose.to_world([e.cos() * a.cos(), e.cos() * a.sin(), e.sin()]);
+            let v = |k: usize| (tip[k] - o[k]) as f32;
+            let origin = glam::Vec3::new(o[0] as f32, o[1] as f32, o[2] as f32);
+            let t = world.ground.cast(origin, glam::Vec3::new(v(0), v(1), v(2)), 200.0).unwrap();
+            scan.range[i] as f64 - t as f64
         })
         .collect();
     let rms = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt();

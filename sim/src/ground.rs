@@ -1,0 +1,279 @@
+//! The ground the car drives on and the lidar sees: the carriageway's crown
+//! and a small seeded roughness, as a height field z = h(x, y) over a grid
+//! around the road (the sidewalks and curbs stay boxes on top of it).
+//!
+//! Physical basis (README, "The world"):
+//! - crown: the carriageway falls from its centreline to both gutters at
+//!   `CROSS_SLOPE` (2%, the middle of the 1.5-2.5% that road design guides
+//!   give for paved urban roads, e.g. AASHTO's Green Book), rounded over
+//!   `CROWN_ROUNDING` at the top so the ground has no ridge; the gutters are
+//!   at z = 0, where the curbs stand.
+//! - roughness: a sum of sinusoids whose amplitudes follow the ISO 8608
+//!   displacement PSD of a class B road, G(n) = 64e-6 m^3 (n / 0.1)^-2, over
+//!   wavelengths 1-50 m (about 6 mm rms): millimetres over metres, a
+//!   centimetre over tens of metres. Keyed by the scene seed, so every
+//!   episode of a scene drives the same road.
+
+use glam::Vec3;
+use util::KeyedRng;
+
+use crate::road::Road;
+
+/// Cross-slope of the carriageway from its centreline to the gutters.
+pub const CROSS_SLOPE: f64 = 0.02;
+/// Width over which the crown's top is rounded (m).
+pub const CROWN_ROUNDING: f64 = 1.0;
+/// ISO 8608 class B: displacement PSD at the reference spatial frequency
+/// 0.1 cycles/m (m^3), falling as n^-2.
+pub const ROUGHNESS_PSD: f64 = 64e-6;
+/// Spatial frequencies of the roughness (cycles/m): wavelengths 50 m to 1 m.
+pub const ROUGHNESS_BAND: (f64, f64) = (0.02, 1.0);
+/// Grid spacing of the height field (m): a quarter of the shortest wavelength.
+pub const CELL: f64 = 0.25;
+/// How far beyond the sidewalks the height field reaches (m); farther the
+/// ground is the flat plane z = 0.
+const MARGIN: f64 = 40.0;
+/// Longest step of the search along a ray (m).
+const MARCH: f32 = 2.0;
+/// Sinusoids per octave of the roughness band.
+const PER_OCTAVE: usize = 4;
+
+/// The ground's height field.
+#[derive(Clone, Debug)]
+pub struct Ground {
+    origin: [f64; 2],
+    nx: usize,
+    /// The grid's extent in cells, for the f32 lookups of `cast`.
+    max_uv: [f32; 2],
+    /// Heights at the grid's nodes (m), row-major in y.
+    heights: Vec<f32>,
+    /// Lowest and highest node.
+    range: (f32, f32),
+}
+
+/// One sinusoid of the roughness: amplitude (m), wave vector (rad/m), phase.
+struct Wave {
+    amplitude: f64,
+    k: [f64; 2],
+    phase: f64,
+}
+
+/// The roughness's sinusoids for `seed`: log-spaced frequencies over the
+/// band, random directions and phases, amplitudes sqrt(2 G(n) dn).
+fn waves(seed: u64) -> Vec<Wave> {
+    let (lo, hi) = ROUGHNESS_BAND;
+    let n_waves = ((hi / lo).log2() * PER_OCTAVE as f64).ceil() as usize;
+    let step = (hi / lo).ln() / n_waves as f64;
+    let mut rng = KeyedRng::new(&[seed, 0x6e0d]);
+    (0..n_waves)
+        .map(|i| {
+            let (a, b) = (lo * (step * i as f64).exp(), lo * (step * (i + 1) as f64).exp());
+            let n = (a * b).sqrt();
+            let psd = ROUGHNESS_PSD * (n / 0.1).powi(-2);
+            let dir = rng.range(0.0, std::f64::consts::TAU);
+            let k = std::f64::consts::TAU * n;
+            Wave {
+                amplitude: (2.0 * psd * (b - a)).sqrt(),
+                k: [k * dir.cos(), k * dir.sin()],
+                phase: rng.range(0.0, std::f64::consts::TAU),
+            }
+        })
+        .collect()
+}
+
+/// Height of the crown above the gutters at lateral offset `d` (m): zero
+/// off the carriageway.
+pub fn crown(d: f64, half_width: f64) -> f64 {
+    let a = CROWN_ROUNDING.min(half_width);
+    let d = d.abs();
+    if d >= half_width {
+        return 0.0;
+    }
+    // |d| with its kink at 0 rounded over a (a Huber function).
+    let rounded = |x: f64| if x < a { x * x / (2.0 * a) } else { x - a / 2.0 };
+    CROSS_SLOPE * (rounded(half_width) - rounded(d))
+}
+
+impl Ground {
+    /// The ground of `road` for scene seed `seed`.
+    pub fn new(road: &Road, seed: u64) -> Ground {
+        let reach = road.width / 2.0 + road.sidewalk_width + MARGIN;
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for (_, c) in road.sample(0.0, road.length(), 1.0) {
+            lo = [lo[0].min(c.x - reach), lo[1].min(c.y - reach)];
+            hi = [hi[0].max(c.x + reach), hi[1].max(c.y + reach)];
+        }
+        let nx = ((hi[0] - lo[0]) / CELL).ceil() as usize + 1;
+        let ny = ((hi[1] - lo[1]) / CELL).ceil() as usize + 1;
+        let waves = waves(seed);
+        let half = road.width / 2.0;
+        let mut heights = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                let (x, y) = (lo[0] + i as f64 * CELL, lo[1] + j as f64 * CELL);
+                let d = road.to_frenet(x, y).1;
+                let rough: f64 = waves.iter().map(|w| w.amplitude * (w.k[0] * x + w.k[1] * y + w.phase).cos()).sum();
+                heights.push((crown(d, half) + rough) as f32);
+            }
+        }
+        let range = heights.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| (a.min(h), b.max(h)));
+        let max_uv = [(nx - 1) as f32, (ny - 1) as f32];
+        Ground { origin: lo, nx, max_uv, heights, range: (range.0.min(0.0), range.1.max(0.0)) }
+    }
+
+    /// The flat plane z = 0 (for tests and studies of the ideal world).
+    pub fn flat() -> Ground {
+        Ground { origin: [0.0; 2], nx: 0, max_uv: [0.0; 2], heights: Vec::new(), range: (0.0, 0.0) }
+    }
+
+    /// Height of the ground at (x, y) (m): bilinear between the grid's nodes,
+    /// 0 outside the grid.
+    pub fn height(&self, x: f64, y: f64) -> f64 {
+        self.height_at((x - self.origin[0]) as f32, (y - self.origin[1]) as f32) as f64
+    }
+
+    /// `height` at (x, y) relative to the grid's origin (m), in f32: the ray
+    /// caster's inner loop.
+    #[inline]
+    fn height_at(&self, x: f32, y: f32) -> f32 {
+        let (u, v) = (x * (1.0 / CELL as f32), y * (1.0 / CELL as f32));
+        if !(u >= 0.0 && v >= 0.0 && u < self.max_uv[0] && v < self.max_uv[1]) {
+            return 0.0;
+        }
+        let (i, j) = (u as usize, v as usize);
+        let (fu, fv) = (u - i as f32, v - j as f32);
+        let k = j * self.nx + i;
+        let (h00, h10) = (self.heights[k], self.heights[k + 1]);
+        let (h01, h11) = (self.heights[k + self.nx], self.heights[k + self.nx + 1]);
+        let bottom = h00 + (h10 - h00) * fu;
+        let top = h01 + (h11 - h01) * fu;
+        bottom + (top - bottom) * fv
+    }
+
+    /// The first intersection of the ray `o + t dir` (`dir` unit) with the
+    /// ground for t in (0, t_max). The crossing lies where the ray passes
+    /// between the heights of the highest and the lowest node; that span is
+    /// searched in steps of at most `MARCH` (so a grazing ray finds the
+    /// first crossing), and the step that crosses is refined by regula
+    /// falsi to a tenth of a millimetre. The ground rises nowhere as steeply
+    /// as a level ray, so rays at or above level never meet it.
+    pub fn cast(&self, o: Vec3, dir: Vec3, t_max: f32) -> Option<f32> {
+        if dir.z >= 0.0 {
+            return None;
+        }
+        let t_top = ((self.range.1 - o.z) / dir.z).max(0.0);
+        let t_end = ((self.range.0 - o.z) / dir.z).min(t_max);
+        if t_top >= t_end {
+            return None;
+        }
+        // The ray relative to the grid's origin, so f32 keeps sub-mm precision.
+        let o = o - Vec3::new(self.origin[0] as f32, self.origin[1] as f32, 0.0);
+        let above = |t: f32| {
+            let p = o + dir * t;
+            p.z - self.height_at(p.x, p.y)
+        };
+        let steps = ((t_end - t_top) / MARCH).ceil().max(1.0);
+        let step = (t_end - t_top) / steps;
+        let (mut a, mut fa) = (t_top, above(t_top));
+        if fa <= 0.0 {
+            return (t_top > 0.0).then_some(t_top);
+        }
+        for k in 1..=steps as usize {
+            let b = if k == steps as usize { t_end } else { t_top + step * k as f32 };
+            let fb = above(b);
+            if fb <= 0.0 {
+                return Some(refine(&above, (a, fa), (b, fb)));
+            }
+            (a, fa) = (b, fb);
+        }
+        None
+    }
+}
+
+/// Regula falsi (Illinois) on a bracket with f(a) > 0 >= f(b).
+fn refine(f: &impl Fn(f32) -> f32, (mut a, mut fa): (f32, f32), (mut b, mut fb): (f32, f32)) -> f32 {
+    let mut side = 0;
+    for _ in 0..30 {
+        let t = a - fa * (b - a) / (fb - fa);
+        let ft = f(t);
+        if ft.abs() < 1e-4 || (b - a).abs() < 1e-4 {
+            return t;
+        }
+        if ft > 0.0 {
+            (a, fa) = (t, ft);
+            if side == 1 {
+                fb /= 2.0;
+            }
+            side = 1;
+        } else {
+            (b, fb) = (t, ft);
+            if side == -1 {
+                fa /= 2.0;
+            }
+            side = -1;
+        }
+    }
+    0.5 * (a + b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::road::Piece;
+
+    fn straight_road(width: f64) -> Road {
+        Road::new(vec![Piece::Straight { length: 60.0 }], width, 2, 0.15, 3.0)
+    }
+
+    #[test]
+    fn the_crown_falls_at_the_cross_slope_to_gutters_at_zero() {
+        let half = 3.5;
+        assert_eq!(crown(half, half), 0.0);
+        assert_eq!(crown(-half - 1.0, half), 0.0);
+        // Beyond the rounding the slope is the cross-slope, on both sides.
+        let slope = (crown(2.0, half) - crown(3.0, half)) / 1.0;
+        assert!((slope - CROSS_SLOPE).abs() < 1e-12, "{slope}");
+        assert_eq!(crown(2.0, half), crown(-2.0, half));
+        // The top: 2% of (3.5 - 0.5) m.
+        assert!((crown(0.0, half) - 0.06).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_ray_hits_the_crowned_road_where_the_analytic_surface_is() {
+        let road = straight_road(7.0);
+        let ground = Ground::new(&road, 3);
+        // A ray from 1.75 m above the lane centre, down and sideways across the road.
+        let o = Vec3::new(20.0, -1.75, 1.75 + ground.height(20.0, -1.75) as f32);
+        for dir in [Vec3::new(0.3, 0.4, -0.5), Vec3::new(0.9, -0.2, -0.12), Vec3::new(-0.1, 0.98, -0.17)] {
+            let dir = dir.normalize();
+            let t = ground.cast(o, dir, 120.0).expect("a downward ray hits the ground");
+            let p = o + dir * t;
+            let (s, d) = road.to_frenet(p.x as f64, p.y as f64);
+            assert!(s > 0.0 && s < 60.0);
+            // On the analytic surface: crown plus the roughness, within the
+            // bilinear grid's error (mm).
+            let h = ground.height(p.x as f64, p.y as f64);
+            assert!((p.z as f64 - h).abs() < 2e-4, "z {} vs height {h}", p.z);
+            let rough = h - crown(d, 3.5);
+            assert!(rough.abs() < 0.03, "roughness {rough} m at d {d}");
+        }
+        // Upward and level rays from above the ground never hit it.
+        assert_eq!(ground.cast(o, Vec3::new(1.0, 0.0, 0.2).normalize(), 120.0), None);
+        assert_eq!(ground.cast(o, Vec3::X, 120.0), None);
+    }
+
+    #[test]
+    fn roughness_is_millimetres_keyed_by_the_seed() {
+        let road = straight_road(7.0);
+        let (a, b) = (Ground::new(&road, 1), Ground::new(&road, 2));
+        let at = |g: &Ground, x: f64| g.height(x, 12.0); // on the verge: no crown
+        let xs: Vec<f64> = (0..400).map(|i| i as f64 * 0.15).collect();
+        let ha: Vec<f64> = xs.iter().map(|&x| at(&a, x)).collect();
+        let rms = (ha.iter().map(|h| h * h).sum::<f64>() / ha.len() as f64).sqrt();
+        assert!(rms > 0.001 && rms < 0.02, "rms {rms} m");
+        assert_eq!(Ground::new(&road, 1).height(10.3, 2.1), a.height(10.3, 2.1));
+        assert!(xs.iter().any(|&x| (at(&a, x) - at(&b, x)).abs() > 1e-3));
+        // Far beyond the grid the ground is the plane z = 0.
+        assert_eq!(a.height(5000.0, 0.0), 0.0);
+    }
+}
