@@ -86,6 +86,12 @@ pub fn ape_errors(reference: &[Pose], estimate: &[Pose]) -> Vec<f64> {
     reference.iter().zip(estimate).map(|(r, e)| (r.translation.vector - e.translation.vector).norm()).collect()
 }
 
+/// Per-pose translation errors in the ground plane, |xy_est - xy_ref|: the
+/// paper's APE (a planar car's drift; height is reported apart).
+pub fn ape_xy_errors(reference: &[Pose], estimate: &[Pose]) -> Vec<f64> {
+    reference.iter().zip(estimate).map(|(r, e)| (r.translation.vector - e.translation.vector).xy().norm()).collect()
+}
+
 /// Umeyama (1991) least-squares rigid alignment (no scale) of the points
 /// `x` onto `y`: the (R, t) minimising sum |y - (R x + t)|^2.
 pub fn umeyama(x: &[Vector3<f64>], y: &[Vector3<f64>]) -> Pose {

@@ -44,8 +44,9 @@ impl KittiWriter {
     pub fn finish(&self, groundtruth: &[StampedPose]) -> Result<()> {
         let first = groundtruth[0].pose.inverse();
         let (mut poses, mut times) = (String::new(), String::new());
-        for p in groundtruth.iter().take(self.frames) {
-            let m = (first * p.pose).to_homogeneous();
+        for (k, p) in groundtruth.iter().take(self.frames).enumerate() {
+            // The first pose is the identity by definition (not by rounding).
+            let m = if k == 0 { nalgebra::Matrix4::identity() } else { (first * p.pose).to_homogeneous() };
             let row = |r: usize| format!("{:.9e} {:.9e} {:.9e} {:.9e}", m[(r, 0)], m[(r, 1)], m[(r, 2)], m[(r, 3)]);
             let _ = writeln!(poses, "{} {} {}", row(0), row(1), row(2));
             let _ = writeln!(times, "{:.6e}", p.t - groundtruth[0].t);

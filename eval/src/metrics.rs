@@ -58,6 +58,10 @@ pub struct EpisodeMetrics {
     /// at the same pose), the same after Umeyama SE(3) alignment, RPE over
     /// 10 m of travel, and the final error in percent of the distance driven.
     pub ape_m: ErrorStats,
+    /// The headline: APE in the ground plane (xy) per frame, no alignment,
+    /// as the paper measures it (m).
+    #[serde(default)]
+    pub ape_xy_m: ErrorStats,
     /// APE after Umeyama SE(3) alignment (m).
     pub ape_aligned_m: ErrorStats,
     /// RPE over 10 m of travelled path (m).
@@ -162,6 +166,7 @@ impl EpisodeMetrics {
         let truth: Vec<Pose> = trace.groundtruth.iter().map(|p| p.pose).collect();
         let est: Vec<Pose> = trace.odometry.iter().map(|p| p.pose).collect();
         let ape = ErrorStats::of(&drift::ape_errors(&truth, &est));
+        let ape_xy = ErrorStats::of(&drift::ape_xy_errors(&truth, &est));
         let ape_aligned = ErrorStats::of(&drift::ape_errors(&truth, &drift::align(&truth, &est)));
         let rpe = ErrorStats::of(&drift::rpe_errors(&truth, &est, 10.0));
         let final_error = (truth[truth.len() - 1].translation.vector - est[est.len() - 1].translation.vector).norm();
@@ -194,6 +199,7 @@ impl EpisodeMetrics {
             ),
             max_abs_d_m: round(tally.max_abs_d_m, 4),
             ape_m: ape.rounded(4),
+            ape_xy_m: ape_xy.rounded(4),
             ape_aligned_m: ape_aligned.rounded(4),
             rpe_10m_m: rpe.rounded(4),
             final_error_m: round(final_error, 4),

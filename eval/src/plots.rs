@@ -140,7 +140,7 @@ fn paths(summary: &Summary, dirs: &[PathBuf], scene: &str, path: &Path) -> Resul
                     if i > 0 {
                         along += (p[1] - t[i - 1][1]).hypot(p[2] - t[i - 1][2]);
                     }
-                    (along, ((p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2) + (p[3] - q[3]).powi(2)).sqrt())
+                    (along, (p[1] - q[1]).hypot(p[2] - q[2]))
                 })
                 .collect();
             (a.clone(), pts)
@@ -149,7 +149,7 @@ fn paths(summary: &Summary, dirs: &[PathBuf], scene: &str, path: &Path) -> Resul
     let xmax = errors.iter().flat_map(|(_, e)| e.iter().map(|p| p.0)).fold(1.0, f64::max);
     let ymax = errors.iter().flat_map(|(_, e)| e.iter().map(|p| p.1)).fold(0.1, f64::max);
     let mut chart = ChartBuilder::on(&bottom)
-        .caption("APE: 3D translation error of the odometry along the path", ("sans-serif", 20))
+        .caption("APE: the odometry's error in the ground plane along the path", ("sans-serif", 20))
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(55)
@@ -180,7 +180,7 @@ fn ape_vs_drl(summary: &Summary, scenes: &[&str], path: &Path) -> Result<()> {
         for g in &groups {
             x0 = x0.min(g.drl_m.mean - g.drl_m.std);
             x1 = x1.max(g.drl_m.mean + g.drl_m.std);
-            y1 = y1.max(g.ape_mean_m.mean + g.ape_mean_m.std);
+            y1 = y1.max(g.ape_xy_mean_m.mean + g.ape_xy_mean_m.std);
         }
         let pad = ((x1 - x0) * 0.15).max(0.5);
         let mut chart = ChartBuilder::on(panel)
@@ -193,7 +193,7 @@ fn ape_vs_drl(summary: &Summary, scenes: &[&str], path: &Path) -> Result<()> {
         chart
             .configure_mesh()
             .x_desc("DRL (m)")
-            .y_desc("APE (m)")
+            .y_desc("APE xy (m)")
             .x_labels(4)
             .y_labels(5)
             .label_style(("sans-serif", 10))
@@ -201,7 +201,7 @@ fn ape_vs_drl(summary: &Summary, scenes: &[&str], path: &Path) -> Result<()> {
             .map_err(draw_err)?;
         for g in &groups {
             let c = agent_color(&g.agent);
-            let (x, y, s) = (g.drl_m.mean, g.ape_mean_m.mean, g.ape_mean_m.std);
+            let (x, y, s) = (g.drl_m.mean, g.ape_xy_mean_m.mean, g.ape_xy_mean_m.std);
             chart.draw_series([PathElement::new(vec![(x, y - s), (x, y + s)], c.stroke_width(2))]).map_err(draw_err)?;
             chart
                 .draw_series([Circle::new((x, y), 5, c.filled())])
@@ -228,7 +228,7 @@ fn density_points(summary: &Summary) -> Vec<(String, f64, f64, f64)> {
         .iter()
         .filter_map(|g| {
             let spacing: f64 = g.scene.strip_prefix("pole_spacing_")?.strip_suffix('m')?.parse().ok()?;
-            Some((g.agent.clone(), 1.0 / spacing, g.ape_mean_m.mean, g.ape_mean_m.std))
+            Some((g.agent.clone(), 1.0 / spacing, g.ape_xy_mean_m.mean, g.ape_xy_mean_m.std))
         })
         .collect()
 }
@@ -246,7 +246,7 @@ fn ape_vs_density(summary: &Summary, path: &Path) -> Result<()> {
         .y_label_area_size(55)
         .build_cartesian_2d(0.06..0.27, 0.0..ymax * 1.15)
         .map_err(draw_err)?;
-    chart.configure_mesh().x_desc("poles per metre").y_desc("APE mean (m)").draw().map_err(draw_err)?;
+    chart.configure_mesh().x_desc("poles per metre").y_desc("APE xy mean (m)").draw().map_err(draw_err)?;
     let mut agents: Vec<&str> = pts.iter().map(|p| p.0.as_str()).collect();
     agents.sort();
     agents.dedup();

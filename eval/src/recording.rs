@@ -131,15 +131,17 @@ impl Recorder {
         let Frame { world, scan, telemetry, .. } = *frame;
         let rec = &self.rec;
         rec.set_duration_secs("sim_time", world.time);
-        let ego = world.ego.center();
         let p = world.ego.params;
         self.truth_path.push(xyz(frame.truth));
         self.odometry_path.push(xyz(frame.odometry));
-        let q = glam::Quat::from_rotation_z(ego.yaw as f32);
+        // The body on its suspension: its centre, turned by roll, pitch and yaw.
+        let body = world.ego_body();
+        let centre = body.to_world([p.rear_axle_to_center, 0.0, p.height / 2.0]);
+        let q = glam::Quat::from_euler(glam::EulerRot::ZYX, body.yaw as f32, body.pitch as f32, body.roll as f32);
         let _ = rec.log(
             "world/ego/body",
             &rerun::Boxes3D::from_centers_and_half_sizes(
-                [[ego.x as f32, ego.y as f32, (p.height / 2.0) as f32]],
+                [centre.map(|v| v as f32)],
                 [[(p.length / 2.0) as f32, (p.width / 2.0) as f32, (p.height / 2.0) as f32]],
             )
             .with_quaternions([rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])])

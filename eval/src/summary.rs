@@ -40,10 +40,13 @@ pub struct GroupRow {
     pub episodes: usize,
     /// Episodes that covered the run length.
     pub finished: usize,
-    /// APE mean per episode (no alignment, m). This and the spreads below
-    /// are the mean and spread over seeds.
+    /// The headline: APE in the ground plane, mean per episode (no
+    /// alignment, m). This and the spreads below are the mean and spread
+    /// over seeds.
+    pub ape_xy_mean_m: Spread,
+    /// APE in 3D, mean per episode (m).
     pub ape_mean_m: Spread,
-    /// APE RMSE per episode (m).
+    /// APE in 3D, RMSE per episode (m).
     pub ape_rmse_m: Spread,
     /// RPE over 10 m (m).
     pub rpe_10m_m: Spread,
@@ -123,13 +126,13 @@ fn comparisons(groups: &[GroupRow]) -> Vec<SceneComparison> {
     let mut out = Vec::new();
     for chunk in groups.chunk_by(|a, b| a.scene == b.scene) {
         let find = |a: AgentKind| chunk.iter().find(|g| g.agent == a.name());
-        let ape = |a: AgentKind| find(a).map(|g| g.ape_mean_m.mean);
+        let ape = |a: AgentKind| find(a).map(|g| g.ape_xy_mean_m.mean);
         let drl = |a: AgentKind| find(a).map(|g| g.drl_m.mean);
         let (ours, ladfn, vc) = (AgentKind::Ours, AgentKind::Ladfn, AgentKind::Vc);
         out.push(SceneComparison {
             scene: chunk[0].scene.clone(),
             traffic: chunk[0].scene.starts_with("traffic_"),
-            agents: chunk.iter().map(|g| (g.agent.clone(), g.ape_mean_m, g.drl_m.mean, g.collisions)).collect(),
+            agents: chunk.iter().map(|g| (g.agent.clone(), g.ape_xy_mean_m, g.drl_m.mean, g.collisions)).collect(),
             ape_ours_vs_ladfn_pct: change_pct(ape(ours), ape(ladfn)),
             ape_ours_vs_vc_pct: change_pct(ape(ours), ape(vc)),
             drl_ours_vs_ladfn_pct: change_pct(drl(ours), drl(ladfn)),
@@ -161,6 +164,7 @@ impl Summary {
                 agent: chunk[0].agent.clone(),
                 episodes: chunk.len(),
                 finished: chunk.iter().filter(|m| m.finished).count(),
+                ape_xy_mean_m: over(|m| m.ape_xy_m.mean),
                 ape_mean_m: over(|m| m.ape_m.mean),
                 ape_rmse_m: over(|m| m.ape_m.rmse),
                 rpe_10m_m: over(|m| m.rpe_10m_m.mean),
@@ -196,7 +200,7 @@ impl Summary {
         let mut s = String::new();
         let _ = write!(s, "| scene |");
         for a in &agents {
-            let _ = write!(s, " APE {a} (m) |");
+            let _ = write!(s, " APE xy {a} (m) |");
         }
         let _ = writeln!(
             s,
@@ -261,16 +265,18 @@ impl Summary {
     /// The full per-(scene, agent) table.
     pub fn markdown(&self) -> String {
         let mut s = String::new();
-        let _ = writeln!(s, "| scene | agent | episodes | finished | APE mean (m) | APE RMSE (m) | RPE 10 m (m) | drift | DRL (m) | DRL excess | collisions | min clearance (m) | road departures | time to finish (s) |");
-        let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+        let _ = writeln!(s, "| scene | agent | episodes | finished | APE xy (m) | APE 3D (m) | APE 3D RMSE (m) | RPE 10 m (m) | drift | DRL (m) | DRL excess | collisions | min clearance (m) | road departures | time to finish (s) |");
+        let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
         for g in &self.groups {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.3} | {:.2}% | {:.2} ± {:.2} | {:+.2}% | {} | {} | {} | {:.1} ± {:.1} |",
+                "| {} | {} | {} | {} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.3} | {:.2}% | {:.2} ± {:.2} | {:+.2}% | {} | {} | {} | {:.1} ± {:.1} |",
                 g.scene,
                 g.agent,
                 g.episodes,
                 g.finished,
+                g.ape_xy_mean_m.mean,
+                g.ape_xy_mean_m.std,
                 g.ape_mean_m.mean,
                 g.ape_mean_m.std,
                 g.ape_rmse_m.mean,
@@ -292,12 +298,12 @@ impl Summary {
 
     /// Every episode's metrics as CSV, one line each.
     pub fn csv(&self) -> String {
-        let mut s = String::from("scene,agent,seed,finished,frames,run_length_m,progress_m,drl_m,ape_mean_m,ape_rmse_m,ape_median_m,ape_max_m,ape_std_m,ape_aligned_rmse_m,rpe_10m_mean_m,final_error_m,drift_pct,median_min_eigenvalue,collisions,min_traffic_clearance_m,road_departures,time_off_road_s,time_to_finish_s,mean_speed_mps,max_abs_d_m\n");
+        let mut s = String::from("scene,agent,seed,finished,frames,run_length_m,progress_m,drl_m,ape_xy_mean_m,ape_mean_m,ape_rmse_m,ape_median_m,ape_max_m,ape_std_m,ape_aligned_rmse_m,rpe_10m_mean_m,final_error_m,drift_pct,median_min_eigenvalue,collisions,min_traffic_clearance_m,road_departures,time_off_road_s,time_to_finish_s,mean_speed_mps,max_abs_d_m\n");
         for m in &self.episodes {
             let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 m.scene,
                 m.agent,
                 m.seed,
@@ -306,6 +312,7 @@ impl Summary {
                 m.run_length_m,
                 m.progress_m,
                 m.drl_m,
+                m.ape_xy_m.mean,
                 m.ape_m.mean,
                 m.ape_m.rmse,
                 m.ape_m.median,

@@ -1,0 +1,106 @@
+#!/usr/bin/env python3
+"""A peer odometry on drbench's sweeps: KISS-ICP beside the built-in odometry.
+
+Usage:
+    pip install kiss-icp            # 1.3; brings numpy
+    drbench run SCENES --agents vc --save-scans --out RUN_DIR
+    scripts/peer_kiss_icp.py RUN_DIR [--agent vc] [--max-frames N]
+
+For every episode of RUN_DIR with a `kitti/` export it runs KISS-ICP (its
+default configuration: deskew on, 100 m range, 1 m voxels) on the sweeps as
+fired, ground kept, with each point's time in the sweep from its azimuth
+(KISS-ICP's KITTI convention, which is also drbench's firing order), and
+prints, in the first sweep's frame, both odometries' APE in the ground plane
+(mean over frames, as drbench's `ape_xy_m`), their height error at the end,
+and the distance KISS-ICP believes it travelled against the truth (a stuck
+odometry shows as a ratio near 0). Not part of the Rust test suite.
+"""
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def kitti_poses(path):
+    """poses.txt: one 3x4 [R | t] per line, as 4x4 matrices."""
+    rows = np.loadtxt(path, ndmin=2)
+    out = np.tile(np.eye(4), (len(rows), 1, 1))
+    out[:, :3, :4] = rows.reshape(-1, 3, 4)
+    return out
+
+
+def tum_poses(path):
+    """A TUM file (t x y z qx qy qz qw) as 4x4 matrices."""
+    poses = []
+    for line in Path(path).read_text().split("\n"):
+        if not line.strip():
+            continue
+        _, x, y, z, qx, qy, qz, qw = map(float, line.split())
+        r = np.array(
+            [
+                [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
+                [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
+                [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)],
+            ]
+        )
+        m = np.eye(4)
+        m[:3, :3], m[:3, 3] = r, (x, y, z)
+        poses.append(m)
+    return np.array(poses)
+
+
+def kiss_icp_poses(velodyne, max_frames):
+    from kiss_icp.config import load_config
+    from kiss_icp.kiss_icp import KissICP
+
+    odometry = KissICP(load_config(None))
+    poses = []
+    for k, path in enumerate(sorted(velodyne.glob("*.bin"))):
+        if max_frames and k >= max_frames:
+            break
+        points = np.fromfile(path, dtype=np.float32).reshape(-1, 4)[:, :3].astype(np.float64)
+        times = 0.5 * (-np.arctan2(points[:, 1], points[:, 0]) / math.pi + 1.0)
+        odometry.register_frame(points, times)
+        poses.append(odometry.last_pose.copy())
+    return np.array(poses)
+
+
+def errors(truth, estimate):
+    n = min(len(truth), len(estimate))
+    d = truth[:n, :3, 3] - estimate[:n, :3, 3]
+    ape_xy = float(np.mean(np.hypot(d[:, 0], d[:, 1])))
+    height_end = float(-d[-1, 2])
+    steps = lambda p: np.linalg.norm(np.diff(p[:n, :3, 3], axis=0), axis=1).sum()
+    return ape_xy, height_end, float(steps(estimate) / max(steps(truth), 1e-9))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("run_dir", type=Path)
+    parser.add_argument("--agent", default=None, help="only this agent's episodes")
+    parser.add_argument("--max-frames", type=int, default=0, help="only the first N sweeps of each episode")
+    args = parser.parse_args()
+    episodes = sorted(p.parent.parent for p in args.run_dir.glob("*/*/kitti/poses.txt"))
+    if args.agent:
+        episodes = [e for e in episodes if e.name.startswith(args.agent + "-seed")]
+    if not episodes:
+        sys.exit(f"{args.run_dir}: no episode with a kitti/ export (run with --save-scans)")
+    print("| episode | APE xy drbench (m) | APE xy KISS-ICP (m) | end height drbench (m) | end height KISS-ICP (m) | KISS-ICP path / true path |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for ep in episodes:
+        truth = kitti_poses(ep / "kitti" / "poses.txt")
+        gt_world, ours_world = tum_poses(ep / "groundtruth.tum"), tum_poses(ep / "odometry.tum")
+        # Ours in the first sweep's frame, as the KITTI poses are.
+        first = np.linalg.inv(gt_world[0])
+        ours = np.array([first @ p for p in ours_world])
+        peer = kiss_icp_poses(ep / "kitti" / "velodyne", args.max_frames)
+        o, k = errors(truth, ours[: len(peer)]), errors(truth, peer)
+        name = f"{ep.parent.name}/{ep.name}"
+        print(f"| {name} | {o[0]:.3f} | {k[0]:.3f} | {o[1]:+.3f} | {k[1]:+.3f} | {k[2]:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
