@@ -278,6 +278,7 @@ fn class_color(class: Class) -> RGBColor {
         Class::Platform => RGBColor(230, 130, 230),
         Class::Sign => RGBColor(250, 160, 0),
         Class::Vehicle => RGBColor(0, 220, 220),
+        Class::Hedge => RGBColor(30, 120, 60),
         Class::None => RGBColor(0, 0, 0),
     }
 }

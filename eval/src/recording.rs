@@ -26,6 +26,7 @@ fn class_color(c: Class) -> [u8; 3] {
         Class::Platform => [240, 120, 40],
         Class::Sign => [240, 60, 60],
         Class::Vehicle => [40, 220, 220],
+        Class::Hedge => [30, 120, 60],
     }
 }
 
@@ -88,7 +89,9 @@ impl Recorder {
         let (mut boxes, mut cylinders, mut canopies) = (Vec::new(), Vec::new(), Vec::new());
         for p in &world.statics {
             match p.shape {
-                Shape::Cuboid { center, half, yaw } => boxes.push((center, half, yaw, p.class)),
+                Shape::Cuboid { center, half, yaw } | Shape::Foliage { center, half, yaw, .. } => {
+                    boxes.push((center, half, yaw, p.class))
+                }
                 Shape::Cylinder { base, radius, height } => cylinders.push((base, radius, height, p.class)),
                 Shape::Canopy { center, radius, .. } => canopies.push((center, radius)),
             }

@@ -67,17 +67,22 @@ impl Builder<'_> {
         );
     }
 
-    fn object(&mut self, o: &ObjectSpec, at: At) {
+    /// One object at `at`; `rng` draws what varies from one object of a
+    /// kind to the next (a tree's crown height and radii).
+    fn object(&mut self, o: &ObjectSpec, at: At, rng: &mut KeyedRng) {
         let side = if at.d >= 0.0 { 1.0 } else { -1.0 };
         if let Some(p) = &o.pole {
             self.cylinder(at.s, at.d, 0.0, p.radius, p.height, Class::Pole);
         } else if let Some(t) = &o.tree {
-            self.cylinder(at.s, at.d, 0.0, t.trunk_radius, t.trunk_height + t.canopy_radius, Class::Trunk);
+            let base = t.trunk_height + rng.range(-t.trunk_height_jitter, t.trunk_height_jitter);
+            let mut radius = |mean: f64| mean * (1.0 + rng.range(-t.radius_jitter, t.radius_jitter));
+            let (trunk, crown) = (radius(t.trunk_radius), radius(t.canopy_radius));
+            self.cylinder(at.s, at.d, 0.0, trunk, base + crown, Class::Trunk);
             let (x, y) = self.road.to_xy(at.s, at.d);
             self.push(
                 Shape::Canopy {
-                    center: Vec3::new(x as f32, y as f32, (t.trunk_height + t.canopy_radius) as f32),
-                    radius: t.canopy_radius as f32,
+                    center: Vec3::new(x as f32, y as f32, (base + crown) as f32),
+                    radius: crown as f32,
                     density: t.foliage_density as f32,
                 },
                 Class::Canopy,
@@ -123,6 +128,15 @@ impl Builder<'_> {
             self.road_box(s0, s1, at.d, p.depth, [p.height - 0.1, p.height], Class::Platform);
             for s in [s0 + 0.2, s1 - 0.2] {
                 self.cylinder(s, at.d + side * 0.2, floor, 0.06, p.height - 0.1 - floor, Class::Platform);
+            }
+        } else if let Some(h) = &o.hedge {
+            // The wall's boxes, made porous.
+            let first = self.out.len();
+            self.road_box(at.s, at.s + h.length, at.d, h.depth, [0.0, h.height], Class::Hedge);
+            for p in &mut self.out[first..] {
+                if let Shape::Cuboid { center, half, yaw } = p.shape {
+                    p.shape = Shape::Foliage { center, half, yaw, density: h.foliage_density as f32 };
+                }
             }
         } else if let Some(sg) = &o.sign {
             self.cylinder(at.s, at.d, 0.0, 0.04, sg.height, Class::Sign);
@@ -175,8 +189,9 @@ pub fn static_primitives(scene: &Scene) -> Vec<Primitive> {
             b.road_box(s0, s1, side * road.width / 2.0, road.sidewalk_width, [-0.1, road.curb_height], Class::Sidewalk);
         }
     }
-    for (i, at) in placements(scene) {
-        b.object(&scene.spec.objects[i], at);
+    for (k, (i, at)) in placements(scene).into_iter().enumerate() {
+        let mut rng = KeyedRng::new(&[scene.spec.seed, 0x7EE5, k as u64]);
+        b.object(&scene.spec.objects[i], at, &mut rng);
     }
     b.out
 }

@@ -246,7 +246,8 @@ impl Lidar {
 
 /// The first return along one ray: the nearest solid surface (the ground
 /// included), unless a canopy in front of it stops the beam first.
-/// Canopies are tried nearest first, each with its own draw.
+/// Canopies are tried nearest first, each with its own draw; of more than
+/// eight along one ray the nearest eight are kept.
 #[inline]
 fn cast_ray(
     ground: &Ground,
@@ -257,14 +258,19 @@ fn cast_ray(
     rng: &mut KeyedRng,
 ) -> Option<(f32, Class)> {
     let mut best = (t_max, Class::None);
-    let mut porous: [(f32, f32, f32); 8] = [(0.0, 0.0, 0.0); 8];
+    let mut porous: [(f32, f32, f32, Class); 8] = [(0.0, 0.0, 0.0, Class::None); 8];
     let mut n_porous = 0;
     for (shape, class) in cands {
         match shape.cast(o, dir, best.0) {
             Some(RayHit::Solid(t)) => best = (t, *class),
-            Some(RayHit::Porous { enter, exit, density }) if n_porous < porous.len() => {
-                porous[n_porous] = (enter, exit, density);
-                n_porous += 1;
+            Some(RayHit::Porous { enter, exit, density }) => {
+                // Keep the nearest canopies: when full, the farthest gives way.
+                if n_porous < porous.len() {
+                    porous[n_porous] = (enter, exit, density, *class);
+                    n_porous += 1;
+                } else if let Some(far) = porous.iter_mut().max_by(|a, b| a.0.total_cmp(&b.0)).filter(|f| f.0 > enter) {
+                    *far = (enter, exit, density, *class);
+                }
             }
             _ => {}
         }
@@ -275,14 +281,14 @@ fn cast_ray(
     }
     let porous = &mut porous[..n_porous];
     porous.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for &(enter, exit, density) in porous.iter() {
+    for &(enter, exit, density, class) in porous.iter() {
         if enter >= best.0 {
             break;
         }
         // Beer-Lambert: free path l with P(l < x) = 1 - exp(-density x).
         let l = -(1.0 - rng.uniform() as f32).ln() / density;
         if enter + l < exit.min(best.0) {
-            return Some((enter + l, Class::Canopy));
+            return Some((enter + l, class));
         }
     }
     (best.1 != Class::None).then_some(best)

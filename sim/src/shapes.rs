@@ -33,11 +33,13 @@ pub enum Class {
     Sign = 9,
     /// Traffic vehicles.
     Vehicle = 10,
+    /// Porous hedges and shrubs.
+    Hedge = 11,
 }
 
 impl Class {
     /// Every class, in the order of their numbers.
-    pub const ALL: [Class; 11] = [
+    pub const ALL: [Class; 12] = [
         Class::None,
         Class::Ground,
         Class::Sidewalk,
@@ -49,6 +51,7 @@ impl Class {
         Class::Platform,
         Class::Sign,
         Class::Vehicle,
+        Class::Hedge,
     ];
     /// The class's lower-case name, as in outputs and rerun.
     pub fn name(self) -> &'static str {
@@ -64,6 +67,7 @@ impl Class {
             Class::Platform => "platform",
             Class::Sign => "sign",
             Class::Vehicle => "vehicle",
+            Class::Hedge => "hedge",
         }
     }
 }
@@ -99,6 +103,17 @@ pub enum Shape {
         /// Beer-Lambert extinction coefficient (1/m).
         density: f32,
     },
+    /// A porous upright box (a hedge): Beer-Lambert like a canopy.
+    Foliage {
+        /// Centre (m).
+        center: Vec3,
+        /// Half extents along its own axes (m).
+        half: Vec3,
+        /// Rotation about z (rad).
+        yaw: f32,
+        /// Beer-Lambert extinction coefficient (1/m).
+        density: f32,
+    },
 }
 
 /// One piece of static geometry and what it is.
@@ -130,7 +145,7 @@ impl Shape {
     /// Bounding circle in the xy plane (centre, radius) and z range.
     pub fn bounds(&self) -> ([f32; 2], f32, [f32; 2]) {
         match *self {
-            Shape::Cuboid { center, half, .. } => {
+            Shape::Cuboid { center, half, .. } | Shape::Foliage { center, half, .. } => {
                 ([center.x, center.y], half.x.hypot(half.y), [center.z - half.z, center.z + half.z])
             }
             Shape::Cylinder { base, radius, height } => ([base.x, base.y], radius, [base.z, base.z + height]),
@@ -146,17 +161,17 @@ impl Shape {
     pub fn cast(&self, o: Vec3, dir: Vec3, t_max: f32) -> Option<RayHit> {
         match *self {
             Shape::Cuboid { center, half, yaw } => {
-                let (s, c) = yaw.sin_cos();
-                let p = o - center;
-                // Into the box frame: rotate by -yaw.
-                let lo = Vec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z);
-                let ld = Vec3::new(c * dir.x + s * dir.y, -s * dir.x + c * dir.y, dir.z);
-                let inv = ld.recip();
-                let t1 = (-half - lo) * inv;
-                let t2 = (half - lo) * inv;
-                let t_enter = t1.min(t2).max_element();
-                let t_exit = t1.max(t2).min_element();
+                let (t_enter, t_exit) = box_span(center, half, yaw, o, dir);
                 (t_enter <= t_exit && t_enter > 0.0 && t_enter < t_max).then_some(RayHit::Solid(t_enter))
+            }
+            Shape::Foliage { center, half, yaw, density } => {
+                let (t_enter, t_exit) = box_span(center, half, yaw, o, dir);
+                let enter = t_enter.max(0.0);
+                (t_enter <= t_exit && t_exit > 0.0 && enter < t_max).then_some(RayHit::Porous {
+                    enter,
+                    exit: t_exit,
+                    density,
+                })
             }
             Shape::Cylinder { base, radius, height } => {
                 let (px, py) = (o.x - base.x, o.y - base.y);
@@ -200,6 +215,21 @@ impl Shape {
             }
         }
     }
+}
+
+/// Where the ray `o + t dir` enters and leaves a box turned by `yaw` about
+/// z (slab test); it misses when enter > exit.
+#[inline]
+fn box_span(center: Vec3, half: Vec3, yaw: f32, o: Vec3, dir: Vec3) -> (f32, f32) {
+    let (s, c) = yaw.sin_cos();
+    let p = o - center;
+    // Into the box frame: rotate by -yaw.
+    let lo = Vec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z);
+    let ld = Vec3::new(c * dir.x + s * dir.y, -s * dir.x + c * dir.y, dir.z);
+    let inv = ld.recip();
+    let t1 = (-half - lo) * inv;
+    let t2 = (half - lo) * inv;
+    (t1.min(t2).max_element(), t1.max(t2).min_element())
 }
 
 #[cfg(test)]

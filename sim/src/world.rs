@@ -51,6 +51,9 @@ fn collider_of(shape: &Shape) -> ColliderBuilder {
         Shape::Cylinder { base, radius, height } => ColliderBuilder::cylinder(height / 2.0, radius)
             .position(Pose::from_parts(base + Vec3::Z * (height / 2.0), Quat::from_rotation_x(FRAC_PI_2))),
         Shape::Canopy { center, radius, .. } => ColliderBuilder::ball(radius).translation(center).sensor(true),
+        // A hedge stops a car: solid for contacts, porous only to the lidar.
+        Shape::Foliage { center, half, yaw, .. } => ColliderBuilder::cuboid(half.x, half.y, half.z)
+            .position(Pose::from_parts(center, Quat::from_rotation_z(yaw))),
     }
 }
 

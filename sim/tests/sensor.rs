@@ -217,3 +217,70 @@ fn dropouts_and_noise_follow_the_configured_rates() {
     let rms = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt();
     assert!((rms - cfg.range_noise_sigma).abs() < 0.15 * cfg.range_noise_sigma, "rms {rms}");
 }
+
+#[test]
+fn the_nearest_canopies_stop_a_ray_whatever_their_order() {
+    let lidar = Lidar::new(noiseless());
+    // Twelve dense crowns in a line ahead at 5, 10, ... 60 m, listed
+    // farthest first: more than a ray keeps, so the far ones must give way.
+    let statics: Vec<Primitive> = (1..=12)
+        .rev()
+        .map(|k| Primitive {
+            shape: Shape::Canopy { center: glam::Vec3::new(5.0 * k as f32, 0.0, 1.75), radius: 1.0, density: 1000.0 },
+            class: Class::Canopy,
+        })
+        .collect();
+    let still = [Pose3::default(), Pose3::default()];
+    let scan = sweep(&lidar, &statics, &straight_road(), &still, 1);
+    let i = scan.index(7, 900); // +1 deg, straight ahead
+    assert_eq!(scan.class[i], Class::Canopy);
+    assert!((scan.range[i] - 4.0).abs() < 0.05, "stopped at {} m, not in the nearest crown", scan.range[i]);
+}
+
+#[test]
+fn low_tree_crowns_occlude_the_level_beams_poles_do_not() {
+    // A tree whose crown hangs down to 1.2 m, and a pole, both 6 m to the left.
+    let s = scene(
+        "seed: 5\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nobjects:\n  - tree: { trunk_height: 1.2, trunk_height_jitter: 0, radius_jitter: 0, foliage_density: 50 }\n    at: { s: 25, d: 8 }\n  - pole: {}\n    at: { s: 45, d: 8 }\n",
+    );
+    let world = World::new(&s, 0);
+    let scan = world.initial_scan();
+    let (ex, ey) = (world.ego.state.pose.x, world.ego.state.pose.y);
+    let level_hits = |s_obj: f64, class: Class| {
+        let (x, y) = s.road.to_xy(s_obj, 8.0);
+        let column = s.lidar.column_of((y - ey).atan2(x - ex));
+        // The beams at -1 and +1 deg, a few columns either side of the object.
+        (column - 3..=column + 3)
+            .flat_map(|c| [7, 8].map(|r| scan.index(r, c)))
+            .filter(|&i| scan.class[i] == class)
+            .count()
+    };
+    assert!(level_hits(25.0, Class::Canopy) > 5, "the low crown should stop the level beams");
+    assert_eq!(level_hits(25.0, Class::Trunk), 0, "the trunk is hidden in the crown at beam height");
+    assert!(level_hits(45.0, Class::Pole) >= 2, "a pole is seen by the level beams");
+}
+
+#[test]
+fn a_hedge_returns_from_inside_its_foliage_and_lets_some_beams_through() {
+    let s = scene(
+        "seed: 5\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nobjects:\n  - hedge: { length: 30, height: 1.2, depth: 0.8 }\n    at: { s: 0, d: -5 }\n  - wall: { length: 30, height: 3 }\n    at: { s: 0, d: -9 }\n",
+    );
+    let world = World::new(&s, 0);
+    let scan = world.initial_scan();
+    let (mut inside, mut through) = (0, 0);
+    for i in 0..scan.range.len() {
+        let w = scan.world_point(i);
+        let (_, d) = s.road.to_frenet(w[0], w[1]);
+        match scan.class[i] {
+            // Returns within the hedge's depth (5 to 5.8 m from the centreline), below its top.
+            Class::Hedge => {
+                assert!((-5.85..=-4.95).contains(&d) && w[2] <= 1.25, "hedge return at d {d}, z {}", w[2]);
+                inside += 1;
+            }
+            // The wall behind it, seen through the foliage below the hedge's top.
+            Class::Wall if w[2] < 1.1 => through += 1,
+            _ => {}
+        }
+    }
+    assert!(inside > 200 && through > 10, "{inside} hedge returns, {through} through it");
+}

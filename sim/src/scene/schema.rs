@@ -124,6 +124,8 @@ pub struct ObjectSpec {
     pub platform: Option<PlatformSpec>,
     /// A sign on a post.
     pub sign: Option<SignSpec>,
+    /// A low porous hedge along the road.
+    pub hedge: Option<HedgeSpec>,
     /// One object at (s, d).
     pub at: Option<At>,
     /// A row of objects along the road.
@@ -204,19 +206,33 @@ impl Default for PoleSpec {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TreeSpec {
-    /// Radius of the trunk (m).
+    /// Radius of the trunk, mean over trees (m).
     pub trunk_radius: f64,
-    /// Height of the canopy's underside (m).
+    /// Height of the canopy's underside, mean over trees (m).
     pub trunk_height: f64,
-    /// Radius of the spherical crown (m).
+    /// Radius of the spherical crown, mean over trees (m).
     pub canopy_radius: f64,
     /// Beer-Lambert extinction coefficient of the canopy (1/m).
     pub foliage_density: f64,
+    /// Each tree's canopy underside is drawn uniformly within +- this of
+    /// `trunk_height` (m): by default 1.3-3.1 m, so some crowns hang below
+    /// the sensor (1.75 m) and into its level beams.
+    pub trunk_height_jitter: f64,
+    /// Each tree's trunk and crown radii are drawn uniformly within +- this
+    /// share of their means.
+    pub radius_jitter: f64,
 }
 
 impl Default for TreeSpec {
     fn default() -> Self {
-        Self { trunk_radius: 0.2, trunk_height: 2.2, canopy_radius: 2.0, foliage_density: 0.8 }
+        Self {
+            trunk_radius: 0.2,
+            trunk_height: 2.2,
+            canopy_radius: 2.0,
+            foliage_density: 0.8,
+            trunk_height_jitter: 0.9,
+            radius_jitter: 0.25,
+        }
     }
 }
 
@@ -301,6 +317,29 @@ pub struct PlatformSpec {
 impl Default for PlatformSpec {
     fn default() -> Self {
         Self { length: 6.0, depth: 2.0, height: 2.6 }
+    }
+}
+
+/// A hedge: a porous box along the road, `d` its face nearest the road and
+/// `s` where it starts, like a wall.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HedgeSpec {
+    /// Length along the road (m).
+    pub length: f64,
+    /// Height (m).
+    pub height: f64,
+    /// Depth away from the road (m).
+    pub depth: f64,
+    /// Beer-Lambert extinction coefficient of the foliage (1/m): a clipped
+    /// hedge is denser than a crown (leaf area density 2-5 m^2/m^3 with half
+    /// the leaf area facing the beam gives 1-2.5).
+    pub foliage_density: f64,
+}
+
+impl Default for HedgeSpec {
+    fn default() -> Self {
+        Self { length: 10.0, height: 1.2, depth: 0.8, foliage_density: 2.0 }
     }
 }
 

@@ -162,9 +162,10 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
         o.building.is_some(),
         o.platform.is_some(),
         o.sign.is_some(),
+        o.hedge.is_some(),
     ];
     if shapes.iter().filter(|&&b| b).count() != 1 {
-        c.fail(f, "give exactly one of pole, tree, wall, building, platform, sign");
+        c.fail(f, "give exactly one of pole, tree, wall, building, platform, sign, hedge");
         return;
     }
     // How far the object reaches toward the road from its `d`.
@@ -177,6 +178,19 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
         c.positive(format!("{f}.tree.trunk_height"), t.trunk_height);
         c.positive(format!("{f}.tree.canopy_radius"), t.canopy_radius);
         c.positive(format!("{f}.tree.foliage_density"), t.foliage_density);
+        c.non_negative(format!("{f}.tree.trunk_height_jitter"), t.trunk_height_jitter);
+        if t.trunk_height - t.trunk_height_jitter < 0.3 {
+            c.fail(
+                format!("{f}.tree.trunk_height_jitter"),
+                format!(
+                    "trunk_height - trunk_height_jitter must leave 0.3 m of trunk, got {}",
+                    t.trunk_height - t.trunk_height_jitter
+                ),
+            );
+        }
+        if !(t.radius_jitter.is_finite() && (0.0..0.9).contains(&t.radius_jitter)) {
+            c.fail(format!("{f}.tree.radius_jitter"), format!("must be in [0, 0.9), got {}", t.radius_jitter));
+        }
         t.trunk_radius // the canopy may overhang the road, above the traffic
     } else if let Some(w) = &o.wall {
         c.positive(format!("{f}.wall.length"), w.length);
@@ -207,6 +221,12 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
         c.positive(format!("{f}.sign.height"), s.height);
         c.positive(format!("{f}.sign.width"), s.width);
         s.width / 2.0
+    } else if let Some(h) = &o.hedge {
+        c.positive(format!("{f}.hedge.length"), h.length);
+        c.positive(format!("{f}.hedge.height"), h.height);
+        c.positive(format!("{f}.hedge.depth"), h.depth);
+        c.positive(format!("{f}.hedge.foliage_density"), h.foliage_density);
+        0.0
     } else {
         unreachable!()
     };
