@@ -52,7 +52,7 @@ def tum_poses(path):
     return np.array(poses)
 
 
-def kiss_icp_poses(velodyne, max_frames):
+def kiss_icp_poses(velodyne, max_frames, drop_below=None):
     from kiss_icp.config import load_config
     from kiss_icp.kiss_icp import KissICP
 
@@ -62,6 +62,8 @@ def kiss_icp_poses(velodyne, max_frames):
         if max_frames and k >= max_frames:
             break
         points = np.fromfile(path, dtype=np.float32).reshape(-1, 4)[:, :3].astype(np.float64)
+        if drop_below is not None:
+            points = points[points[:, 2] >= drop_below]
         times = 0.5 * (-np.arctan2(points[:, 1], points[:, 0]) / math.pi + 1.0)
         odometry.register_frame(points, times)
         poses.append(odometry.last_pose.copy())
@@ -82,6 +84,13 @@ def main():
     parser.add_argument("run_dir", type=Path)
     parser.add_argument("--agent", default=None, help="only this agent's episodes")
     parser.add_argument("--max-frames", type=int, default=0, help="only the first N sweeps of each episode")
+    parser.add_argument(
+        "--drop-below",
+        type=float,
+        default=None,
+        help="an experiment, not the peer: drop points lower than this z in the sensor frame (m), e.g. -1.45 "
+        "removes the ground (the sensor is 1.75 m up)",
+    )
     args = parser.parse_args()
     episodes = sorted(p.parent.parent for p in args.run_dir.glob("*/*/kitti/poses.txt"))
     if args.agent:
@@ -96,7 +105,7 @@ def main():
         # Ours in the first sweep's frame, as the KITTI poses are.
         first = np.linalg.inv(gt_world[0])
         ours = np.array([first @ p for p in ours_world])
-        peer = kiss_icp_poses(ep / "kitti" / "velodyne", args.max_frames)
+        peer = kiss_icp_poses(ep / "kitti" / "velodyne", args.max_frames, args.drop_below)
         o, k = errors(truth, ours[: len(peer)]), errors(truth, peer)
         name = f"{ep.parent.name}/{ep.name}"
         print(f"| {name} | {o[0]:.3f} | {k[0]:.3f} | {o[1]:+.3f} | {k[1]:+.3f} | {k[2]:.2f} |")

@@ -15,6 +15,7 @@ pub mod plots;
 pub mod ranker;
 pub mod recording;
 pub mod run;
+pub mod stats;
 pub mod study;
 pub mod summary;
 pub mod tally;

@@ -17,6 +17,7 @@ use serde::Serialize;
 use sim::{Scan, Scene};
 
 use crate::drift::{self, Pose};
+use crate::stats::mean_ci95;
 use crate::episode::{run_observed, OnScan};
 
 /// A named change to a setting.
@@ -188,6 +189,8 @@ pub struct StudyRow {
     pub sensor: String,
     /// The odometry variant.
     pub odometry: String,
+    /// The lateral offset `vc` held (m, + left), if the study set one.
+    pub offset_m: Option<f64>,
     /// Per seed, in seed order.
     pub errors: Vec<EndError>,
 }
@@ -218,6 +221,11 @@ pub struct StudyOptions {
     /// Cut each drive to this run length (m).
     #[arg(long)]
     pub run_length: Option<f64>,
+    /// Drive at each of these lateral offsets (m, + left, comma-separated)
+    /// instead of the scene's lane: the paper's premise, drift against where
+    /// the car drives.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub offsets: Option<Vec<f64>>,
 }
 
 /// Runs every (scene, sensor variant) drive and replays it through every odometry variant.
@@ -228,38 +236,57 @@ pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
     let mut rows = Vec::new();
     for path in &opts.scenes {
         let base = Scene::load(path)?;
-        for sv in &opts.sensor {
-            let mut scene = base.clone();
-            sensor_variant(&mut scene, sv)?;
-            if let Some(l) = opts.run_length {
-                scene.spec.ego.run_length = scene.spec.ego.run_length.min(l);
+        let offsets: Vec<Option<f64>> = match &opts.offsets {
+            Some(o) => o.iter().map(|&d| Some(d)).collect(),
+            None => vec![None],
+        };
+        for &offset in &offsets {
+            if let Some(d) = offset {
+                let half = base.road.width / 2.0 - sim::VehicleParams::default().width / 2.0;
+                if !(d.is_finite() && d.abs() < half) {
+                    bail!("--offsets: {d} m puts the ego off the road of {} (carriageway half-width {:.2} m less half the car)", base.name, half);
+                }
             }
-            let drives: Vec<Drive> =
-                (0..opts.seeds).into_par_iter().map(|seed| record(&scene, seed)).collect::<Result<_>>()?;
-            for ov in &opts.odometry {
-                let errors = drives
-                    .par_iter()
-                    .map(|d| replay(d, ov).map(|est| end_error(&d.truth, &est)))
-                    .collect::<Result<Vec<_>>>()?;
-                rows.push(StudyRow { scene: scene.name.clone(), sensor: sv.clone(), odometry: ov.clone(), errors });
+            for sv in &opts.sensor {
+                let mut scene = base.clone();
+                sensor_variant(&mut scene, sv)?;
+                if let Some(l) = opts.run_length {
+                    scene.spec.ego.run_length = scene.spec.ego.run_length.min(l);
+                }
+                if offset.is_some() {
+                    scene.spec.ego.d = offset;
+                }
+                let drives: Vec<Drive> =
+                    (0..opts.seeds).into_par_iter().map(|seed| record(&scene, seed)).collect::<Result<_>>()?;
+                for ov in &opts.odometry {
+                    let errors = drives
+                        .par_iter()
+                        .map(|d| replay(d, ov).map(|est| end_error(&d.truth, &est)))
+                        .collect::<Result<Vec<_>>>()?;
+                    let (sensor, odometry) = (sv.clone(), ov.clone());
+                    rows.push(StudyRow { scene: scene.name.clone(), sensor, odometry, offset_m: offset, errors });
+                }
             }
         }
     }
     Ok(rows)
 }
 
-/// The rows as a Markdown table: means over seeds, with their spread.
+/// The rows as a Markdown table: means ± standard deviation over seeds;
+/// the APE with the half-width of its 95% confidence interval.
 pub fn markdown(rows: &[StudyRow]) -> String {
     let mut s = String::from(
-        "| scene | sensor | odometry | seeds | along (m) | lateral (m) | height (m) | pitch (mrad) | yaw (mrad) | APE xy (m) | along %/dist |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| scene | offset (m) | sensor | odometry | seeds | along (m) | lateral (m) | height (m) | pitch (mrad) | yaw (mrad) | APE xy (m, 95% CI) | along %/dist |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let f = |(m, sd): (f64, f64)| format!("{m:+.3} ± {sd:.3}");
         let (along, _) = r.mean(|e| e.along_m);
         let (dist, _) = r.mean(|e| e.distance_m);
+        let (ape, ci) = mean_ci95(&r.errors.iter().map(|e| e.ape_xy_m).collect::<Vec<_>>());
         s += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} | {:+.2} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} ± {:.3} | {:+.2} |\n",
             r.scene,
+            r.offset_m.map_or("lane".to_string(), |d| format!("{d:+.1}")),
             r.sensor,
             r.odometry,
             r.errors.len(),
@@ -268,7 +295,8 @@ pub fn markdown(rows: &[StudyRow]) -> String {
             f(r.mean(|e| e.height_m)),
             f(r.mean(|e| e.pitch_mrad)),
             f(r.mean(|e| e.yaw_mrad)),
-            r.mean(|e| e.ape_xy_m).0,
+            ape,
+            ci,
             100.0 * along / dist.max(1e-9),
         );
     }
