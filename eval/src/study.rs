@@ -17,8 +17,8 @@ use serde::Serialize;
 use sim::{Scan, Scene};
 
 use crate::drift::{self, Pose};
-use crate::stats::mean_ci95;
 use crate::episode::{run_observed, OnScan};
+use crate::stats::mean_ci95;
 
 /// A named change to a setting.
 type Variant<T> = (&'static str, fn(&mut T));
