@@ -36,8 +36,13 @@ pub struct RunOptions {
     /// Seeds per (scene, agent): 0..N.
     #[arg(long, default_value_t = DEFAULT_SEEDS, value_parser = clap::value_parser!(u64).range(1..))]
     pub seeds: u64,
-    /// Output directory [default: results/runs/<UTC timestamp>].
-    #[arg(long, default_value_os_t = default_out_dir(), hide_default_value = true)]
+    /// Output directory (`results/runs/<UTC timestamp>` by default).
+    #[arg(
+        long,
+        default_value_os_t = default_out_dir(),
+        hide_default_value = true,
+        help = "Output directory [default: results/runs/<UTC timestamp>]"
+    )]
     pub out: PathBuf,
     /// Worker threads [default: all cores].
     #[arg(long)]
