@@ -52,11 +52,14 @@ def tum_poses(path):
     return np.array(poses)
 
 
-def kiss_icp_poses(velodyne, max_frames, drop_below=None):
+def kiss_icp_poses(velodyne, max_frames, drop_below=None, voxel_size=None):
     from kiss_icp.config import load_config
     from kiss_icp.kiss_icp import KissICP
 
-    odometry = KissICP(load_config(None))
+    config = load_config(None)
+    if voxel_size:
+        config.mapping.voxel_size = voxel_size
+    odometry = KissICP(config)
     poses = []
     for k, path in enumerate(sorted(velodyne.glob("*.bin"))):
         if max_frames and k >= max_frames:
@@ -91,6 +94,12 @@ def main():
         help="an experiment, not the peer: drop points lower than this z in the sensor frame (m), e.g. -1.45 "
         "removes the ground (the sensor is 1.75 m up)",
     )
+    parser.add_argument(
+        "--voxel-size",
+        type=float,
+        default=None,
+        help="KISS-ICP's map voxel (m) [default: its own, max_range / 100 = 1 m]",
+    )
     args = parser.parse_args()
     episodes = sorted(p.parent.parent for p in args.run_dir.glob("*/*/kitti/poses.txt"))
     if args.agent:
@@ -105,7 +114,7 @@ def main():
         # Ours in the first sweep's frame, as the KITTI poses are.
         first = np.linalg.inv(gt_world[0])
         ours = np.array([first @ p for p in ours_world])
-        peer = kiss_icp_poses(ep / "kitti" / "velodyne", args.max_frames, args.drop_below)
+        peer = kiss_icp_poses(ep / "kitti" / "velodyne", args.max_frames, args.drop_below, args.voxel_size)
         o, k = errors(truth, ours[: len(peer)]), errors(truth, peer)
         name = f"{ep.parent.name}/{ep.name}"
         print(f"| {name} | {o[0]:.3f} | {k[0]:.3f} | {o[1]:+.3f} | {k[1]:+.3f} | {k[2]:.2f} |")

@@ -30,6 +30,9 @@ pub const ROUGHNESS_PSD: f64 = 64e-6;
 pub const ROUGHNESS_BAND: (f64, f64) = (0.02, 1.0);
 /// Grid spacing of the height field (m): a quarter of the shortest wavelength.
 pub const CELL: f64 = 0.25;
+/// Most nodes of a height field (256 MB); a road whose surroundings need
+/// more gets a coarser grid (its shortest waves then smoothed out).
+const MAX_NODES: f64 = 64e6;
 /// How far beyond the sidewalks the height field reaches (m); farther the
 /// ground is the flat plane z = 0.
 const MARGIN: f64 = 40.0;
@@ -42,6 +45,8 @@ const PER_OCTAVE: usize = 4;
 #[derive(Clone, Debug)]
 pub struct Ground {
     origin: [f64; 2],
+    /// Grid spacing (m): `CELL` unless the road is very large.
+    cell: f64,
     nx: usize,
     /// The grid's extent in cells, for the f32 lookups of `cast`.
     max_uv: [f32; 2],
@@ -103,14 +108,15 @@ impl Ground {
             lo = [lo[0].min(c.x - reach), lo[1].min(c.y - reach)];
             hi = [hi[0].max(c.x + reach), hi[1].max(c.y + reach)];
         }
-        let nx = ((hi[0] - lo[0]) / CELL).ceil() as usize + 1;
-        let ny = ((hi[1] - lo[1]) / CELL).ceil() as usize + 1;
+        let cell = CELL.max(((hi[0] - lo[0]) * (hi[1] - lo[1]) / MAX_NODES).sqrt());
+        let nx = ((hi[0] - lo[0]) / cell).ceil() as usize + 1;
+        let ny = ((hi[1] - lo[1]) / cell).ceil() as usize + 1;
         let waves = waves(seed);
         let half = road.width / 2.0;
         let mut heights = Vec::with_capacity(nx * ny);
         for j in 0..ny {
             for i in 0..nx {
-                let (x, y) = (lo[0] + i as f64 * CELL, lo[1] + j as f64 * CELL);
+                let (x, y) = (lo[0] + i as f64 * cell, lo[1] + j as f64 * cell);
                 let d = road.to_frenet(x, y).1;
                 let rough: f64 = waves.iter().map(|w| w.amplitude * (w.k[0] * x + w.k[1] * y + w.phase).cos()).sum();
                 heights.push((crown(d, half) + rough) as f32);
@@ -118,12 +124,12 @@ impl Ground {
         }
         let range = heights.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| (a.min(h), b.max(h)));
         let max_uv = [(nx - 1) as f32, (ny - 1) as f32];
-        Ground { origin: lo, nx, max_uv, heights, range: (range.0.min(0.0), range.1.max(0.0)) }
+        Ground { origin: lo, cell, nx, max_uv, heights, range: (range.0.min(0.0), range.1.max(0.0)) }
     }
 
     /// The flat plane z = 0 (for tests and studies of the ideal world).
     pub fn flat() -> Ground {
-        Ground { origin: [0.0; 2], nx: 0, max_uv: [0.0; 2], heights: Vec::new(), range: (0.0, 0.0) }
+        Ground { origin: [0.0; 2], cell: CELL, nx: 0, max_uv: [0.0; 2], heights: Vec::new(), range: (0.0, 0.0) }
     }
 
     /// Height of the ground at (x, y) (m): bilinear between the grid's nodes,
@@ -136,7 +142,8 @@ impl Ground {
     /// caster's inner loop.
     #[inline]
     fn height_at(&self, x: f32, y: f32) -> f32 {
-        let (u, v) = (x * (1.0 / CELL as f32), y * (1.0 / CELL as f32));
+        let inv = 1.0 / self.cell as f32;
+        let (u, v) = (x * inv, y * inv);
         if !(u >= 0.0 && v >= 0.0 && u < self.max_uv[0] && v < self.max_uv[1]) {
             return 0.0;
         }
