@@ -24,9 +24,11 @@ use crate::stats::mean_ci95;
 type Variant<T> = (&'static str, fn(&mut T));
 
 /// The sensor variants: the default VLP-16 model or one cause removed.
-const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 4] = [
+const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 6] = [
     ("default", |_| {}),
     ("no-noise", |l| l.range_noise_sigma = 0.0),
+    ("half-noise", |l| l.range_noise_sigma /= 2.0),
+    ("double-noise", |l| l.range_noise_sigma *= 2.0),
     ("no-dropouts", |l| l.dropout_probability = 0.0),
     ("ideal", |l| (l.range_noise_sigma, l.dropout_probability) = (0.0, 0.0)),
 ];
