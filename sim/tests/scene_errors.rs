@@ -125,3 +125,20 @@ fn missing_file_is_named() {
     let e = Scene::load(Path::new("scenes/does_not_exist.yaml")).unwrap_err().to_string();
     assert!(e.contains("scenes/does_not_exist.yaml") && e.contains("cannot read"), "{e}");
 }
+
+#[test]
+fn trees_and_hedges_are_checked_field_by_field() {
+    let tree = GOOD.replace("pole: { radius: 0.15 }", "tree: { trunk_height: 0.8, radius_jitter: 1.5 }");
+    assert_mentions(
+        &error_of(&tree),
+        &["objects[0].tree.trunk_height_jitter", "must leave 0.3 m of trunk", "objects[0].tree.radius_jitter"],
+    );
+    let hedge = GOOD.replace("pole: { radius: 0.15 }", "hedge: { depth: -1, foliage_density: .nan }");
+    assert_mentions(&error_of(&hedge), &["objects[0].hedge.depth", "objects[0].hedge.foliage_density"]);
+    // Two shapes at once are refused, hedges included.
+    let both = GOOD.replace("pole: { radius: 0.15 }", "pole: {}\n    hedge: {}");
+    assert_mentions(
+        &error_of(&both),
+        &["objects[0]", "exactly one of pole, tree, wall, building, platform, sign, hedge"],
+    );
+}
