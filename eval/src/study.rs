@@ -14,7 +14,7 @@ use nalgebra::Point3;
 use odometry::{Loam, OdometryConfig, Sweep};
 use rayon::prelude::*;
 use serde::Serialize;
-use sim::{Scan, Scene};
+use sim::{Class, Scan, Scene};
 
 use crate::drift::{self, Pose};
 use crate::episode::{run_observed, OnScan};
@@ -40,11 +40,14 @@ struct Replay {
     true_deskew: bool,
     /// Every point taken as fired at the sweep's end.
     no_deskew: bool,
+    /// The sweeps without their returns from foliage (crowns, hedges).
+    no_foliage: bool,
 }
 
 /// The odometry variants: the default, or one part changed or removed.
-const ODOMETRY_VARIANTS: [Variant<Replay>; 10] = [
+const ODOMETRY_VARIANTS: [Variant<Replay>; 11] = [
     ("default", |_| {}),
+    ("no-foliage", |r| r.no_foliage = true),
     ("true-deskew", |r| r.true_deskew = true),
     ("no-deskew", |r| r.no_deskew = true),
     ("no-prior", |r| r.config.prior_weight = 0.0),
@@ -83,6 +86,10 @@ pub struct Drive {
     pub sweeps: Vec<Sweep>,
     /// The sweeps deskewed with the true per-column poses.
     pub deskewed: Vec<Sweep>,
+    /// The sweeps as fired, without the returns from foliage: what the
+    /// odometry would see if crowns and hedges returned nothing (an
+    /// experiment on its input; the odometry itself never sees classes).
+    pub without_foliage: Vec<Sweep>,
     /// True sensor poses at each sweep's end.
     pub truth: Vec<Pose>,
 }
@@ -100,11 +107,16 @@ fn world_points(scan: &Scan) -> Sweep {
 pub fn record(scene: &Scene, seed: u64) -> Result<Drive> {
     // Both forms of each scan as it comes: a whole drive of scans is
     // hundreds of MB (0.55 MB a sweep).
-    let (mut sweeps, mut deskewed) = (Vec::new(), Vec::new());
+    let (mut sweeps, mut deskewed, mut without_foliage) = (Vec::new(), Vec::new(), Vec::new());
     let mut vc = agents::AgentKind::Vc.build(None)?;
     let mut keep = OnScan(|s: &Scan| {
         sweeps.push(agents::lidar_input::sweep_of(s));
         deskewed.push(world_points(s));
+        without_foliage.push(Sweep::from_organised(s.rings, s.columns, |r, c| {
+            let i = s.index(r, c);
+            (s.has_return(i) && !matches!(s.class[i], Class::Canopy | Class::Hedge))
+                .then(|| (s.points[i].map(f64::from), s.column_time[c] as f64 / s.period))
+        }));
     });
     let out = run_observed(scene, vc.as_mut(), seed, &mut [&mut keep])?;
     let truth: Vec<Pose> = out.groundtruth.iter().map(|p| p.pose).collect();
@@ -112,14 +124,19 @@ pub fn record(scene: &Scene, seed: u64) -> Result<Drive> {
         let inv = end.inverse();
         sweep.rings.iter_mut().flatten().for_each(|p| p.p = (inv * Point3::from(p.p)).coords);
     }
-    Ok(Drive { sweeps, deskewed, truth })
+    Ok(Drive { sweeps, deskewed, without_foliage, truth })
 }
 
 /// The odometry's poses over a drive, anchored at the true start pose.
 pub fn replay(drive: &Drive, variant: &str) -> Result<Vec<Pose>> {
-    let mut r = Replay { config: OdometryConfig::default(), true_deskew: false, no_deskew: false };
+    let mut r = Replay { config: OdometryConfig::default(), true_deskew: false, no_deskew: false, no_foliage: false };
     odometry_variant(variant)?(&mut r);
-    let (sweeps, no_deskew) = (if r.true_deskew { &drive.deskewed } else { &drive.sweeps }, r.no_deskew);
+    let sweeps = match (r.true_deskew, r.no_foliage) {
+        (true, _) => &drive.deskewed,
+        (_, true) => &drive.without_foliage,
+        _ => &drive.sweeps,
+    };
+    let no_deskew = r.no_deskew;
     let mut loam = Loam::new(r.config);
     let start = drive.truth[0];
     Ok(sweeps
@@ -331,7 +348,12 @@ mod tests {
 
     #[test]
     fn unknown_variants_are_refused_by_name() {
-        let drive = Drive { sweeps: Vec::new(), deskewed: Vec::new(), truth: vec![Isometry3::identity()] };
+        let drive = Drive {
+            sweeps: Vec::new(),
+            deskewed: Vec::new(),
+            without_foliage: Vec::new(),
+            truth: vec![Isometry3::identity()],
+        };
         let err = replay(&drive, "no-such").unwrap_err().to_string();
         assert!(err.contains("no-such") && err.contains("true-deskew"), "{err}");
         let mut scene = Scene::from_yaml(
