@@ -20,7 +20,7 @@ use sim::{Class, Scene};
 use crate::drift::round;
 use crate::drift::{self, Pose};
 use crate::episode::{run_observed, OnScan};
-use crate::run::load_scenes;
+use crate::run::{check_lateral_offset, load_scenes};
 
 /// What `drbench dataset` generates (also its command-line arguments).
 #[derive(Clone, Debug, clap::Args)]
@@ -121,16 +121,8 @@ pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
         }
     }
     for scene in &scenes {
-        let half = scene.road.width / 2.0 - sim::VehicleParams::default().width / 2.0;
         for &o in &opts.offsets_m {
-            if !o.is_finite() || o.abs() >= half {
-                bail!(
-                    "--offsets: {o} m puts the ego off the road of {} ({}: carriageway half-width {:.2} m less half the car)",
-                    scene.name,
-                    scene.file.display(),
-                    half
-                );
-            }
+            check_lateral_offset(scene, o)?;
         }
     }
     let mut drives: Vec<(Arc<Scene>, f64, u64)> = Vec::new();

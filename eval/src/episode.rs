@@ -23,7 +23,8 @@ use crate::tally::{Tally, Verdict};
 
 /// What an observer is shown of a frame, after the agent has acted on it.
 pub struct Frame<'a> {
-    /// The world after the frame's step (for the ego, traffic and time).
+    /// The world as the agent saw it, before this frame's step (at the
+    /// last call, the world as the episode ended).
     pub world: &'a World,
     /// The sweep the agent acted on.
     pub scan: &'a Scan,

@@ -18,6 +18,7 @@ use sim::{Class, Scan, Scene};
 
 use crate::drift::{self, Pose};
 use crate::episode::{run_observed, OnScan};
+use crate::run::check_lateral_offset;
 use crate::stats::mean_ci95;
 
 /// A named change to a setting.
@@ -86,10 +87,9 @@ pub struct Drive {
     pub sweeps: Vec<Sweep>,
     /// The sweeps deskewed with the true per-column poses.
     pub deskewed: Vec<Sweep>,
-    /// The sweeps as fired, without the returns from foliage: what the
-    /// odometry would see if crowns and hedges returned nothing (an
-    /// experiment on its input; the odometry itself never sees classes).
-    pub without_foliage: Vec<Sweep>,
+    /// Each sweep's classes, row-major as in its scan: for the replay
+    /// without foliage (the odometry itself never sees them).
+    pub classes: Vec<Vec<Class>>,
     /// True sensor poses at each sweep's end.
     pub truth: Vec<Pose>,
 }
@@ -107,16 +107,12 @@ fn world_points(scan: &Scan) -> Sweep {
 pub fn record(scene: &Scene, seed: u64) -> Result<Drive> {
     // Both forms of each scan as it comes: a whole drive of scans is
     // hundreds of MB (0.55 MB a sweep).
-    let (mut sweeps, mut deskewed, mut without_foliage) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut sweeps, mut deskewed, mut classes) = (Vec::new(), Vec::new(), Vec::new());
     let mut vc = agents::AgentKind::Vc.build(None)?;
     let mut keep = OnScan(|s: &Scan| {
         sweeps.push(agents::lidar_input::sweep_of(s));
         deskewed.push(world_points(s));
-        without_foliage.push(Sweep::from_organised(s.rings, s.columns, |r, c| {
-            let i = s.index(r, c);
-            (s.has_return(i) && !matches!(s.class[i], Class::Canopy | Class::Hedge))
-                .then(|| (s.points[i].map(f64::from), s.column_time[c] as f64 / s.period))
-        }));
+        classes.push(s.class.clone());
     });
     let out = run_observed(scene, vc.as_mut(), seed, &mut [&mut keep])?;
     let truth: Vec<Pose> = out.groundtruth.iter().map(|p| p.pose).collect();
@@ -124,28 +120,40 @@ pub fn record(scene: &Scene, seed: u64) -> Result<Drive> {
         let inv = end.inverse();
         sweep.rings.iter_mut().flatten().for_each(|p| p.p = (inv * Point3::from(p.p)).coords);
     }
-    Ok(Drive { sweeps, deskewed, without_foliage, truth })
+    Ok(Drive { sweeps, deskewed, classes, truth })
+}
+
+/// `sweep` without its returns from crowns and hedges (`classes` as in its
+/// scan): what the odometry would see if foliage returned nothing.
+fn without_foliage(sweep: &Sweep, classes: &[Class]) -> Sweep {
+    let columns = classes.len() / sweep.rings.len().max(1);
+    let foliage =
+        |r: usize, column: u32| matches!(classes[r * columns + column as usize], Class::Canopy | Class::Hedge);
+    let rings = sweep
+        .rings
+        .iter()
+        .enumerate()
+        .map(|(r, ring)| ring.iter().filter(|p| !foliage(r, p.column)).copied().collect());
+    Sweep { rings: rings.collect() }
 }
 
 /// The odometry's poses over a drive, anchored at the true start pose.
 pub fn replay(drive: &Drive, variant: &str) -> Result<Vec<Pose>> {
     let mut r = Replay { config: OdometryConfig::default(), true_deskew: false, no_deskew: false, no_foliage: false };
     odometry_variant(variant)?(&mut r);
-    let sweeps = match (r.true_deskew, r.no_foliage) {
-        (true, _) => &drive.deskewed,
-        (_, true) => &drive.without_foliage,
-        _ => &drive.sweeps,
-    };
-    let no_deskew = r.no_deskew;
+    let sweeps = if r.true_deskew { &drive.deskewed } else { &drive.sweeps };
     let mut loam = Loam::new(r.config);
     let start = drive.truth[0];
     Ok(sweeps
         .iter()
-        .map(|s| {
-            let pose = if no_deskew {
+        .zip(&drive.classes)
+        .map(|(s, classes)| {
+            let pose = if r.no_deskew {
                 let mut s = s.clone();
                 s.rings.iter_mut().flatten().for_each(|p| p.time = 1.0);
                 loam.process(&s).pose
+            } else if r.no_foliage {
+                loam.process(&without_foliage(s, classes)).pose
             } else {
                 loam.process(s).pose
             };
@@ -261,10 +269,7 @@ pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
         };
         for &offset in &offsets {
             if let Some(d) = offset {
-                let half = base.road.width / 2.0 - sim::VehicleParams::default().width / 2.0;
-                if !(d.is_finite() && d.abs() < half) {
-                    bail!("--offsets: {d} m puts the ego off the road of {} (carriageway half-width {:.2} m less half the car)", base.name, half);
-                }
+                check_lateral_offset(&base, d)?;
             }
             for sv in &opts.sensor {
                 let mut scene = base.clone();
@@ -348,12 +353,8 @@ mod tests {
 
     #[test]
     fn unknown_variants_are_refused_by_name() {
-        let drive = Drive {
-            sweeps: Vec::new(),
-            deskewed: Vec::new(),
-            without_foliage: Vec::new(),
-            truth: vec![Isometry3::identity()],
-        };
+        let drive =
+            Drive { sweeps: Vec::new(), deskewed: Vec::new(), classes: Vec::new(), truth: vec![Isometry3::identity()] };
         let err = replay(&drive, "no-such").unwrap_err().to_string();
         assert!(err.contains("no-such") && err.contains("true-deskew"), "{err}");
         let mut scene = Scene::from_yaml(

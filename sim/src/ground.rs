@@ -45,8 +45,8 @@ const PER_OCTAVE: usize = 4;
 #[derive(Clone, Debug)]
 pub struct Ground {
     origin: [f64; 2],
-    /// Grid spacing (m): `CELL` unless the road is very large.
-    cell: f64,
+    /// 1 / grid spacing (1/m): the spacing is `CELL` unless the road is very large.
+    inv_cell: f32,
     nx: usize,
     /// The grid's extent in cells, for the f32 lookups of `cast`.
     max_uv: [f32; 2],
@@ -124,12 +124,26 @@ impl Ground {
         }
         let range = heights.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| (a.min(h), b.max(h)));
         let max_uv = [(nx - 1) as f32, (ny - 1) as f32];
-        Ground { origin: lo, cell, nx, max_uv, heights, range: (range.0.min(0.0), range.1.max(0.0)) }
+        Ground {
+            origin: lo,
+            inv_cell: (1.0 / cell) as f32,
+            nx,
+            max_uv,
+            heights,
+            range: (range.0.min(0.0), range.1.max(0.0)),
+        }
     }
 
     /// The flat plane z = 0 (for tests and studies of the ideal world).
     pub fn flat() -> Ground {
-        Ground { origin: [0.0; 2], cell: CELL, nx: 0, max_uv: [0.0; 2], heights: Vec::new(), range: (0.0, 0.0) }
+        Ground {
+            origin: [0.0; 2],
+            inv_cell: (1.0 / CELL) as f32,
+            nx: 0,
+            max_uv: [0.0; 2],
+            heights: Vec::new(),
+            range: (0.0, 0.0),
+        }
     }
 
     /// Height of the ground at (x, y) (m): bilinear between the grid's nodes,
@@ -142,8 +156,7 @@ impl Ground {
     /// caster's inner loop.
     #[inline]
     fn height_at(&self, x: f32, y: f32) -> f32 {
-        let inv = 1.0 / self.cell as f32;
-        let (u, v) = (x * inv, y * inv);
+        let (u, v) = (x * self.inv_cell, y * self.inv_cell);
         if !(u >= 0.0 && v >= 0.0 && u < self.max_uv[0] && v < self.max_uv[1]) {
             return 0.0;
         }

@@ -166,15 +166,12 @@ impl Vehicle {
         Self { params, state: VehicleState { pose, speed, steer: 0.0, accel: 0.0 } }
     }
 
-    /// Advances `dt` seconds in `substeps` equal steps under `control`;
-    /// returns the pose after each sub-step, the start pose first.
-    pub fn step(&mut self, control: Control, dt: f64, substeps: usize) -> Vec<Pose2> {
+    /// Advances `dt` seconds in `substeps` equal steps under `control`.
+    pub fn step(&mut self, control: Control, dt: f64, substeps: usize) {
         let p = self.params;
         let h = dt / substeps as f64;
         let accel = if control.accel.is_finite() { control.accel.clamp(-p.max_decel, p.max_accel) } else { 0.0 };
         let steer_goal = if control.steer.is_finite() { control.steer.clamp(-p.max_steer, p.max_steer) } else { 0.0 };
-        let mut path = Vec::with_capacity(substeps + 1);
-        path.push(self.state.pose);
         let s = &mut self.state;
         for _ in 0..substeps {
             let max_delta = p.max_steer_rate * h;
@@ -189,9 +186,14 @@ impl Vehicle {
             s.pose.x += v * yaw_mid.cos() * h;
             s.pose.y += v * yaw_mid.sin() * h;
             s.pose.yaw = wrap_angle(s.pose.yaw + yaw_rate * h);
-            path.push(s.pose);
         }
-        path
+    }
+
+    /// Acceleration toward the left (m/s^2) at the current speed and wheel
+    /// angle: the speed times the bicycle's yaw rate, v^2 tan(steer) / wheelbase.
+    pub fn lateral_accel(&self) -> f64 {
+        let s = &self.state;
+        s.speed * s.speed * s.steer.tan() / self.params.wheelbase
     }
 
     /// Geometric centre of the car body.

@@ -5,6 +5,7 @@
 //! the lidar took meanwhile.
 
 use std::f32::consts::FRAC_PI_2;
+use std::sync::Arc;
 
 use glam::{Quat, Vec3};
 use rapier3d::parry::query::distance;
@@ -78,8 +79,8 @@ pub struct World {
     pub traffic: Vec<TrafficVehicle>,
     /// The ego car.
     pub ego: Vehicle,
-    /// The ground: the road's crown and roughness.
-    pub ground: Ground,
+    /// The ground: the road's crown and roughness (the scene's, shared).
+    pub ground: Arc<Ground>,
     /// The ego's suspension.
     pub ride_params: RideParams,
     /// The ego's heave, roll and pitch.
@@ -103,7 +104,7 @@ impl World {
         let (x, y) = scene.road.to_xy(e.start_s, d0);
         let ego =
             Vehicle::new(VehicleParams::default(), Pose2 { x, y, yaw: scene.road.center(e.start_s).heading }, 0.0);
-        let ground = Ground::new(&scene.road, scene.spec.seed);
+        let ground = scene.ground();
         let ride_params = RideParams::default();
         let ride = Ride::at_rest(road_plane(&ground, ego.state.pose, &ego.params, &ride_params));
 
@@ -231,10 +232,9 @@ impl World {
             // The car in the plane, then its body on the suspension over the
             // ground now under its wheels.
             self.ego.step(control, h, 1);
-            let (st, params) = (self.ego.state, &self.ego.params);
-            let lateral = st.speed * st.speed * st.steer.tan() / params.wheelbase;
-            let plane = road_plane(&self.ground, st.pose, params, &self.ride_params);
-            self.ride.step(plane, st.accel, lateral, h, &self.ride_params);
+            let st = self.ego.state;
+            let plane = road_plane(&self.ground, st.pose, &self.ego.params, &self.ride_params);
+            self.ride.step(plane, st.accel, self.ego.lateral_accel(), h, &self.ride_params);
             path.push(self.ego_body());
         }
         let scan = self.sweep(&path, self.time, self.frame + 1);

@@ -7,9 +7,11 @@ mod schema;
 mod validate;
 
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
 pub use schema::*;
 
+use crate::ground::Ground;
 use crate::road::{Piece, Road};
 use crate::sensor::LidarConfig;
 
@@ -57,6 +59,17 @@ pub struct Scene {
     pub road: Road,
     /// The sensor: the VLP-16 defaults with the scene's overrides.
     pub lidar: LidarConfig,
+    ground: GroundCache,
+}
+
+/// The ground of a scene, built on first use and shared by its clones.
+#[derive(Clone, Default)]
+struct GroundCache(Arc<OnceLock<Arc<Ground>>>);
+
+impl std::fmt::Debug for GroundCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(if self.0.get().is_some() { "GroundCache(built)" } else { "GroundCache(not built)" })
+    }
 }
 
 impl Scene {
@@ -95,6 +108,15 @@ impl Scene {
         let name = spec.name.clone().unwrap_or_else(|| {
             path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into())
         });
-        Ok(Scene { name, file: path.into(), content_hash: util::fnv1a(text.as_bytes()), spec, road, lidar })
+        let content_hash = util::fnv1a(text.as_bytes());
+        Ok(Scene { name, file: path.into(), content_hash, spec, road, lidar, ground: GroundCache::default() })
+    }
+
+    /// The ground of the road and the scene seed: built once (about a
+    /// quarter of a second for a 175 m road) and shared by every world of
+    /// the scene and of its clones, which may change the ego, the traffic
+    /// or the sensor but not `road` or `spec.seed`.
+    pub fn ground(&self) -> Arc<Ground> {
+        self.ground.0.get_or_init(|| Arc::new(Ground::new(&self.road, self.spec.seed))).clone()
     }
 }
