@@ -32,7 +32,7 @@ fn main() -> Result<()> {
     let mut scene = Scene::load(Path::new(path))?;
     match args.get(2).map_or("default", String::as_str) {
         "default" => {}
-        "ideal" => (scene.lidar.range_noise_sigma, scene.lidar.dropout_probability) = (0.0, 0.0),
+        "ideal" => scene.lidar = scene.lidar.ideal(),
         s => bail!("sensor {s:?}: default or ideal"),
     }
     let (use_edges, use_planes) = match args.get(3).map_or("both", String::as_str) {

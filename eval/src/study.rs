@@ -25,13 +25,15 @@ use crate::stats::mean_ci95;
 type Variant<T> = (&'static str, fn(&mut T));
 
 /// The sensor variants: the default VLP-16 model or one cause removed.
-const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 6] = [
+const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 8] = [
     ("default", |_| {}),
     ("no-noise", |l| l.range_noise_sigma = 0.0),
     ("half-noise", |l| l.range_noise_sigma /= 2.0),
     ("double-noise", |l| l.range_noise_sigma *= 2.0),
     ("no-dropouts", |l| l.dropout_probability = 0.0),
-    ("ideal", |l| (l.range_noise_sigma, l.dropout_probability) = (0.0, 0.0)),
+    ("rays", |l| l.beam_divergence = 0.0),
+    ("detect-all", |l| l.detection_range = f64::INFINITY),
+    ("ideal", |l| *l = l.ideal()),
 ];
 
 /// How a drive is replayed: the odometry's settings and which sweeps it reads.

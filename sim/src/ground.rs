@@ -170,6 +170,45 @@ impl Ground {
         bottom + (top - bottom) * fv
     }
 
+    /// The ground's upward unit normal at (x, y): the slope of the
+    /// bilinear cell it lies in (up outside the grid).
+    pub fn normal_at(&self, x: f32, y: f32) -> Vec3 {
+        let (u, v) = ((x - self.origin[0] as f32) * self.inv_cell, (y - self.origin[1] as f32) * self.inv_cell);
+        if !(u >= 0.0 && v >= 0.0 && u < self.max_uv[0] && v < self.max_uv[1]) {
+            return Vec3::Z;
+        }
+        let (i, j) = (u as usize, v as usize);
+        let (fu, fv) = (u - i as f32, v - j as f32);
+        let k = j * self.nx + i;
+        let (h00, h10) = (self.heights[k], self.heights[k + 1]);
+        let (h01, h11) = (self.heights[k + self.nx], self.heights[k + self.nx + 1]);
+        let dx = ((h10 - h00) * (1.0 - fv) + (h11 - h01) * fv) * self.inv_cell;
+        let dy = ((h01 - h00) * (1.0 - fu) + (h11 - h10) * fu) * self.inv_cell;
+        Vec3::new(-dx, -dy, 1.0).normalize()
+    }
+
+    /// Where a ray crosses the ground that runs within a few mrad of another
+    /// whose crossing was at `t_guess` (the other half of one beam): secant
+    /// steps from there, on the ground that is locally the same.
+    pub fn cast_near(&self, o: Vec3, dir: Vec3, t_guess: f32) -> f32 {
+        let o = o - Vec3::new(self.origin[0] as f32, self.origin[1] as f32, 0.0);
+        let above = |t: f32| {
+            let p = o + dir * t;
+            p.z - self.height_at(p.x, p.y)
+        };
+        let (mut a, mut fa) = (t_guess, above(t_guess));
+        // The first step as if the ground were level there.
+        let mut b = a - fa / dir.z.min(-1e-3);
+        for _ in 0..3 {
+            let fb = above(b);
+            if fb.abs() < 1e-4 || fb == fa {
+                break;
+            }
+            (a, fa, b) = (b, fb, b - fb * (b - a) / (fb - fa));
+        }
+        b
+    }
+
     /// The first intersection of the ray `o + t dir` (`dir` unit) with the
     /// ground for t in (0, t_max). The crossing lies where the ray passes
     /// between the heights of the highest and the lowest node; that span is

@@ -3,6 +3,7 @@
 
 #![warn(missing_docs)]
 
+pub mod beam;
 pub mod ground;
 pub mod layout;
 pub mod lidar;

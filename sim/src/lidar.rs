@@ -1,16 +1,18 @@
 //! A Velodyne VLP-16 by ray casting: 16 beams, 1800 columns, each column
 //! fired at its own time in the sweep with the ego and the traffic where they
-//! are then. Range noise, dropouts and porous canopies are drawn from
-//! generators keyed by (scene seed, episode seed, frame, ray), so a scan does
-//! not depend on the number of threads.
+//! are then. Each beam is two half-beams whose echoes `beam.rs` turns into
+//! what the sensor reports. Range noise, detection, dropouts and porous
+//! canopies are drawn from generators keyed by (scene seed, episode seed,
+//! frame, ray), so a scan does not depend on the number of threads.
 
 use std::f64::consts::PI;
 
+use crate::beam::{self, Echo};
 use crate::ground::Ground;
 use crate::road::{wrap_angle, Road};
 use crate::scan::{Scan, SensorPose};
 use crate::sensor::LidarConfig;
-use crate::shapes::{Class, Primitive, RayHit, Shape};
+use crate::shapes::{Class, Primitive, RayHit, SeenFrom, Shape};
 use crate::traffic::TrafficVehicle;
 use crate::vehicle::Pose3;
 use glam::Vec3;
@@ -58,8 +60,30 @@ pub struct Lidar {
     pub config: LidarConfig,
     /// Per ring: (cos elevation, sin elevation).
     elev: Vec<(f32, f32)>,
+    /// Per ring: tan elevation.
+    elev_tan: Vec<f32>,
     /// Per column: (cos azimuth, sin azimuth).
     azim: Vec<(f32, f32)>,
+    /// Per column: (cos, sin) of the azimuths of the beam's two halves.
+    halves: Vec<[(f32, f32); 2]>,
+}
+
+/// A primitive a column may see, from the column's origin, and the rings
+/// that may meet it (bit r).
+struct Candidate {
+    shape: Shape,
+    seen: SeenFrom,
+    class: Class,
+    rings: u16,
+}
+
+/// Where one half-beam ended.
+struct Hit {
+    t: f32,
+    class: Class,
+    /// The surface's unit normal there; for foliage the ray's own direction
+    /// (its orientation is in its reflectivity).
+    normal: Vec3,
 }
 
 impl Lidar {
@@ -72,13 +96,23 @@ impl Lidar {
                 (e.cos(), e.sin())
             })
             .collect();
+        let elev_tan = (0..config.rings).map(|r| config.elevation(r).tan() as f32).collect();
         let azim = (0..config.columns)
             .map(|c| {
                 let a = config.azimuth(c) as f32;
                 (a.cos(), a.sin())
             })
             .collect();
-        Self { config, elev, azim }
+        // The centres of the footprint's two halves, a quarter of the
+        // divergence either side of the beam's axis.
+        let quarter = config.beam_divergence / 4.0;
+        let halves = (0..config.columns)
+            .map(|c| {
+                let a = config.azimuth(c);
+                [a + quarter, a - quarter].map(|a| (a.cos() as f32, a.sin() as f32))
+            })
+            .collect();
+        Self { config, elev, elev_tan, azim, halves }
     }
 
     /// Sensor pose at sweep fraction `u` in [0, 1]: `mount_height` above
@@ -89,6 +123,18 @@ impl Lidar {
         let i = (x.floor() as usize).min(n.saturating_sub(1));
         let body = if n == 0 { path[0] } else { path[i].lerp(&path[i + 1], x - i as f64) };
         body.offset([0.0, 0.0, self.config.mount_height])
+    }
+
+    /// Per ring, the band of slopes tan(elevation) its rays may take in the
+    /// world when the sensor is tilted by up to `tilt` (rad) in roll and
+    /// pitch together: tan(e -+ tilt), by the tangent's addition formula.
+    fn ring_slopes(&self, tilt: f64) -> [(f32, f32); 16] {
+        let t = (tilt + 1e-3).tan() as f32;
+        let mut out = [(0.0, 0.0); 16];
+        for (band, &e) in out.iter_mut().zip(&self.elev_tan) {
+            *band = ((e - t) / (1.0 + e * t), (e + t) / (1.0 - e * t));
+        }
+        out
     }
 
     /// Which primitives each column can see: every primitive's bounding
@@ -173,10 +219,11 @@ impl Lidar {
         let statics = input.statics;
         let bins = self.bin(input, &movers);
         let n_static = statics.len() as u32;
+        let sweep_rng = KeyedRng::new(&[input.seeds[0], input.seeds[1], input.frame]);
 
         let columns: Vec<(SensorPose, [Ray; 16])> = (0..cfg.columns)
             .into_par_iter()
-            .map(|c| {
+            .map_init(Vec::new, |local: &mut Vec<Candidate>, c| {
                 let dt = cfg.column_time(c);
                 let pose = self.sensor_pose(input.ego_path, dt / cfg.period);
                 let t = input.t0 + dt;
@@ -189,30 +236,53 @@ impl Lidar {
                         (input.traffic[(k - n_static) as usize].shape(input.road, t), Class::Vehicle)
                     }
                 };
-                let local: Vec<(Shape, Class)> = cands.iter().map(|&k| shape_of(k)).collect();
                 let origin = Vec3::new(pose.x as f32, pose.y as f32, pose.z as f32);
+                let rings = self.ring_slopes(pose.roll.abs() + pose.pitch.abs());
+                local.clear();
+                local.extend(cands.iter().map(|&k| {
+                    let (shape, class) = shape_of(k);
+                    let seen = shape.seen_from(origin);
+                    Candidate { shape, seen, class, rings: ring_mask(&shape, origin, &rings) }
+                }));
+                let local = &local[..];
                 let rot = pose.rotation().map(|row| Vec3::new(row[0] as f32, row[1] as f32, row[2] as f32));
+                let to_world = |v: Vec3| Vec3::new(rot[0].dot(v), rot[1].dot(v), rot[2].dot(v));
                 let (ac, as_) = self.azim[c];
+                let t_max = cfg.max_range as f32 * 1.2;
                 let mut rays = [Ray::default(); 16];
                 for (r, ray) in rays.iter_mut().enumerate().take(cfg.rings) {
                     let (ec, es) = self.elev[r];
                     let dir_s = Vec3::new(ec * ac, ec * as_, es);
-                    let dir = Vec3::new(rot[0].dot(dir_s), rot[1].dot(dir_s), rot[2].dot(dir_s));
                     let ray_index = (r * cfg.columns + c) as u64;
-                    let mut rng = KeyedRng::new(&[input.seeds[0], input.seeds[1], input.frame, ray_index]);
-                    if let Some((t_hit, class)) =
-                        cast_ray(input.ground, &local, origin, dir, cfg.max_range as f32 * 1.2, &mut rng)
+                    let mut rng = sweep_rng.with(ray_index);
+                    let bit = 1u16 << r;
+                    let echo = if cfg.beam_divergence > 0.0 {
+                        // Two half-beams; the second reuses the first's ground crossing.
+                        let [(c0, s0), (c1, s1)] = self.halves[c];
+                        let (d0, d1) =
+                            (to_world(Vec3::new(ec * c0, ec * s0, es)), to_world(Vec3::new(ec * c1, ec * s1, es)));
+                        let first = cast_ray(input.ground, local, bit, origin, d0, t_max, None, &mut rng);
+                        let hint = first.as_ref().filter(|h| h.class == Class::Ground).map(|h| (h.t, h.normal));
+                        let second = cast_ray(input.ground, local, bit, origin, d1, t_max, hint, &mut rng);
+                        let echo = |h: Hit, dir: Vec3| Echo::new(h.t, h.class, h.normal.dot(dir), 0.5);
+                        beam::report(first.map(|h| echo(h, d0)), second.map(|h| echo(h, d1)))
+                    } else {
+                        let dir = to_world(dir_s);
+                        cast_ray(input.ground, local, bit, origin, dir, t_max, None, &mut rng)
+                            .map(|h| Echo::new(h.t, h.class, h.normal.dot(dir), 1.0))
+                    };
+                    let Some(echo) = echo else { continue };
+                    if rng.uniform() >= beam::detection_probability(echo.power, cfg.detection_range)
+                        || rng.uniform() < cfg.dropout_probability
                     {
-                        if rng.uniform() < cfg.dropout_probability {
-                            continue;
-                        }
-                        let range = t_hit as f64 + cfg.range_noise_sigma * rng.normal();
-                        if range < cfg.min_range || range > cfg.max_range {
-                            continue;
-                        }
-                        let range = range as f32;
-                        *ray = Ray { range, point: (dir_s * range).to_array(), class };
+                        continue;
                     }
+                    let range = echo.range as f64 + cfg.range_noise_sigma * rng.normal();
+                    if range < cfg.min_range || range > cfg.max_range {
+                        continue;
+                    }
+                    let range = range as f32;
+                    *ray = Ray { range, point: (dir_s * range).to_array(), class: echo.class };
                 }
                 (pose, rays)
             })
@@ -244,40 +314,72 @@ impl Lidar {
     }
 }
 
-/// The first return along one ray: the nearest solid surface (the ground
-/// included), unless a canopy in front of it stops the beam first.
-/// Canopies are tried nearest first, each with its own draw; of more than
-/// eight along one ray the nearest eight are kept.
+/// Which rings may meet a primitive seen from `o`: those whose slope band
+/// (`Lidar::ring_slopes`) overlaps the slopes dz / dxy of the primitive's
+/// bounding cylinder. Rings outside never test it.
+fn ring_mask(shape: &Shape, o: Vec3, slopes: &[(f32, f32); 16]) -> u16 {
+    let ([cx, cy], r, [z0, z1]) = shape.bounds();
+    let d = (cx - o.x).hypot(cy - o.y);
+    let (near, far) = (d - r, d + r);
+    if near <= 0.05 {
+        return u16::MAX;
+    }
+    let (dz0, dz1) = (z0 - o.z, z1 - o.z);
+    let lowest = dz0 / if dz0 < 0.0 { near } else { far };
+    let highest = dz1 / if dz1 > 0.0 { near } else { far };
+    slopes
+        .iter()
+        .enumerate()
+        .filter(|(_, &(lo, hi))| hi >= lowest && lo <= highest)
+        .fold(0, |mask, (ring, _)| mask | 1 << ring)
+}
+
+/// Where one ray ends: the nearest solid surface (the ground included),
+/// unless a canopy in front of it stops the beam first. Only the
+/// candidates whose ring mask has `ring_bit` are tested. Canopies are tried
+/// nearest first, each with its own draw; of more than eight along one ray
+/// the nearest eight are kept. `ground_hint`: a neighbouring ray of the same
+/// beam crossed the ground there (m, and its normal), so the ground is
+/// searched from it.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 fn cast_ray(
     ground: &Ground,
-    cands: &[(Shape, Class)],
+    cands: &[Candidate],
+    ring_bit: u16,
     o: Vec3,
     dir: Vec3,
     t_max: f32,
+    ground_hint: Option<(f32, Vec3)>,
     rng: &mut KeyedRng,
-) -> Option<(f32, Class)> {
-    let mut best = (t_max, Class::None);
+) -> Option<Hit> {
+    let (mut best, mut best_shape) = ((t_max, Class::None), None);
     let mut porous: [(f32, f32, f32, Class); 8] = [(0.0, 0.0, 0.0, Class::None); 8];
     let mut n_porous = 0;
-    for (shape, class) in cands {
-        match shape.cast(o, dir, best.0) {
-            Some(RayHit::Solid(t)) => best = (t, *class),
+    for cand in cands.iter().filter(|c| c.rings & ring_bit != 0) {
+        match cand.seen.cast(dir, best.0) {
+            Some(RayHit::Solid(t)) => (best, best_shape) = ((t, cand.class), Some(&cand.shape)),
             Some(RayHit::Porous { enter, exit, density }) => {
                 // Keep the nearest canopies: when full, the farthest gives way.
                 if n_porous < porous.len() {
-                    porous[n_porous] = (enter, exit, density, *class);
+                    porous[n_porous] = (enter, exit, density, cand.class);
                     n_porous += 1;
                 } else if let Some(far) = porous.iter_mut().max_by(|a, b| a.0.total_cmp(&b.0)).filter(|f| f.0 > enter) {
-                    *far = (enter, exit, density, *class);
+                    *far = (enter, exit, density, cand.class);
                 }
             }
             _ => {}
         }
     }
     // The ground last: only up to the nearest solid surface.
-    if let Some(t) = ground.cast(o, dir, best.0) {
-        best = (t, Class::Ground);
+    let (on_ground, mut ground_normal) = match ground_hint {
+        // Nothing in front of where the neighbour met the ground.
+        Some((t, normal)) if best.0 > t + beam::MERGE_SEPARATION => (Some(ground.cast_near(o, dir, t)), Some(normal)),
+        _ => (ground.cast(o, dir, best.0), None),
+    };
+    match on_ground.filter(|&t| t < best.0) {
+        Some(t) => (best, best_shape) = ((t, Class::Ground), None),
+        None => ground_normal = None,
     }
     let porous = &mut porous[..n_porous];
     porous.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -288,8 +390,18 @@ fn cast_ray(
         // Beer-Lambert: free path l with P(l < x) = 1 - exp(-density x).
         let l = -(1.0 - rng.uniform() as f32).ln() / density;
         if enter + l < exit.min(best.0) {
-            return Some((enter + l, class));
+            return Some(Hit { t: enter + l, class, normal: -dir });
         }
     }
-    (best.1 != Class::None).then_some(best)
+    let (t, class) = best;
+    if class == Class::None {
+        return None;
+    }
+    let p = o + dir * t;
+    let normal = match (best_shape, ground_normal) {
+        (Some(shape), _) => shape.normal_at(p),
+        (None, Some(normal)) => normal,
+        (None, None) => ground.normal_at(p.x, p.y),
+    };
+    Some(Hit { t, class, normal })
 }

@@ -29,6 +29,13 @@ pub struct LidarConfig {
     pub range_noise_sigma: f64,
     /// Probability that a return is lost (dark or specular surfaces, ...).
     pub dropout_probability: f64,
+    /// Horizontal (along the scan) full-angle beam divergence (rad); 0 makes
+    /// each beam a ray. The footprint is cast as two half-beams (`beam.rs`).
+    pub beam_divergence: f64,
+    /// Range at which a reference target (10% Lambertian reflectivity,
+    /// normal incidence, filling the beam) is detected half the time (m);
+    /// infinite detects every surface the beam meets (`beam.rs`).
+    pub detection_range: f64,
     /// Sensor height above the ground, on the ego's rear axle (m).
     pub mount_height: f64,
 }
@@ -45,6 +52,8 @@ impl Default for LidarConfig {
             min_range: 1.0,
             range_noise_sigma: 0.015,
             dropout_probability: 0.01,
+            beam_divergence: 3.0e-3,
+            detection_range: 100.0,
             mount_height: 1.75,
         }
     }
@@ -75,6 +84,19 @@ impl LidarConfig {
     /// clockwise seen from above, so column order is firing order.
     pub fn column_time(&self, column: usize) -> f64 {
         self.period * column as f64 / self.columns as f64
+    }
+
+    /// The sensor as an ideal ray caster: no noise, no dropouts, rays
+    /// instead of beams, every surface detected. For geometric tests and
+    /// studies.
+    pub fn ideal(self) -> Self {
+        Self {
+            range_noise_sigma: 0.0,
+            dropout_probability: 0.0,
+            beam_divergence: 0.0,
+            detection_range: f64::INFINITY,
+            ..self
+        }
     }
 
     /// Rays per sweep (rings x columns).

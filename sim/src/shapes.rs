@@ -159,51 +159,164 @@ impl Shape {
     /// (0, t_max), if any.
     #[inline]
     pub fn cast(&self, o: Vec3, dir: Vec3, t_max: f32) -> Option<RayHit> {
+        self.seen_from(o).cast(dir, t_max)
+    }
+
+    /// The shape seen from `o`: what its ray test needs that does not depend
+    /// on the ray's direction, computed once for every ray from there.
+    #[inline]
+    pub fn seen_from(&self, o: Vec3) -> SeenFrom {
         match *self {
-            Shape::Cuboid { center, half, yaw } => {
-                let (t_enter, t_exit) = box_span(center, half, yaw, o, dir);
-                (t_enter <= t_exit && t_enter > 0.0 && t_enter < t_max).then_some(RayHit::Solid(t_enter))
-            }
-            Shape::Foliage { center, half, yaw, density } => {
-                let (t_enter, t_exit) = box_span(center, half, yaw, o, dir);
-                let enter = t_enter.max(0.0);
-                (t_enter <= t_exit && t_exit > 0.0 && enter < t_max).then_some(RayHit::Porous {
-                    enter,
-                    exit: t_exit,
-                    density,
-                })
-            }
+            Shape::Cuboid { center, half, yaw } => SeenFrom::boxed(center, half, yaw, o, None),
+            Shape::Foliage { center, half, yaw, density } => SeenFrom::boxed(center, half, yaw, o, Some(density)),
             Shape::Cylinder { base, radius, height } => {
                 let (px, py) = (o.x - base.x, o.y - base.y);
-                let top = base.z + height;
+                SeenFrom::Cylinder {
+                    px,
+                    py,
+                    cc: px * px + py * py - radius * radius,
+                    radius_sq: radius * radius,
+                    below: base.z - o.z,
+                    above: base.z + height - o.z,
+                }
+            }
+            Shape::Canopy { center, radius, density } => {
+                let p = o - center;
+                SeenFrom::Sphere { p, cc: p.length_squared() - radius * radius, density }
+            }
+        }
+    }
+
+    /// The outward unit normal of a solid shape's surface at `p`, a point on
+    /// it (for the beam's angle of incidence). Porous shapes scatter from
+    /// leaves of every orientation and have none: `Vec3::ZERO`.
+    pub fn normal_at(&self, p: Vec3) -> Vec3 {
+        match *self {
+            Shape::Cuboid { center, half, yaw } => {
+                let (s, c) = yaw.sin_cos();
+                let q = p - center;
+                let local = Vec3::new(c * q.x + s * q.y, -s * q.x + c * q.y, q.z);
+                // The face the point is on is the one it is relatively nearest.
+                let rel = (local / half).abs();
+                let n = if rel.x >= rel.y && rel.x >= rel.z {
+                    Vec3::new(local.x.signum(), 0.0, 0.0)
+                } else if rel.y >= rel.z {
+                    Vec3::new(0.0, local.y.signum(), 0.0)
+                } else {
+                    return Vec3::new(0.0, 0.0, local.z.signum());
+                };
+                Vec3::new(c * n.x - s * n.y, s * n.x + c * n.y, 0.0)
+            }
+            Shape::Cylinder { base, radius, height } => {
+                let (dx, dy) = (p.x - base.x, p.y - base.y);
+                if p.z >= base.z + height - 1e-4 && dx * dx + dy * dy < radius * radius * 0.999 {
+                    Vec3::Z
+                } else {
+                    Vec3::new(dx, dy, 0.0).normalize_or_zero()
+                }
+            }
+            Shape::Canopy { .. } | Shape::Foliage { .. } => Vec3::ZERO,
+        }
+    }
+}
+
+/// A shape relative to one ray origin (`Shape::seen_from`).
+#[derive(Clone, Copy, Debug)]
+pub enum SeenFrom {
+    /// An upright box, solid or porous (`density`).
+    Box {
+        /// The origin in the box's frame, relative to its centre.
+        o: Vec3,
+        /// Half extents (m).
+        half: Vec3,
+        /// sin and cos of the box's yaw.
+        sin_cos: (f32, f32),
+        /// Extinction coefficient of a porous box (1/m).
+        density: Option<f32>,
+    },
+    /// A vertical cylinder.
+    Cylinder {
+        /// The origin relative to the axis, x and y (m).
+        px: f32,
+        /// See `px`.
+        py: f32,
+        /// px^2 + py^2 - radius^2: positive outside.
+        cc: f32,
+        /// radius^2 (m^2).
+        radius_sq: f32,
+        /// Heights of the bottom and top faces above the origin (m).
+        below: f32,
+        /// See `below`.
+        above: f32,
+    },
+    /// A porous sphere.
+    Sphere {
+        /// The origin relative to the centre.
+        p: Vec3,
+        /// |p|^2 - radius^2.
+        cc: f32,
+        /// Extinction coefficient (1/m).
+        density: f32,
+    },
+}
+
+impl SeenFrom {
+    fn boxed(center: Vec3, half: Vec3, yaw: f32, o: Vec3, density: Option<f32>) -> SeenFrom {
+        let (s, c) = yaw.sin_cos();
+        let p = o - center;
+        // Into the box frame: rotate by -yaw.
+        SeenFrom::Box { o: Vec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z), half, sin_cos: (s, c), density }
+    }
+
+    /// The first intersection of the ray along `dir` (unit) from the origin
+    /// with t in (0, t_max), if any.
+    #[inline]
+    pub fn cast(&self, dir: Vec3, t_max: f32) -> Option<RayHit> {
+        match *self {
+            SeenFrom::Box { o, half, sin_cos: (s, c), density } => {
+                // Slab test in the box frame; the ray misses when enter > exit.
+                let ld = Vec3::new(c * dir.x + s * dir.y, -s * dir.x + c * dir.y, dir.z);
+                let inv = ld.recip();
+                let (t1, t2) = ((-half - o) * inv, (half - o) * inv);
+                let (t_enter, t_exit) = (t1.min(t2).max_element(), t1.max(t2).min_element());
+                match density {
+                    None => (t_enter <= t_exit && t_enter > 0.0 && t_enter < t_max).then_some(RayHit::Solid(t_enter)),
+                    Some(density) => {
+                        let enter = t_enter.max(0.0);
+                        (t_enter <= t_exit && t_exit > 0.0 && enter < t_max).then_some(RayHit::Porous {
+                            enter,
+                            exit: t_exit,
+                            density,
+                        })
+                    }
+                }
+            }
+            SeenFrom::Cylinder { px, py, cc, radius_sq, below, above } => {
                 let mut best = f32::INFINITY;
                 let a = dir.x * dir.x + dir.y * dir.y;
                 if a > 1e-12 {
                     let b = px * dir.x + py * dir.y;
-                    let cc = px * px + py * py - radius * radius;
                     let disc = b * b - a * cc;
                     if disc >= 0.0 && cc > 0.0 {
                         let t = (-b - disc.sqrt()) / a;
-                        let z = o.z + t * dir.z;
-                        if t > 0.0 && z >= base.z && z <= top {
+                        let z = t * dir.z;
+                        if t > 0.0 && z >= below && z <= above {
                             best = t;
                         }
                     }
                 }
                 // Top cap, for rays coming down on it.
-                if dir.z < 0.0 && o.z > top {
-                    let t = (top - o.z) / dir.z;
+                if dir.z < 0.0 && above < 0.0 {
+                    let t = above / dir.z;
                     let (x, y) = (px + t * dir.x, py + t * dir.y);
-                    if x * x + y * y <= radius * radius {
+                    if x * x + y * y <= radius_sq {
                         best = best.min(t);
                     }
                 }
                 (best < t_max).then_some(RayHit::Solid(best))
             }
-            Shape::Canopy { center, radius, density } => {
-                let p = o - center;
+            SeenFrom::Sphere { p, cc, density } => {
                 let b = p.dot(dir);
-                let cc = p.length_squared() - radius * radius;
                 let disc = b * b - cc;
                 if disc <= 0.0 {
                     return None;
@@ -215,21 +328,6 @@ impl Shape {
             }
         }
     }
-}
-
-/// Where the ray `o + t dir` enters and leaves a box turned by `yaw` about
-/// z (slab test); it misses when enter > exit.
-#[inline]
-fn box_span(center: Vec3, half: Vec3, yaw: f32, o: Vec3, dir: Vec3) -> (f32, f32) {
-    let (s, c) = yaw.sin_cos();
-    let p = o - center;
-    // Into the box frame: rotate by -yaw.
-    let lo = Vec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z);
-    let ld = Vec3::new(c * dir.x + s * dir.y, -s * dir.x + c * dir.y, dir.z);
-    let inv = ld.recip();
-    let t1 = (-half - lo) * inv;
-    let t2 = (half - lo) * inv;
-    (t1.min(t2).max_element(), t1.max(t2).min_element())
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use sim::shapes::{Class, Primitive, Shape};
 use sim::{Control, Lidar, LidarConfig, Pose3, Scene, World};
 
 fn noiseless() -> LidarConfig {
-    LidarConfig { range_noise_sigma: 0.0, dropout_probability: 0.0, ..LidarConfig::default() }
+    LidarConfig::default().ideal()
 }
 
 fn scene(yaml: &str) -> Scene {
@@ -100,8 +100,9 @@ fn pole_returns_lie_on_its_surface_within_the_noise() {
 
 #[test]
 fn canopies_vary_between_scans_while_solid_returns_repeat() {
+    // Rays, not beams: the foliage model alone, without mixed pixels.
     let s = scene(
-        "seed: 5\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nobjects:\n  - tree: { foliage_density: 0.6 }\n    at: { s: 14, d: 7 }\n  - pole: {}\n    at: { s: 12, d: -8 }\n",
+        "seed: 5\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nsensor: { beam_divergence: 0 }\nobjects:\n  - tree: { foliage_density: 0.6 }\n    at: { s: 14, d: 7 }\n  - pole: {}\n    at: { s: 12, d: -8 }\n",
     );
     let world = World::new(&s, 0);
     let p = world.ego_body();
@@ -191,7 +192,7 @@ fn a_sweep_is_the_same_on_one_thread_and_on_two() {
 
 #[test]
 fn dropouts_and_noise_follow_the_configured_rates() {
-    let s = scene("seed: 9\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nsensor: { dropout_probability: 0.1 }\n");
+    let s = scene("seed: 9\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nsensor: { dropout_probability: 0.1, beam_divergence: 0, detection_range: 1e6 }\n");
     let world = World::new(&s, 0);
     let scan = world.initial_scan();
     let ground: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.ring_of(i) >= 9).collect();
@@ -262,8 +263,9 @@ fn low_tree_crowns_occlude_the_level_beams_poles_do_not() {
 
 #[test]
 fn a_hedge_returns_from_inside_its_foliage_and_lets_some_beams_through() {
+    // Rays, not beams: the foliage model alone, without mixed pixels.
     let s = scene(
-        "seed: 5\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nobjects:\n  - hedge: { length: 30, height: 1.2, depth: 0.8 }\n    at: { s: 0, d: -5 }\n  - wall: { length: 30, height: 3 }\n    at: { s: 0, d: -9 }\n",
+        "seed: 5\nroad: { pieces: [ { straight: 100 } ] }\nego: { run_length: 50 }\nsensor: { beam_divergence: 0 }\nobjects:\n  - hedge: { length: 30, height: 1.2, depth: 0.8 }\n    at: { s: 0, d: -5 }\n  - wall: { length: 30, height: 3 }\n    at: { s: 0, d: -9 }\n",
     );
     let world = World::new(&s, 0);
     let scan = world.initial_scan();
@@ -283,4 +285,70 @@ fn a_hedge_returns_from_inside_its_foliage_and_lets_some_beams_through() {
         }
     }
     assert!(inside > 200 && through > 10, "{inside} hedge returns, {through} through it");
+}
+
+/// Returns of the beam at -1 deg straight ahead (columns 800..1000) off a
+/// row of poles at x = 10 m in front of a wall, sorted by where they lie:
+/// (on a pole, on the wall, in between).
+fn poles_before_a_wall(wall_face: f32, beam_divergence: f64) -> (usize, usize, usize) {
+    let lidar = Lidar::new(LidarConfig { beam_divergence, ..noiseless() });
+    let ys = [-3.0f32, -1.7, -0.4, 0.9, 2.2];
+    let mut statics: Vec<Primitive> = ys
+        .iter()
+        .map(|&y| Primitive {
+            shape: Shape::Cylinder { base: glam::Vec3::new(10.0, y, 0.0), radius: 0.15, height: 6.0 },
+            class: Class::Pole,
+        })
+        .collect();
+    statics.push(Primitive {
+        shape: Shape::Cuboid {
+            center: glam::Vec3::new(wall_face + 1.0, 0.0, 5.0),
+            half: glam::Vec3::new(1.0, 8.0, 5.0),
+            yaw: 0.0,
+        },
+        class: Class::Wall,
+    });
+    let still = [Pose3::default(), Pose3::default()];
+    let scan = sweep(&lidar, &statics, &straight_road(), &still, 1);
+    let (mut pole, mut wall, mut between) = (0, 0, 0);
+    for i in (800..1000).map(|c| scan.index(8, c)).filter(|&i| scan.has_return(i)) {
+        let [x, y, _] = scan.points[i];
+        let to_axis = ys.iter().map(|&py| (x - 10.0).hypot(y - py)).fold(f32::INFINITY, f32::min);
+        if (to_axis - 0.15).abs() < 0.01 {
+            pole += 1;
+        } else if (x - wall_face).abs() < 0.01 {
+            wall += 1;
+        } else {
+            between += 1;
+        }
+    }
+    (pole, wall, between)
+}
+
+#[test]
+fn a_beam_across_a_silhouette_returns_a_mixed_pixel_when_the_echoes_merge() {
+    // 0.45 m behind the poles: the two echoes merge into one between them.
+    let (pole, wall, between) = poles_before_a_wall(10.6, 3e-3);
+    assert!(pole > 20 && wall > 20, "{pole} pole, {wall} wall returns");
+    assert!(between >= 3, "only {between} mixed pixels at 10 silhouettes");
+    // 3 m behind, the echoes stay apart and the stronger is reported: no point in between.
+    let (pole, wall, between) = poles_before_a_wall(13.0, 3e-3);
+    assert!(pole > 20 && wall > 20 && between == 0, "{pole} pole, {wall} wall, {between} between");
+    // Rays have no footprint to share.
+    assert_eq!(poles_before_a_wall(10.6, 0.0).2, 0);
+}
+
+#[test]
+fn ground_returns_thin_out_with_range() {
+    // The default sensor on a bare road (asphalt, then concrete sidewalks):
+    // the lower a ring, the nearer and the steeper it meets the ground, so
+    // the more of its rays return.
+    let s = scene("seed: 9\nroad: { pieces: [ { straight: 200 } ] }\nego: { start_s: 60, run_length: 50 }\n");
+    let world = World::new(&s, 0);
+    let scan = world.initial_scan();
+    let fraction = |ring: usize| (0..1800).filter(|&c| scan.has_return(scan.index(ring, c))).count() as f64 / 1800.0;
+    // Rings 8 (-1 deg, the ground 100 m out) to 15 (-15 deg, 6.5 m).
+    let rate: Vec<f64> = (8..16).map(fraction).collect();
+    assert!(rate.windows(2).all(|w| w[0] <= w[1] + 0.02), "{rate:?}");
+    assert!(rate[0] < 0.05 && rate[7] > 0.9, "{rate:?}");
 }

@@ -27,6 +27,14 @@ impl KeyedRng {
         Self { state }
     }
 
+    /// The generator of this one's key extended by `k`: `KeyedRng::new(&[a,
+    /// b]).with(c)` is `KeyedRng::new(&[a, b, c])`, without rehashing the
+    /// prefix.
+    #[inline]
+    pub fn with(&self, k: u64) -> Self {
+        Self { state: mix(self.state ^ k) }
+    }
+
     /// The next 64 uniformly distributed bits.
     #[inline]
     pub fn next_u64(&mut self) -> u64 {
@@ -72,6 +80,7 @@ mod tests {
         let c = KeyedRng::new(&[1, 2, 4]).next_u64();
         assert_eq!(a, b);
         assert_ne!(a[0], c);
+        assert_eq!(KeyedRng::new(&[1, 2]).with(3).next_u64(), a[0]);
     }
 
     #[test]

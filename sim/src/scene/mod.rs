@@ -100,6 +100,8 @@ impl Scene {
         let lidar = LidarConfig {
             range_noise_sigma: o.range_noise_sigma.unwrap_or(d.range_noise_sigma),
             dropout_probability: o.dropout_probability.unwrap_or(d.dropout_probability),
+            beam_divergence: o.beam_divergence.unwrap_or(d.beam_divergence),
+            detection_range: o.detection_range.unwrap_or(d.detection_range),
             max_range: o.max_range.unwrap_or(d.max_range),
             min_range: o.min_range.unwrap_or(d.min_range),
             mount_height: o.mount_height.unwrap_or(d.mount_height),

@@ -421,6 +421,10 @@ pub struct SensorOverrides {
     pub range_noise_sigma: Option<f64>,
     /// Probability that a return is lost.
     pub dropout_probability: Option<f64>,
+    /// Horizontal beam divergence (rad); 0 casts rays.
+    pub beam_divergence: Option<f64>,
+    /// Range at which the reference target is detected half the time (m).
+    pub detection_range: Option<f64>,
     /// Largest range reported (m).
     pub max_range: Option<f64>,
     /// Smallest range reported (m).

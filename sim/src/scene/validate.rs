@@ -146,6 +146,8 @@ pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
     };
     opt(&mut c, "range_noise_sigma", s.range_noise_sigma, 0.0, 1.0);
     opt(&mut c, "dropout_probability", s.dropout_probability, 0.0, 1.0);
+    opt(&mut c, "beam_divergence", s.beam_divergence, 0.0, 0.05);
+    opt(&mut c, "detection_range", s.detection_range, 1.0, 1e6);
     opt(&mut c, "max_range", s.max_range, 1.0, 300.0);
     opt(&mut c, "min_range", s.min_range, 0.0, 10.0);
     opt(&mut c, "mount_height", s.mount_height, 0.5, 5.0);
