@@ -187,28 +187,6 @@ impl Ground {
         Vec3::new(-dx, -dy, 1.0).normalize()
     }
 
-    /// Where a ray crosses the ground that runs within a few mrad of another
-    /// whose crossing was at `t_guess` (the other half of one beam): secant
-    /// steps from there, on the ground that is locally the same.
-    pub fn cast_near(&self, o: Vec3, dir: Vec3, t_guess: f32) -> f32 {
-        let o = o - Vec3::new(self.origin[0] as f32, self.origin[1] as f32, 0.0);
-        let above = |t: f32| {
-            let p = o + dir * t;
-            p.z - self.height_at(p.x, p.y)
-        };
-        let (mut a, mut fa) = (t_guess, above(t_guess));
-        // The first step as if the ground were level there.
-        let mut b = a - fa / dir.z.min(-1e-3);
-        for _ in 0..3 {
-            let fb = above(b);
-            if fb.abs() < 1e-4 || fb == fa {
-                break;
-            }
-            (a, fa, b) = (b, fb, b - fb * (b - a) / (fb - fa));
-        }
-        b
-    }
-
     /// The first intersection of the ray `o + t dir` (`dir` unit) with the
     /// ground for t in (0, t_max). The crossing lies where the ray passes
     /// between the heights of the highest and the lowest node; that span is

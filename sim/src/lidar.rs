@@ -261,14 +261,14 @@ impl Lidar {
                         let [(c0, s0), (c1, s1)] = self.halves[c];
                         let (d0, d1) =
                             (to_world(Vec3::new(ec * c0, ec * s0, es)), to_world(Vec3::new(ec * c1, ec * s1, es)));
-                        let first = cast_ray(input.ground, local, bit, origin, d0, t_max, None, &mut rng);
+                        let first = cast_ray(input.ground, local, bit, origin, d0, t_max, None, d0, &mut rng);
                         let hint = first.as_ref().filter(|h| h.class == Class::Ground).map(|h| (h.t, h.normal));
-                        let second = cast_ray(input.ground, local, bit, origin, d1, t_max, hint, &mut rng);
+                        let second = cast_ray(input.ground, local, bit, origin, d1, t_max, hint, d0, &mut rng);
                         let echo = |h: Hit, dir: Vec3| Echo::new(h.t, h.class, h.normal.dot(dir), 0.5);
                         beam::report(first.map(|h| echo(h, d0)), second.map(|h| echo(h, d1)))
                     } else {
                         let dir = to_world(dir_s);
-                        cast_ray(input.ground, local, bit, origin, dir, t_max, None, &mut rng)
+                        cast_ray(input.ground, local, bit, origin, dir, t_max, None, dir, &mut rng)
                             .map(|h| Echo::new(h.t, h.class, h.normal.dot(dir), 1.0))
                     };
                     let Some(echo) = echo else { continue };
@@ -339,8 +339,7 @@ fn ring_mask(shape: &Shape, o: Vec3, slopes: &[(f32, f32); 16]) -> u16 {
 /// candidates whose ring mask has `ring_bit` are tested. Canopies are tried
 /// nearest first, each with its own draw; of more than eight along one ray
 /// the nearest eight are kept. `ground_hint`: a neighbouring ray of the same
-/// beam crossed the ground there (m, and its normal), so the ground is
-/// searched from it.
+/// beam, along `hint_dir`, crossed the ground there (m, and its normal).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn cast_ray(
@@ -351,6 +350,7 @@ fn cast_ray(
     dir: Vec3,
     t_max: f32,
     ground_hint: Option<(f32, Vec3)>,
+    hint_dir: Vec3,
     rng: &mut KeyedRng,
 ) -> Option<Hit> {
     let (mut best, mut best_shape) = ((t_max, Class::None), None);
@@ -373,8 +373,11 @@ fn cast_ray(
     }
     // The ground last: only up to the nearest solid surface.
     let (on_ground, mut ground_normal) = match ground_hint {
-        // Nothing in front of where the neighbour met the ground.
-        Some((t, normal)) if best.0 > t + beam::MERGE_SEPARATION => (Some(ground.cast_near(o, dir, t)), Some(normal)),
+        // Nothing in front of where the other half met the ground: the
+        // footprint (centimetres) lies on one tangent plane there.
+        Some((t, normal)) if best.0 > t + beam::MERGE_SEPARATION => {
+            (Some(t * normal.dot(hint_dir) / normal.dot(dir)), Some(normal))
+        }
         _ => (ground.cast(o, dir, best.0), None),
     };
     match on_ground.filter(|&t| t < best.0) {
