@@ -52,7 +52,7 @@ def tum_poses(path):
     return np.array(poses)
 
 
-def kiss_icp_poses(velodyne, max_frames, drop_below=None, voxel_size=None):
+def kiss_icp_poses(velodyne, max_frames, drop_below=None, voxel_size=None, keep_below=0.0):
     from kiss_icp.config import load_config
     from kiss_icp.kiss_icp import KissICP
 
@@ -66,7 +66,10 @@ def kiss_icp_poses(velodyne, max_frames, drop_below=None, voxel_size=None):
             break
         points = np.fromfile(path, dtype=np.float32).reshape(-1, 4)[:, :3].astype(np.float64)
         if drop_below is not None:
-            points = points[points[:, 2] >= drop_below]
+            # Keep a seeded fraction of the points below (the experiment on
+            # how much ground KISS-ICP tolerates).
+            keep = np.random.default_rng(k).random(len(points)) < keep_below
+            points = points[(points[:, 2] >= drop_below) | keep]
         times = 0.5 * (-np.arctan2(points[:, 1], points[:, 0]) / math.pi + 1.0)
         odometry.register_frame(points, times)
         poses.append(odometry.last_pose.copy())
@@ -95,6 +98,12 @@ def main():
         "removes the ground (the sensor is 1.75 m up)",
     )
     parser.add_argument(
+        "--keep-below",
+        type=float,
+        default=0.0,
+        help="with --drop-below, keep this fraction of the points below, at random (seeded per sweep) [default: 0]",
+    )
+    parser.add_argument(
         "--voxel-size",
         type=float,
         default=None,
@@ -114,7 +123,7 @@ def main():
         # Ours in the first sweep's frame, as the KITTI poses are.
         first = np.linalg.inv(gt_world[0])
         ours = np.array([first @ p for p in ours_world])
-        peer = kiss_icp_poses(ep / "kitti" / "velodyne", args.max_frames, args.drop_below, args.voxel_size)
+        peer = kiss_icp_poses(ep / "kitti" / "velodyne", args.max_frames, args.drop_below, args.voxel_size, args.keep_below)
         o, k = errors(truth, ours[: len(peer)]), errors(truth, peer)
         name = f"{ep.parent.name}/{ep.name}"
         print(f"| {name} | {o[0]:.3f} | {k[0]:.3f} | {o[1]:+.3f} | {k[1]:+.3f} | {k[2]:.2f} |")
