@@ -92,7 +92,10 @@ impl Recorder {
                 Shape::Cuboid { center, half, yaw } | Shape::Foliage { center, half, yaw, .. } => {
                     boxes.push((center, half, yaw, p.class))
                 }
-                Shape::Cylinder { base, radius, height } => cylinders.push((base, radius, height, p.class)),
+                Shape::Cylinder { base, radius, height, lean } => {
+                    let (mid, tilt) = sim::shapes::cylinder_axis(base, height, lean);
+                    cylinders.push((mid, tilt, radius, height, p.class))
+                }
                 Shape::Canopy { center, radius, .. } => canopies.push((center, radius)),
             }
         }
@@ -110,9 +113,10 @@ impl Recorder {
         );
         let _ = rec.log_static(
             "world/scene/cylinders",
-            &rerun::Cylinders3D::from_lengths_and_radii(cylinders.iter().map(|c| c.2), cylinders.iter().map(|c| c.1))
-                .with_centers(cylinders.iter().map(|c| [c.0.x, c.0.y, c.0.z + c.2 / 2.0]))
-                .with_class_ids(cylinders.iter().map(|c| c.3 as u16)),
+            &rerun::Cylinders3D::from_lengths_and_radii(cylinders.iter().map(|c| c.3), cylinders.iter().map(|c| c.2))
+                .with_centers(cylinders.iter().map(|c| c.0.to_array()))
+                .with_quaternions(cylinders.iter().map(|c| rerun::Quaternion::from_xyzw(c.1.to_array())))
+                .with_class_ids(cylinders.iter().map(|c| c.4 as u16)),
         );
         let _ = rec.log_static(
             "world/scene/canopies",

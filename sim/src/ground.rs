@@ -1,6 +1,7 @@
-//! The ground the car drives on and the lidar sees: the carriageway's crown
-//! and a small seeded roughness, as a height field z = h(x, y) over a grid
-//! around the road (the sidewalks and curbs stay boxes on top of it).
+//! The ground the car drives on and the lidar sees: the road's vertical
+//! profile (its grades, `profile.rs`), the carriageway's crown and a small
+//! seeded roughness, as a height field z = h(x, y) over a grid around the
+//! road (the sidewalks and curbs stay boxes on top of it).
 //!
 //! Physical basis (README, "The world"):
 //! - crown: the carriageway falls from its centreline to both gutters at
@@ -34,7 +35,7 @@ pub const CELL: f64 = 0.25;
 /// more gets a coarser grid (its shortest waves then smoothed out).
 const MAX_NODES: f64 = 64e6;
 /// How far beyond the sidewalks the height field reaches (m); farther the
-/// ground is the flat plane z = 0.
+/// ground continues level from the grid's edge.
 const MARGIN: f64 = 40.0;
 /// Longest step of the search along a ray (m).
 const MARCH: f32 = 2.0;
@@ -117,9 +118,9 @@ impl Ground {
         for j in 0..ny {
             for i in 0..nx {
                 let (x, y) = (lo[0] + i as f64 * cell, lo[1] + j as f64 * cell);
-                let d = road.to_frenet(x, y).1;
+                let (s, d) = road.to_frenet(x, y);
                 let rough: f64 = waves.iter().map(|w| w.amplitude * (w.k[0] * x + w.k[1] * y + w.phase).cos()).sum();
-                heights.push((crown(d, half) + rough) as f32);
+                heights.push((road.height(s) + crown(d, half) + rough) as f32);
             }
         }
         let range = heights.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| (a.min(h), b.max(h)));
@@ -146,8 +147,8 @@ impl Ground {
         }
     }
 
-    /// Height of the ground at (x, y) (m): bilinear between the grid's nodes,
-    /// 0 outside the grid.
+    /// Height of the ground at (x, y) (m): bilinear between the grid's nodes;
+    /// beyond the grid, its edge's height.
     pub fn height(&self, x: f64, y: f64) -> f64 {
         self.height_at((x - self.origin[0]) as f32, (y - self.origin[1]) as f32) as f64
     }
@@ -156,10 +157,12 @@ impl Ground {
     /// caster's inner loop.
     #[inline]
     fn height_at(&self, x: f32, y: f32) -> f32 {
-        let (u, v) = (x * self.inv_cell, y * self.inv_cell);
-        if !(u >= 0.0 && v >= 0.0 && u < self.max_uv[0] && v < self.max_uv[1]) {
+        if self.heights.is_empty() {
             return 0.0;
         }
+        // Beyond the grid the ground continues level from its edge.
+        let u = (x * self.inv_cell).clamp(0.0, self.max_uv[0] * (1.0 - f32::EPSILON));
+        let v = (y * self.inv_cell).clamp(0.0, self.max_uv[1] * (1.0 - f32::EPSILON));
         let (i, j) = (u as usize, v as usize);
         let (fu, fv) = (u - i as f32, v - j as f32);
         let k = j * self.nx + i;
@@ -300,6 +303,29 @@ mod tests {
     }
 
     #[test]
+    fn a_ray_hits_a_graded_road_on_its_profile() {
+        // 40 m level, then 60 m rising 5%.
+        let road =
+            Road::new(vec![Piece::Straight { length: 40.0 }, Piece::Straight { length: 60.0 }], 7.0, 2, 0.15, 3.0)
+                .with_grades(&[0.0, 0.05]);
+        let ground = Ground::new(&road, 3);
+        // From the lane centre at s = 20, a beam at -5 deg straight ahead
+        // meets the ground at about s = 40 on the level, and beyond it on the
+        // rise (which comes up to meet it).
+        let o = Vec3::new(20.0, -1.75, 1.75);
+        let dir = Vec3::new(5f32.to_radians().cos(), 0.0, -5f32.to_radians().sin());
+        let t = ground.cast(o, dir, 120.0).expect("a downward ray hits the ground");
+        let p = o + dir * t;
+        let (s, d) = road.to_frenet(p.x as f64, p.y as f64);
+        let rough = p.z as f64 - road.height(s) - crown(d, 3.5);
+        assert!(rough.abs() < 0.03, "{rough} m off the graded surface at s {s}");
+        assert!(s > 30.0 && s < 40.0, "{s}");
+        // Up the rise the ground is the grade's height, within the roughness.
+        let up = ground.height(90.0, 3.0) as f64;
+        assert!((up - road.height(90.0)).abs() < 0.03 && road.height(90.0) > 2.0, "{up}");
+    }
+
+    #[test]
     fn roughness_is_millimetres_keyed_by_the_seed() {
         let road = straight_road(7.0);
         let (a, b) = (Ground::new(&road, 1), Ground::new(&road, 2));
@@ -310,7 +336,7 @@ mod tests {
         assert!(rms > 0.001 && rms < 0.02, "rms {rms} m");
         assert_eq!(Ground::new(&road, 1).height(10.3, 2.1), a.height(10.3, 2.1));
         assert!(xs.iter().any(|&x| (at(&a, x) - at(&b, x)).abs() > 1e-3));
-        // Far beyond the grid the ground is the plane z = 0.
-        assert_eq!(a.height(5000.0, 0.0), 0.0);
+        // Far beyond the grid the ground continues level from its edge.
+        assert_eq!(a.height(5000.0, 12.0), a.height(6000.0, 12.0));
     }
 }

@@ -1,6 +1,8 @@
 //! Scene spec -> the static primitives of the world: sidewalks and curbs
 //! along the road, then every object (rows expanded with seeded jitter).
 
+use std::f64::consts::TAU;
+
 use glam::Vec3;
 
 use crate::road::Road;
@@ -12,6 +14,9 @@ use util::KeyedRng;
 /// by short chords so curved walls and curbs stay within a few mm of the arc.
 const STRAIGHT_CHUNK: f64 = 10.0;
 const ARC_CHUNK: f64 = 1.5;
+/// On a road with grades every box follows the profile in steps this long
+/// (m): 3 cm steps on a 3% grade.
+const GRADED_CHUNK: f64 = 1.0;
 
 struct Builder<'a> {
     road: &'a Road,
@@ -19,7 +24,15 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
+    /// Adds a primitive laid out on a level road, raised onto the road's
+    /// vertical profile where it stands.
     fn push(&mut self, shape: Shape, class: Class) {
+        let shape = if self.road.profile().is_level() {
+            shape
+        } else {
+            let ([x, y], _, _) = shape.bounds();
+            shape.raised(self.road.height(self.road.to_frenet(x as f64, y as f64).0) as f32)
+        };
         self.out.push(Primitive { shape, class });
     }
 
@@ -31,7 +44,13 @@ impl Builder<'_> {
         let d_mid = d_near + side * depth / 2.0;
         let mut s = s0;
         while s < s1 - 1e-9 {
-            let chunk = if self.on_arc(s) { ARC_CHUNK } else { STRAIGHT_CHUNK };
+            let chunk = if self.on_arc(s) {
+                ARC_CHUNK
+            } else if !self.road.profile().is_level() {
+                GRADED_CHUNK
+            } else {
+                STRAIGHT_CHUNK
+            };
             let e = (s + chunk).min(s1);
             let (xa, ya) = self.road.to_xy(s, d_mid);
             let (xb, yb) = self.road.to_xy(e, d_mid);
@@ -55,13 +74,16 @@ impl Builder<'_> {
         self.road.center(s).curvature != 0.0
     }
 
-    fn cylinder(&mut self, s: f64, d: f64, z0: f64, radius: f64, height: f64, class: Class) {
+    /// An upright cylinder, or one leaning by `lean` (m per m of height).
+    #[allow(clippy::too_many_arguments)]
+    fn cylinder(&mut self, s: f64, d: f64, z0: f64, radius: f64, height: f64, lean: [f64; 2], class: Class) {
         let (x, y) = self.road.to_xy(s, d);
         self.push(
             Shape::Cylinder {
                 base: Vec3::new(x as f32, y as f32, z0 as f32),
                 radius: radius as f32,
                 height: height as f32,
+                lean: lean.map(|l| l as f32),
             },
             class,
         );
@@ -72,16 +94,21 @@ impl Builder<'_> {
     fn object(&mut self, o: &ObjectSpec, at: At, rng: &mut KeyedRng) {
         let side = if at.d >= 0.0 { 1.0 } else { -1.0 };
         if let Some(p) = &o.pole {
-            self.cylinder(at.s, at.d, 0.0, p.radius, p.height, Class::Pole);
+            self.cylinder(at.s, at.d, 0.0, p.radius, p.height, [0.0; 2], Class::Pole);
         } else if let Some(t) = &o.tree {
             let base = t.trunk_height + rng.range(-t.trunk_height_jitter, t.trunk_height_jitter);
             let mut radius = |mean: f64| mean * (1.0 + rng.range(-t.radius_jitter, t.radius_jitter));
             let (trunk, crown) = (radius(t.trunk_radius), radius(t.canopy_radius));
-            self.cylinder(at.s, at.d, 0.0, trunk, base + crown, Class::Trunk);
+            // The trunk leans by up to `trunk_lean_deg` toward any side; the
+            // crown sits on its top.
+            let (tilt, toward) = (rng.range(0.0, t.trunk_lean_deg).to_radians().tan(), rng.range(0.0, TAU));
+            let lean = [tilt * toward.cos(), tilt * toward.sin()];
+            let height = base + crown;
+            self.cylinder(at.s, at.d, 0.0, trunk, height, lean, Class::Trunk);
             let (x, y) = self.road.to_xy(at.s, at.d);
             self.push(
                 Shape::Canopy {
-                    center: Vec3::new(x as f32, y as f32, (base + crown) as f32),
+                    center: Vec3::new((x + lean[0] * height) as f32, (y + lean[1] * height) as f32, height as f32),
                     radius: crown as f32,
                     density: t.foliage_density as f32,
                 },
@@ -127,7 +154,7 @@ impl Builder<'_> {
             self.road_box(s0, s1, at.d + side * (p.depth - 0.1), 0.1, [floor, p.height - 0.1], Class::Platform);
             self.road_box(s0, s1, at.d, p.depth, [p.height - 0.1, p.height], Class::Platform);
             for s in [s0 + 0.2, s1 - 0.2] {
-                self.cylinder(s, at.d + side * 0.2, floor, 0.06, p.height - 0.1 - floor, Class::Platform);
+                self.cylinder(s, at.d + side * 0.2, floor, 0.06, p.height - 0.1 - floor, [0.0; 2], Class::Platform);
             }
         } else if let Some(h) = &o.hedge {
             // The wall's boxes, made porous.
@@ -139,7 +166,7 @@ impl Builder<'_> {
                 }
             }
         } else if let Some(sg) = &o.sign {
-            self.cylinder(at.s, at.d, 0.0, 0.04, sg.height, Class::Sign);
+            self.cylinder(at.s, at.d, 0.0, 0.04, sg.height, [0.0; 2], Class::Sign);
             // The panel faces the traffic: thin along the road.
             let c = self.road.center(at.s);
             let (x, y) = self.road.to_xy(at.s, at.d);
@@ -177,7 +204,7 @@ pub fn placements(scene: &Scene) -> Vec<(usize, At)> {
     out
 }
 
-/// All static primitives of a scene. The ground plane z = 0 is implicit.
+/// All static primitives of a scene. The ground (`Ground`) is implicit.
 pub fn static_primitives(scene: &Scene) -> Vec<Primitive> {
     let road = &scene.road;
     let mut b = Builder { road, out: Vec::new() };

@@ -7,6 +7,7 @@ pub mod beam;
 pub mod ground;
 pub mod layout;
 pub mod lidar;
+pub mod profile;
 pub mod ride;
 pub mod road;
 pub mod scan;

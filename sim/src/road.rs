@@ -1,8 +1,11 @@
 //! The road's centreline (straight pieces and arcs) and its Frenet frame:
 //! s = arc length along the centreline, d = signed lateral offset, left
-//! positive. (s, d) <-> (x, y) both ways.
+//! positive. (s, d) <-> (x, y) both ways. Its vertical profile (grades)
+//! is `profile.rs`.
 
 use std::f64::consts::PI;
+
+use crate::profile::Profile;
 
 /// One piece of centreline, in the order driven.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,6 +68,8 @@ pub struct Road {
     pub curb_height: f64,
     /// Width of the raised sidewalk beyond each curb (m).
     pub sidewalk_width: f64,
+    /// Heights of the centreline along s.
+    profile: Profile,
 }
 
 fn left_normal(heading: f64) -> (f64, f64) {
@@ -112,7 +117,25 @@ impl Road {
             p = advance(&p, piece, piece.length());
             s += piece.length();
         }
-        Self { pieces, starts, length: s, width, lanes, curb_height, sidewalk_width }
+        Self { pieces, starts, length: s, width, lanes, curb_height, sidewalk_width, profile: Profile::default() }
+    }
+
+    /// The road with a grade (dh/ds) per piece, in the pieces' order.
+    pub fn with_grades(mut self, grades: &[f64]) -> Self {
+        let pieces: Vec<(f64, f64)> = self.pieces.iter().zip(grades).map(|(p, &g)| (p.length(), g)).collect();
+        self.profile = Profile::new(&pieces);
+        self
+    }
+
+    /// Height of the centreline at s above the road's start (m): its
+    /// vertical profile; the crown and roughness come on top (`Ground`).
+    pub fn height(&self, s: f64) -> f64 {
+        self.profile.height(s)
+    }
+
+    /// The road's vertical profile.
+    pub fn profile(&self) -> &Profile {
+        &self.profile
     }
 
     /// Length of the centreline (m).

@@ -1,7 +1,7 @@
 //! The primitives the world is made of, each with a semantic class, and
 //! their exact ray intersections. Every object in a scene is built from
-//! upright boxes (yawed about z), vertical cylinders and porous spheres
-//! (canopies) over the ground plane z = 0.
+//! upright boxes (yawed about z), cylinders (upright or leaning) and porous spheres
+//! (canopies) standing on the ground.
 
 use glam::Vec3;
 use serde::Serialize;
@@ -84,7 +84,10 @@ pub enum Shape {
         /// Rotation about z (rad).
         yaw: f32,
     },
-    /// Vertical cylinder standing on `base` (its bottom centre).
+    /// Cylinder standing on `base` (its bottom centre), upright or leaning:
+    /// its horizontal cross-sections are circles whose centres move by
+    /// `lean` per metre of height (a sheared cylinder; within 0.4% of a
+    /// tilted one up to 5 degrees).
     Cylinder {
         /// Centre of the bottom face (m).
         base: Vec3,
@@ -92,6 +95,9 @@ pub enum Shape {
         radius: f32,
         /// Height (m).
         height: f32,
+        /// Horizontal offset of the axis per metre of height (x, y); zero
+        /// when upright.
+        lean: [f32; 2],
     },
     /// Porous sphere: a ray inside it returns after a Beer-Lambert distributed
     /// depth, P(hit within l) = 1 - exp(-density l), or passes through.
@@ -148,7 +154,10 @@ impl Shape {
             Shape::Cuboid { center, half, .. } | Shape::Foliage { center, half, .. } => {
                 ([center.x, center.y], half.x.hypot(half.y), [center.z - half.z, center.z + half.z])
             }
-            Shape::Cylinder { base, radius, height } => ([base.x, base.y], radius, [base.z, base.z + height]),
+            Shape::Cylinder { base, radius, height, lean } => {
+                let (dx, dy) = (lean[0] * height / 2.0, lean[1] * height / 2.0);
+                ([base.x + dx, base.y + dy], radius + dx.hypot(dy), [base.z, base.z + height])
+            }
             Shape::Canopy { center, radius, .. } => {
                 ([center.x, center.y], radius, [center.z - radius, center.z + radius])
             }
@@ -169,11 +178,13 @@ impl Shape {
         match *self {
             Shape::Cuboid { center, half, yaw } => SeenFrom::boxed(center, half, yaw, o, None),
             Shape::Foliage { center, half, yaw, density } => SeenFrom::boxed(center, half, yaw, o, Some(density)),
-            Shape::Cylinder { base, radius, height } => {
-                let (px, py) = (o.x - base.x, o.y - base.y);
+            Shape::Cylinder { base, radius, height, lean } => {
+                // The origin relative to the axis where the axis is at the origin's height.
+                let (px, py) = (o.x - base.x - lean[0] * (o.z - base.z), o.y - base.y - lean[1] * (o.z - base.z));
                 SeenFrom::Cylinder {
                     px,
                     py,
+                    lean,
                     cc: px * px + py * py - radius * radius,
                     radius_sq: radius * radius,
                     below: base.z - o.z,
@@ -184,6 +195,17 @@ impl Shape {
                 let p = o - center;
                 SeenFrom::Sphere { p, cc: p.length_squared() - radius * radius, density }
             }
+        }
+    }
+
+    /// The shape moved up by `dz` (m).
+    pub fn raised(self, dz: f32) -> Shape {
+        let up = Vec3::new(0.0, 0.0, dz);
+        match self {
+            Shape::Cuboid { center, half, yaw } => Shape::Cuboid { center: center + up, half, yaw },
+            Shape::Foliage { center, half, yaw, density } => Shape::Foliage { center: center + up, half, yaw, density },
+            Shape::Cylinder { base, radius, height, lean } => Shape::Cylinder { base: base + up, radius, height, lean },
+            Shape::Canopy { center, radius, density } => Shape::Canopy { center: center + up, radius, density },
         }
     }
 
@@ -207,8 +229,8 @@ impl Shape {
                 };
                 Vec3::new(c * n.x - s * n.y, s * n.x + c * n.y, 0.0)
             }
-            Shape::Cylinder { base, radius, height } => {
-                let (dx, dy) = (p.x - base.x, p.y - base.y);
+            Shape::Cylinder { base, radius, height, lean } => {
+                let (dx, dy) = (p.x - base.x - lean[0] * (p.z - base.z), p.y - base.y - lean[1] * (p.z - base.z));
                 if p.z >= base.z + height - 1e-4 && dx * dx + dy * dy < radius * radius * 0.999 {
                     Vec3::Z
                 } else {
@@ -218,6 +240,14 @@ impl Shape {
             Shape::Canopy { .. } | Shape::Foliage { .. } => Vec3::ZERO,
         }
     }
+}
+
+/// A cylinder's axis as a rigid pose, for colliders and the viewer: its
+/// midpoint, and the rotation that turns +z onto the axis (a leaning
+/// cylinder drawn tilted; its shear is within 0.4% of a tilt up to 5 deg).
+pub fn cylinder_axis(base: Vec3, height: f32, lean: [f32; 2]) -> (Vec3, glam::Quat) {
+    let mid = base + Vec3::new(lean[0], lean[1], 1.0) * (height / 2.0);
+    (mid, glam::Quat::from_rotation_arc(Vec3::Z, Vec3::new(lean[0], lean[1], 1.0).normalize()))
 }
 
 /// A shape relative to one ray origin (`Shape::seen_from`).
@@ -234,12 +264,14 @@ pub enum SeenFrom {
         /// Extinction coefficient of a porous box (1/m).
         density: Option<f32>,
     },
-    /// A vertical cylinder.
+    /// A cylinder, upright or leaning.
     Cylinder {
-        /// The origin relative to the axis, x and y (m).
+        /// The origin relative to the axis at the origin's height, x and y (m).
         px: f32,
         /// See `px`.
         py: f32,
+        /// The axis' horizontal offset per metre of height.
+        lean: [f32; 2],
         /// px^2 + py^2 - radius^2: positive outside.
         cc: f32,
         /// radius^2 (m^2).
@@ -291,11 +323,13 @@ impl SeenFrom {
                     }
                 }
             }
-            SeenFrom::Cylinder { px, py, cc, radius_sq, below, above } => {
+            SeenFrom::Cylinder { px, py, lean, cc, radius_sq, below, above } => {
+                // Relative to the axis, the ray moves horizontally by (dx, dy) per unit t.
+                let (dx, dy) = (dir.x - lean[0] * dir.z, dir.y - lean[1] * dir.z);
                 let mut best = f32::INFINITY;
-                let a = dir.x * dir.x + dir.y * dir.y;
+                let a = dx * dx + dy * dy;
                 if a > 1e-12 {
-                    let b = px * dir.x + py * dir.y;
+                    let b = px * dx + py * dy;
                     let disc = b * b - a * cc;
                     if disc >= 0.0 && cc > 0.0 {
                         let t = (-b - disc.sqrt()) / a;
@@ -308,7 +342,7 @@ impl SeenFrom {
                 // Top cap, for rays coming down on it.
                 if dir.z < 0.0 && above < 0.0 {
                     let t = above / dir.z;
-                    let (x, y) = (px + t * dir.x, py + t * dir.y);
+                    let (x, y) = (px + t * dx, py + t * dy);
                     if x * x + y * y <= radius_sq {
                         best = best.min(t);
                     }
@@ -350,7 +384,7 @@ mod tests {
 
     #[test]
     fn cylinder_side_and_cap() {
-        let c = Shape::Cylinder { base: Vec3::new(5.0, 0.0, 0.0), radius: 0.5, height: 2.0 };
+        let c = Shape::Cylinder { base: Vec3::new(5.0, 0.0, 0.0), radius: 0.5, height: 2.0, lean: [0.0; 2] };
         match c.cast(Vec3::new(0.0, 0.0, 1.0), Vec3::X, 100.0) {
             Some(RayHit::Solid(t)) => assert!((t - 4.5).abs() < 1e-5),
             h => panic!("{h:?}"),
@@ -360,6 +394,28 @@ mod tests {
             Some(RayHit::Solid(t)) => assert!((t - 2.0).abs() < 1e-5),
             h => panic!("{h:?}"),
         }
+    }
+
+    #[test]
+    fn a_leaning_cylinder_is_hit_where_its_axis_has_moved() {
+        // Leaning 0.1 m per m toward +x: its axis is at x = 5.2 at z = 2.
+        let c = Shape::Cylinder { base: Vec3::new(5.0, 0.0, 0.0), radius: 0.5, height: 4.0, lean: [0.1, 0.0] };
+        for (z, face) in [(0.5f32, 4.55f32), (2.0, 4.7), (3.5, 4.85)] {
+            match c.cast(Vec3::new(0.0, 0.0, z), Vec3::X, 100.0) {
+                Some(RayHit::Solid(t)) => assert!((t - face).abs() < 1e-4, "z {z}: {t} vs {face}"),
+                h => panic!("{h:?}"),
+            }
+            let n = c.normal_at(Vec3::new(face, 0.0, z));
+            assert!((n - Vec3::new(-1.0, 0.0, 0.0)).length() < 1e-4, "{n}");
+        }
+        // The top cap, seen from above its moved centre.
+        match c.cast(Vec3::new(5.4, 0.0, 6.0), -Vec3::Z, 100.0) {
+            Some(RayHit::Solid(t)) => assert!((t - 2.0).abs() < 1e-5),
+            h => panic!("{h:?}"),
+        }
+        // The bounding circle holds the top.
+        let ([cx, _], r, _) = c.bounds();
+        assert!(cx + r >= 5.9 - 1e-5 && cx - r <= 4.5 + 1e-5, "{cx} {r}");
     }
 
     #[test]

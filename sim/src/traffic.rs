@@ -102,7 +102,7 @@ impl TrafficVehicle {
     pub fn shape(&self, road: &Road, t: f64) -> Shape {
         let st = self.state(road, t);
         Shape::Cuboid {
-            center: Vec3::new(st.pose.x as f32, st.pose.y as f32, (self.height / 2.0) as f32),
+            center: Vec3::new(st.pose.x as f32, st.pose.y as f32, (road.height(st.s) + self.height / 2.0) as f32),
             half: Vec3::new((self.length / 2.0) as f32, (self.width / 2.0) as f32, (self.height / 2.0) as f32),
             yaw: st.pose.yaw as f32,
         }

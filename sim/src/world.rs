@@ -17,7 +17,7 @@ use crate::lidar::{Lidar, SweepInput};
 use crate::ride::{road_plane, Ride, RideParams};
 use crate::scan::Scan;
 use crate::scene::Scene;
-use crate::shapes::{Class, Primitive, Shape};
+use crate::shapes::{cylinder_axis, Class, Primitive, Shape};
 use crate::traffic::{traffic, TrafficState, TrafficVehicle};
 use crate::vehicle::{Control, Pose2, Pose3, Vehicle, VehicleParams, VehicleState};
 
@@ -49,8 +49,11 @@ fn collider_of(shape: &Shape) -> ColliderBuilder {
         Shape::Cuboid { center, half, yaw } => ColliderBuilder::cuboid(half.x, half.y, half.z)
             .position(Pose::from_parts(center, Quat::from_rotation_z(yaw))),
         // rapier's cylinders stand along y: turn them upright.
-        Shape::Cylinder { base, radius, height } => ColliderBuilder::cylinder(height / 2.0, radius)
-            .position(Pose::from_parts(base + Vec3::Z * (height / 2.0), Quat::from_rotation_x(FRAC_PI_2))),
+        Shape::Cylinder { base, radius, height, lean } => {
+            let (mid, tilt) = cylinder_axis(base, height, lean);
+            ColliderBuilder::cylinder(height / 2.0, radius)
+                .position(Pose::from_parts(mid, tilt * Quat::from_rotation_x(FRAC_PI_2)))
+        }
         Shape::Canopy { center, radius, .. } => ColliderBuilder::ball(radius).translation(center).sensor(true),
         // A hedge stops a car: solid for contacts, porous only to the lidar.
         Shape::Foliage { center, half, yaw, .. } => ColliderBuilder::cuboid(half.x, half.y, half.z)
@@ -251,10 +254,13 @@ impl World {
         let road = &self.scene.road;
         for (v, &h) in self.traffic.iter().zip(&ph.traffic) {
             let st = v.state(road, self.time);
-            ph.bodies[h].set_position(pose_of(st.pose, v.height / 2.0), true);
+            ph.bodies[h].set_position(pose_of(st.pose, road.height(st.s) + v.height / 2.0), true);
         }
+        // The body's box on the road's profile where its centre is (its own
+        // pitch and heave do not matter for contacts).
         let c = self.ego.center();
-        ph.bodies[ph.ego].set_position(pose_of(c, 0.05 + (self.ego.params.height - 0.05) / 2.0), true);
+        let z = road.height(road.to_frenet(c.x, c.y).0) + 0.05 + (self.ego.params.height - 0.05) / 2.0;
+        ph.bodies[ph.ego].set_position(pose_of(c, z), true);
         ph.pipeline.step(
             0.0,
             &mut ph.islands,
@@ -296,7 +302,8 @@ impl World {
         let ph = &self.physics;
         let cfg = &self.lidar.config;
         let p = self.ego.state.pose;
-        let origin = Vec3::new(p.x as f32, p.y as f32, cfg.mount_height as f32);
+        let ground = self.scene.road.height(self.scene.road.to_frenet(p.x, p.y).0);
+        let origin = Vec3::new(p.x as f32, p.y as f32, (ground + cfg.mount_height) as f32);
         let cols: Vec<Vec<f32>> = (0..cfg.columns)
             .into_par_iter()
             .map(|c| {

@@ -142,3 +142,23 @@ fn trees_and_hedges_are_checked_field_by_field() {
         &["objects[0]", "exactly one of pole, tree, wall, building, platform, sign, hedge"],
     );
 }
+
+#[test]
+fn a_grade_is_read_and_checked() {
+    let graded = GOOD.replace("- straight: 100", "- straight: { length: 100, grade: 0.04 }");
+    let s = Scene::from_yaml(&graded, Path::new("scenes/graded.yaml")).unwrap();
+    assert!((s.road.height(50.0) - 2.0).abs() < 1e-6, "{}", s.road.height(50.0));
+    assert_mentions(
+        &error_of(&GOOD.replace("- straight: 100", "- straight: { length: 100, grade: 0.4 }")),
+        &["road.pieces[0].straight.grade", "+-0.15", "0.4"],
+    );
+    assert_mentions(
+        &error_of(&GOOD.replace("- straight: 100", "- straight: { length: 100, grade: .nan }")),
+        &["road.pieces[0].straight.grade", "NaN"],
+    );
+    // A misspelt key of the long form is not silently read as a level piece.
+    assert_mentions(
+        &error_of(&GOOD.replace("- straight: 100", "- straight: { length: 100, grad: 0.04 }")),
+        &["road.pieces[0].straight", "unknown field `grad`"],
+    );
+}

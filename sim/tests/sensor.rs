@@ -296,7 +296,7 @@ fn poles_before_a_wall(wall_face: f32, beam_divergence: f64) -> (usize, usize, u
     let mut statics: Vec<Primitive> = ys
         .iter()
         .map(|&y| Primitive {
-            shape: Shape::Cylinder { base: glam::Vec3::new(10.0, y, 0.0), radius: 0.15, height: 6.0 },
+            shape: Shape::Cylinder { base: glam::Vec3::new(10.0, y, 0.0), radius: 0.15, height: 6.0, lean: [0.0; 2] },
             class: Class::Pole,
         })
         .collect();

@@ -89,12 +89,15 @@ impl Scene {
         }
         let r = &spec.road;
         let pieces = r.pieces.iter().map(|p| match *p {
-            PieceSpec::Straight(length) => Piece::Straight { length },
-            PieceSpec::Arc { radius, angle_deg } => {
+            PieceSpec::Straight(StraightSpec::Length(length) | StraightSpec::Graded(GradedStraight { length, .. })) => {
+                Piece::Straight { length }
+            }
+            PieceSpec::Arc { radius, angle_deg, .. } => {
                 Piece::Arc { curvature: angle_deg.signum() / radius, length: radius * angle_deg.abs().to_radians() }
             }
         });
-        let road = Road::new(pieces.collect(), r.width, r.lanes, r.curb_height, r.sidewalk_width);
+        let grades: Vec<f64> = r.pieces.iter().map(PieceSpec::grade).collect();
+        let road = Road::new(pieces.collect(), r.width, r.lanes, r.curb_height, r.sidewalk_width).with_grades(&grades);
         let o = spec.sensor;
         let d = LidarConfig::default();
         let lidar = LidarConfig {

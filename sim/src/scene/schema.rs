@@ -57,15 +57,76 @@ impl Default for RoadSpec {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum PieceSpec {
-    /// Length in metres.
-    Straight(f64),
+    /// `straight: 40` (m), or `straight: { length: 40, grade: 0.03 }`.
+    Straight(StraightSpec),
     /// `angle_deg > 0` turns left.
     Arc {
         /// Radius of the centreline (m).
         radius: f64,
         /// Angle turned (deg); positive turns left.
         angle_deg: f64,
+        /// Rise per metre along the road (0.03: 3% uphill); 0 by default.
+        #[serde(default)]
+        grade: f64,
     },
+}
+
+/// A straight piece: its length alone, or with a grade.
+#[derive(Clone, Copy, Debug)]
+pub enum StraightSpec {
+    /// Length (m), level.
+    Length(f64),
+    /// Length (m) and grade.
+    Graded(GradedStraight),
+}
+
+/// A straight piece with a grade.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GradedStraight {
+    /// Length (m).
+    pub length: f64,
+    /// Rise per metre along the road (0.03: 3% uphill); 0 by default.
+    #[serde(default)]
+    pub grade: f64,
+}
+
+/// A number is the level form, a map the graded one (whose unknown keys
+/// are refused by name, which serde's untagged enums cannot do).
+impl<'de> Deserialize<'de> for StraightSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Form;
+        impl<'de> serde::de::Visitor<'de> for Form {
+            type Value = StraightSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a length in metres or { length, grade }")
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<StraightSpec, E> {
+                Ok(StraightSpec::Length(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<StraightSpec, E> {
+                Ok(StraightSpec::Length(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<StraightSpec, E> {
+                Ok(StraightSpec::Length(v as f64))
+            }
+            fn visit_map<M: serde::de::MapAccess<'de>>(self, map: M) -> Result<StraightSpec, M::Error> {
+                GradedStraight::deserialize(serde::de::value::MapAccessDeserializer::new(map)).map(StraightSpec::Graded)
+            }
+        }
+        deserializer.deserialize_any(Form)
+    }
+}
+
+impl PieceSpec {
+    /// The piece's grade.
+    pub fn grade(&self) -> f64 {
+        match *self {
+            PieceSpec::Straight(StraightSpec::Length(_)) => 0.0,
+            PieceSpec::Straight(StraightSpec::Graded(g)) => g.grade,
+            PieceSpec::Arc { grade, .. } => grade,
+        }
+    }
 }
 
 /// The ego's drive.
@@ -221,6 +282,9 @@ pub struct TreeSpec {
     /// Each tree's trunk and crown radii are drawn uniformly within +- this
     /// share of their means.
     pub radius_jitter: f64,
+    /// Each tree's trunk leans by an angle drawn uniformly in [0, this]
+    /// (deg), toward a side drawn uniformly; its crown sits on its top.
+    pub trunk_lean_deg: f64,
 }
 
 impl Default for TreeSpec {
@@ -232,6 +296,7 @@ impl Default for TreeSpec {
             foliage_density: 0.8,
             trunk_height_jitter: 0.9,
             radius_jitter: 0.25,
+            trunk_lean_deg: 4.0,
         }
     }
 }

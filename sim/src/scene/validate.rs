@@ -3,6 +3,10 @@
 
 use super::schema::*;
 
+/// Steepest grade a road piece may have (rise per metre): the steepest
+/// urban streets are about 15%.
+const MAX_GRADE: f64 = 0.15;
+
 /// Collects every problem of a parsed scene: (field path, problem).
 struct Checker {
     problems: Vec<(String, String)>,
@@ -48,12 +52,25 @@ pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
     }
     let mut road_length = 0.0;
     for (i, p) in r.pieces.iter().enumerate() {
+        let grade_field = match *p {
+            PieceSpec::Straight(StraightSpec::Length(_)) => None,
+            PieceSpec::Straight(StraightSpec::Graded(_)) => Some(format!("road.pieces[{i}].straight.grade")),
+            PieceSpec::Arc { .. } => Some(format!("road.pieces[{i}].arc.grade")),
+        };
+        let grade = p.grade();
+        if let Some(f) = grade_field.filter(|_| !(grade.is_finite() && grade.abs() <= MAX_GRADE)) {
+            c.fail(f, format!("must be within +-{MAX_GRADE} (rise per metre), got {grade}"));
+        }
         match *p {
-            PieceSpec::Straight(l) => {
+            PieceSpec::Straight(StraightSpec::Length(l)) => {
                 c.positive(format!("road.pieces[{i}].straight"), l);
                 road_length += l;
             }
-            PieceSpec::Arc { radius, angle_deg } => {
+            PieceSpec::Straight(StraightSpec::Graded(GradedStraight { length, .. })) => {
+                c.positive(format!("road.pieces[{i}].straight.length"), length);
+                road_length += length;
+            }
+            PieceSpec::Arc { radius, angle_deg, .. } => {
                 c.positive(format!("road.pieces[{i}].arc.radius"), radius);
                 if c.finite(format!("road.pieces[{i}].arc.angle_deg"), angle_deg)
                     && (angle_deg == 0.0 || angle_deg.abs() > 180.0)
@@ -192,6 +209,9 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
         }
         if !(t.radius_jitter.is_finite() && (0.0..0.9).contains(&t.radius_jitter)) {
             c.fail(format!("{f}.tree.radius_jitter"), format!("must be in [0, 0.9), got {}", t.radius_jitter));
+        }
+        if !(t.trunk_lean_deg.is_finite() && (0.0..=30.0).contains(&t.trunk_lean_deg)) {
+            c.fail(format!("{f}.tree.trunk_lean_deg"), format!("must be in [0, 30] deg, got {}", t.trunk_lean_deg));
         }
         t.trunk_radius // the canopy may overhang the road, above the traffic
     } else if let Some(w) = &o.wall {
