@@ -77,6 +77,9 @@ struct Candidate {
     rings: u16,
 }
 
+/// A canopy or hedge on a ray: (enter, exit, extinction, class).
+type Porous = (f32, f32, f32, Class);
+
 /// Where one half-beam ended.
 struct Hit {
     t: f32,
@@ -187,7 +190,9 @@ impl Lidar {
             if hi - lo + 1 >= w {
                 (0..w as usize).for_each(&mut *f);
             } else {
-                (lo..=hi).for_each(|c| f(c.rem_euclid(w) as usize));
+                // The span, wrapped once around the sweep's seam.
+                let (start, w) = (lo.rem_euclid(w) as usize, w as usize);
+                (start..start + (hi - lo + 1) as usize).for_each(|c| f(if c >= w { c - w } else { c }));
             }
         };
         for &(_, lo, hi) in &spans {
@@ -250,6 +255,7 @@ impl Lidar {
                 let (ac, as_) = self.azim[c];
                 let t_max = cfg.max_range as f32 * 1.2;
                 let mut rays = [Ray::default(); 16];
+                let mut porous = [(0.0, 0.0, 0.0, Class::None); 8];
                 for (r, ray) in rays.iter_mut().enumerate().take(cfg.rings) {
                     let (ec, es) = self.elev[r];
                     let dir_s = Vec3::new(ec * ac, ec * as_, es);
@@ -261,14 +267,14 @@ impl Lidar {
                         let [(c0, s0), (c1, s1)] = self.halves[c];
                         let (d0, d1) =
                             (to_world(Vec3::new(ec * c0, ec * s0, es)), to_world(Vec3::new(ec * c1, ec * s1, es)));
-                        let first = cast_ray(input.ground, local, bit, origin, d0, t_max, None, d0, &mut rng);
+                        let first = cast_ray(input.ground, local, bit, origin, d0, t_max, None, d0, &mut porous, &mut rng);
                         let hint = first.as_ref().filter(|h| h.class == Class::Ground).map(|h| (h.t, h.normal));
-                        let second = cast_ray(input.ground, local, bit, origin, d1, t_max, hint, d0, &mut rng);
+                        let second = cast_ray(input.ground, local, bit, origin, d1, t_max, hint, d0, &mut porous, &mut rng);
                         let echo = |h: Hit, dir: Vec3| Echo::new(h.t, h.class, h.normal.dot(dir), 0.5);
                         beam::report(first.map(|h| echo(h, d0)), second.map(|h| echo(h, d1)))
                     } else {
                         let dir = to_world(dir_s);
-                        cast_ray(input.ground, local, bit, origin, dir, t_max, None, dir, &mut rng)
+                        cast_ray(input.ground, local, bit, origin, dir, t_max, None, dir, &mut porous, &mut rng)
                             .map(|h| Echo::new(h.t, h.class, h.normal.dot(dir), 1.0))
                     };
                     let Some(echo) = echo else { continue };
@@ -295,20 +301,17 @@ impl Lidar {
             rings: cfg.rings,
             columns: cfg.columns,
             period: cfg.period,
-            range: vec![0.0; n],
-            points: vec![[0.0; 3]; n],
-            class: vec![Class::None; n],
+            range: Vec::with_capacity(n),
+            points: Vec::with_capacity(n),
+            class: Vec::with_capacity(n),
             column_time: (0..cfg.columns).map(|c| cfg.column_time(c) as f32).collect(),
-            column_pose: Vec::with_capacity(cfg.columns),
+            column_pose: columns.iter().map(|(pose, _)| *pose).collect(),
         };
-        for (c, (pose, rays)) in columns.into_iter().enumerate() {
-            scan.column_pose.push(pose);
-            for (r, ray) in rays.iter().enumerate().take(cfg.rings) {
-                let i = r * cfg.columns + c;
-                scan.range[i] = ray.range;
-                scan.points[i] = ray.point;
-                scan.class[i] = ray.class;
-            }
+        // Row-major (ring by ring), written in order.
+        for r in 0..cfg.rings {
+            scan.range.extend(columns.iter().map(|(_, rays)| rays[r].range));
+            scan.points.extend(columns.iter().map(|(_, rays)| rays[r].point));
+            scan.class.extend(columns.iter().map(|(_, rays)| rays[r].class));
         }
         scan
     }
@@ -338,7 +341,8 @@ fn ring_mask(shape: &Shape, o: Vec3, slopes: &[(f32, f32); 16]) -> u16 {
 /// unless a canopy in front of it stops the beam first. Only the
 /// candidates whose ring mask has `ring_bit` are tested. Canopies are tried
 /// nearest first, each with its own draw; of more than eight along one ray
-/// the nearest eight are kept. `ground_hint`: a neighbouring ray of the same
+/// the nearest eight are kept, in `porous` (scratch space, so that it is
+/// not cleared for every ray). `ground_hint`: a neighbouring ray of the same
 /// beam, along `hint_dir`, crossed the ground there (m, and its normal).
 #[inline]
 #[allow(clippy::too_many_arguments)]
@@ -351,10 +355,10 @@ fn cast_ray(
     t_max: f32,
     ground_hint: Option<(f32, Vec3)>,
     hint_dir: Vec3,
+    porous: &mut [Porous; 8],
     rng: &mut KeyedRng,
 ) -> Option<Hit> {
     let (mut best, mut best_shape) = ((t_max, Class::None), None);
-    let mut porous: [(f32, f32, f32, Class); 8] = [(0.0, 0.0, 0.0, Class::None); 8];
     let mut n_porous = 0;
     for cand in cands.iter().filter(|c| c.rings & ring_bit != 0) {
         match cand.seen.cast(dir, best.0) {
