@@ -267,9 +267,11 @@ impl Lidar {
                         let [(c0, s0), (c1, s1)] = self.halves[c];
                         let (d0, d1) =
                             (to_world(Vec3::new(ec * c0, ec * s0, es)), to_world(Vec3::new(ec * c1, ec * s1, es)));
-                        let first = cast_ray(input.ground, local, bit, origin, d0, t_max, None, d0, &mut porous, &mut rng);
+                        let first =
+                            cast_ray(input.ground, local, bit, origin, d0, t_max, None, d0, &mut porous, &mut rng);
                         let hint = first.as_ref().filter(|h| h.class == Class::Ground).map(|h| (h.t, h.normal));
-                        let second = cast_ray(input.ground, local, bit, origin, d1, t_max, hint, d0, &mut porous, &mut rng);
+                        let second =
+                            cast_ray(input.ground, local, bit, origin, d1, t_max, hint, d0, &mut porous, &mut rng);
                         let echo = |h: Hit, dir: Vec3| Echo::new(h.t, h.class, h.normal.dot(dir), 0.5);
                         beam::report(first.map(|h| echo(h, d0)), second.map(|h| echo(h, d1)))
                     } else {
