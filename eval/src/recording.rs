@@ -75,7 +75,7 @@ impl Recorder {
     }
 
     /// Static geometry: every primitive, by class, and the road's centreline.
-    pub fn log_scene(&mut self, world: &World) {
+    pub fn log_scene(&mut self, world: &World) -> Result<()> {
         let rec = &self.rec;
         let context: Vec<(u16, &str, rerun::Rgba32)> = Class::ALL
             .iter()
@@ -84,8 +84,8 @@ impl Recorder {
                 (c as u16, c.name(), rerun::Rgba32::from_rgb(r, g, b))
             })
             .collect();
-        let _ = rec.log_static("world", &rerun::AnnotationContext::new(context));
-        let _ = rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP());
+        put_static(rec, "world", &rerun::AnnotationContext::new(context))?;
+        put_static(rec, "world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
         let (mut boxes, mut cylinders, mut canopies) = (Vec::new(), Vec::new(), Vec::new());
         for p in &world.statics {
             match p.shape {
@@ -99,7 +99,8 @@ impl Recorder {
                 Shape::Canopy { center, radius, .. } => canopies.push((center, radius)),
             }
         }
-        let _ = rec.log_static(
+        put_static(
+            rec,
             "world/scene/boxes",
             &rerun::Boxes3D::from_centers_and_half_sizes(
                 boxes.iter().map(|b| b.0.to_array()),
@@ -110,31 +111,33 @@ impl Recorder {
                 rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])
             }))
             .with_class_ids(boxes.iter().map(|b| b.3 as u16)),
-        );
-        let _ = rec.log_static(
+        )?;
+        put_static(
+            rec,
             "world/scene/cylinders",
             &rerun::Cylinders3D::from_lengths_and_radii(cylinders.iter().map(|c| c.3), cylinders.iter().map(|c| c.2))
                 .with_centers(cylinders.iter().map(|c| c.0.to_array()))
                 .with_quaternions(cylinders.iter().map(|c| rerun::Quaternion::from_xyzw(c.1.to_array())))
                 .with_class_ids(cylinders.iter().map(|c| c.4 as u16)),
-        );
-        let _ = rec.log_static(
+        )?;
+        put_static(
+            rec,
             "world/scene/canopies",
             &rerun::Ellipsoids3D::from_centers_and_radii(
                 canopies.iter().map(|c| c.0.to_array()),
                 canopies.iter().map(|c| c.1),
             )
             .with_class_ids(canopies.iter().map(|_| Class::Canopy as u16)),
-        );
+        )?;
         let road = &world.scene.road;
         let centre: Vec<[f32; 3]> =
             road.sample(0.0, road.length(), 1.0).iter().map(|(_, c)| [c.x as f32, c.y as f32, 0.02]).collect();
-        let _ = rec.log_static("world/road/centreline", &rerun::LineStrips3D::new([centre]));
+        put_static(rec, "world/road/centreline", &rerun::LineStrips3D::new([centre]))
     }
 
     /// One frame: the ego, the traffic, the scan (every `scan_every` frames),
     /// the agent's telemetry.
-    pub fn log_frame(&mut self, frame: &Frame) {
+    pub fn log_frame(&mut self, frame: &Frame) -> Result<()> {
         let Frame { world, scan, telemetry, .. } = *frame;
         let rec = &self.rec;
         rec.set_duration_secs("sim_time", world.time);
@@ -145,7 +148,8 @@ impl Recorder {
         let body = world.ego_body();
         let centre = body.to_world([p.rear_axle_to_center, 0.0, p.height / 2.0]);
         let q = glam::Quat::from_euler(glam::EulerRot::ZYX, body.yaw as f32, body.pitch as f32, body.roll as f32);
-        let _ = rec.log(
+        put(
+            rec,
             "world/ego/body",
             &rerun::Boxes3D::from_centers_and_half_sizes(
                 [centre.map(|v| v as f32)],
@@ -153,24 +157,25 @@ impl Recorder {
             )
             .with_quaternions([rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])])
             .with_colors([rerun::Color::from_rgb(255, 255, 255)]),
-        );
+        )?;
         // The paths so far, once a second (logging them every frame is quadratic).
         if world.frame.is_multiple_of(10) {
             for (name, path, rgb) in
                 [("groundtruth", &self.truth_path, [255, 255, 255]), ("odometry", &self.odometry_path, [255, 60, 200])]
             {
-                let _ = rec.log(
+                put(
+                    rec,
                     format!("world/ego/{name}_path"),
                     &rerun::LineStrips3D::new([path.clone()])
                         .with_colors([rerun::Color::from_rgb(rgb[0], rgb[1], rgb[2])]),
-                );
+                )?;
             }
         }
         let drift = (frame.truth.pose.translation.vector - frame.odometry.pose.translation.vector).norm();
-        let _ = rec.log("odometry/drift_m", &rerun::Scalars::single(drift));
+        put(rec, "odometry/drift_m", &rerun::Scalars::single(drift))?;
         let d = &frame.estimate.diagnostics;
-        let _ = rec.log("odometry/min_eigenvalue", &rerun::Scalars::single(d.min_eigenvalue));
-        let _ = rec.log("odometry/ms", &rerun::Scalars::single(d.total_ms));
+        put(rec, "odometry/min_eigenvalue", &rerun::Scalars::single(d.min_eigenvalue))?;
+        put(rec, "odometry/ms", &rerun::Scalars::single(d.total_ms))?;
         // This sweep's features, deskewed to its end, placed by the true pose.
         let f = &frame.estimate.features;
         for (name, set, rgb) in [("edges", &f.less_sharp, [255, 40, 40]), ("planes", &f.flat, [40, 120, 255])] {
@@ -181,16 +186,18 @@ impl Recorder {
                     [w.x as f32, w.y as f32, w.z as f32]
                 })
                 .collect();
-            let _ = rec.log(
+            put(
+                rec,
                 format!("world/features/{name}"),
                 &rerun::Points3D::new(pts)
                     .with_colors([rerun::Color::from_rgb(rgb[0], rgb[1], rgb[2])])
                     .with_radii([0.08]),
-            );
+            )?;
         }
         let traffic = world.traffic_states();
         if !traffic.is_empty() {
-            let _ = rec.log(
+            put(
+                rec,
                 "world/traffic",
                 &rerun::Boxes3D::from_centers_and_half_sizes(
                     traffic.iter().map(|t| [t.pose.x as f32, t.pose.y as f32, (t.height / 2.0) as f32]),
@@ -201,51 +208,73 @@ impl Recorder {
                     rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])
                 }))
                 .with_class_ids(traffic.iter().map(|_| Class::Vehicle as u16)),
-            );
+            )?;
         }
         if world.frame.is_multiple_of(self.scan_every) {
             let idx: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.has_return(i)).collect();
-            let _ = rec.log(
+            put(
+                rec,
                 "world/lidar",
                 &rerun::Points3D::new(idx.iter().map(|&i| scan.world_point(i).map(|v| v as f32)))
                     .with_class_ids(idx.iter().map(|&i| scan.class[i] as u16))
                     .with_radii([0.04]),
-            );
+            )?;
         }
         let st = world.ego.state;
         let (_, d) = world.ego_frenet();
-        let _ = rec.log("ego/speed_mps", &rerun::Scalars::single(st.speed));
-        let _ = rec.log("ego/d_m", &rerun::Scalars::single(d));
-        let _ = rec.log("ego/steer_rad", &rerun::Scalars::single(st.steer));
+        put(rec, "ego/speed_mps", &rerun::Scalars::single(st.speed))?;
+        put(rec, "ego/d_m", &rerun::Scalars::single(d))?;
+        put(rec, "ego/steer_rad", &rerun::Scalars::single(st.steer))?;
         for (name, v) in &telemetry.scalars {
-            let _ = rec.log(format!("agent/{name}"), &rerun::Scalars::single(*v));
+            put(rec, format!("agent/{name}"), &rerun::Scalars::single(*v))?;
         }
         for (name, pts) in &telemetry.points {
             let pts: Vec<[f32; 3]> = pts.iter().map(|p| p.map(|v| v as f32)).collect();
-            let _ = rec.log(
+            put(
+                rec,
                 format!("world/agent/{name}"),
                 &rerun::Points3D::new(pts).with_colors([rerun::Color::from_rgb(255, 160, 0)]).with_radii([0.12]),
-            );
+            )?;
         }
         for (name, path) in &telemetry.paths {
             let strip: Vec<[f32; 3]> = path.iter().map(|p| p.map(|v| v as f32)).collect();
-            let _ = rec.log(format!("world/agent/{name}"), &rerun::LineStrips3D::new([strip]));
+            put(rec, format!("world/agent/{name}"), &rerun::LineStrips3D::new([strip]))?;
         }
         for (name, image) in &telemetry.images {
             let bytes: Vec<u8> = image.data.iter().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
-            let _ = rec
-                .log(format!("agent/{name}"), &rerun::Image::from_l8(bytes, [image.columns as u32, image.rows as u32]));
+            put(
+                rec,
+                format!("agent/{name}"),
+                &rerun::Image::from_l8(bytes, [image.columns as u32, image.rows as u32]),
+            )?;
         }
+        Ok(())
     }
 }
 
+/// Logs one entity; an error names it.
+fn put<AS: ?Sized + rerun::AsComponents>(rec: &RecordingStream, entity: impl AsRef<str>, data: &AS) -> Result<()> {
+    let entity = entity.as_ref();
+    rec.log(entity, data).with_context(|| format!("cannot log {entity}"))
+}
+
+/// Logs one entity for the whole recording; an error names it.
+fn put_static<AS: ?Sized + rerun::AsComponents>(
+    rec: &RecordingStream,
+    entity: impl AsRef<str>,
+    data: &AS,
+) -> Result<()> {
+    let entity = entity.as_ref();
+    rec.log_static(entity, data).with_context(|| format!("cannot log {entity}"))
+}
+
+/// A failed log stops the episode with the file and the entity (the
+/// episode then fails, and the run says so).
 impl EpisodeObserver for Recorder {
     fn on_start(&mut self, world: &World) -> Result<()> {
-        self.log_scene(world);
-        Ok(())
+        self.log_scene(world).with_context(|| format!("rerun log {}", self.path.display()))
     }
     fn on_frame(&mut self, frame: &Frame) -> Result<()> {
-        self.log_frame(frame);
-        Ok(())
+        self.log_frame(frame).with_context(|| format!("rerun log {}", self.path.display()))
     }
 }
