@@ -162,3 +162,31 @@ fn a_grade_is_read_and_checked() {
         &["road.pieces[0].straight", "unknown field `grad`"],
     );
 }
+
+#[test]
+fn absurd_sizes_are_refused_at_once_with_the_limit() {
+    assert_mentions(
+        &error_of(&GOOD.replace("- straight: 100", "- straight: 999999999")),
+        &["road.pieces", "999999999 m long", "at most 20000 m"],
+    );
+    let row = |r: &str| GOOD.replace("at: { s: 20, d: 7.8 }", &format!("row: {{ side: left, offset: 7.8, {r} }}"));
+    assert_mentions(
+        &error_of(&row("start: 0, end: 90, spacing: 0.0001")),
+        &["objects[0].row.spacing", "overlap", "0.0001"],
+    );
+    assert_mentions(
+        &error_of(&row("start: 0, end: 90, spacing: 0.5, jitter: 0.2")),
+        &["objects[0].row.spacing", "overlap"],
+    );
+    assert_mentions(
+        &error_of(&row("start: -1e308, end: 90, spacing: 5")),
+        &["objects[0].row.start", "-1e308 m is beyond the road"],
+    );
+    assert_mentions(&error_of(&GOOD.replace("s: 20", "s: 1e308")), &["objects[0].at.s", "1e308 m is beyond the road"]);
+    // Two rows of a pole a metre along 19 km: each row is fine, together too many.
+    let long = GOOD.replace("- straight: 100", "- straight: 19000").replace(
+        "  - pole: { radius: 0.15 }\n    at: { s: 20, d: 7.8 }\n",
+        "  - pole: {}\n    row: { side: left, offset: 7.8, start: 0, end: 18900, spacing: 1 }\n  - pole: {}\n    row: { side: right, offset: 7.8, start: 0, end: 18900, spacing: 1 }\n",
+    );
+    assert_mentions(&error_of(&long), &["objects: the rows expand to 37802 objects; at most 20000"]);
+}

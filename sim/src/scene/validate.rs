@@ -6,6 +6,15 @@ use super::schema::*;
 /// Steepest grade a road piece may have (rise per metre): the steepest
 /// urban streets are about 15%.
 const MAX_GRADE: f64 = 0.15;
+/// Longest road (m): a scene is a street, not a map (a 20 km road already
+/// needs a coarser ground grid and about a minute to build).
+pub const MAX_ROAD_LENGTH: f64 = 20_000.0;
+/// How far beyond the road's ends an object may stand (m).
+pub const OBJECT_MARGIN: f64 = 50.0;
+/// Most objects in a scene, rows expanded.
+pub const MAX_OBJECTS: f64 = 20_000.0;
+/// Most traffic vehicles in a scene.
+pub const MAX_TRAFFIC: usize = 200;
 
 /// Collects every problem of a parsed scene: (field path, problem).
 struct Checker {
@@ -91,6 +100,9 @@ pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
             }
         }
     }
+    if road_length > MAX_ROAD_LENGTH {
+        c.fail("road.pieces", format!("the road is {road_length:.0} m long; at most {MAX_ROAD_LENGTH} m"));
+    }
 
     let e = &spec.ego;
     c.non_negative("ego.start_s".into(), e.start_s);
@@ -118,8 +130,17 @@ pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
         );
     }
 
+    let mut objects = 0.0;
     for (i, o) in spec.objects.iter().enumerate() {
-        check_object(&mut c, &format!("objects[{i}]"), o, r.width / 2.0);
+        let f = format!("objects[{i}]");
+        check_object(&mut c, &f, o, r.width / 2.0);
+        objects += check_extent(&mut c, &f, o, road_length.min(MAX_ROAD_LENGTH));
+    }
+    if objects > MAX_OBJECTS {
+        c.fail("objects", format!("the rows expand to {objects:.0} objects; at most {MAX_OBJECTS}"));
+    }
+    if spec.traffic.len() > MAX_TRAFFIC {
+        c.fail("traffic", format!("{} vehicles; at most {MAX_TRAFFIC}", spec.traffic.len()));
     }
 
     for (i, t) in spec.traffic.iter().enumerate() {
@@ -169,6 +190,56 @@ pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
     opt(&mut c, "min_range", s.min_range, 0.0, 10.0);
     opt(&mut c, "mount_height", s.mount_height, 0.5, 5.0);
     c.problems
+}
+
+/// Checks that an object (or row) stands along the road, not beyond it, and
+/// that a row's objects do not overlap; returns how many objects it makes
+/// (0 when its placement is invalid).
+fn check_extent(c: &mut Checker, f: &str, o: &ObjectSpec, road_length: f64) -> f64 {
+    let (lo, hi) = (-OBJECT_MARGIN, road_length + OBJECT_MARGIN);
+    let beyond = |s: f64| s.is_finite() && !(lo..=hi).contains(&s);
+    let problem = |s: f64| {
+        let s = if s.abs() < 1e6 { format!("{s}") } else { format!("{s:e}") };
+        format!("{s} m is beyond the road ({road_length:.0} m long, objects within {OBJECT_MARGIN} m of it)")
+    };
+    if let Some(at) = &o.at {
+        if beyond(at.s) {
+            c.fail(format!("{f}.at.s"), problem(at.s));
+        }
+        return 1.0;
+    }
+    let Some(row) = &o.row else { return 0.0 };
+    for (name, s) in [("start", row.start), ("end", row.end)] {
+        if beyond(s) {
+            c.fail(format!("{f}.row.{name}"), problem(s));
+            return 0.0;
+        }
+    }
+    if !(row.spacing.is_finite() && row.spacing > 0.0 && row.end.is_finite() && row.start.is_finite()) {
+        return 0.0;
+    }
+    // The row's objects, each this long along the road, must not overlap
+    // whatever their jitter.
+    let along = match o {
+        ObjectSpec { pole: Some(p), .. } => 2.0 * p.radius,
+        ObjectSpec { tree: Some(t), .. } => 2.0 * t.trunk_radius * (1.0 + t.radius_jitter),
+        ObjectSpec { wall: Some(w), .. } => w.length,
+        ObjectSpec { building: Some(b), .. } => b.length,
+        ObjectSpec { platform: Some(p), .. } => p.length,
+        ObjectSpec { hedge: Some(h), .. } => h.length,
+        ObjectSpec { sign: Some(_), .. } => 0.08,
+        _ => 0.0,
+    };
+    if along.is_finite() && row.spacing - 2.0 * row.jitter < along {
+        c.fail(
+            format!("{f}.row.spacing"),
+            format!(
+                "the row's objects overlap: spacing {} m minus twice the jitter {} m leaves less than their {along:.2} m along the road",
+                row.spacing, row.jitter
+            ),
+        );
+    }
+    ((row.end - row.start) / row.spacing).floor().max(0.0) + 1.0
 }
 
 /// Checks one object (or row): its one shape, its one placement, and that
