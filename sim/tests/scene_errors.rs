@@ -183,6 +183,10 @@ fn absurd_sizes_are_refused_at_once_with_the_limit() {
         &["objects[0].row.start", "-1e308 m is beyond the road"],
     );
     assert_mentions(&error_of(&GOOD.replace("s: 20", "s: 1e308")), &["objects[0].at.s", "1e308 m is beyond the road"]);
+    assert_mentions(
+        &error_of(&GOOD.replace("pole: { radius: 0.15 }", "wall: { length: 1e9, height: 3 }")),
+        &["objects[0].wall.length", "runs beyond the road"],
+    );
     // Two rows of a pole a metre along 19 km: each row is fine, together too many.
     let long = GOOD.replace("- straight: 100", "- straight: 19000").replace(
         "  - pole: { radius: 0.15 }\n    at: { s: 20, d: 7.8 }\n",

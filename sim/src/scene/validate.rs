@@ -10,7 +10,7 @@ const MAX_GRADE: f64 = 0.15;
 /// needs a coarser ground grid and about a minute to build).
 pub const MAX_ROAD_LENGTH: f64 = 20_000.0;
 /// How far beyond the road's ends an object may stand (m).
-pub const OBJECT_MARGIN: f64 = 50.0;
+pub const OBJECT_MARGIN: f64 = 500.0;
 /// Most objects in a scene, rows expanded.
 pub const MAX_OBJECTS: f64 = 20_000.0;
 /// Most traffic vehicles in a scene.
@@ -202,44 +202,56 @@ fn check_extent(c: &mut Checker, f: &str, o: &ObjectSpec, road_length: f64) -> f
         let s = if s.abs() < 1e6 { format!("{s}") } else { format!("{s:e}") };
         format!("{s} m is beyond the road ({road_length:.0} m long, objects within {OBJECT_MARGIN} m of it)")
     };
-    if let Some(at) = &o.at {
-        if beyond(at.s) {
-            c.fail(format!("{f}.at.s"), problem(at.s));
-        }
-        return 1.0;
-    }
-    let Some(row) = &o.row else { return 0.0 };
-    for (name, s) in [("start", row.start), ("end", row.end)] {
-        if beyond(s) {
-            c.fail(format!("{f}.row.{name}"), problem(s));
-            return 0.0;
-        }
-    }
-    if !(row.spacing.is_finite() && row.spacing > 0.0 && row.end.is_finite() && row.start.is_finite()) {
-        return 0.0;
-    }
-    // The row's objects, each this long along the road, must not overlap
-    // whatever their jitter.
-    let along = match o {
-        ObjectSpec { pole: Some(p), .. } => 2.0 * p.radius,
-        ObjectSpec { tree: Some(t), .. } => 2.0 * t.trunk_radius * (1.0 + t.radius_jitter),
-        ObjectSpec { wall: Some(w), .. } => w.length,
-        ObjectSpec { building: Some(b), .. } => b.length,
-        ObjectSpec { platform: Some(p), .. } => p.length,
-        ObjectSpec { hedge: Some(h), .. } => h.length,
-        ObjectSpec { sign: Some(_), .. } => 0.08,
-        _ => 0.0,
+    // How long the object is along the road, and the field that says so.
+    let (along, length_field) = match o {
+        ObjectSpec { pole: Some(p), .. } => (2.0 * p.radius, None),
+        ObjectSpec { tree: Some(t), .. } => (2.0 * t.trunk_radius * (1.0 + t.radius_jitter), None),
+        ObjectSpec { sign: Some(_), .. } => (0.08, None),
+        ObjectSpec { wall: Some(w), .. } => (w.length, Some("wall")),
+        ObjectSpec { building: Some(b), .. } => (b.length, Some("building")),
+        ObjectSpec { platform: Some(p), .. } => (p.length, Some("platform")),
+        ObjectSpec { hedge: Some(h), .. } => (h.length, Some("hedge")),
+        _ => (0.0, None),
     };
-    if along.is_finite() && row.spacing - 2.0 * row.jitter < along {
+    let (first, last, count) = match (&o.at, &o.row) {
+        (Some(at), _) => {
+            if beyond(at.s) {
+                c.fail(format!("{f}.at.s"), problem(at.s));
+                return 0.0;
+            }
+            (at.s, at.s, 1.0)
+        }
+        (None, Some(row)) => {
+            for (name, s) in [("start", row.start), ("end", row.end)] {
+                if beyond(s) {
+                    c.fail(format!("{f}.row.{name}"), problem(s));
+                    return 0.0;
+                }
+            }
+            if !(row.spacing.is_finite() && row.spacing > 0.0 && row.end.is_finite() && row.start.is_finite()) {
+                return 0.0;
+            }
+            // The row's objects must not overlap, whatever their jitter.
+            if along.is_finite() && row.spacing - 2.0 * row.jitter < along {
+                c.fail(
+                    format!("{f}.row.spacing"),
+                    format!(
+                        "the row's objects overlap: spacing {} m minus twice the jitter {} m leaves less than their {along:.2} m along the road",
+                        row.spacing, row.jitter
+                    ),
+                );
+            }
+            (row.start, row.end, ((row.end - row.start) / row.spacing).floor().max(0.0) + 1.0)
+        }
+        (None, None) => return 0.0,
+    };
+    if let Some(kind) = length_field.filter(|_| first.is_finite() && beyond(last + along)) {
         c.fail(
-            format!("{f}.row.spacing"),
-            format!(
-                "the row's objects overlap: spacing {} m minus twice the jitter {} m leaves less than their {along:.2} m along the road",
-                row.spacing, row.jitter
-            ),
+            format!("{f}.{kind}.length"),
+            format!("{along} m from s = {first} runs beyond the road ({road_length:.0} m long, objects within {OBJECT_MARGIN} m of it)"),
         );
     }
-    ((row.end - row.start) / row.spacing).floor().max(0.0) + 1.0
+    count
 }
 
 /// Checks one object (or row): its one shape, its one placement, and that
