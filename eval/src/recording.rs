@@ -99,19 +99,7 @@ impl Recorder {
                 Shape::Canopy { center, radius, .. } => canopies.push((center, radius)),
             }
         }
-        put_static(
-            rec,
-            "world/scene/boxes",
-            &rerun::Boxes3D::from_centers_and_half_sizes(
-                boxes.iter().map(|b| b.0.to_array()),
-                boxes.iter().map(|b| b.1.to_array()),
-            )
-            .with_quaternions(boxes.iter().map(|b| {
-                let q = glam::Quat::from_rotation_z(b.2);
-                rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])
-            }))
-            .with_class_ids(boxes.iter().map(|b| b.3 as u16)),
-        )?;
+        put_static(rec, "world/scene/boxes", &boxes_3d(&boxes))?;
         put_static(
             rec,
             "world/scene/cylinders",
@@ -194,21 +182,17 @@ impl Recorder {
                     .with_radii([0.08]),
             )?;
         }
-        let traffic = world.traffic_states();
+        // The traffic as the lidar sees it (on the road's profile).
+        let traffic: Vec<_> = world
+            .traffic
+            .iter()
+            .filter_map(|v| match v.shape(&world.scene.road, world.time) {
+                Shape::Cuboid { center, half, yaw } => Some((center, half, yaw, Class::Vehicle)),
+                _ => None,
+            })
+            .collect();
         if !traffic.is_empty() {
-            put(
-                rec,
-                "world/traffic",
-                &rerun::Boxes3D::from_centers_and_half_sizes(
-                    traffic.iter().map(|t| [t.pose.x as f32, t.pose.y as f32, (t.height / 2.0) as f32]),
-                    traffic.iter().map(|t| [(t.length / 2.0) as f32, (t.width / 2.0) as f32, (t.height / 2.0) as f32]),
-                )
-                .with_quaternions(traffic.iter().map(|t| {
-                    let q = glam::Quat::from_rotation_z(t.pose.yaw as f32);
-                    rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])
-                }))
-                .with_class_ids(traffic.iter().map(|_| Class::Vehicle as u16)),
-            )?;
+            put(rec, "world/traffic", &boxes_3d(&traffic))?;
         }
         if world.frame.is_multiple_of(self.scan_every) {
             let idx: Vec<usize> = (0..scan.range.len()).filter(|&i| scan.has_return(i)).collect();
@@ -250,6 +234,19 @@ impl Recorder {
         }
         Ok(())
     }
+}
+
+/// Upright boxes (centre, half extents, yaw about z, class) for rerun.
+fn boxes_3d(boxes: &[(glam::Vec3, glam::Vec3, f32, Class)]) -> rerun::Boxes3D {
+    rerun::Boxes3D::from_centers_and_half_sizes(
+        boxes.iter().map(|b| b.0.to_array()),
+        boxes.iter().map(|b| b.1.to_array()),
+    )
+    .with_quaternions(boxes.iter().map(|b| {
+        let q = glam::Quat::from_rotation_z(b.2);
+        rerun::Quaternion::from_xyzw([q.x, q.y, q.z, q.w])
+    }))
+    .with_class_ids(boxes.iter().map(|b| b.3 as u16))
 }
 
 /// Logs one entity; an error names it.

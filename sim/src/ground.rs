@@ -163,11 +163,7 @@ impl Ground {
         // Beyond the grid the ground continues level from its edge.
         let u = (x * self.inv_cell).clamp(0.0, self.max_uv[0] * (1.0 - f32::EPSILON));
         let v = (y * self.inv_cell).clamp(0.0, self.max_uv[1] * (1.0 - f32::EPSILON));
-        let (i, j) = (u as usize, v as usize);
-        let (fu, fv) = (u - i as f32, v - j as f32);
-        let k = j * self.nx + i;
-        let (h00, h10) = (self.heights[k], self.heights[k + 1]);
-        let (h01, h11) = (self.heights[k + self.nx], self.heights[k + self.nx + 1]);
+        let ([h00, h10, h01, h11], fu, fv) = self.cell(u, v);
         let bottom = h00 + (h10 - h00) * fu;
         let top = h01 + (h11 - h01) * fu;
         bottom + (top - bottom) * fv
@@ -180,14 +176,21 @@ impl Ground {
         if !(u >= 0.0 && v >= 0.0 && u < self.max_uv[0] && v < self.max_uv[1]) {
             return Vec3::Z;
         }
-        let (i, j) = (u as usize, v as usize);
-        let (fu, fv) = (u - i as f32, v - j as f32);
-        let k = j * self.nx + i;
-        let (h00, h10) = (self.heights[k], self.heights[k + 1]);
-        let (h01, h11) = (self.heights[k + self.nx], self.heights[k + self.nx + 1]);
+        let ([h00, h10, h01, h11], fu, fv) = self.cell(u, v);
         let dx = ((h10 - h00) * (1.0 - fv) + (h11 - h01) * fv) * self.inv_cell;
         let dy = ((h01 - h00) * (1.0 - fu) + (h11 - h10) * fu) * self.inv_cell;
         Vec3::new(-dx, -dy, 1.0).normalize()
+    }
+
+    /// The bilinear cell at (u, v) (in cells from the grid's origin, inside
+    /// the grid): its corners' heights (h00, h10, h01, h11) and the position
+    /// within it.
+    #[inline]
+    fn cell(&self, u: f32, v: f32) -> ([f32; 4], f32, f32) {
+        let (i, j) = (u as usize, v as usize);
+        let k = j * self.nx + i;
+        let h = &self.heights;
+        ([h[k], h[k + 1], h[k + self.nx], h[k + self.nx + 1]], u - i as f32, v - j as f32)
     }
 
     /// The first intersection of the ray `o + t dir` (`dir` unit) with the

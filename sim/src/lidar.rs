@@ -80,6 +80,15 @@ struct Candidate {
 /// A canopy or hedge on a ray: (enter, exit, extinction, class).
 type Porous = (f32, f32, f32, Class);
 
+/// Where the other half of a beam met the ground: its range along `dir`
+/// (m) and the ground's normal there.
+#[derive(Clone, Copy)]
+struct GroundHint {
+    t: f32,
+    normal: Vec3,
+    dir: Vec3,
+}
+
 /// Where one half-beam ended.
 struct Hit {
     t: f32,
@@ -267,16 +276,18 @@ impl Lidar {
                         let [(c0, s0), (c1, s1)] = self.halves[c];
                         let (d0, d1) =
                             (to_world(Vec3::new(ec * c0, ec * s0, es)), to_world(Vec3::new(ec * c1, ec * s1, es)));
-                        let first =
-                            cast_ray(input.ground, local, bit, origin, d0, t_max, None, d0, &mut porous, &mut rng);
-                        let hint = first.as_ref().filter(|h| h.class == Class::Ground).map(|h| (h.t, h.normal));
-                        let second =
-                            cast_ray(input.ground, local, bit, origin, d1, t_max, hint, d0, &mut porous, &mut rng);
+                        let first = cast_ray(input.ground, local, bit, origin, d0, t_max, None, &mut porous, &mut rng);
+                        let hint = first.as_ref().filter(|h| h.class == Class::Ground).map(|h| GroundHint {
+                            t: h.t,
+                            normal: h.normal,
+                            dir: d0,
+                        });
+                        let second = cast_ray(input.ground, local, bit, origin, d1, t_max, hint, &mut porous, &mut rng);
                         let echo = |h: Hit, dir: Vec3| Echo::new(h.t, h.class, h.normal.dot(dir), 0.5);
                         beam::report(first.map(|h| echo(h, d0)), second.map(|h| echo(h, d1)))
                     } else {
                         let dir = to_world(dir_s);
-                        cast_ray(input.ground, local, bit, origin, dir, t_max, None, dir, &mut porous, &mut rng)
+                        cast_ray(input.ground, local, bit, origin, dir, t_max, None, &mut porous, &mut rng)
                             .map(|h| Echo::new(h.t, h.class, h.normal.dot(dir), 1.0))
                     };
                     let Some(echo) = echo else { continue };
@@ -344,8 +355,8 @@ fn ring_mask(shape: &Shape, o: Vec3, slopes: &[(f32, f32); 16]) -> u16 {
 /// candidates whose ring mask has `ring_bit` are tested. Canopies are tried
 /// nearest first, each with its own draw; of more than eight along one ray
 /// the nearest eight are kept, in `porous` (scratch space, so that it is
-/// not cleared for every ray). `ground_hint`: a neighbouring ray of the same
-/// beam, along `hint_dir`, crossed the ground there (m, and its normal).
+/// not cleared for every ray). `ground_hint`: where the other half of the
+/// beam crossed the ground.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 fn cast_ray(
@@ -355,8 +366,7 @@ fn cast_ray(
     o: Vec3,
     dir: Vec3,
     t_max: f32,
-    ground_hint: Option<(f32, Vec3)>,
-    hint_dir: Vec3,
+    ground_hint: Option<GroundHint>,
     porous: &mut [Porous; 8],
     rng: &mut KeyedRng,
 ) -> Option<Hit> {
@@ -381,8 +391,8 @@ fn cast_ray(
     let (on_ground, mut ground_normal) = match ground_hint {
         // Nothing in front of where the other half met the ground: the
         // footprint (centimetres) lies on one tangent plane there.
-        Some((t, normal)) if best.0 > t + beam::MERGE_SEPARATION => {
-            (Some(t * normal.dot(hint_dir) / normal.dot(dir)), Some(normal))
+        Some(h) if best.0 > h.t + beam::MERGE_SEPARATION => {
+            (Some(h.t * h.normal.dot(h.dir) / h.normal.dot(dir)), Some(h.normal))
         }
         _ => (ground.cast(o, dir, best.0), None),
     };

@@ -253,8 +253,9 @@ impl World {
         let ph = &mut self.physics;
         let road = &self.scene.road;
         for (v, &h) in self.traffic.iter().zip(&ph.traffic) {
-            let st = v.state(road, self.time);
-            ph.bodies[h].set_position(pose_of(st.pose, road.height(st.s) + v.height / 2.0), true);
+            if let Shape::Cuboid { center, yaw, .. } = v.shape(road, self.time) {
+                ph.bodies[h].set_position(Pose::from_parts(center, Quat::from_rotation_z(yaw)), true);
+            }
         }
         // The body's box on the road's profile where its centre is (its own
         // pitch and heave do not matter for contacts).
