@@ -207,7 +207,8 @@ impl Ground {
         let t_top = ((self.range.1 - o.z) / dir.z).max(0.0);
         let t_end = ((self.range.0 - o.z) / dir.z).min(t_max);
         if t_top >= t_end {
-            return None;
+            // A flat ground's span is one height, crossed where the ray reaches it.
+            return (self.range.0 == self.range.1 && t_top == t_end && t_top > 0.0).then_some(t_top);
         }
         // The ray relative to the grid's origin, so f32 keeps sub-mm precision.
         let o = o - Vec3::new(self.origin[0] as f32, self.origin[1] as f32, 0.0);

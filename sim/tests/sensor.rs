@@ -71,6 +71,12 @@ fn box_ahead_gives_exact_ranges_rows_and_columns() {
             } else {
                 assert_ne!(scan.class[i], Class::Wall, "ring {ring} col {col}");
             }
+            // Behind the sensor the beams below level meet the plane z = 0.
+            if dir_x < -0.5 && e < -0.05 {
+                assert_eq!(scan.class[i], Class::Ground, "ring {ring} col {col}");
+                let r = 1.75 / (-e).sin();
+                assert!((scan.range[i] as f64 - r).abs() < 1e-3, "ring {ring} col {col}: {} vs {r}", scan.range[i]);
+            }
         }
     }
     // The wall spans atan(3/10) either side of ahead, about 167 columns; the
