@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use agents::{Action, Agent, Observation};
 use drbench::episode::{run_episode, EpisodeOutput};
+use drbench::study::{end_error, EndError};
 use sim::{Control, Scene};
 
 fn scene(name: &str) -> Scene {
@@ -71,4 +72,46 @@ fn porous_canopies_drift_more_than_the_same_trees_made_solid() {
     let mean = |name: &str| (0..2).map(|seed| drive(name, seed).metrics.ape_m.mean).sum::<f64>() / 2.0;
     let (porous, solid) = (mean("trees_porous.yaml"), mean("trees_solid.yaml"));
     assert!(porous > 1.5 * solid, "porous {porous} m against solid {solid} m");
+}
+
+/// `vc`'s signed end errors on `name` over seeds 0-2, in the true end
+/// pose's frame (along the travel, to its left, up).
+fn end_errors(name: &str) -> Vec<EndError> {
+    (0..3)
+        .map(|seed| {
+            let out = drive(name, seed);
+            let poses = |v: &[drbench::drift::StampedPose]| v.iter().map(|p| p.pose).collect::<Vec<_>>();
+            end_error(&poses(&out.groundtruth), &poses(&out.odometry))
+        })
+        .collect()
+}
+
+/// Past a wall with pillars and a row of poles on the benchmark's road
+/// (curbs, crown, roughness, the ride), straight and through a 60-degree
+/// turn. The ground observes the height in every sweep, so an unbiased
+/// odometry ends at the right height but for noise: the seeds' spread is
+/// about 1 cm here, and 5 cm is five of it. The odometry before the plane
+/// gate sank by 0.08 m (straight, 80 m) and 0.11 m (turn, 95 m) and fails.
+#[test]
+fn the_height_does_not_drift_past_walls_and_poles() {
+    for name in ["bias_straight.yaml", "bias_turn.yaml"] {
+        let heights: Vec<f64> = end_errors(name).iter().map(|e| e.height_m).collect();
+        let mean = heights.iter().sum::<f64>() / heights.len() as f64;
+        assert!(mean.abs() < 0.05, "{name}: height error {mean:+.3} m, seeds {heights:?}");
+    }
+}
+
+/// The same drives along the road: the seeds agree to about 2 cm, so an
+/// unbiased odometry ends within a few of them of the truth; 0.1% of the
+/// distance (8-10 cm) allows that. Today the estimate is behind by 0.3%
+/// (view-dependent edges, docs/odometry-study.md): the bias issue 11 is
+/// open for.
+#[test]
+#[ignore = "issue 11 open: the along-road bias of view-dependent edges (-0.3% of the distance here)"]
+fn the_along_road_error_is_noise_not_bias() {
+    for (name, distance) in [("bias_straight.yaml", 80.0), ("bias_turn.yaml", 95.0)] {
+        let along: Vec<f64> = end_errors(name).iter().map(|e| e.along_m).collect();
+        let mean = along.iter().sum::<f64>() / along.len() as f64;
+        assert!(mean.abs() < 0.001 * distance, "{name}: along-road error {mean:+.3} m, seeds {along:?}");
+    }
 }

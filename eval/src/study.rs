@@ -48,7 +48,7 @@ struct Replay {
 }
 
 /// The odometry variants: the default, or one part changed or removed.
-const ODOMETRY_VARIANTS: [Variant<Replay>; 11] = [
+const ODOMETRY_VARIANTS: [Variant<Replay>; 14] = [
     ("default", |_| {}),
     ("no-foliage", |r| r.no_foliage = true),
     ("true-deskew", |r| r.true_deskew = true),
@@ -58,8 +58,11 @@ const ODOMETRY_VARIANTS: [Variant<Replay>; 11] = [
     ("two-associations", |r| (r.config.map_outer, r.config.map_inner) = (2, 5)),
     ("no-edges", |r| r.config.features.edge_threshold = f64::INFINITY),
     ("thin-lines", |r| r.config.line_max_dev = 0.05),
+    ("no-plane-gate", |r| r.config.plane_gate = f64::INFINITY),
+    ("loam-curvature", |r| r.config.features.max_gap = 0),
     ("map-newest", |r| r.config.map_update = odometry::MapUpdate::Average { memory: 0 }),
     ("map-mean", |r| r.config.map_update = odometry::MapUpdate::Average { memory: u32::MAX }),
+    ("map-nearer", |r| r.config.map_update = odometry::MapUpdate::Nearer { factor: 0.5 }),
 ];
 
 fn odometry_variant(name: &str) -> Result<fn(&mut Replay)> {

@@ -32,6 +32,11 @@ pub struct FeatureConfig {
     pub less_flat_voxel: f64,
     /// Returns on surfaces within this angle of level are never edges (deg).
     pub level_angle_deg: f64,
+    /// Missing returns up to which a curvature window is taken as one
+    /// surface sampled unevenly and corrected for it (random dropouts, a
+    /// few in a row); wider gaps lie between objects and keep LOAM's
+    /// curvature. 0: LOAM's curvature everywhere.
+    pub max_gap: usize,
 }
 
 impl Default for FeatureConfig {
@@ -45,6 +50,7 @@ impl Default for FeatureConfig {
             flat_per_sector: 4,
             less_flat_voxel: 0.2,
             level_angle_deg: 10.0,
+            max_gap: 4,
         }
     }
 }
@@ -134,13 +140,25 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
         return;
     }
     let p = |i: usize| pts[i].p;
+    let column = |i: usize| pts[i].column as f64;
     // c_i = |sum of the 5 neighbours each side - 10 p_i|^2; 0 at the ends.
     let curvature: Vec<f64> = (0..n)
         .map(|i| {
             if i < NEIGHBOURS || i + NEIGHBOURS >= n {
                 return 0.0;
             }
-            let s = (1..=NEIGHBOURS).fold(-2.0 * NEIGHBOURS as f64 * p(i), |s, k| s + p(i - k) + p(i + k));
+            let mut s = (1..=NEIGHBOURS).fold(-2.0 * NEIGHBOURS as f64 * p(i), |s, k| s + p(i - k) + p(i + k));
+            // The sum vanishes on a straight, evenly sampled line. Where a
+            // few returns are missing in the window, a straight line sums
+            // to its step per column times the columns' offsets: that term
+            // is removed, or a smooth face with dropouts reads as edges.
+            let offsets =
+                (1..=NEIGHBOURS).fold(-2.0 * NEIGHBOURS as f64 * column(i), |s, k| s + column(i - k) + column(i + k));
+            let (a, b) = (i - NEIGHBOURS, i + NEIGHBOURS);
+            let span = column(b) - column(a);
+            if offsets != 0.0 && span <= (2 * NEIGHBOURS + cfg.max_gap) as f64 {
+                s -= (p(b) - p(a)) * (offsets / span);
+            }
             s.norm_squared()
         })
         .collect();
@@ -292,5 +310,24 @@ mod tests {
         for q in &f.flat {
             assert!((q.p.y - 5.0).abs() < 1e-9 || (q.p.x - 2.0).abs() < 1e-9);
         }
+    }
+
+    /// One ring along a straight wall y = 8 seen at grazing angles, with
+    /// single returns missing here and there: LOAM's curvature reads each
+    /// gap as an edge, the gap-corrected one as the face it is.
+    #[test]
+    fn dropouts_on_a_flat_wall_are_not_edges() {
+        let pts: Vec<SweepPoint> = (0..1200u32)
+            .filter(|c| c % 37 != 0 && c % 53 != 0)
+            .map(|c| {
+                let az = 0.15 + 1.2 * c as f64 / 1200.0; // 9 to 77 degrees
+                let t = 8.0 / az.sin();
+                SweepPoint { p: Vector3::new(az.cos() * t, 8.0, 0.5), time: c as f64 / 1200.0, column: c }
+            })
+            .collect();
+        let sweep = Sweep { rings: vec![pts] };
+        let edges = |max_gap| extract(&sweep, &FeatureConfig { max_gap, ..FeatureConfig::default() }).less_sharp.len();
+        assert!(edges(0) > 5, "LOAM's curvature: {} edges, or the test could not fail", edges(0));
+        assert_eq!(edges(FeatureConfig::default().max_gap), 0);
     }
 }

@@ -69,6 +69,10 @@ pub struct OdometryConfig {
     /// Weight of the prior toward the constant-velocity prediction; see
     /// `SolverConfig::prior_weight`.
     pub prior_weight: f64,
+    /// A planar point farther than this (m) from its plane after the solve
+    /// is not on that surface: it is dropped and the pose solved again
+    /// (infinity: never). 5 cm is the plane fit's own flatness test.
+    pub plane_gate: f64,
 }
 
 impl Default for OdometryConfig {
@@ -85,6 +89,7 @@ impl Default for OdometryConfig {
             line_max_dev: f64::INFINITY,
             map_degeneracy: None,
             prior_weight: 10.0,
+            plane_gate: 0.05,
         }
     }
 }
@@ -228,7 +233,7 @@ impl Loam {
                 prior_weight: cfg.prior_weight,
             };
             let (edge_map, plane_map) = (&self.edge_map, &self.plane_map);
-            let reg = register(pose, cfg.map_outer, &solver, |p, corr| {
+            let reg = register(pose, cfg.map_outer, &solver, cfg.plane_gate, |p, corr| {
                 mapping::edge_correspondences(&edges, edge_map, p, cfg.line_max_dev, corr);
                 let n = corr.len();
                 mapping::plane_correspondences(&planes, plane_map, p, corr);
@@ -245,8 +250,9 @@ impl Loam {
         }
         let motion = if self.sweeps == 0 { Pose::identity() } else { self.pose.inverse() * pose };
         let to_map = |v: &Vec<FeaturePoint>| v.iter().map(|f| (pose * Point3::from(f.p)).coords).collect::<Vec<_>>();
-        self.edge_map.insert(to_map(&edges));
-        self.plane_map.insert(to_map(&planes));
+        let origin = pose.translation.vector;
+        self.edge_map.insert(to_map(&edges), &origin);
+        self.plane_map.insert(to_map(&planes), &origin);
         self.sweeps += 1;
         if self.sweeps.is_multiple_of(10) {
             let c = pose.translation.vector;
@@ -279,11 +285,13 @@ struct Registration {
 
 /// Associates and solves `outer` times from `start`, with a prior toward
 /// `start`. `associate` fills the correspondences (edges first) at a pose
-/// and returns how many are edges.
+/// and returns how many are edges. After each solve, plane matches farther
+/// than `plane_gate` from their plane are dropped and the pose solved again.
 fn register(
     start: Pose,
     outer: usize,
     solver: &SolverConfig,
+    plane_gate: f64,
     mut associate: impl FnMut(&Pose, &mut Vec<registration::Correspondence>) -> usize,
 ) -> Registration {
     let mut reg = Registration {
@@ -299,10 +307,18 @@ fn register(
         corr.clear();
         reg.edges = associate(&reg.pose, &mut corr);
         reg.planes = corr.len() - reg.edges;
-        let rep = solve(&mut reg.pose, &corr, &start, solver);
+        let mut rep = solve(&mut reg.pose, &corr, &start, solver);
         reg.iterations += rep.iterations;
         if round == 0 {
             reg.first = rep;
+        }
+        // A point on a wall's foot matched to the ground's plane lies
+        // centimetres above it and pulls the estimate down every sweep; the
+        // map it then builds slopes (docs/odometry-study.md, experiment 5).
+        if !rep.status.is_failure() && drop_off_surface(&mut corr, reg.edges, &reg.pose, plane_gate) {
+            reg.planes = corr.len() - reg.edges;
+            rep = solve(&mut reg.pose, &corr, &start, solver);
+            reg.iterations += rep.iterations;
         }
         if rep.status.is_failure() {
             // Half-associated rounds are not trusted: back to the prediction.
@@ -311,6 +327,18 @@ fn register(
         }
     }
     reg
+}
+
+/// Drops the plane matches after the first `edges` (the edges) whose
+/// residual at `pose` exceeds `gate`; whether any were dropped.
+fn drop_off_surface(corr: &mut Vec<registration::Correspondence>, edges: usize, pose: &Pose, gate: f64) -> bool {
+    let before = corr.len();
+    let mut i = 0;
+    corr.retain(|c| {
+        i += 1;
+        i <= edges || c.residual(pose) <= gate
+    });
+    corr.len() < before
 }
 
 #[cfg(test)]
@@ -329,6 +357,38 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             Some(([d[0] * t, d[1] * t, d[2] * t], c as f64 / 1800.0))
         })
+    }
+
+    /// The ground, two walls, and points of a wall's foot 9 cm up matched to
+    /// the ground's plane: solved with them, the pose sinks; the gate drops
+    /// them after the first solve and the second lands on the truth.
+    #[test]
+    fn planar_points_off_their_surface_are_dropped() {
+        use nalgebra::Vector3;
+        use registration::{Correspondence, Target};
+        let plane = |p: Vector3<f64>, n: Vector3<f64>, d: f64| Correspondence { p, target: Target::Plane { n, d } };
+        let mut corr = Vec::new();
+        for i in 0..200 {
+            let (a, b) = ((i % 20) as f64 - 10.0, (i / 20) as f64 - 5.0);
+            corr.push(plane(Vector3::new(a, b, -1.75), Vector3::z(), 1.75));
+            corr.push(plane(Vector3::new(5.0, a, b * 0.2), Vector3::x(), -5.0));
+            corr.push(plane(Vector3::new(a, 4.0, b * 0.2), Vector3::y(), -4.0));
+            if i % 5 == 0 {
+                let side = if i % 10 == 0 { 3.9 } else { -3.9 };
+                corr.push(plane(Vector3::new(a, side, -1.66), Vector3::z(), 1.75));
+            }
+        }
+        let solver = SolverConfig { iterations: 10, huber: 0.1, degeneracy_threshold: None, prior_weight: 0.0 };
+        let height = |gate: f64| {
+            let reg = register(Pose::identity(), 1, &solver, gate, |_, out| {
+                out.extend_from_slice(&corr);
+                0
+            });
+            assert_eq!(reg.status, SolveStatus::Solved);
+            reg.pose.translation.z
+        };
+        assert!(height(f64::INFINITY) < -0.005, "without the gate the pose sinks: {}", height(f64::INFINITY));
+        assert!(height(0.05).abs() < 1e-6, "with it: {}", height(0.05));
     }
 
     #[test]

@@ -116,7 +116,7 @@ mod tests {
             }
         }
         let mut map = VoxelMap::new(0.4, MapUpdate::FirstCome);
-        map.insert(points.iter().copied());
+        map.insert(points.iter().copied(), &Vector3::zeros());
         let queries: Vec<FeaturePoint> = (0..40)
             .map(|i| {
                 let y = 7.05 + 0.3 * (i % 4) as f64 / 4.0;

@@ -35,6 +35,17 @@ pub struct Correspondence {
     pub target: Target,
 }
 
+impl Correspondence {
+    /// The point's distance from its target with the body at `pose` (m).
+    pub fn residual(&self, pose: &Pose) -> f64 {
+        let q = (pose * nalgebra::Point3::from(self.p)).coords;
+        match self.target {
+            Target::Plane { n, d } => (n.dot(&q) + d).abs(),
+            Target::Line { a, u } => ((q - a) - u * u.dot(&(q - a))).norm(),
+        }
+    }
+}
+
 /// How a solve ended. Anything but `Solved` leaves the pose where it started.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SolveStatus {

@@ -45,13 +45,23 @@ pub enum MapUpdate {
         /// Observations remembered besides the new one.
         memory: u32,
     },
+    /// The nearest such point is replaced by the new one if the new one was
+    /// seen from less than `factor` times its range: the map keeps the
+    /// closest look, whose column step (and so silhouette offset) is smallest.
+    Nearer {
+        /// Range ratio below which a new observation replaces the old.
+        factor: f64,
+    },
 }
 
-/// A map point: the position and how many observations it averages.
+/// A map point: the position, how many observations it averages and the
+/// range it was seen from.
 #[derive(Clone, Copy, Debug)]
 struct MapPoint {
     p: Vector3<f64>,
     n: u32,
+    /// Its range from the sensor when it was observed (m).
+    range: f32,
 }
 
 /// A set of voxel keys with the fast hash.
@@ -87,11 +97,13 @@ impl VoxelMap {
         self.voxels.is_empty()
     }
 
-    /// Adds points that are at least `resolution` from those in their voxel;
-    /// a point closer than that updates its nearest map point as `update` says.
-    pub fn insert(&mut self, points: impl IntoIterator<Item = Vector3<f64>>) {
+    /// Adds points seen from `origin` (the sensor's position) that are at
+    /// least `resolution` from those in their voxel; a point closer than
+    /// that updates its nearest map point as `update` says.
+    pub fn insert(&mut self, points: impl IntoIterator<Item = Vector3<f64>>, origin: &Vector3<f64>) {
         let r2 = self.resolution * self.resolution;
         for p in points {
+            let range = (p - origin).norm() as f32;
             let key = voxel_key(&p, CELL);
             let v = self.voxels.entry(key).or_default();
             if self.update == MapUpdate::FirstCome && v.len() >= self.max_per_voxel {
@@ -104,7 +116,7 @@ impl VoxelMap {
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .filter(|&(_, d2)| d2 < r2);
             match (nearest, self.update) {
-                (None, _) if v.len() < self.max_per_voxel => v.push(MapPoint { p, n: 1 }),
+                (None, _) if v.len() < self.max_per_voxel => v.push(MapPoint { p, n: 1, range }),
                 (Some((i, _)), MapUpdate::Average { memory }) => {
                     let m = &mut v[i];
                     let w = m.n.min(memory) as f64;
@@ -113,6 +125,12 @@ impl VoxelMap {
                     if voxel_key(&moved, CELL) == key {
                         m.p = moved;
                         m.n = m.n.saturating_add(1);
+                    }
+                }
+                (Some((i, _)), MapUpdate::Nearer { factor }) => {
+                    let m = &mut v[i];
+                    if (range as f64) < factor * m.range as f64 && voxel_key(&p, CELL) == key {
+                        (m.p, m.range) = (p, range);
                     }
                 }
                 _ => {}
@@ -233,7 +251,7 @@ mod tests {
         let points: Vec<Vector3<f64>> =
             (0..3000).map(|_| Vector3::new(rand() * 8.0, rand() * 8.0, rand() * 2.0)).collect();
         let mut map = VoxelMap::new(0.1, MapUpdate::FirstCome);
-        map.insert(points.iter().copied());
+        map.insert(points.iter().copied(), &Vector3::zeros());
         let kept: Vec<Vector3<f64>> = map.voxels.values().flatten().map(|m| m.p).collect();
         let mut out = Vec::new();
         for _ in 0..500 {
@@ -255,7 +273,7 @@ mod tests {
         let b = Vector3::new(0.6, 0.5, 0.5);
         let only = |update| {
             let mut map = VoxelMap::new(0.4, update);
-            map.insert([a, b]);
+            map.insert([a, b], &Vector3::zeros());
             let v: Vec<Vector3<f64>> = map.voxels.values().flatten().map(|m| m.p).collect();
             assert_eq!(v.len(), 1);
             v[0]
