@@ -14,6 +14,7 @@ use nalgebra::Point3;
 use odometry::{Loam, OdometryConfig, Sweep};
 use rayon::prelude::*;
 use serde::Serialize;
+use sim::scene::WorldModel;
 use sim::{Class, Scan, Scene};
 
 use crate::drift::{self, Pose};
@@ -34,6 +35,15 @@ const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 8] = [
     ("rays", |l| l.beam_divergence = 0.0),
     ("detect-all", |l| l.detection_range = f64::INFINITY),
     ("ideal", |l| *l = l.ideal()),
+];
+
+/// The world variants: all of the physics, or a part of it switched off.
+const WORLD_VARIANTS: [Variant<WorldModel>; 5] = [
+    ("default", |_| {}),
+    ("no-crown", |m| m.crown = false),
+    ("no-roughness", |m| m.roughness = false),
+    ("flat-road", |m| (m.crown, m.roughness) = (false, false)),
+    ("no-ride", |m| m.ride = false),
 ];
 
 /// How a drive is replayed: the odometry's settings and which sweeps it reads.
@@ -82,6 +92,13 @@ fn lookup<T: Copy>(table: &[(&str, T)], what: &str, name: &str) -> Result<T> {
 
 fn sensor_variant(scene: &mut Scene, name: &str) -> Result<()> {
     lookup(&SENSOR_VARIANTS, "sensor", name)?(&mut scene.lidar);
+    Ok(())
+}
+
+fn world_variant(scene: &mut Scene, name: &str) -> Result<()> {
+    let mut model = scene.model();
+    lookup(&WORLD_VARIANTS, "world", name)?(&mut model);
+    scene.set_model(model);
     Ok(())
 }
 
@@ -217,6 +234,8 @@ pub fn end_error(truth: &[Pose], est: &[Pose]) -> EndError {
 pub struct StudyRow {
     /// The scene.
     pub scene: String,
+    /// The world variant.
+    pub world: String,
     /// The sensor variant.
     pub sensor: String,
     /// The odometry variant.
@@ -244,6 +263,10 @@ pub struct StudyOptions {
     /// Seeds per (scene, sensor variant).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..))]
     pub seeds: u64,
+    /// World variants, comma-separated: default, no-crown, no-roughness,
+    /// flat-road, no-ride.
+    #[arg(long, value_delimiter = ',', default_value = "default")]
+    pub world: Vec<String>,
     /// Sensor variants, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "default")]
     pub sensor: Vec<String>,
@@ -276,8 +299,9 @@ pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
             if let Some(d) = offset {
                 check_lateral_offset(&base, d)?;
             }
-            for sv in &opts.sensor {
+            for (wv, sv) in opts.world.iter().flat_map(|w| opts.sensor.iter().map(move |s| (w, s))) {
                 let mut scene = base.clone();
+                world_variant(&mut scene, wv)?;
                 sensor_variant(&mut scene, sv)?;
                 if let Some(l) = opts.run_length {
                     scene.spec.ego.run_length = scene.spec.ego.run_length.min(l);
@@ -292,8 +316,15 @@ pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
                         .par_iter()
                         .map(|d| replay(d, ov).map(|est| end_error(&d.truth, &est)))
                         .collect::<Result<Vec<_>>>()?;
-                    let (sensor, odometry) = (sv.clone(), ov.clone());
-                    rows.push(StudyRow { scene: scene.name.clone(), sensor, odometry, offset_m: offset, errors });
+                    let (world, sensor, odometry) = (wv.clone(), sv.clone(), ov.clone());
+                    rows.push(StudyRow {
+                        scene: scene.name.clone(),
+                        world,
+                        sensor,
+                        odometry,
+                        offset_m: offset,
+                        errors,
+                    });
                 }
             }
         }
@@ -305,7 +336,7 @@ pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
 /// the APE with the half-width of its 95% confidence interval.
 pub fn markdown(rows: &[StudyRow]) -> String {
     let mut s = String::from(
-        "| scene | offset (m) | sensor | odometry | seeds | along (m) | lateral (m) | height (m) | pitch (mrad) | yaw (mrad) | APE xy (m, 95% CI) | along %/dist |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| scene | offset (m) | world | sensor | odometry | seeds | along (m) | lateral (m) | height (m) | pitch (mrad) | yaw (mrad) | APE xy (m, 95% CI) | along %/dist |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let f = |(m, sd): (f64, f64)| format!("{m:+.3} ± {sd:.3}");
@@ -313,9 +344,10 @@ pub fn markdown(rows: &[StudyRow]) -> String {
         let (dist, _) = r.mean(|e| e.distance_m);
         let (ape, ci) = mean_ci95(&r.errors.iter().map(|e| e.ape_xy_m).collect::<Vec<_>>());
         s += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} ± {:.3} | {:+.2} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} ± {:.3} | {:+.2} |\n",
             r.scene,
             r.offset_m.map_or("lane".to_string(), |d| format!("{d:+.1}")),
+            r.world,
             r.sensor,
             r.odometry,
             r.errors.len(),

@@ -103,6 +103,12 @@ pub fn crown(d: f64, half_width: f64) -> f64 {
 impl Ground {
     /// The ground of `road` for scene seed `seed`.
     pub fn new(road: &Road, seed: u64) -> Ground {
+        Self::with(road, seed, true, true)
+    }
+
+    /// The same, with or without the crown and the roughness (the odometry
+    /// study's experiments).
+    pub fn with(road: &Road, seed: u64, crown: bool, roughness: bool) -> Ground {
         let reach = road.width / 2.0 + road.sidewalk_width + MARGIN;
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for (_, c) in road.sample(0.0, road.length(), 1.0) {
@@ -112,7 +118,7 @@ impl Ground {
         let cell = CELL.max(((hi[0] - lo[0]) * (hi[1] - lo[1]) / MAX_NODES).sqrt());
         let nx = ((hi[0] - lo[0]) / cell).ceil() as usize + 1;
         let ny = ((hi[1] - lo[1]) / cell).ceil() as usize + 1;
-        let waves = waves(seed);
+        let waves = if roughness { waves(seed) } else { Vec::new() };
         let half = road.width / 2.0;
         let mut heights = Vec::with_capacity(nx * ny);
         for j in 0..ny {
@@ -120,7 +126,8 @@ impl Ground {
                 let (x, y) = (lo[0] + i as f64 * cell, lo[1] + j as f64 * cell);
                 let (s, d) = road.to_frenet(x, y);
                 let rough: f64 = waves.iter().map(|w| w.amplitude * (w.k[0] * x + w.k[1] * y + w.phase).cos()).sum();
-                heights.push((road.height(s) + crown(d, half) + rough) as f32);
+                let camber = if crown { self::crown(d, half) } else { 0.0 };
+                heights.push((road.height(s) + camber + rough) as f32);
             }
         }
         let range = heights.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| (a.min(h), b.max(h)));

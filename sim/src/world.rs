@@ -109,7 +109,7 @@ impl World {
             Vehicle::new(VehicleParams::default(), Pose2 { x, y, yaw: scene.road.center(e.start_s).heading }, 0.0);
         let ground = scene.ground();
         let ride_params = RideParams::default();
-        let ride = Ride::at_rest(road_plane(&ground, ego.state.pose, &ego.params, &ride_params));
+        let ride = Ride::at_rest(ride_plane(scene, road_plane(&ground, ego.state.pose, &ego.params, &ride_params)));
 
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
@@ -237,7 +237,11 @@ impl World {
             self.ego.step(control, h, 1);
             let st = self.ego.state;
             let plane = road_plane(&self.ground, st.pose, &self.ego.params, &self.ride_params);
-            self.ride.step(plane, st.accel, self.ego.lateral_accel(), h, &self.ride_params);
+            if self.scene.model().ride {
+                self.ride.step(plane, st.accel, self.ego.lateral_accel(), h, &self.ride_params);
+            } else {
+                self.ride = Ride::at_rest(ride_plane(&self.scene, plane));
+            }
             path.push(self.ego_body());
         }
         let scan = self.sweep(&path, self.time, self.frame + 1);
@@ -332,5 +336,15 @@ impl World {
             }
         }
         out
+    }
+}
+
+/// The plane the body rests on: the road's, or level at its height where
+/// the scene simulates no ride.
+fn ride_plane(scene: &Scene, plane: [f64; 3]) -> [f64; 3] {
+    if scene.model().ride {
+        plane
+    } else {
+        [plane[0], 0.0, 0.0]
     }
 }

@@ -59,7 +59,27 @@ pub struct Scene {
     pub road: Road,
     /// The sensor: the VLP-16 defaults with the scene's overrides.
     pub lidar: LidarConfig,
+    model: WorldModel,
     ground: GroundCache,
+}
+
+/// Which parts of the world's physics are simulated: all of them, but in
+/// the odometry study's experiments (`drbench study --world`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WorldModel {
+    /// The carriageway's crown (`ground::CROSS_SLOPE`).
+    pub crown: bool,
+    /// The road's ISO 8608 roughness.
+    pub roughness: bool,
+    /// The body on its suspension; without it the body stays level at the
+    /// road's height under its rear axle.
+    pub ride: bool,
+}
+
+impl Default for WorldModel {
+    fn default() -> Self {
+        Self { crown: true, roughness: true, ride: true }
+    }
 }
 
 /// The ground of a scene, built on first use and shared by its clones.
@@ -114,7 +134,16 @@ impl Scene {
             path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into())
         });
         let content_hash = util::fnv1a(text.as_bytes());
-        Ok(Scene { name, file: path.into(), content_hash, spec, road, lidar, ground: GroundCache::default() })
+        Ok(Scene {
+            name,
+            file: path.into(),
+            content_hash,
+            spec,
+            road,
+            lidar,
+            model: WorldModel::default(),
+            ground: GroundCache::default(),
+        })
     }
 
     /// The ground of the road and the scene seed: built once (about a
@@ -122,6 +151,21 @@ impl Scene {
     /// the scene and of its clones, which may change the ego, the traffic
     /// or the sensor but not `road` or `spec.seed`.
     pub fn ground(&self) -> Arc<Ground> {
-        self.ground.0.get_or_init(|| Arc::new(Ground::new(&self.road, self.spec.seed))).clone()
+        let m = self.model;
+        self.ground.0.get_or_init(|| Arc::new(Ground::with(&self.road, self.spec.seed, m.crown, m.roughness))).clone()
+    }
+
+    /// Which parts of the physics are simulated.
+    pub fn model(&self) -> WorldModel {
+        self.model
+    }
+
+    /// Simulates only the parts of the physics `model` says (a new ground
+    /// is built if it changes the ground's).
+    pub fn set_model(&mut self, model: WorldModel) {
+        if (model.crown, model.roughness) != (self.model.crown, self.model.roughness) {
+            self.ground = GroundCache::default();
+        }
+        self.model = model;
     }
 }
