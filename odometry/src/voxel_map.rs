@@ -12,7 +12,16 @@ pub type VoxelKey = (i32, i32, i32);
 
 /// The voxel of `p` for voxels of `size` (m).
 pub fn voxel_key(p: &Vector3<f64>, size: f64) -> VoxelKey {
-    ((p.x / size).floor() as i32, (p.y / size).floor() as i32, (p.z / size).floor() as i32)
+    (floor_i32(p.x / size), floor_i32(p.y / size), floor_i32(p.z / size))
+}
+
+/// `v.floor() as i32`, for every input (NaN, infinities, saturation), without
+/// the call to libm's `floor` that the x86-64 baseline makes of it (4% of
+/// the odometry's instructions).
+#[inline]
+fn floor_i32(v: f64) -> i32 {
+    let t = v as i32;
+    t.saturating_sub(((t as f64) > v) as i32)
 }
 
 /// A fast, deterministic hash for voxel keys (the std SipHash is several
@@ -243,6 +252,25 @@ const NEIGHBOURS: [(i32, i32, i32); 27] = {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floor_i32_is_floor_then_cast() {
+        let mut uniform = crate::test_rng::uniform(7);
+        let mut values = vec![0.0, -0.0, -0.5, 0.5, -1.0, 1.0, 2.9999999, -3.0000001, f64::NAN, f64::INFINITY];
+        values.extend([
+            f64::NEG_INFINITY,
+            2.5e9,
+            -2.5e9,
+            i32::MAX as f64 + 0.5,
+            i32::MIN as f64 - 0.5,
+            1e-300,
+            -1e-300,
+        ]);
+        values.extend((0..10_000).map(|_| (uniform() - 0.5) * 1e4));
+        for v in values {
+            assert_eq!(floor_i32(v), v.floor() as i32, "{v}");
+        }
+    }
 
     /// The k nearest within 1 m, against a brute-force search.
     #[test]
