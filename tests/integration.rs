@@ -285,6 +285,35 @@ fn validate_refuses_a_bad_scene_with_a_clear_message() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown agent `nope`"));
 }
 
+/// An episode past its wall-time limit is stopped: the run fails naming the
+/// episode and the limit, and leaves no metrics.json for it (it would count
+/// as finished); a limit that is no positive number is refused.
+#[test]
+fn an_episode_past_its_timeout_fails_the_run_and_leaves_no_metrics() {
+    let dir = tmp_dir("timeout");
+    let scene = test_scene("short_poles.yaml");
+    let out = drbench(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--agents",
+        "vc",
+        "--seeds",
+        "1",
+        "--episode-timeout",
+        "1e-6",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("short_poles/vc-seed0") && err.contains("--episode-timeout"), "{err}");
+    assert!(!dir.join("short_poles/vc-seed0/metrics.json").exists());
+    for bad in ["0", "nan", "inf", "soon"] {
+        let out = drbench(&["run", scene.to_str().unwrap(), "--episode-timeout", bad, "--out", dir.to_str().unwrap()]);
+        assert!(String::from_utf8_lossy(&out.stderr).contains("positive number of seconds"), "{bad}");
+    }
+}
+
 /// Signed lateral error of the ground-truth path against the lane centre,
 /// after the first `settle` metres.
 fn lane_errors(scene: &Scene, poses: &[drbench::drift::StampedPose], settle: f64) -> Vec<f64> {

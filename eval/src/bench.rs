@@ -276,6 +276,7 @@ pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Res
         rerun: false,
         rerun_scan_every: 5,
         shard: None,
+        episode_timeout: 3600.0,
         show_progress: true,
         save_scans: false,
         model: None,

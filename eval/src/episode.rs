@@ -67,6 +67,35 @@ impl<F: FnMut(&Scan)> EpisodeObserver for OnScan<F> {
     }
 }
 
+/// Stops an episode that runs longer than `limit` of wall time (checked
+/// every frame), so that one stuck episode cannot hold a job forever.
+pub struct Timeout {
+    start: Instant,
+    limit: std::time::Duration,
+}
+
+impl Timeout {
+    /// A limit of `seconds` from now.
+    pub fn new(seconds: f64) -> Timeout {
+        Timeout { start: Instant::now(), limit: std::time::Duration::from_secs_f64(seconds) }
+    }
+}
+
+impl EpisodeObserver for Timeout {
+    fn on_frame(&mut self, frame: &Frame) -> Result<()> {
+        if self.start.elapsed() > self.limit {
+            anyhow::bail!(
+                "stopped after {:.1} s of wall time (--episode-timeout {} s), at frame {} (simulated {:.1} s)",
+                self.start.elapsed().as_secs_f64(),
+                self.limit.as_secs_f64(),
+                frame.world.frame,
+                frame.world.time
+            );
+        }
+        Ok(())
+    }
+}
+
 /// What an episode leaves behind.
 pub struct EpisodeOutput {
     /// The reproducible figures (`metrics.json`).

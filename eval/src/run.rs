@@ -12,7 +12,7 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use sim::Scene;
 
-use crate::episode::{run_observed, EpisodeObserver, OnScan};
+use crate::episode::{run_observed, EpisodeObserver, OnScan, Timeout};
 use crate::kitti::KittiWriter;
 use crate::metrics::{EpisodeMetrics, EpisodeTiming};
 use crate::output::{self, write_atomic, EpisodeKey};
@@ -56,6 +56,10 @@ pub struct RunOptions {
     /// Run only the K-th of N parts of the episode list (1-based).
     #[arg(long, value_parser = parse_shard)]
     pub shard: Option<(usize, usize)>,
+    /// Wall time (s) after which an episode is stopped and the run fails
+    /// naming it; the longest benchmark episode takes under a minute here.
+    #[arg(long, default_value_t = 3600.0, value_parser = parse_timeout)]
+    pub episode_timeout: f64,
     /// Draw progress bars on the terminal.
     #[arg(skip = true)]
     pub show_progress: bool,
@@ -115,6 +119,14 @@ pub fn load_scenes(paths: &[PathBuf]) -> Result<Vec<Arc<Scene>>> {
         bail!("two scenes are named `{}`: episode directories would collide", w[0]);
     }
     Ok(scenes)
+}
+
+/// Parses a positive, finite number of seconds.
+pub fn parse_timeout(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t > 0.0 => Ok(t),
+        _ => Err(format!("`{s}`: expected a positive number of seconds")),
+    }
 }
 
 /// Parses `K/N` with 1 <= K <= N.
@@ -177,7 +189,8 @@ fn run_one(
         if opts.rerun { Some(Recorder::create(&dir.join(output::RERUN), opts.rerun_scan_every)?) } else { None };
     let mut kitti = opts.save_scans.then(|| KittiWriter::new(&dir.join(output::KITTI)));
     let mut progress = OnScan(|_| frames.inc(1));
-    let mut observers: Vec<&mut dyn EpisodeObserver> = vec![&mut progress];
+    let mut timeout = Timeout::new(opts.episode_timeout);
+    let mut observers: Vec<&mut dyn EpisodeObserver> = vec![&mut progress, &mut timeout];
     if let Some(r) = recorder.as_mut() {
         observers.push(r);
     }
