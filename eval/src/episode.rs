@@ -83,10 +83,11 @@ impl Timeout {
 
 impl EpisodeObserver for Timeout {
     fn on_frame(&mut self, frame: &Frame) -> Result<()> {
-        if self.start.elapsed() > self.limit {
+        let elapsed = self.start.elapsed();
+        if elapsed > self.limit {
             anyhow::bail!(
                 "stopped after {:.1} s of wall time (--episode-timeout {} s), at frame {} (simulated {:.1} s)",
-                self.start.elapsed().as_secs_f64(),
+                elapsed.as_secs_f64(),
                 self.limit.as_secs_f64(),
                 frame.world.frame,
                 frame.world.time

@@ -57,7 +57,8 @@ pub struct RunOptions {
     #[arg(long, value_parser = parse_shard)]
     pub shard: Option<(usize, usize)>,
     /// Wall time (s) after which an episode is stopped and the run fails
-    /// naming it; the longest benchmark episode takes under a minute here.
+    /// naming it; the longest committed episode took 38 s
+    /// (results/ablation/pole_spacing_4m/ours-seed1/timing.json).
     #[arg(long, default_value_t = 3600.0, value_parser = parse_timeout)]
     pub episode_timeout: f64,
     /// Draw progress bars on the terminal.

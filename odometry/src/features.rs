@@ -152,11 +152,12 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
             // few returns are missing in the window, a straight line sums
             // to its step per column times the columns' offsets: that term
             // is removed, or a smooth face with dropouts reads as edges.
-            let offsets =
-                (1..=NEIGHBOURS).fold(-2.0 * NEIGHBOURS as f64 * column(i), |s, k| s + column(i - k) + column(i + k));
+            // (A window of consecutive columns has no such term.)
             let (a, b) = (i - NEIGHBOURS, i + NEIGHBOURS);
             let span = column(b) - column(a);
-            if offsets != 0.0 && span <= (2 * NEIGHBOURS + cfg.max_gap) as f64 {
+            if span > (2 * NEIGHBOURS) as f64 && span <= (2 * NEIGHBOURS + cfg.max_gap) as f64 {
+                let offsets = (1..=NEIGHBOURS)
+                    .fold(-2.0 * NEIGHBOURS as f64 * column(i), |s, k| s + column(i - k) + column(i + k));
                 s -= (p(b) - p(a)) * (offsets / span);
             }
             s.norm_squared()

@@ -71,7 +71,8 @@ pub struct OdometryConfig {
     pub prior_weight: f64,
     /// A planar point farther than this (m) from its plane after the solve
     /// is not on that surface: it is dropped and the pose solved again
-    /// (infinity: never). 5 cm is the plane fit's own flatness test.
+    /// (infinity: never). By default the plane fit's own flatness test
+    /// (`mapping::PLANE_DEV`, 5 cm).
     pub plane_gate: f64,
 }
 
@@ -89,7 +90,7 @@ impl Default for OdometryConfig {
             line_max_dev: f64::INFINITY,
             map_degeneracy: None,
             prior_weight: 10.0,
-            plane_gate: 0.05,
+            plane_gate: mapping::PLANE_DEV,
         }
     }
 }
@@ -332,13 +333,15 @@ fn register(
 /// Drops the plane matches after the first `edges` (the edges) whose
 /// residual at `pose` exceeds `gate`; whether any were dropped.
 fn drop_off_surface(corr: &mut Vec<registration::Correspondence>, edges: usize, pose: &Pose, gate: f64) -> bool {
-    let before = corr.len();
-    let mut i = 0;
-    corr.retain(|c| {
-        i += 1;
-        i <= edges || c.residual(pose) <= gate
-    });
-    corr.len() < before
+    if gate == f64::INFINITY {
+        return false;
+    }
+    let mut planes = corr.split_off(edges);
+    let before = planes.len();
+    planes.retain(|c| c.residual(pose) <= gate);
+    let dropped = planes.len() < before;
+    corr.append(&mut planes);
+    dropped
 }
 
 #[cfg(test)]

@@ -11,11 +11,11 @@ use crate::se3::Pose;
 use crate::voxel_map::{Searcher, VoxelMap};
 
 const K: usize = 5;
-/// A-LOAM: a line where the largest eigenvalue exceeds 3x the middle one;
-/// a plane where all five neighbours lie within 0.2 m of it (here 0.05 m,
-/// a few range-noise sigmas).
+/// A-LOAM: a line where the largest eigenvalue exceeds 3x the middle one.
 const LINE_RATIO: f64 = 3.0;
-const PLANE_DEV: f64 = 0.05;
+/// A-LOAM: a plane where all five neighbours lie within 0.2 m of it; here
+/// 0.05 m, a few range-noise sigmas (also the default plane gate).
+pub const PLANE_DEV: f64 = 0.05;
 /// Smallest variance of a plane's neighbours along its second axis (m^2):
 /// A-LOAM's n . x = -1 also accepts the collinear points of one ring's arc.
 const PLANE_SPREAD2: f64 = 0.01;

@@ -16,8 +16,8 @@ pub fn voxel_key(p: &Vector3<f64>, size: f64) -> VoxelKey {
 }
 
 /// `v.floor() as i32`, for every input (NaN, infinities, saturation), without
-/// the call to libm's `floor` that the x86-64 baseline makes of it (4% of
-/// the odometry's instructions).
+/// the call to libm's `floor` that the x86-64 baseline makes of it (3.3% of
+/// the odometry's instructions, callgrind).
 #[inline]
 fn floor_i32(v: f64) -> i32 {
     let t = v as i32;

@@ -109,7 +109,7 @@ impl World {
             Vehicle::new(VehicleParams::default(), Pose2 { x, y, yaw: scene.road.center(e.start_s).heading }, 0.0);
         let ground = scene.ground();
         let ride_params = RideParams::default();
-        let ride = Ride::at_rest(ride_plane(scene, road_plane(&ground, ego.state.pose, &ego.params, &ride_params)));
+        let ride = resting(scene, road_plane(&ground, ego.state.pose, &ego.params, &ride_params));
 
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
@@ -240,7 +240,7 @@ impl World {
             if self.scene.model().ride {
                 self.ride.step(plane, st.accel, self.ego.lateral_accel(), h, &self.ride_params);
             } else {
-                self.ride = Ride::at_rest(ride_plane(&self.scene, plane));
+                self.ride = resting(&self.scene, plane);
             }
             path.push(self.ego_body());
         }
@@ -339,12 +339,8 @@ impl World {
     }
 }
 
-/// The plane the body rests on: the road's, or level at its height where
-/// the scene simulates no ride.
-fn ride_plane(scene: &Scene, plane: [f64; 3]) -> [f64; 3] {
-    if scene.model().ride {
-        plane
-    } else {
-        [plane[0], 0.0, 0.0]
-    }
+/// The body at rest on the road's plane (height, roll, pitch), or level at
+/// its height where the scene simulates no ride.
+fn resting(scene: &Scene, [z, roll, pitch]: [f64; 3]) -> Ride {
+    Ride::at_rest(if scene.model().ride { [z, roll, pitch] } else { [z, 0.0, 0.0] })
 }

@@ -61,25 +61,26 @@ pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
     }
     let mut road_length = 0.0;
     for (i, p) in r.pieces.iter().enumerate() {
-        let grade_field = match *p {
-            PieceSpec::Straight(StraightSpec::Length(_)) => None,
-            PieceSpec::Straight(StraightSpec::Graded(_)) => Some(format!("road.pieces[{i}].straight.grade")),
-            PieceSpec::Arc { .. } => Some(format!("road.pieces[{i}].arc.grade")),
+        let check_grade = |c: &mut Checker, kind: &str, grade: f64| {
+            if !(grade.is_finite() && grade.abs() <= MAX_GRADE) {
+                c.fail(
+                    format!("road.pieces[{i}].{kind}.grade"),
+                    format!("must be within +-{MAX_GRADE} (rise per metre), got {grade}"),
+                );
+            }
         };
-        let grade = p.grade();
-        if let Some(f) = grade_field.filter(|_| !(grade.is_finite() && grade.abs() <= MAX_GRADE)) {
-            c.fail(f, format!("must be within +-{MAX_GRADE} (rise per metre), got {grade}"));
-        }
         match *p {
             PieceSpec::Straight(StraightSpec::Length(l)) => {
                 c.positive(format!("road.pieces[{i}].straight"), l);
                 road_length += l;
             }
-            PieceSpec::Straight(StraightSpec::Graded(GradedStraight { length, .. })) => {
+            PieceSpec::Straight(StraightSpec::Graded(GradedStraight { length, grade })) => {
+                check_grade(&mut c, "straight", grade);
                 c.positive(format!("road.pieces[{i}].straight.length"), length);
                 road_length += length;
             }
-            PieceSpec::Arc { radius, angle_deg, .. } => {
+            PieceSpec::Arc { radius, angle_deg, grade } => {
+                check_grade(&mut c, "arc", grade);
                 c.positive(format!("road.pieces[{i}].arc.radius"), radius);
                 if c.finite(format!("road.pieces[{i}].arc.angle_deg"), angle_deg)
                     && (angle_deg == 0.0 || angle_deg.abs() > 180.0)
