@@ -314,6 +314,36 @@ fn an_episode_past_its_timeout_fails_the_run_and_leaves_no_metrics() {
     }
 }
 
+/// An episode whose files cannot be written (here a full disk: the temporary
+/// file of one output is /dev/full) fails the run naming the file and the
+/// OS error, and leaves no metrics.json (it would count as finished) nor
+/// the temporary file.
+#[test]
+fn an_episode_that_cannot_write_fails_the_run_and_leaves_no_metrics() {
+    for file in ["odometry.tum", "metrics.json"] {
+        let dir = tmp_dir(&format!("full-{file}"));
+        let episode = dir.join("short_poles/vc-seed0");
+        fs::create_dir_all(&episode).unwrap();
+        let tmp = episode.join(format!("{file}.tmp"));
+        std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
+        let scene = test_scene("short_poles.yaml");
+        let out = drbench(&[
+            "run",
+            scene.to_str().unwrap(),
+            "--agents",
+            "vc",
+            "--seeds",
+            "1",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(&tmp.display().to_string()) && err.contains("No space left on device"), "{err}");
+        assert!(!episode.join("metrics.json").exists() && !tmp.exists(), "{file}");
+    }
+}
+
 /// Signed lateral error of the ground-truth path against the lane centre,
 /// after the first `settle` metres.
 fn lane_errors(scene: &Scene, poses: &[drbench::drift::StampedPose], settle: f64) -> Vec<f64> {

@@ -28,8 +28,12 @@ pub fn median_ms(warmup: usize, runs: usize, mut f: impl FnMut()) -> f64 {
 pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> {
     let scene = Scene::load(scene_path)?;
     let mut world = World::new(&scene, 0);
-    // Drive 20 m in, so the sensor sees the scene rather than its start.
+    // Drive 20 m in, so the sensor sees the scene rather than its start
+    // (within the scene's time limit).
     while world.ego_frenet().0 < scene.spec.ego.start_s + 20.0 {
+        if world.time > scene.spec.ego.time_limit() {
+            anyhow::bail!("{}: the ego did not drive 20 m within the time limit", scene_path.display());
+        }
         let v = world.ego.state.speed;
         world.step(Control { accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0), steer: 0.0 });
     }

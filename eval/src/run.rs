@@ -307,7 +307,11 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)]) -> serde_jso
 pub fn report(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
     let mut all = Vec::new();
     for d in dirs {
-        for m in output::collect_metrics(d)? {
+        let found = output::collect_metrics(d)?;
+        if found.is_empty() {
+            bail!("{}: no finished episodes (DIR/<scene>/<agent>-seed<N>/{})", d.display(), output::METRICS);
+        }
+        for m in found {
             if !all.iter().any(|o: &EpisodeMetrics| o.scene == m.scene && o.agent == m.agent && o.seed == m.seed) {
                 all.push(m);
             }

@@ -116,16 +116,34 @@ impl Ground {
             hi = [hi[0].max(c.x + reach), hi[1].max(c.y + reach)];
         }
         let cell = CELL.max(((hi[0] - lo[0]) * (hi[1] - lo[1]) / MAX_NODES).sqrt());
-        let nx = ((hi[0] - lo[0]) / cell).ceil() as usize + 1;
-        let ny = ((hi[1] - lo[1]) / cell).ceil() as usize + 1;
+        // At least 2 x 2 nodes, one cell: a span that is not finite casts to 0.
+        let nx = ((hi[0] - lo[0]) / cell).ceil().max(1.0) as usize + 1;
+        let ny = ((hi[1] - lo[1]) / cell).ceil().max(1.0) as usize + 1;
         let waves = if roughness { waves(seed) } else { Vec::new() };
+        // Each sinusoid is separable on the grid, cos(a_i + b_j) = cos a_i
+        // cos b_j - sin a_i sin b_j: its phases along x and y are computed
+        // once per column and row (per wave, in the waves' order), not once
+        // per node.
+        let phases = |n: usize, axis: usize| -> Vec<Vec<(f64, f64)>> {
+            let at = |w: &Wave, i: usize| {
+                let a = w.k[axis] * (lo[axis] + i as f64 * cell);
+                // The wave's own phase goes with x.
+                if axis == 0 { a + w.phase } else { a }.sin_cos()
+            };
+            (0..n).map(|i| waves.iter().map(|w| at(w, i)).collect()).collect()
+        };
+        let (columns, rows) = (phases(nx, 0), phases(ny, 1));
         let half = road.width / 2.0;
         let mut heights = Vec::with_capacity(nx * ny);
-        for j in 0..ny {
-            for i in 0..nx {
+        for (j, row) in rows.iter().enumerate() {
+            for (i, column) in columns.iter().enumerate() {
                 let (x, y) = (lo[0] + i as f64 * cell, lo[1] + j as f64 * cell);
                 let (s, d) = road.to_frenet(x, y);
-                let rough: f64 = waves.iter().map(|w| w.amplitude * (w.k[0] * x + w.k[1] * y + w.phase).cos()).sum();
+                let rough: f64 = waves
+                    .iter()
+                    .zip(column.iter().zip(row))
+                    .map(|(w, ((sa, ca), (sb, cb)))| w.amplitude * (ca * cb - sa * sb))
+                    .sum();
                 let camber = if crown { self::crown(d, half) } else { 0.0 };
                 heights.push((road.height(s) + camber + rough) as f32);
             }

@@ -103,7 +103,10 @@ impl Scene {
     pub fn from_yaml(text: &str, path: &Path) -> Result<Scene, SceneError> {
         let spec: SceneSpec =
             serde_yaml::from_str(text).map_err(|e| SceneError::Parse { file: path.into(), message: e.to_string() })?;
-        let problems = validate::validate(&spec);
+        let name = spec.name.clone().unwrap_or_else(|| {
+            path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into())
+        });
+        let problems = validate::validate(&spec, &name);
         if !problems.is_empty() {
             return Err(SceneError::Invalid { file: path.into(), problems });
         }
@@ -130,9 +133,6 @@ impl Scene {
             mount_height: o.mount_height.unwrap_or(d.mount_height),
             ..d
         };
-        let name = spec.name.clone().unwrap_or_else(|| {
-            path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into())
-        });
         let content_hash = util::fnv1a(text.as_bytes());
         Ok(Scene {
             name,
@@ -147,7 +147,7 @@ impl Scene {
     }
 
     /// The ground of the road and the scene seed: built once (about a
-    /// quarter of a second for a 175 m road) and shared by every world of
+    /// twentieth of a second for a 175 m road) and shared by every world of
     /// the scene and of its clones, which may change the ego, the traffic
     /// or the sensor but not `road` or `spec.seed`.
     pub fn ground(&self) -> Arc<Ground> {

@@ -7,7 +7,7 @@ use super::schema::*;
 /// urban streets are about 15%.
 const MAX_GRADE: f64 = 0.15;
 /// Longest road (m): a scene is a street, not a map (a 20 km road already
-/// needs a coarser ground grid and about a minute to build).
+/// needs a coarser ground grid, 160 MB and about 7 s to build).
 pub const MAX_ROAD_LENGTH: f64 = 20_000.0;
 /// How far beyond the road's ends an object may stand (m).
 pub const OBJECT_MARGIN: f64 = 500.0;
@@ -15,6 +15,39 @@ pub const OBJECT_MARGIN: f64 = 500.0;
 pub const MAX_OBJECTS: f64 = 20_000.0;
 /// Most traffic vehicles in a scene.
 pub const MAX_TRAFFIC: usize = 200;
+/// Longest simulated time (s) of an episode's time limit and of a traffic
+/// profile: 100,000 frames at 10 Hz, about an hour of compute at 30 ms a frame.
+pub const MAX_SIM_TIME: f64 = 10_000.0;
+/// Widest carriageway (m): the widest urban avenues are about 50 m.
+pub const MAX_ROAD_WIDTH: f64 = 60.0;
+/// Most lanes.
+pub const MAX_LANES: u32 = 16;
+/// Highest curb (m): curbs are 0.1-0.2 m.
+pub const MAX_CURB_HEIGHT: f64 = 0.5;
+/// Widest sidewalk (m).
+pub const MAX_SIDEWALK_WIDTH: f64 = 20.0;
+/// Largest dimension of an object (m): the tallest building is 830 m.
+pub const MAX_OBJECT_SIZE: f64 = 1000.0;
+/// Largest dimension of a traffic vehicle (m): a truck with a trailer is about 25 m long.
+pub const MAX_VEHICLE_SIZE: f64 = 30.0;
+/// Fastest traffic (m/s).
+pub const MAX_TRAFFIC_SPEED: f64 = 50.0;
+/// Densest foliage (Beer-Lambert extinction, 1/m): clipped hedges are
+/// 1-2.5; the studies' "solid" canopies are 1000 (a beam goes 5 mm).
+pub const MAX_FOLIAGE_DENSITY: f64 = 10_000.0;
+/// Most points of a traffic vehicle's speed profile.
+pub const MAX_PROFILE_POINTS: usize = 10_000;
+/// Longest scene name (characters).
+pub const MAX_NAME: usize = 100;
+
+/// `v` as a message shows it: in full, or in e-notation when huge.
+fn number(v: f64) -> String {
+    if v.abs() < 1e6 {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
 
 /// Collects every problem of a parsed scene: (field path, problem).
 struct Checker {
@@ -33,9 +66,21 @@ impl Checker {
             self.fail(field, format!("must be positive, got {v}"));
         }
     }
+    /// Finite, > 0 and at most `max`.
+    fn size(&mut self, field: String, v: f64, max: f64) {
+        if !(v.is_finite() && v > 0.0 && v <= max) {
+            self.fail(field, format!("must be in (0, {max}], got {v}"));
+        }
+    }
     fn non_negative(&mut self, field: String, v: f64) {
         if !v.is_finite() || v < 0.0 {
             self.fail(field, format!("must be a finite number >= 0, got {v}"));
+        }
+    }
+    /// Finite and in [lo, hi].
+    fn within(&mut self, field: String, v: f64, lo: f64, hi: f64) {
+        if !(v.is_finite() && (lo..=hi).contains(&v)) {
+            self.fail(field, format!("must be in [{lo}, {hi}], got {v}"));
         }
     }
     fn finite(&mut self, field: String, v: f64) -> bool {
@@ -47,14 +92,23 @@ impl Checker {
     }
 }
 
-pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
+/// Every problem of `spec`, whose name (given or the file's stem) is `name`.
+pub(super) fn validate(spec: &SceneSpec, name: &str) -> Vec<(String, String)> {
     let mut c = Checker { problems: Vec::new() };
+    // The name is a directory of the run's outputs.
+    let plain = |ch: char| ch.is_alphanumeric() || " _-.+".contains(ch);
+    if name.is_empty() || name.chars().count() > MAX_NAME || !name.chars().all(plain) || name.starts_with('.') {
+        c.fail(
+            "name",
+            format!("{name:?} must be 1 to {MAX_NAME} letters, digits, spaces and `_-.+`, not starting with `.` (it names a directory)"),
+        );
+    }
     let r = &spec.road;
-    c.positive("road.width".into(), r.width);
-    c.non_negative("road.curb_height".into(), r.curb_height);
-    c.non_negative("road.sidewalk_width".into(), r.sidewalk_width);
-    if r.lanes == 0 {
-        c.fail("road.lanes", "must be at least 1");
+    c.size("road.width".into(), r.width, MAX_ROAD_WIDTH);
+    c.within("road.curb_height".into(), r.curb_height, 0.0, MAX_CURB_HEIGHT);
+    c.within("road.sidewalk_width".into(), r.sidewalk_width, 0.0, MAX_SIDEWALK_WIDTH);
+    if !(1..=MAX_LANES).contains(&r.lanes) {
+        c.fail("road.lanes", format!("must be in [1, {MAX_LANES}], got {}", r.lanes));
     }
     if r.pieces.is_empty() {
         c.fail("road.pieces", "needs at least one piece");
@@ -114,6 +168,16 @@ pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
     if let Some(t) = e.time_limit {
         c.positive("ego.time_limit".into(), t);
     }
+    if e.time_limit() > MAX_SIM_TIME {
+        let field = if e.time_limit.is_some() { "ego.time_limit" } else { "ego.v_des" };
+        c.fail(
+            field,
+            format!(
+                "the time limit is {} s (by default 3 run_length / v_des + 20 s); at most {MAX_SIM_TIME} s",
+                number(e.time_limit().round())
+            ),
+        );
+    }
     if e.lane >= r.lanes && e.d.is_none() {
         c.fail("ego.lane", format!("lane {} does not exist: the road has {} lanes", e.lane, r.lanes));
     }
@@ -138,34 +202,36 @@ pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
         objects += check_extent(&mut c, &f, o, road_length.min(MAX_ROAD_LENGTH));
     }
     if objects > MAX_OBJECTS {
-        c.fail("objects", format!("the rows expand to {objects:.0} objects; at most {MAX_OBJECTS}"));
+        c.fail("objects", format!("the rows expand to {objects:.0} objects (a wall's pillars and recesses counted); at most {MAX_OBJECTS}"));
     }
     if spec.traffic.len() > MAX_TRAFFIC {
         c.fail("traffic", format!("{} vehicles; at most {MAX_TRAFFIC}", spec.traffic.len()));
     }
 
+    let (first_s, last_s) = (-OBJECT_MARGIN, road_length.min(MAX_ROAD_LENGTH) + OBJECT_MARGIN);
     for (i, t) in spec.traffic.iter().enumerate() {
         let f = format!("traffic[{i}]");
-        c.finite(format!("{f}.start_s"), t.start_s);
-        c.non_negative(format!("{f}.start_jitter"), t.start_jitter);
-        c.positive(format!("{f}.length"), t.length);
-        c.positive(format!("{f}.width"), t.width);
-        c.positive(format!("{f}.height"), t.height);
+        c.within(format!("{f}.start_s"), t.start_s, first_s, last_s);
+        c.within(format!("{f}.start_jitter"), t.start_jitter, 0.0, last_s - first_s);
+        c.size(format!("{f}.length"), t.length, MAX_VEHICLE_SIZE);
+        c.size(format!("{f}.width"), t.width, MAX_VEHICLE_SIZE);
+        c.size(format!("{f}.height"), t.height, MAX_VEHICLE_SIZE);
         if t.lane >= r.lanes && t.d.is_none() {
             c.fail(format!("{f}.lane"), format!("lane {} does not exist: the road has {} lanes", t.lane, r.lanes));
         }
         if let Some(d) = t.d {
-            c.finite(format!("{f}.d"), d);
+            let reach = r.width / 2.0 + r.sidewalk_width;
+            c.within(format!("{f}.d"), d, -reach, reach);
         }
         match (&t.speed, &t.profile) {
-            (Some(v), None) => c.non_negative(format!("{f}.speed"), *v),
+            (Some(v), None) => c.within(format!("{f}.speed"), *v, 0.0, MAX_TRAFFIC_SPEED),
             (None, Some(p)) => {
-                if p.is_empty() {
-                    c.fail(format!("{f}.profile"), "needs at least one point");
+                if !(1..=MAX_PROFILE_POINTS).contains(&p.len()) {
+                    c.fail(format!("{f}.profile"), format!("needs 1 to {MAX_PROFILE_POINTS} points, has {}", p.len()));
                 }
                 for (j, sp) in p.iter().enumerate() {
-                    c.non_negative(format!("{f}.profile[{j}].t"), sp.t);
-                    c.non_negative(format!("{f}.profile[{j}].v"), sp.v);
+                    c.within(format!("{f}.profile[{j}].t"), sp.t, 0.0, MAX_SIM_TIME);
+                    c.within(format!("{f}.profile[{j}].v"), sp.v, 0.0, MAX_TRAFFIC_SPEED);
                     if j > 0 && sp.t <= p[j - 1].t {
                         c.fail(format!("{f}.profile[{j}].t"), "times must increase");
                     }
@@ -194,13 +260,13 @@ pub(super) fn validate(spec: &SceneSpec) -> Vec<(String, String)> {
 }
 
 /// Checks that an object (or row) stands along the road, not beyond it, and
-/// that a row's objects do not overlap; returns how many objects it makes
-/// (0 when its placement is invalid).
+/// that a row's objects do not overlap; returns how many objects it makes,
+/// a wall's pillars and recesses counted (0 when its placement is invalid).
 fn check_extent(c: &mut Checker, f: &str, o: &ObjectSpec, road_length: f64) -> f64 {
     let (lo, hi) = (-OBJECT_MARGIN, road_length + OBJECT_MARGIN);
     let beyond = |s: f64| s.is_finite() && !(lo..=hi).contains(&s);
     let problem = |s: f64| {
-        let s = if s.abs() < 1e6 { format!("{s}") } else { format!("{s:e}") };
+        let s = number(s);
         format!("{s} m is beyond the road ({road_length:.0} m long, objects within {OBJECT_MARGIN} m of it)")
     };
     // How long the object is along the road, and the field that says so.
@@ -246,13 +312,17 @@ fn check_extent(c: &mut Checker, f: &str, o: &ObjectSpec, road_length: f64) -> f
         }
         (None, None) => return 0.0,
     };
+    // A wall is a piece per pillar and per recess besides its own.
+    let parts = o.wall.map_or(1.0, |w| {
+        1.0 + [w.pillars, w.recesses].iter().flatten().map(|r| (w.length / r.spacing).ceil()).sum::<f64>()
+    });
     if let Some(kind) = length_field.filter(|_| first.is_finite() && beyond(last + along)) {
         c.fail(
             format!("{f}.{kind}.length"),
             format!("{along} m from s = {first} runs beyond the road ({road_length:.0} m long, objects within {OBJECT_MARGIN} m of it)"),
         );
     }
-    count
+    count * parts
 }
 
 /// Checks one object (or row): its one shape, its one placement, and that
@@ -273,14 +343,14 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
     }
     // How far the object reaches toward the road from its `d`.
     let reach = if let Some(p) = &o.pole {
-        c.positive(format!("{f}.pole.radius"), p.radius);
-        c.positive(format!("{f}.pole.height"), p.height);
+        c.size(format!("{f}.pole.radius"), p.radius, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.pole.height"), p.height, MAX_OBJECT_SIZE);
         p.radius
     } else if let Some(t) = &o.tree {
-        c.positive(format!("{f}.tree.trunk_radius"), t.trunk_radius);
-        c.positive(format!("{f}.tree.trunk_height"), t.trunk_height);
-        c.positive(format!("{f}.tree.canopy_radius"), t.canopy_radius);
-        c.positive(format!("{f}.tree.foliage_density"), t.foliage_density);
+        c.size(format!("{f}.tree.trunk_radius"), t.trunk_radius, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.tree.trunk_height"), t.trunk_height, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.tree.canopy_radius"), t.canopy_radius, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.tree.foliage_density"), t.foliage_density, MAX_FOLIAGE_DENSITY);
         c.non_negative(format!("{f}.tree.trunk_height_jitter"), t.trunk_height_jitter);
         if t.trunk_height - t.trunk_height_jitter < 0.3 {
             c.fail(
@@ -299,14 +369,14 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
         }
         t.trunk_radius // the canopy may overhang the road, above the traffic
     } else if let Some(w) = &o.wall {
-        c.positive(format!("{f}.wall.length"), w.length);
-        c.positive(format!("{f}.wall.height"), w.height);
-        c.positive(format!("{f}.wall.thickness"), w.thickness);
+        c.size(format!("{f}.wall.length"), w.length, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.wall.height"), w.height, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.wall.thickness"), w.thickness, MAX_OBJECT_SIZE);
         for (name, rel) in [("pillars", w.pillars), ("recesses", w.recesses)] {
             if let Some(rel) = rel {
                 c.positive(format!("{f}.wall.{name}.spacing"), rel.spacing);
-                c.positive(format!("{f}.wall.{name}.width"), rel.width);
-                c.positive(format!("{f}.wall.{name}.depth"), rel.depth);
+                c.size(format!("{f}.wall.{name}.width"), rel.width, MAX_OBJECT_SIZE);
+                c.size(format!("{f}.wall.{name}.depth"), rel.depth, MAX_OBJECT_SIZE);
                 if rel.width >= rel.spacing {
                     c.fail(format!("{f}.wall.{name}.width"), "must be smaller than the spacing");
                 }
@@ -314,24 +384,24 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
         }
         w.pillars.map_or(0.0, |p| p.depth)
     } else if let Some(b) = &o.building {
-        c.positive(format!("{f}.building.length"), b.length);
-        c.positive(format!("{f}.building.depth"), b.depth);
-        c.positive(format!("{f}.building.height"), b.height);
+        c.size(format!("{f}.building.length"), b.length, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.building.depth"), b.depth, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.building.height"), b.height, MAX_OBJECT_SIZE);
         0.0
     } else if let Some(p) = &o.platform {
-        c.positive(format!("{f}.platform.length"), p.length);
-        c.positive(format!("{f}.platform.depth"), p.depth);
-        c.positive(format!("{f}.platform.height"), p.height);
+        c.size(format!("{f}.platform.length"), p.length, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.platform.depth"), p.depth, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.platform.height"), p.height, MAX_OBJECT_SIZE);
         0.0
     } else if let Some(s) = &o.sign {
-        c.positive(format!("{f}.sign.height"), s.height);
-        c.positive(format!("{f}.sign.width"), s.width);
+        c.size(format!("{f}.sign.height"), s.height, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.sign.width"), s.width, MAX_OBJECT_SIZE);
         s.width / 2.0
     } else if let Some(h) = &o.hedge {
-        c.positive(format!("{f}.hedge.length"), h.length);
-        c.positive(format!("{f}.hedge.height"), h.height);
-        c.positive(format!("{f}.hedge.depth"), h.depth);
-        c.positive(format!("{f}.hedge.foliage_density"), h.foliage_density);
+        c.size(format!("{f}.hedge.length"), h.length, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.hedge.height"), h.height, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.hedge.depth"), h.depth, MAX_OBJECT_SIZE);
+        c.size(format!("{f}.hedge.foliage_density"), h.foliage_density, MAX_FOLIAGE_DENSITY);
         0.0
     } else {
         unreachable!()
@@ -339,17 +409,18 @@ fn check_object(c: &mut Checker, f: &str, o: &ObjectSpec, half_width: f64) {
     let nearest = match (&o.at, &o.row) {
         (Some(at), None) => {
             c.finite(format!("{f}.at.s"), at.s);
-            if !c.finite(format!("{f}.at.d"), at.d) {
+            c.within(format!("{f}.at.d"), at.d, -OBJECT_MARGIN, OBJECT_MARGIN);
+            if !at.d.is_finite() {
                 return;
             }
             at.d.abs() - reach
         }
         (None, Some(row)) => {
-            c.positive(format!("{f}.row.offset"), row.offset);
+            c.size(format!("{f}.row.offset"), row.offset, OBJECT_MARGIN);
             c.finite(format!("{f}.row.start"), row.start);
             c.positive(format!("{f}.row.spacing"), row.spacing);
             c.non_negative(format!("{f}.row.jitter"), row.jitter);
-            c.non_negative(format!("{f}.row.lateral_jitter"), row.lateral_jitter);
+            c.within(format!("{f}.row.lateral_jitter"), row.lateral_jitter, 0.0, OBJECT_MARGIN);
             if c.finite(format!("{f}.row.end"), row.end) && row.end < row.start {
                 c.fail(format!("{f}.row.end"), format!("{} is before start {}", row.end, row.start));
             }

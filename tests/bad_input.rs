@@ -1,0 +1,240 @@
+//! The bad-input table (docs/bad-input.md, issue 15): kinds of bad input a
+//! user can give (scene files, command-line arguments, model files,
+//! datasets, output paths), each run through the binary. Every one must
+//! fail with a non-zero status, no panic, and a message naming what is
+//! wrong; the table of (case, command, message) must be what
+//! docs/bad-input.md says. `DRBENCH_BLESS=1` rewrites the document from the
+//! messages.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use agents::drndef::dataset::{FORMAT, IMAGES, MANIFEST};
+use agents::drndef::{Manifest, Sample};
+
+const BIN: &str = env!("CARGO_BIN_EXE_drbench");
+
+/// One bad input: what it is, the files it needs (path, bytes) and the
+/// arguments; `expect` are parts the message must contain.
+struct Case {
+    case: &'static str,
+    files: Vec<(&'static str, Vec<u8>)>,
+    args: Vec<&'static str>,
+    expect: Vec<&'static str>,
+}
+
+fn case(
+    case: &'static str,
+    files: Vec<(&'static str, Vec<u8>)>,
+    args: &[&'static str],
+    expect: &[&'static str],
+) -> Case {
+    Case { case, files, args: args.to_vec(), expect: expect.to_vec() }
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The short test scene with `from` replaced by `to` (which must be there).
+fn scene_with(from: &str, to: &str) -> Vec<u8> {
+    let text = fs::read_to_string(root().join("tests/scenes/short_poles.yaml")).unwrap();
+    assert!(text.contains(from), "{from}");
+    text.replacen(from, to, 1).into_bytes()
+}
+
+fn good_scene() -> Vec<u8> {
+    scene_with("seed:", "seed:")
+}
+
+fn manifest(samples: usize, drift: f64) -> Vec<u8> {
+    let sample =
+        |i: usize| Sample { scene: "s".into(), offset_m: i as f64, seed: 0, station: 0, s_m: 10.0, drift_m: drift };
+    let m = Manifest {
+        format: FORMAT.into(),
+        rows: 16,
+        columns: 1800,
+        r_max_m: 100.0,
+        horizon_m: 20.0,
+        station_spacing_m: 10.0,
+        offsets_m: vec![0.0],
+        command: "test".into(),
+        samples: (0..samples).map(sample).collect(),
+    };
+    serde_json::to_vec(&m).unwrap()
+}
+
+fn cases() -> Vec<Case> {
+    let scene = |b: Vec<u8>| vec![("bad.yaml", b)];
+    let validate = ["validate", "bad.yaml"];
+    let run_ours = ["run", "good.yaml", "--agents", "ours", "--model", "bad.bpk", "--out", "out"];
+    let good = || ("good.yaml", good_scene());
+    vec![
+        case("scene file missing", vec![], &["validate", "missing.yaml"], &["missing.yaml", "cannot read"]),
+        case("scene not UTF-8", scene(vec![0xff, 0xfe, 0x00, 0x12]), &validate, &["bad.yaml"]),
+        case("scene not YAML", scene(b"road: [1, 2\n".to_vec()), &validate, &["bad.yaml"]),
+        case("unknown key", scene(scene_with("seed:", "colour: red\nseed:")), &validate, &["bad.yaml", "colour"]),
+        case(
+            "required key missing",
+            scene(scene_with("  run_length: 30\n", "")),
+            &validate,
+            &["bad.yaml", "run_length"],
+        ),
+        case("wrong type", scene(scene_with("lanes: 4", "lanes: two")), &validate, &["bad.yaml", "road.lanes"]),
+        case(
+            "duplicate key",
+            scene(scene_with("seed:", "seed: 1\nseed:")),
+            &validate,
+            &["bad.yaml", "duplicate field `seed`"],
+        ),
+        case("NaN", scene(scene_with("width: 14", "width: .nan")), &validate, &["bad.yaml", "road.width"]),
+        case(
+            "negative size",
+            scene(scene_with("pole: {}", "pole: { radius: -1 }")),
+            &validate,
+            &["bad.yaml", "pole.radius"],
+        ),
+        case(
+            "road of 1e9 m",
+            scene(scene_with("straight: 60", "straight: 999999999")),
+            &validate,
+            &["bad.yaml", "road.pieces"],
+        ),
+        case(
+            "sidewalk 100 km wide",
+            scene(scene_with("  pieces:", "  sidewalk_width: 100000\n  pieces:")),
+            &validate,
+            &["road.sidewalk_width"],
+        ),
+        case(
+            "grade of 50%",
+            scene(scene_with("straight: 60", "straight: { length: 60, grade: 0.5 }")),
+            &validate,
+            &["grade"],
+        ),
+        case(
+            "arc tighter than the road",
+            scene(scene_with("straight: 60", "arc: { radius: 2, angle_deg: 90 }")),
+            &validate,
+            &["arc.radius"],
+        ),
+        case(
+            "run past the road's end",
+            scene(scene_with("run_length: 30", "run_length: 300")),
+            &validate,
+            &["ego.run_length"],
+        ),
+        case(
+            "crawling ego (v_des 1e-300)",
+            scene(scene_with("run_length:", "v_des: 1e-300\n  run_length:")),
+            &validate,
+            &["ego.v_des"],
+        ),
+        case("row spacing 0.0001 m", scene(scene_with("spacing: 6", "spacing: 0.0001")), &validate, &["row.spacing"]),
+        case("row ending at 1e308 m", scene(scene_with("end: 58", "end: 1e308")), &validate, &["row.end"]),
+        case(
+            "object on the road",
+            scene(scene_with("offset: 7.8", "offset: 2.0")),
+            &validate,
+            &["objects[0]", "stands on the road"],
+        ),
+        case("pole 1e6 m tall", scene(scene_with("pole: {}", "pole: { height: 1e6 }")), &validate, &["pole.height"]),
+        case("name with a path", scene(scene_with("seed:", "name: ../../etc\nseed:")), &validate, &["name"]),
+        case(
+            "sensor range 1e9 m",
+            scene(scene_with("traffic:", "sensor: { max_range: 1e9 }\ntraffic:")),
+            &validate,
+            &["sensor.max_range"],
+        ),
+        case("--seeds 0", vec![good()], &["run", "good.yaml", "--seeds", "0", "--out", "out"], &["--seeds"]),
+        case("unknown agent", vec![good()], &["run", "good.yaml", "--agents", "nope", "--out", "out"], &["nope"]),
+        case("--shard 3/2", vec![good()], &["run", "good.yaml", "--shard", "3/2", "--out", "out"], &["3/2"]),
+        case(
+            "--episode-timeout nan",
+            vec![good()],
+            &["run", "good.yaml", "--episode-timeout", "nan", "--out", "out"],
+            &["positive number of seconds"],
+        ),
+        case("--jobs with letters", vec![good()], &["run", "good.yaml", "--jobs", "two", "--out", "out"], &["--jobs"]),
+        case("model file missing", vec![good()], &run_ours, &["bad.bpk"]),
+        case("model file empty", vec![good(), ("bad.bpk", vec![])], &run_ours, &["bad.bpk"]),
+        case(
+            "model file of random bytes",
+            vec![good(), ("bad.bpk", (0..4096u32).map(|i| (i.wrapping_mul(2_654_435_761) >> 24) as u8).collect())],
+            &run_ours,
+            &["bad.bpk"],
+        ),
+        case("model file that is a scene", vec![good(), ("bad.bpk", good_scene())], &run_ours, &["bad.bpk"]),
+        case("dataset missing", vec![], &["train", "nodata", "--out", "m.bpk"], &["nodata", "manifest.json"]),
+        case(
+            "dataset manifest not JSON",
+            vec![("data/manifest.json", b"{ samples".to_vec())],
+            &["train", "data", "--out", "m.bpk"],
+            &["manifest.json"],
+        ),
+        case(
+            "dataset label null (NaN in JSON)",
+            vec![("data/manifest.json", manifest(1, f64::NAN))],
+            &["train", "data", "--out", "m.bpk"],
+            &["manifest.json"],
+        ),
+        case(
+            "dataset images too short",
+            vec![("data/manifest.json", manifest(2, 0.1)), ("data/images.bin", vec![0; 100])],
+            &["train", "data", "--out", "m.bpk"],
+            &["images.bin", "bytes"],
+        ),
+        case(
+            "--out is a file",
+            vec![good(), ("out", b"x".to_vec())],
+            &["run", "good.yaml", "--agents", "vc", "--out", "out"],
+            &["out"],
+        ),
+        case("report of a directory without runs", vec![("empty/.keep", vec![])], &["report", "empty"], &["empty"]),
+    ]
+}
+
+/// The message as the table shows it: one line, the test's directory removed.
+fn shown(stderr: &str, dir: &Path) -> String {
+    let text = stderr.trim().replace(&format!("{}/", dir.display()), "").replace(&dir.display().to_string(), ".");
+    text.lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" <br> ").replace('|', "\\|")
+}
+
+#[test]
+fn bad_input_gets_a_clear_error_as_the_table_says() {
+    assert!(MANIFEST == "manifest.json" && IMAGES == "images.bin", "the cases name these files");
+    let mut table = String::from("| case | command | message |\n|---|---|---|\n");
+    let mut problems = Vec::new();
+    for (i, c) in cases().into_iter().enumerate() {
+        let dir = std::env::temp_dir().join(format!("drbench-bad-input-{}-{i}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        for (path, bytes) in &c.files {
+            let path = dir.join(path);
+            fs::create_dir_all(path.parent().unwrap()).unwrap();
+            fs::write(path, bytes).unwrap();
+        }
+        let out = Command::new(BIN).args(&c.args).current_dir(&dir).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        let message = shown(&err, &dir);
+        if out.status.success() || err.contains("panicked") || !c.expect.iter().all(|e| err.contains(e)) {
+            problems.push(format!("{}: status {}, expected {:?} in:\n{err}", c.case, out.status, c.expect));
+        }
+        table.push_str(&format!("| {} | `drbench {}` | {message} |\n", c.case, c.args.join(" ")));
+        let _ = fs::remove_dir_all(&dir);
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n\n"));
+    let doc_path = root().join("docs/bad-input.md");
+    let doc = fs::read_to_string(&doc_path).unwrap_or_default();
+    let (head, _) = doc.split_once("| case |").unwrap_or((&doc, ""));
+    let expected = format!("{head}{table}");
+    if std::env::var_os("DRBENCH_BLESS").is_some() {
+        fs::write(&doc_path, &expected).unwrap();
+    } else {
+        assert!(
+            doc == expected,
+            "docs/bad-input.md is not what the binary says; DRBENCH_BLESS=1 rewrites it:\n{table}"
+        );
+    }
+}
