@@ -457,7 +457,8 @@ fn ours_moves_toward_the_side_its_gradcam_prefers() {
         for (f, p) in out.telemetry[10..].iter().zip(&out.groundtruth[10..]) {
             let (share, y) = (get(f, "cam_left_share"), get(f, "y_feat_m"));
             let (_, d) = scene.road.to_frenet(p.pose.translation.x, p.pose.translation.y);
-            agree += ((share >= 0.5) == (y > d)) as usize;
+            // A car that has reached y_feat (at the road's edge, say) has it on neither side.
+            agree += ((share >= 0.5) == (y > d) || (y - d).abs() < 0.05) as usize;
         }
         let frames = out.telemetry.len() - 10;
         assert!(agree * 10 >= frames * 9, "{side}: y_feat on the preferred half in {agree} of {frames} frames");

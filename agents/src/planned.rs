@@ -131,6 +131,7 @@ impl<F: FeatureSource> Agent for PlannerAgent<F> {
     fn act(&mut self, obs: &Observation) -> Action {
         let (y_feat, mut telemetry) = self.source.y_feat(obs);
         let pr = Self::problem(obs, y_feat, self.planner.config.max_obstacles);
+        self.planner.config.period = obs.dt;
         let t = Instant::now();
         let plan = self.planner.plan(&pr);
         let plan_ms = t.elapsed().as_secs_f64() * 1e3;
@@ -142,6 +143,7 @@ impl<F: FeatureSource> Agent for PlannerAgent<F> {
             ("y_feat_m", pr.y_feat),
             ("plan_meta_cost", plan.meta_cost),
             ("plan_feasible", if plan.feasible { 1.0 } else { 0.0 }),
+            ("plan_fallback", if plan.fallback { 1.0 } else { 0.0 }),
             ("plan_obstacle_residual", plan.obstacle_residual),
             ("plan_road_residual", plan.road_residual),
             ("plan_max_speed_excess", max_of(&|k| (b.vs[k].hypot(b.vd[k]) - pr.v_max).max(0.0))),

@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 use util::KeyedRng;
 
-use crate::batch::{Batch, BatchOptimizer, Problem, Weights};
+use crate::batch::{Batch, BatchOptimizer, Problem, Scores, Weights};
 use crate::bernstein::Basis;
 
 /// The planner's settings (paper section IV; `Default` is the benchmark's).
@@ -42,6 +42,9 @@ pub struct PlannerConfig {
     pub lateral_share: f64,
     /// Seed of the sampling; with the cycle it keys every draw.
     pub seed: u64,
+    /// Time between two cycles (s): how far the warm start advances the
+    /// last plan. The agents set it to the control period.
+    pub period: f64,
 }
 
 impl Default for PlannerConfig {
@@ -61,6 +64,7 @@ impl Default for PlannerConfig {
             noise_d: 1.5,
             lateral_share: 0.2,
             seed: 0,
+            period: 0.1,
         }
     }
 }
@@ -100,13 +104,33 @@ pub struct Plan {
     pub obstacle_residual: f64,
     /// Its road-edge residual.
     pub road_residual: f64,
-    /// False when even the best plan violates an obstacle ellipse or the road
-    /// edge by more than the tolerance: the least-bad plan is returned anyway.
+    /// Its speed and acceleration residual.
+    pub dynamics_residual: f64,
+    /// False when no sample kept every constraint (obstacle ellipses, road
+    /// edges, speed and acceleration bounds) within the tolerance.
     pub feasible: bool,
+    /// True when, nothing being feasible, the plan is the fallback: brake
+    /// at the acceleration bound, holding the lateral position.
+    pub fallback: bool,
 }
 
 /// Residual (summed over steps) above which a plan counts as infeasible.
 pub const FEASIBILITY_TOLERANCE: f64 = 0.05;
+
+/// Whether sample `k` keeps every constraint within the tolerance.
+fn feasible(s: &Scores, k: usize) -> bool {
+    s.obstacle[k] <= FEASIBILITY_TOLERANCE
+        && s.road[k] <= FEASIBILITY_TOLERANCE
+        && s.dynamics[k] <= FEASIBILITY_TOLERANCE
+}
+
+/// The samples best first: every feasible one before any infeasible one,
+/// each group by meta-cost (ties by index, so the order is reproducible).
+fn ranking(s: &Scores, meta: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..meta.len()).collect();
+    order.sort_by(|&a, &b| feasible(s, b).cmp(&feasible(s, a)).then(meta[a].total_cmp(&meta[b])).then(a.cmp(&b)));
+    order
+}
 
 /// The CEM-MPC planner: samples, optimises and refits each cycle, warm-starting the next.
 pub struct CemPlanner {
@@ -120,12 +144,15 @@ pub struct CemPlanner {
     stomp_d: DMatrix<f64>,
     /// Coefficients of a smooth ramp from 0 at t = 0 to 1 from t = 2 s on.
     ramp: DVector<f64>,
-    /// The Gaussian over (c_s, c_d) kept between cycles.
+    /// The Gaussian over (c_s, c_d) kept between cycles; the mean's s
+    /// starts at 0, to be moved to the next problem's s0.
     mean: Option<DVector<f64>>,
     cov: DMatrix<f64>,
     /// Cycles whose sampling distribution was not finite or not
     /// positive semi-definite and was reset to the straight line.
     pub resets: u64,
+    /// Cycles that found no feasible plan and returned the fallback.
+    pub fallbacks: u64,
     cycle: u64,
 }
 
@@ -188,6 +215,7 @@ impl CemPlanner {
             mean: None,
             cov: DMatrix::zeros(2 * nc, 2 * nc),
             resets: 0,
+            fallbacks: 0,
             cycle: 0,
         }
     }
@@ -315,7 +343,7 @@ impl CemPlanner {
         self.plan_of(&batch, &scores, &meta, &[0])
     }
 
-    fn plan_of(&self, batch: &Batch, scores: &crate::batch::Scores, meta: &[f64], order: &[usize]) -> Plan {
+    fn plan_of(&self, batch: &Batch, scores: &Scores, meta: &[f64], order: &[usize]) -> Plan {
         let k = order[0];
         Plan {
             best: self.trajectory(batch, k),
@@ -324,8 +352,36 @@ impl CemPlanner {
             cost: scores.cost[k],
             obstacle_residual: scores.obstacle[k],
             road_residual: scores.road[k],
-            feasible: scores.obstacle[k] <= FEASIBILITY_TOLERANCE && scores.road[k] <= FEASIBILITY_TOLERANCE,
+            dynamics_residual: scores.dynamics[k],
+            feasible: feasible(scores, k),
+            fallback: false,
         }
+    }
+
+    /// The fallback when nothing is feasible: brake to a stop within the
+    /// acceleration bound, holding the lateral position, scored like a
+    /// sample. The speed falls as a smoothstep over T = 1.5 v0 / a_max (its
+    /// steepest slope is then a_max), smooth enough for the basis to fit.
+    fn braking(&self, pr: &Problem, elites: Vec<Trajectory>) -> Plan {
+        let v0 = pr.s0[1].max(0.0);
+        let stop = (1.5 * v0 / pr.a_max).max(1e-3);
+        let t = &self.basis().times;
+        // s = s0 + v0 (t - T (u^3 - u^4 / 2)), u = t / T, the smoothstep's integral.
+        let s: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                let u = (t / stop).min(1.0);
+                pr.s0[0] + v0 * (t.min(stop) - stop * (u.powi(3) - u.powi(4) / 2.0))
+            })
+            .collect();
+        let c = self.coefficients(&s, &vec![pr.d0[0]; t.len()]);
+        let nc = self.basis().coefficients();
+        let batch = Batch {
+            cs: DMatrix::from_column_slice(nc, 1, &c.as_slice()[..nc]),
+            cd: DMatrix::from_column_slice(nc, 1, &c.as_slice()[nc..]),
+        };
+        let scores = self.optimizer.score(pr, &batch, self.config.kappa_max);
+        Plan { elites, fallback: true, ..self.plan_of(&batch, &scores, &meta_costs(&scores), &[0]) }
     }
 
     /// One receding-horizon cycle.
@@ -333,7 +389,12 @@ impl CemPlanner {
         let cfg = self.config;
         let nc = self.basis().coefficients();
         let mut mean = match self.mean.take() {
-            Some(m) => m,
+            // The Bernstein basis sums to one: adding s0 to every s
+            // coefficient moves the whole plan to start at s0.
+            Some(mut m) => {
+                m.rows_mut(0, nc).add_scalar_mut(pr.s0[0]);
+                m
+            }
             None => {
                 self.cov = DMatrix::zeros(2 * nc, 2 * nc);
                 self.straight_line(pr)
@@ -356,8 +417,7 @@ impl CemPlanner {
             self.optimize(pr, &mut batch, cfg.inner_iterations);
             let scores = self.optimizer.score(pr, &batch, cfg.kappa_max);
             let meta = meta_costs(&scores);
-            let mut order: Vec<usize> = (0..cfg.samples).collect();
-            order.sort_by(|&a, &b| meta[a].total_cmp(&meta[b]).then(a.cmp(&b)));
+            let order = ranking(&scores, &meta);
             // Refit to the elites, weighted by exp(-(J - J_min) / T), smoothed.
             let elites = &order[..cfg.elites.min(cfg.samples)];
             let j_min = meta[elites[0]];
@@ -383,15 +443,20 @@ impl CemPlanner {
             }
         }
         let plan = result.expect("at least one CEM iteration");
+        // The search goes on from its best sample, feasible or not.
         self.warm_start(&plan);
         self.cycle += 1;
-        plan
+        if plan.feasible {
+            return plan;
+        }
+        self.fallbacks += 1;
+        self.braking(pr, plan.elites)
     }
 
-    /// The next cycle starts from this plan, advanced by one control period
-    /// and re-centred on the ego's new position.
+    /// The next cycle starts from this plan, advanced by one period and
+    /// re-centred so that it starts at s = 0 (`plan` moves it to s0).
     fn warm_start(&mut self, plan: &Plan) {
-        let dt = 0.1;
+        let dt = self.config.period;
         let b = &plan.best;
         let at = |v: &[f64], t: f64| {
             let x = (t / b.t[b.t.len() - 1] * (b.t.len() - 1) as f64).min((b.t.len() - 1) as f64);
@@ -414,10 +479,38 @@ impl CemPlanner {
 }
 
 /// Paper eq. 5: cost + curvature excess + road-boundary excess, plus the
-/// constraint residuals, which dominate so that a feasible plan always
-/// ranks above an infeasible one.
-fn meta_costs(s: &crate::batch::Scores) -> Vec<f64> {
+/// constraint residuals, which order the infeasible plans among themselves
+/// (`ranking` puts every feasible one first).
+fn meta_costs(s: &Scores) -> Vec<f64> {
     (0..s.cost.len())
         .map(|k| s.cost[k] + s.curvature[k] + 1e3 * (s.obstacle[k] + s.road[k]) + 1e2 * s.dynamics[k])
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scores(cost: &[f64], obstacle: &[f64], dynamics: &[f64]) -> Scores {
+        let zeros = vec![0.0; cost.len()];
+        Scores {
+            cost: cost.to_vec(),
+            obstacle: obstacle.to_vec(),
+            road: zeros.clone(),
+            dynamics: dynamics.to_vec(),
+            curvature: zeros,
+        }
+    }
+
+    /// A costly feasible plan outranks a cheap one through an obstacle (the
+    /// residual's weight once let it win), and a plan over the speed or
+    /// acceleration bound is not feasible.
+    #[test]
+    fn feasible_plans_rank_first_whatever_their_cost() {
+        let s = scores(&[5000.0, 100.0, 50.0, 4000.0], &[0.0, 0.5, 0.0, 0.0], &[0.0, 0.0, 1.0, 0.0]);
+        let meta = meta_costs(&s);
+        assert!(meta[1] < meta[0], "the cheap infeasible plan has the lower meta-cost");
+        assert_eq!(ranking(&s, &meta), vec![3, 0, 2, 1]);
+        assert!(!feasible(&s, 2), "over the dynamic bounds");
+    }
 }

@@ -136,20 +136,27 @@ fn the_same_seed_gives_the_same_plan_on_one_and_two_threads() {
 }
 
 #[test]
-fn a_wall_of_traffic_gives_the_least_bad_plan_and_a_flag() {
+fn a_wall_of_traffic_gives_the_braking_fallback_and_a_flag() {
     // Stopped cars across every lane, 6 m ahead: no way through.
     let wall = [-5.25, -1.75, 1.75, 5.25].map(|d| Obstacle { s: 6.0, d, vs: 0.0, vd: 0.0, a: 4.5, b: 2.1 }).to_vec();
     let mut planner = CemPlanner::new(PlannerConfig::default());
     let pr = problem(0.0, wall);
-    let straight = planner.plan_from(&pr, &planner.straight_line(&pr));
-    for _ in 0..3 {
+    for cycle in 1..=3 {
         let plan = planner.plan(&pr);
-        assert!(!plan.feasible, "a wall of traffic cannot be passed");
+        assert!(!plan.feasible && plan.fallback, "a wall of traffic cannot be passed");
+        assert_eq!(planner.fallbacks, cycle);
         let b = &plan.best;
         assert!(b.s.iter().chain(&b.d).chain(&b.vs).chain(&b.as_).all(|v| v.is_finite()));
         assert!(plan.meta_cost.is_finite() && plan.obstacle_residual.is_finite());
-        // Least bad: no deeper into the wall than the plain straight start.
-        assert!(plan.meta_cost <= straight.meta_cost, "{} vs {}", plan.meta_cost, straight.meta_cost);
+        // Braking in lane to a stop, within the acceleration bound.
+        assert!(b.d.iter().all(|d| (d - pr.d0[0]).abs() < 1e-6), "{:?}", b.d);
+        let v0 = pr.s0[1];
+        let slowing = b.vs.windows(2).take(b.vs.len() / 2).all(|w| w[1] <= w[0] + 0.02);
+        assert!((b.vs[0] - v0).abs() < 0.05 * v0 && slowing, "{:?}", b.vs);
+        // Stopped, to the ringing of the degree-10 fit (a tenth of a m/s at the horizon's end).
+        assert!(b.vs.iter().skip(b.vs.len() / 2).all(|v| v.abs() < 0.15), "not stopped: {:?}", b.vs);
+        assert!(b.as_.iter().all(|a| *a >= -pr.a_max * 1.1), "{:?}", b.as_);
+        assert!(!plan.elites.is_empty(), "the search's elites are still shown");
     }
 }
 
@@ -192,4 +199,25 @@ fn a_nan_target_does_not_hang_the_planner() {
         rx.recv_timeout(std::time::Duration::from_secs(60)).expect("the planner hung on a NaN target");
     assert!(resets > 0, "the spoilt distribution was not reset");
     assert!(finite, "no finite plan after the input became finite");
+}
+
+/// The problem's s is measured from the ego's rear axle, so a plan for the
+/// car's centre starts at s0 != 0 (agents::planned). Moving s0 and every
+/// obstacle by the same distance must move every cycle's plan by it: the
+/// warm start once re-centred the next cycle's mean on s = 0, s0 behind.
+#[test]
+fn plans_move_with_the_initial_position_over_cycles() {
+    let plans = |s0: f64| {
+        let mut planner = CemPlanner::new(PlannerConfig { samples: 200, ..PlannerConfig::default() });
+        let car = Obstacle { s: 12.0 + s0, d: -1.75, vs: 1.0, vd: 0.0, a: 4.0, b: 1.6 };
+        let mut pr = problem(1.0, vec![car]);
+        pr.s0[0] = s0;
+        (0..4).map(|_| planner.plan(&pr).best).collect::<Vec<_>>()
+    };
+    let shift = 1.3;
+    for (cycle, (a, b)) in plans(0.0).iter().zip(&plans(shift)).enumerate() {
+        let worst = a.s.iter().zip(&b.s).map(|(a, b)| (b - a - shift).abs()).fold(0.0, f64::max);
+        let worst_d = a.d.iter().zip(&b.d).map(|(a, b)| (b - a).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-3 && worst_d < 1e-3, "cycle {cycle}: s off by {worst} m, d by {worst_d} m");
+    }
 }
