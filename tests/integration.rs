@@ -164,6 +164,37 @@ fn an_interrupted_run_resumes_without_redoing_finished_episodes() {
     assert!(tree(&out).iter().all(|(n, _)| !n.ends_with(".tmp")));
 }
 
+/// An installed binary needs no file of the repository: `ours` runs from
+/// any directory on the model built into it; `--version` names the commit,
+/// and an episode another build finished is run again.
+#[test]
+fn the_binary_runs_ours_anywhere_and_redoes_another_builds_episodes() {
+    let dir = tmp_dir("anywhere");
+    let scene = test_scene("short_poles.yaml");
+    let run = |agent: &str, out: &str| {
+        let args = ["run", scene.to_str().unwrap(), "--agents", agent, "--seeds", "1", "--out", out];
+        ok(&Command::new(BIN).args(args).current_dir(&*dir).output().unwrap())
+    };
+    run("ours", "ours");
+    let metrics = |path: PathBuf| -> serde_json::Value { serde_json::from_slice(&fs::read(path).unwrap()).unwrap() };
+    let m = metrics(dir.join("ours/short_poles/ours-seed0/metrics.json"));
+    let shipped = util::fnv1a(&fs::read(root().join("models/ranker.bpk")).unwrap());
+    assert_eq!(m["model_hash"], format!("{shipped:016x}"));
+    let version = ok(&drbench(&["--version"]));
+    let commit = Command::new("git").args(["rev-parse", "--short=12", "HEAD"]).current_dir(root()).output().unwrap();
+    let commit = String::from_utf8_lossy(&commit.stdout).trim().to_string();
+    assert!(!commit.is_empty() && version.contains(&commit), "{version} does not name {commit}");
+    assert_eq!(version.trim(), format!("drbench {}", m["drbench_version"].as_str().unwrap()));
+
+    run("vc", "vc");
+    let path = dir.join("vc/short_poles/vc-seed0/metrics.json");
+    let mut m = metrics(path.clone());
+    m["drbench_version"] = "0.1.0 (another build)".into();
+    fs::write(&path, serde_json::to_vec(&m).unwrap()).unwrap();
+    assert!(run("vc", "vc").contains("1 episodes run, 0 already finished"));
+    assert!(run("vc", "vc").contains("0 episodes run, 1 already finished"));
+}
+
 #[test]
 fn shards_merge_into_the_summary_of_the_whole_run() {
     let scene = test_scene("short_poles.yaml");

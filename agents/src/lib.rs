@@ -97,10 +97,6 @@ pub trait Agent: Send {
     fn act(&mut self, obs: &Observation) -> Action;
 }
 
-/// The ranker model shipped in the repository, trained by `drbench train`
-/// on `scenes/train/` (its provenance beside it).
-pub const DEFAULT_MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/ranker.bpk");
-
 /// Why an agent cannot be built.
 #[derive(Debug, thiserror::Error)]
 pub enum AgentError {
@@ -146,7 +142,7 @@ impl AgentKind {
         self == AgentKind::Ours
     }
 
-    /// A fresh agent; `ours` runs `ranker`, or the repository's model if none.
+    /// A fresh agent; `ours` runs `ranker`, or the built-in model if none.
     pub fn build(self, ranker: Option<&drndef::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
         let planner = planner::PlannerConfig::default;
         Ok(match self {
@@ -155,7 +151,7 @@ impl AgentKind {
             AgentKind::Ours => {
                 let ranker = match ranker {
                     Some(r) => r.clone(),
-                    None => drndef::DriftRanker::load(std::path::Path::new(DEFAULT_MODEL))?,
+                    None => drndef::DriftRanker::load_or_built_in(None)?,
                 };
                 Box::new(planned::PlannerAgent::new(ours::GradCamFeatures::new(ranker), planner()))
             }

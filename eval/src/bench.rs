@@ -166,8 +166,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
         let v = world.ego.state.speed;
         scan = world.step(Control { accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0), steer: 0.0 }).0;
     }
-    let path = model.map(Path::to_path_buf).unwrap_or_else(|| agents::DEFAULT_MODEL.into());
-    let ranker = DriftRanker::load(&path)?;
+    let ranker = DriftRanker::load_or_built_in(model)?;
     let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut rows = Vec::new();
     for threads in [threads_all, 1] {

@@ -13,7 +13,7 @@ use crate::study::StudyOptions;
 
 /// The `drbench` command line.
 #[derive(Parser)]
-#[command(name = "drbench", version, about = "Simulator and benchmark harness for drift-aware lidar navigation")]
+#[command(name = "drbench", version = crate::VERSION, about = "Simulator and benchmark harness for drift-aware lidar navigation")]
 pub struct Cli {
     /// The subcommand.
     #[command(subcommand)]
@@ -34,7 +34,7 @@ pub enum Command {
     Explain {
         /// The dataset's directory.
         dataset: PathBuf,
-        /// The ranker model [default: models/ranker.bpk].
+        /// The ranker model [default: the built-in models/ranker.bpk].
         #[arg(long)]
         model: Option<PathBuf>,
         /// Directory of the pictures.
@@ -129,7 +129,7 @@ pub enum BenchCommand {
         /// The scene whose scans are perceived.
         #[arg(long, default_value = BENCH_SCENE)]
         scene: PathBuf,
-        /// The ranker model [default: models/ranker.bpk].
+        /// The ranker model [default: the built-in models/ranker.bpk].
         #[arg(long)]
         model: Option<PathBuf>,
         /// Scans timed.

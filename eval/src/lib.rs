@@ -3,6 +3,11 @@
 
 #![warn(missing_docs)]
 
+/// drbench's version and the git commit it was built from, e.g.
+/// `0.1.0 (4ce826fb2a1c)`: `--version`, and `metrics.json`'s
+/// `drbench_version`, so that `run` redoes the episodes of another build.
+pub const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("DRBENCH_COMMIT"), ")");
+
 pub mod bench;
 pub mod cli;
 pub mod dataset;

@@ -100,8 +100,7 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
 }
 
 fn explain_command(dataset: &Path, model: Option<PathBuf>, out: &Path) -> Result<ExitCode> {
-    let model = model.unwrap_or_else(|| agents::DEFAULT_MODEL.into());
-    let ranker = agents::drndef::DriftRanker::load(&model)?;
+    let ranker = agents::drndef::DriftRanker::load_or_built_in(model.as_deref())?;
     let data = agents::drndef::Dataset::load(dataset)?;
     for p in ranker::explain_pictures(&ranker, &data, out)? {
         println!("{}", p.display());

@@ -23,7 +23,7 @@ pub struct EpisodeMetrics {
     /// FNV-1a hash of the scene file's bytes, and the drbench version that
     /// ran it, to tell a stale episode on resume.
     pub scene_hash: String,
-    /// The drbench version that ran it.
+    /// The drbench version and commit that ran it (`crate::VERSION`).
     pub drbench_version: String,
     /// The run length was covered.
     pub finished: bool,
@@ -180,7 +180,7 @@ impl EpisodeMetrics {
             agent: trace.agent.to_string(),
             seed: trace.seed,
             scene_hash: format!("{:016x}", scene.content_hash),
-            drbench_version: env!("CARGO_PKG_VERSION").to_string(),
+            drbench_version: crate::VERSION.to_string(),
             finished: tally.time_to_finish_s.is_some(),
             frames: trace.frames,
             sim_time_s: round(sim_time, 3),

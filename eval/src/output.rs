@@ -129,9 +129,7 @@ pub const KITTI: &str = "kitti";
 pub fn finished_metrics(dir: &Path, scene_hash: &str, model_hash: Option<&str>) -> Option<EpisodeMetrics> {
     let text = fs::read_to_string(dir.join(METRICS)).ok()?;
     let m: EpisodeMetrics = serde_json::from_str(&text).ok()?;
-    (m.scene_hash == scene_hash
-        && m.drbench_version == env!("CARGO_PKG_VERSION")
-        && m.model_hash.as_deref() == model_hash)
+    (m.scene_hash == scene_hash && m.drbench_version == crate::VERSION && m.model_hash.as_deref() == model_hash)
         .then_some(m)
 }
 

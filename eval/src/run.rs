@@ -67,7 +67,7 @@ pub struct RunOptions {
     /// Also write each episode's sweeps in the KITTI odometry layout (kitti/).
     #[arg(long)]
     pub save_scans: bool,
-    /// The ranker model of `ours` [default: models/ranker.bpk].
+    /// The ranker model of `ours` [default: the built-in models/ranker.bpk].
     #[arg(long)]
     pub model: Option<PathBuf>,
 }
@@ -223,8 +223,7 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let scenes = load_scenes(&opts.scenes)?;
     // Loaded once, before any episode, so a bad model file stops the run at once.
     let ranker = if opts.agents.iter().any(|a| a.uses_ranker()) {
-        let path = opts.model.clone().unwrap_or_else(|| PathBuf::from(agents::DEFAULT_MODEL));
-        Some(DriftRanker::load(&path)?)
+        Some(DriftRanker::load_or_built_in(opts.model.as_deref())?)
     } else {
         None
     };
@@ -290,7 +289,7 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)]) -> serde_jso
         "command": std::env::args().collect::<Vec<_>>().join(" "),
         "commit": git(&["rev-parse", "HEAD"]),
         "uncommitted_changes": git(&["status", "--porcelain", "--untracked-files=no"]).map(|s| !s.is_empty()),
-        "drbench_version": env!("CARGO_PKG_VERSION"),
+        "drbench_version": crate::VERSION,
         "cores": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
         "episodes_run": timings.len(),
         "wall_s": (wall_s * 10.0).round() / 10.0,

@@ -9,6 +9,13 @@ use burn::prelude::*;
 use super::gradcam::{explain, Explained};
 use super::network::{Ranker, COLUMNS, ROWS};
 
+/// The ranker model shipped in the repository (`models/ranker.bpk`, trained
+/// by `drbench train` on `scenes/train/`, its provenance beside it), built
+/// into the binary so that an installed `drbench` needs no file.
+pub const BUILT_IN_MODEL: &[u8] = include_bytes!("../../../models/ranker.bpk");
+/// How errors and outputs name the built-in model.
+pub const BUILT_IN_MODEL_NAME: &str = "built-in models/ranker.bpk";
+
 /// Why a ranker model cannot be read or written; each names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
@@ -57,14 +64,30 @@ impl DriftRanker {
 
     /// Loads and checks the model at `path`.
     pub fn load(path: &Path) -> Result<Self, ModelError> {
-        let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
         let bytes = std::fs::read(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;
+        Self::from_bytes(&bytes, path)
+    }
+
+    /// The model at `path`, or the one built into the binary if none.
+    pub fn load_or_built_in(path: Option<&Path>) -> Result<Self, ModelError> {
+        match path {
+            Some(path) => Self::load(path),
+            None => Self::from_bytes(BUILT_IN_MODEL, Path::new(BUILT_IN_MODEL_NAME)),
+        }
+    }
+
+    /// Checks and loads a model file's bytes; `path` names it in errors.
+    pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, ModelError> {
+        let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
         let device = Device::flex();
         // The loader must not take the process down on a corrupt file.
-        let loaded = std::panic::catch_unwind(|| Ranker::new(&device).try_load_file(path))
-            .map_err(|_| invalid("the file does not parse".into()))?
-            .map_err(|e| invalid(e.to_string()))?;
-        let ranker = Self { file_hash: format!("{:016x}", util::fnv1a(&bytes)), ..Self::new(&loaded) };
+        let loaded = std::panic::catch_unwind(|| {
+            let record = burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes.to_vec()))?;
+            Ranker::new(&device).try_load_record(record)
+        })
+        .map_err(|_| invalid("the file does not parse".into()))?
+        .map_err(|e| invalid(e.to_string()))?;
+        let ranker = Self { file_hash: format!("{:016x}", util::fnv1a(bytes)), ..Self::new(&loaded) };
         let z = ranker.rank(&[&vec![0.5; ROWS * COLUMNS]]);
         if !z[0].is_finite() {
             return Err(invalid("its weights give a non-finite rank".into()));
