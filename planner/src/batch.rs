@@ -10,6 +10,25 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::bernstein::Basis;
 
+/// The projection of a velocity (vx, vy) onto the plans' set: no faster
+/// than `v_max` and never backwards along s (the half-disc vx >= 0, |v| <=
+/// v_max), and the unit direction of the speed term's target (along s when
+/// the velocity is zero).
+fn velocity_target(vx: f64, vy: f64, v_max: f64) -> ((f64, f64), (f64, f64)) {
+    let v2 = vx * vx + vy * vy;
+    let projected = if vx < 0.0 {
+        // Nearest point of the half-disc: on its straight edge.
+        (0.0, vy.clamp(-v_max, v_max))
+    } else if v2 > v_max * v_max {
+        let scale = v_max / v2.sqrt();
+        (vx * scale, vy * scale)
+    } else {
+        (vx, vy)
+    };
+    let direction = if v2 > 1e-12 { (vx / v2.sqrt(), vy / v2.sqrt()) } else { (1.0, 0.0) };
+    (projected, direction)
+}
+
 /// A traffic vehicle, predicted at constant velocity, in the ego-centred
 /// Frenet frame (s relative to the ego's, d as the road's), with the
 /// semi-axes (m) of the axis-aligned ellipse the ego's centre must stay out of.
@@ -157,7 +176,9 @@ impl BatchOptimizer {
         let m = obstacles as f64;
         let common =
             &pddtpdd * (w.acceleration + w.rho_acceleration) + &pdtpd * w.rho_velocity + &ptp * (w.rho_obstacle * m);
-        let h_s = &common + &pdtpd * w.speed;
+        // The speed term (|v| - v_des)^2 acts on both axes' velocities.
+        let common = common + &pdtpd * w.speed;
+        let h_s = common.clone();
         let h_d = &common + &ptp * (w.lateral + w.rho_lane);
         let last = basis.steps() - 1;
         let rows = |rows: &[(&DMatrix<f64>, usize)]| {
@@ -210,8 +231,10 @@ impl BatchOptimizer {
         let (mut ax, mut ay) = (DMatrix::<f64>::zeros(n, m), DMatrix::<f64>::zeros(n, m));
         let mut lane = DMatrix::<f64>::zeros(n, m);
         let mo = self.obstacles as f64 * w.rho_obstacle;
-        // The objective's linear terms: speed toward v_des, d toward y_feat.
-        let speed_term = DMatrix::from_fn(b.coefficients(), m, |i, _| pdt.row(i).sum() * w.speed * pr.v_des);
+        // The speed term's targets: v_des along the current velocity, since
+        // (|v| - v_des)^2 = min over unit u of |v - v_des u|^2 (paper eq. 4).
+        let (mut ux, mut uy) = (DMatrix::<f64>::zeros(n, m), DMatrix::<f64>::zeros(n, m));
+        // The objective's linear term toward y_feat.
         let lateral_term = DMatrix::from_fn(b.coefficients(), m, |i, _| pt.row(i).sum() * w.lateral * pr.y_feat);
         for iteration in 0..iterations {
             let (x, y) = (&b.p * &batch.cs, &b.p * &batch.cd);
@@ -247,11 +270,11 @@ impl BatchOptimizer {
             }
             let (xds, yds, xdds, ydds) = (xd.as_slice(), yd.as_slice(), xdd.as_slice(), ydd.as_slice());
             let (vxs, vys) = (vx.as_mut_slice(), vy.as_mut_slice());
+            let (uxs, uys) = (ux.as_mut_slice(), uy.as_mut_slice());
             for i in 0..xds.len() {
-                let v2 = xds[i] * xds[i] + yds[i] * yds[i];
-                let sv = if v2 > pr.v_max * pr.v_max { pr.v_max / v2.sqrt() } else { 1.0 };
-                vxs[i] = xds[i] * sv;
-                vys[i] = yds[i] * sv;
+                let (v2, speed) = velocity_target(xds[i], yds[i], pr.v_max);
+                (vxs[i], vys[i]) = v2;
+                (uxs[i], uys[i]) = (speed.0 * pr.v_des, speed.1 * pr.v_des);
             }
             let (axs, ays) = (ax.as_mut_slice(), ay.as_mut_slice());
             for i in 0..xdds.len() {
@@ -268,6 +291,8 @@ impl BatchOptimizer {
             let back_od = &pt * &oy * w.rho_obstacle;
             let back_vs = &pdt * &vx * w.rho_velocity;
             let back_vd = &pdt * &vy * w.rho_velocity;
+            let speed_s = &pdt * &ux * w.speed;
+            let speed_d = &pdt * &uy * w.speed;
             let back_as = &pddt * &ax * w.rho_acceleration;
             let back_ad = &pddt * &ay * w.rho_acceleration;
             let back_ld = &pt * &lane * w.rho_lane;
@@ -283,8 +308,8 @@ impl BatchOptimizer {
                     grad(&batch.cd) + (&self.ptp * &batch.cd) * w.rho_lane - &back_od - &back_vd - &back_ad - &back_ld;
             }
             // The QP for all samples at once.
-            let qs = &back_os + (&back_vs + &speed_term) + &back_as + &lam_s;
-            let qd = &back_od + &back_vd + &back_ad + (&back_ld + &lateral_term) + &lam_d;
+            let qs = &back_os + (&back_vs + &speed_s) + &back_as + &lam_s;
+            let qd = &back_od + (&back_vd + &speed_d) + &back_ad + (&back_ld + &lateral_term) + &lam_d;
             batch.cs = &self.qp_s.m1 * qs;
             batch.cd = &self.qp_d.m1 * qd;
             for k in 0..m {
@@ -315,18 +340,51 @@ impl BatchOptimizer {
                 let (vxk, vyk, axk, ayk) = (xd[(t, k)], yd[(t, k)], xdd[(t, k)], ydd[(t, k)]);
                 s.cost[k] += w.acceleration * (axk * axk + ayk * ayk)
                     + w.lateral * (y[(t, k)] - pr.y_feat).powi(2)
-                    + w.speed * (vxk - pr.v_des).powi(2);
+                    + w.speed * (vxk.hypot(vyk) - pr.v_des).powi(2);
                 for (ts, td, a, bb) in &tracks {
                     let r = (((x[(t, k)] - ts[t]) / a).powi(2) + ((y[(t, k)] - td[t]) / bb).powi(2)).sqrt();
                     s.obstacle[k] += (1.0 - r).max(0.0);
                 }
                 s.road[k] += (y[(t, k)] - pr.d_max).max(0.0) + (pr.d_min - y[(t, k)]).max(0.0);
-                s.dynamics[k] += (vxk.hypot(vyk) - pr.v_max).max(0.0) + (axk.hypot(ayk) - pr.a_max).max(0.0);
+                s.dynamics[k] +=
+                    (vxk.hypot(vyk) - pr.v_max).max(0.0) + (-vxk).max(0.0) + (axk.hypot(ayk) - pr.a_max).max(0.0);
                 let speed = vxk.hypot(vyk);
                 let kappa = (vxk * ayk - vyk * axk) / (speed.powi(3) + 1e-3);
                 s.curvature[k] += (kappa.abs() - kappa_max).max(0.0);
             }
         }
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The speed term is (|v| - v_des)^2 (paper eq. 4), not (ds/dt - v_des)^2:
+    /// a plan at v_des along s that also moves sideways is too fast.
+    #[test]
+    fn the_speed_cost_is_of_the_speed_not_of_ds_dt() {
+        let basis = Basis::new(10, 30, 5.0);
+        let fit = basis.p.clone().pseudo_inverse(1e-10).unwrap();
+        let t = DMatrix::from_column_slice(basis.steps(), 1, &basis.times);
+        let batch = Batch { cs: &fit * (&t * 3.0), cd: &fit * &t };
+        let times = basis.times.clone();
+        let opt = BatchOptimizer::new(basis, Weights::default(), 0);
+        let pr = Problem {
+            s0: [0.0, 3.0, 0.0],
+            d0: [0.0, 1.0, 0.0],
+            v_des: 3.0,
+            y_feat: 0.0,
+            d_min: -10.0,
+            d_max: 10.0,
+            v_max: 6.0,
+            a_max: 2.0,
+            obstacles: vec![],
+        };
+        let cost = opt.score(&pr, &batch, 0.23).cost[0];
+        let lateral: f64 = times.iter().map(|t| t * t).sum();
+        let speed = times.len() as f64 * (10f64.sqrt() - 3.0).powi(2);
+        assert!((cost - lateral - speed).abs() < 1e-6, "cost {cost}, expected {}", lateral + speed);
     }
 }

@@ -221,3 +221,19 @@ fn plans_move_with_the_initial_position_over_cycles() {
         assert!(worst < 1e-3 && worst_d < 1e-3, "cycle {cycle}: s off by {worst} m, d by {worst_d} m");
     }
 }
+
+/// A plan never drives backwards along s, even where backing away from a
+/// car coming down a lane too narrow to pass would keep out of its ellipse:
+/// the planner once returned such plans (-0.5 to -1.2 m/s) as feasible.
+#[test]
+fn plans_never_reverse() {
+    for (s, vs) in [(9.0, -1.5), (7.0, -1.0), (12.0, -2.5)] {
+        let car = Obstacle { s, d: -1.75, vs, vd: 0.0, a: 4.0, b: 1.6 };
+        let mut pr = problem(-1.75, vec![car]);
+        (pr.d_min, pr.d_max) = (-2.0, -1.5);
+        pr.s0[1] = 0.0;
+        let plan = CemPlanner::new(PlannerConfig::default()).plan(&pr);
+        let slowest = plan.best.vs.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        assert!(slowest > -0.05, "car at {s} m: the plan reverses at {slowest} m/s: {:?}", plan.best.vs);
+    }
+}
