@@ -12,7 +12,7 @@ use crate::tally::Tally;
 
 /// The deterministic outcome of an episode (`metrics.json`): the same
 /// inputs and seeds give the same bytes, whatever the thread count.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeMetrics {
     /// The scene's name.
     pub scene: String,

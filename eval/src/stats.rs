@@ -25,6 +25,150 @@ pub fn mean_ci95(values: &[f64]) -> (f64, f64) {
     (mean, t * (var / n as f64).sqrt())
 }
 
+/// Resamples of the paired bootstrap.
+pub const BOOTSTRAP_RESAMPLES: usize = 10_000;
+
+/// A relative change of one configuration against another over paired
+/// episodes (same scene, same seed): the change of the means in percent,
+/// its 95% paired-bootstrap interval, and the Wilcoxon signed-rank test of
+/// the per-pair relative differences.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PairedChange {
+    /// Pairs compared.
+    pub pairs: usize,
+    /// 100 (mean of ours - mean of base) / mean of base; pooled over
+    /// scenes, the mean of the scenes' changes.
+    pub change_pct: f64,
+    /// 2.5% and 97.5% quantiles of the change over bootstrap resamples of
+    /// the seeds (within each scene when pooled).
+    pub ci95_pct: (f64, f64),
+    /// Two-sided p-value of the Wilcoxon signed-rank test of the pairs'
+    /// relative differences (ours - base) / base; 1 with no pairs.
+    pub wilcoxon_p: f64,
+}
+
+impl PairedChange {
+    /// Whether the interval excludes no change.
+    pub fn distinguishable(&self) -> bool {
+        self.ci95_pct.0 > 0.0 || self.ci95_pct.1 < 0.0
+    }
+
+    /// E.g. `-12.3% [-20.1, -4.0]`, or `+1.0% [-5.2, +7.1] n.d.` when the
+    /// interval covers 0.
+    pub fn label(&self) -> String {
+        let (lo, hi) = self.ci95_pct;
+        let nd = if self.distinguishable() { "" } else { " n.d." };
+        format!("{:+.1}% [{lo:+.1}, {hi:+.1}]{nd}", self.change_pct)
+    }
+}
+
+/// Paired change of `ours` against `base` over strata (scenes), each a list
+/// of (ours, base) values of the same seed; `key` seeds the bootstrap, so
+/// the interval is reproducible. `None` when no stratum has a pair with a
+/// positive base mean.
+pub fn paired_change(strata: &[Vec<(f64, f64)>], key: u64) -> Option<PairedChange> {
+    let strata: Vec<&Vec<(f64, f64)>> =
+        strata.iter().filter(|s| !s.is_empty() && s.iter().map(|p| p.1).sum::<f64>() > 0.0).collect();
+    if strata.is_empty() {
+        return None;
+    }
+    // The change of the means of one stratum's pairs, and the mean of those.
+    let change = |pairs: &mut dyn Iterator<Item = (f64, f64)>| {
+        let (o, b) = pairs.fold((0.0, 0.0), |(o, b), (po, pb)| (o + po, b + pb));
+        100.0 * (o - b) / b
+    };
+    let change_pct = strata.iter().map(|s| change(&mut s.iter().copied())).sum::<f64>() / strata.len() as f64;
+    // Resamples of the seeds, with replacement, within each stratum.
+    let mut rng = util::KeyedRng::new(&[key, 0xB007]);
+    let mut draws: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+        .map(|_| {
+            let mut sum = 0.0;
+            for s in &strata {
+                let n = s.len() as u64;
+                sum += change(&mut (0..n).map(|_| s[(rng.next_u64() % n) as usize]));
+            }
+            sum / strata.len() as f64
+        })
+        .filter(|c| c.is_finite())
+        .collect();
+    draws.sort_by(f64::total_cmp);
+    let quantile = |q: f64| draws[((draws.len() - 1) as f64 * q).round() as usize];
+    let differences: Vec<f64> =
+        strata.iter().flat_map(|s| s.iter()).filter(|p| p.1 > 0.0).map(|&(o, b)| (o - b) / b).collect();
+    Some(PairedChange {
+        pairs: strata.iter().map(|s| s.len()).sum(),
+        change_pct,
+        ci95_pct: (quantile(0.025), quantile(0.975)),
+        wilcoxon_p: wilcoxon_signed_rank_p(&differences),
+    })
+}
+
+/// Two-sided p-value of the Wilcoxon signed-rank test that `differences`
+/// are centred on 0: zeros dropped, ties given their mean rank; exact (by
+/// counting the rank sums of every sign pattern) up to 200 differences,
+/// the normal approximation with the tie correction beyond.
+pub fn wilcoxon_signed_rank_p(differences: &[f64]) -> f64 {
+    let mut d: Vec<f64> = differences.iter().copied().filter(|v| *v != 0.0 && v.is_finite()).collect();
+    let n = d.len();
+    if n == 0 {
+        return 1.0;
+    }
+    d.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+    // Doubled ranks, so that mean ranks of ties stay integers.
+    let mut ranks2 = vec![0usize; n];
+    let mut ties = 0.0;
+    let mut i = 0;
+    while i < n {
+        let mut j = i;
+        while j + 1 < n && d[j + 1].abs() == d[i].abs() {
+            j += 1;
+        }
+        let t = (j - i + 1) as f64;
+        ties += t * t * t - t;
+        for r in &mut ranks2[i..=j] {
+            *r = i + j + 2; // 2 x the mean of ranks i+1 ..= j+1
+        }
+        i = j + 1;
+    }
+    let w_plus2: usize = d.iter().zip(&ranks2).filter(|(v, _)| **v > 0.0).map(|(_, r)| r).sum();
+    let total2: usize = ranks2.iter().sum();
+    // The smaller tail of W+ (doubled), by symmetry of its null distribution.
+    let tail2 = w_plus2.min(total2 - w_plus2);
+    if n <= 200 {
+        // ways[s]: sign patterns whose doubled W+ is s (as f64: 2^200 overflows integers).
+        let mut ways = vec![0.0f64; total2 + 1];
+        ways[0] = 1.0;
+        for &r in &ranks2 {
+            for s in (r..=total2).rev() {
+                ways[s] += ways[s - r];
+            }
+        }
+        let all: f64 = ways.iter().sum();
+        let low: f64 = ways[..=tail2].iter().sum();
+        return (2.0 * low / all).min(1.0);
+    }
+    let nf = n as f64;
+    let mean = nf * (nf + 1.0) / 4.0;
+    let sd = (nf * (nf + 1.0) * (2.0 * nf + 1.0) / 24.0 - ties / 48.0).sqrt();
+    let z = (tail2 as f64 / 2.0 - mean + 0.5) / sd; // continuity-corrected
+    (2.0 * normal_cdf(z)).min(1.0)
+}
+
+/// The standard normal's distribution function (Abramowitz-Stegun 7.1.26
+/// for erf, error below 1.5e-7).
+fn normal_cdf(z: f64) -> f64 {
+    let x = z.abs() / std::f64::consts::SQRT_2;
+    let t = 1.0 / (1.0 + 0.327_591_1 * x);
+    let poly =
+        t * (0.254_829_592 + t * (-0.284_496_736 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+    let erf = 1.0 - poly * (-x * x).exp();
+    if z >= 0.0 {
+        0.5 * (1.0 + erf)
+    } else {
+        0.5 * (1.0 - erf)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -39,5 +183,42 @@ mod tests {
         let many: Vec<f64> = (0..100).map(|i| (i % 2) as f64).collect();
         let (_, h) = mean_ci95(&many);
         assert!((h - 1.960 * (0.25f64 * 100.0 / 99.0 / 100.0).sqrt()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn wilcoxon_matches_scipy() {
+        // scipy.stats.wilcoxon 1.17: its documentation's example (exact), and
+        // one with ties (its default: the exact distribution of the mid-rank sum).
+        let d = [6.0, 8.0, 14.0, 16.0, 23.0, 24.0, 28.0, 29.0, 41.0, -48.0, 49.0, 56.0, 60.0, -67.0, 75.0];
+        assert!((wilcoxon_signed_rank_p(&d) - 0.041259765625).abs() < 1e-12);
+        let tied = [1.0, 2.0, 2.0, 3.0, -1.0, 4.0, 5.0, -2.0, 6.0, 7.0];
+        assert!((wilcoxon_signed_rank_p(&tied) - 0.025390625).abs() < 1e-12, "{}", wilcoxon_signed_rank_p(&tied));
+        // Five of one sign: 2 / 2^5; none: no evidence.
+        assert!((wilcoxon_signed_rank_p(&[1.0, 2.0, 3.0, 4.0, 5.0]) - 0.0625).abs() < 1e-12);
+        assert_eq!(wilcoxon_signed_rank_p(&[]), 1.0);
+        // 200 differences counted exactly, 201 by the normal approximation
+        // (scipy's method='exact', and method='approx' with correction).
+        let many: Vec<f64> = (1..=201).map(|i| if i % 3 == 0 { -(i as f64) } else { i as f64 }).collect();
+        let exact = wilcoxon_signed_rank_p(&many[..200]);
+        let approx = wilcoxon_signed_rank_p(&many);
+        assert!((exact / 2.487906424697428e-05 - 1.0).abs() < 1e-9, "{exact}");
+        assert!((approx / 5.919378624820904e-05 - 1.0).abs() < 1e-3, "{approx}");
+    }
+
+    #[test]
+    fn a_change_within_the_seeds_noise_is_not_distinguishable() {
+        // ours 10% lower on every seed of two scenes: distinguishable.
+        let clear = vec![vec![(0.9, 1.0), (1.8, 2.0), (0.45, 0.5)], vec![(0.27, 0.3), (0.36, 0.4)]];
+        let c = paired_change(&clear, 1).unwrap();
+        assert!((c.change_pct + 10.0).abs() < 1e-9 && c.distinguishable(), "{c:?}");
+        assert!(c.ci95_pct.0 <= -10.0 + 1e-9 && c.ci95_pct.1 >= -10.0 - 1e-9);
+        assert_eq!(c.pairs, 5);
+        // Lower on one seed, higher on the other: the interval covers 0.
+        let noisy = vec![vec![(0.8, 1.0), (1.2, 1.0)]];
+        let n = paired_change(&noisy, 1).unwrap();
+        assert!(!n.distinguishable() && n.label().ends_with("n.d."), "{n:?}");
+        // The same key gives the same interval.
+        assert_eq!(paired_change(&noisy, 1), paired_change(&noisy, 1));
+        assert!(paired_change(&[vec![]], 1).is_none());
     }
 }

@@ -9,6 +9,7 @@ use agents::AgentKind;
 use anyhow::Result;
 use serde::Serialize;
 
+use crate::comparison::{self, SceneComparison};
 use crate::metrics::EpisodeMetrics;
 use crate::output::write_atomic;
 
@@ -68,26 +69,6 @@ pub struct GroupRow {
     pub time_to_finish_s: Spread,
 }
 
-/// One scene's drift and control cost across agents, and the relative
-/// change of `ours` against each baseline (percent; negative = less).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SceneComparison {
-    /// The scene.
-    pub scene: String,
-    /// Scenes named `traffic_*` have moving traffic.
-    pub traffic: bool,
-    /// (agent, APE mean over seeds, its spread, DRL mean, collisions).
-    pub agents: Vec<(String, Spread, f64, u32)>,
-    /// APE of `ours` against `ladfn` (percent).
-    pub ape_ours_vs_ladfn_pct: Option<f64>,
-    /// APE of `ours` against `vc` (percent).
-    pub ape_ours_vs_vc_pct: Option<f64>,
-    /// DRL of `ours` against `ladfn` (percent).
-    pub drl_ours_vs_ladfn_pct: Option<f64>,
-    /// DRL of `ours` against `vc` (percent).
-    pub drl_ours_vs_vc_pct: Option<f64>,
-}
-
 /// A run's summary: per (scene, agent), per scene, and every episode.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
@@ -113,37 +94,6 @@ fn natural_key(name: &str) -> Vec<(String, u64)> {
         rest = tail;
     }
     out
-}
-
-fn change_pct(ours: Option<f64>, base: Option<f64>) -> Option<f64> {
-    match (ours, base) {
-        (Some(o), Some(b)) if b > 0.0 => Some(100.0 * (o - b) / b),
-        _ => None,
-    }
-}
-
-fn comparisons(groups: &[GroupRow]) -> Vec<SceneComparison> {
-    let mut out = Vec::new();
-    for chunk in groups.chunk_by(|a, b| a.scene == b.scene) {
-        let find = |a: AgentKind| chunk.iter().find(|g| g.agent == a.name());
-        let ape = |a: AgentKind| find(a).map(|g| g.ape_xy_mean_m.mean);
-        let drl = |a: AgentKind| find(a).map(|g| g.drl_m.mean);
-        let (ours, ladfn, vc) = (AgentKind::Ours, AgentKind::Ladfn, AgentKind::Vc);
-        out.push(SceneComparison {
-            scene: chunk[0].scene.clone(),
-            traffic: chunk[0].scene.starts_with("traffic_"),
-            agents: chunk.iter().map(|g| (g.agent.clone(), g.ape_xy_mean_m, g.drl_m.mean, g.collisions)).collect(),
-            ape_ours_vs_ladfn_pct: change_pct(ape(ours), ape(ladfn)),
-            ape_ours_vs_vc_pct: change_pct(ape(ours), ape(vc)),
-            drl_ours_vs_ladfn_pct: change_pct(drl(ours), drl(ladfn)),
-            drl_ours_vs_vc_pct: change_pct(drl(ours), drl(vc)),
-        });
-    }
-    out
-}
-
-fn pct(v: Option<f64>) -> String {
-    v.map_or("-".into(), |v| format!("{v:+.1}%"))
 }
 
 impl Summary {
@@ -178,7 +128,7 @@ impl Summary {
                 time_to_finish_s: Spread::of(&finish),
             });
         }
-        Summary { comparisons: comparisons(&groups), groups, episodes }
+        Summary { comparisons: comparison::comparisons(&groups, &episodes), groups, episodes }
     }
 
     /// The agents in the order the tables show them.
@@ -193,73 +143,10 @@ impl Summary {
     }
 
     /// The paper's Fig. 7 numbers as a table: APE per scene and agent, and
-    /// the relative change of ours; then the means over static and traffic
-    /// scenes.
+    /// the changes of ours with their intervals; then the pooled changes
+    /// over static and traffic scenes.
     pub fn comparison_markdown(&self) -> String {
-        let agents = self.agents();
-        let mut s = String::new();
-        let _ = write!(s, "| scene |");
-        for a in &agents {
-            let _ = write!(s, " APE xy {a} (m) |");
-        }
-        let _ = writeln!(
-            s,
-            " APE ours vs ladfn | APE ours vs vc | DRL ours vs ladfn | DRL ours vs vc | collisions ({}) |",
-            agents.join("/")
-        );
-        let _ = writeln!(s, "|---|{}---:|---:|---:|---:|---:|", "---:|".repeat(agents.len()));
-        for c in &self.comparisons {
-            let _ = write!(s, "| {} |", c.scene);
-            for a in &agents {
-                match c.agents.iter().find(|x| &x.0 == a) {
-                    Some((_, ape, _, _)) => {
-                        let _ = write!(s, " {:.3} ± {:.3} |", ape.mean, ape.std);
-                    }
-                    None => s.push_str(" - |"),
-                }
-            }
-            let coll: Vec<String> = agents
-                .iter()
-                .map(|a| c.agents.iter().find(|x| &x.0 == a).map_or("-".into(), |x| x.3.to_string()))
-                .collect();
-            let _ = writeln!(
-                s,
-                " {} | {} | {} | {} | {} |",
-                pct(c.ape_ours_vs_ladfn_pct),
-                pct(c.ape_ours_vs_vc_pct),
-                pct(c.drl_ours_vs_ladfn_pct),
-                pct(c.drl_ours_vs_vc_pct),
-                coll.join("/")
-            );
-        }
-        let groups = [("static", false), ("traffic", true)];
-        let mut lines = Vec::new();
-        for (name, traffic) in groups {
-            let set: Vec<&SceneComparison> = self.comparisons.iter().filter(|c| c.traffic == traffic).collect();
-            let stat = |f: fn(&SceneComparison) -> Option<f64>| {
-                let v: Vec<f64> = set.iter().filter_map(|c| f(c)).collect();
-                if v.is_empty() {
-                    None
-                } else {
-                    let best = v.iter().copied().fold(f64::INFINITY, f64::min);
-                    let better = v.iter().filter(|x| **x < 0.0).count();
-                    Some((v.iter().sum::<f64>() / v.len() as f64, best, better, v.len()))
-                }
-            };
-            let (Some(l), Some(v)) = (stat(|c| c.ape_ours_vs_ladfn_pct), stat(|c| c.ape_ours_vs_vc_pct)) else {
-                continue;
-            };
-            let dl = stat(|c| c.drl_ours_vs_ladfn_pct).map_or(0.0, |x| x.0);
-            let dv = stat(|c| c.drl_ours_vs_vc_pct).map_or(0.0, |x| x.0);
-            lines.push(format!(
-                "- {name} scenes ({}): APE of ours against ladfn {:+.1}% on average (best {:+.1}%, lower on {} of {}), against vc {:+.1}% (best {:+.1}%, lower on {} of {}); DRL {:+.2}% against ladfn, {:+.2}% against vc.",
-                set.len(), l.0, l.1, l.2, l.3, v.0, v.1, v.2, v.3, dl, dv
-            ));
-        }
-        if !lines.is_empty() {
-            let _ = writeln!(s, "\n{}", lines.join("\n"));
-        }
-        s
+        comparison::markdown(&self.comparisons, &self.agents(), &self.episodes)
     }
 
     /// The full per-(scene, agent) table.
@@ -338,7 +225,7 @@ impl Summary {
     /// summary.md: the comparison, the full table, and the figures.
     pub fn report_markdown(&self) -> String {
         let mut md = format!("# drbench summary\n\n{} episodes.\n\n", self.episodes.len());
-        let _ = writeln!(md, "## Drift (APE) and control cost (DRL) per scene\n\nMean ± spread over seeds; relative changes are of the means (negative: ours lower).\n\n{}", self.comparison_markdown());
+        let _ = writeln!(md, "## Drift (APE) and control cost (DRL) per scene\n\nMean ± spread over seeds; relative changes are of the means (negative: ours lower), with their 95% intervals.\n\n{}", self.comparison_markdown());
         let _ = writeln!(md, "## Every (scene, agent)\n\n{}", self.markdown());
         let _ = writeln!(md, "## Figures\n");
         let _ = writeln!(md, "![APE against DRL](plots/ape_vs_drl.png)\n");
