@@ -1,9 +1,12 @@
-//! Any bytes as a ranker model file: `DriftRanker::load` refuses them with
-//! an error naming the file, or gives a ranker whose ranks are finite.
+//! Any bytes as a ranker model file: `DriftRanker::from_bytes` refuses them
+//! with an error naming the file, or gives a ranker whose ranks are finite.
 #![no_main]
 
+use std::path::Path;
 use std::sync::Once;
 
+use agents::drndef::range_image::{COLUMNS, ROWS};
+use agents::drndef::DriftRanker;
 use libfuzzer_sys::fuzz_target;
 
 static QUIET: Once = Once::new();
@@ -13,10 +16,7 @@ fuzz_target!(|data: &[u8]| {
     // libfuzzer's hook would abort at them before they are caught. A panic
     // that escapes the loader still aborts, at libfuzzer's own catch.
     QUIET.call_once(|| std::panic::set_hook(Box::new(|_| {})));
-    let path = std::env::temp_dir().join(format!("drbench-fuzz-model-{}.bpk", std::process::id()));
-    std::fs::write(&path, data).unwrap();
-    if let Ok(ranker) = agents::drndef::DriftRanker::load(&path) {
-        let image = vec![0.25; agents::drndef::range_image::ROWS * agents::drndef::range_image::COLUMNS];
-        assert!(ranker.rank(&[&image])[0].is_finite());
+    if let Ok(ranker) = DriftRanker::from_bytes(data, Path::new("fuzz.bpk")) {
+        assert!(ranker.rank(&[&vec![0.25; ROWS * COLUMNS]])[0].is_finite());
     }
 });
