@@ -66,7 +66,7 @@ fn wrong_type_and_missing_field() {
 fn negative_size() {
     assert_mentions(
         &error_of(&GOOD.replace("radius: 0.15", "radius: -0.2")),
-        &["objects[0].pole.radius", "must be positive", "-0.2"],
+        &["objects[0].pole.radius", "must be in (0, 1000]", "-0.2"],
     );
 }
 
@@ -192,5 +192,5 @@ fn absurd_sizes_are_refused_at_once_with_the_limit() {
         "  - pole: { radius: 0.15 }\n    at: { s: 20, d: 7.8 }\n",
         "  - pole: {}\n    row: { side: left, offset: 7.8, start: 0, end: 18900, spacing: 1 }\n  - pole: {}\n    row: { side: right, offset: 7.8, start: 0, end: 18900, spacing: 1 }\n",
     );
-    assert_mentions(&error_of(&long), &["objects: the rows expand to 37802 objects; at most 20000"]);
+    assert_mentions(&error_of(&long), &["objects: the rows expand to 37802 objects", "at most 20000"]);
 }
