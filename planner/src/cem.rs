@@ -106,22 +106,31 @@ pub struct Plan {
     pub road_residual: f64,
     /// Its speed and acceleration residual.
     pub dynamics_residual: f64,
-    /// False when no sample kept every constraint (obstacle ellipses, road
-    /// edges, speed and acceleration bounds) within the tolerance.
+    /// Whether this plan keeps every constraint (obstacle ellipses, road
+    /// edges, speed and acceleration bounds, no reversing) within its
+    /// tolerance.
     pub feasible: bool,
     /// True when, nothing being feasible, the plan is the fallback: brake
     /// at the acceleration bound, holding the lateral position.
     pub fallback: bool,
 }
 
-/// Residual (summed over steps) above which a plan counts as infeasible.
+/// Obstacle or road-edge residual (m, summed over steps) above which a
+/// plan counts as infeasible.
 pub const FEASIBILITY_TOLERANCE: f64 = 0.05;
 
-/// Whether sample `k` keeps every constraint within the tolerance.
+/// Speed, reversing and acceleration residual (m/s and m/s^2, summed over
+/// the 30 steps) above which a plan counts as infeasible: 0.1 m/s^2 over
+/// the plans' 2 m/s^2 bound for 10 steps (1.7 s). The bound is below the
+/// car's own (2.5 m/s^2), which its tracker clamps to. Measured: with
+/// 0.05, `ladfn` on `dense_one_side` (no traffic) found nothing feasible
+/// on 92 of 749 frames. The best sample's dynamics residuals were then
+/// 0.05 to 0.86 (median 0.23), and the car braked for them.
+pub const DYNAMICS_TOLERANCE: f64 = 1.0;
+
+/// Whether sample `k` keeps every constraint within its tolerance.
 fn feasible(s: &Scores, k: usize) -> bool {
-    s.obstacle[k] <= FEASIBILITY_TOLERANCE
-        && s.road[k] <= FEASIBILITY_TOLERANCE
-        && s.dynamics[k] <= FEASIBILITY_TOLERANCE
+    s.obstacle[k] <= FEASIBILITY_TOLERANCE && s.road[k] <= FEASIBILITY_TOLERANCE && s.dynamics[k] <= DYNAMICS_TOLERANCE
 }
 
 /// The samples best first: every feasible one before any infeasible one,
@@ -507,7 +516,7 @@ mod tests {
     /// acceleration bound is not feasible.
     #[test]
     fn feasible_plans_rank_first_whatever_their_cost() {
-        let s = scores(&[5000.0, 100.0, 50.0, 4000.0], &[0.0, 0.5, 0.0, 0.0], &[0.0, 0.0, 1.0, 0.0]);
+        let s = scores(&[5000.0, 100.0, 50.0, 4000.0], &[0.0, 0.5, 0.0, 0.0], &[0.0, 0.0, 1.5, 0.0]);
         let meta = meta_costs(&s);
         assert!(meta[1] < meta[0], "the cheap infeasible plan has the lower meta-cost");
         assert_eq!(ranking(&s, &meta), vec![3, 0, 2, 1]);
