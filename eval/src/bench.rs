@@ -108,7 +108,7 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
 
 /// One full CEM-MPC cycle (all CEM and optimizer iterations) with
 /// `samples` samples and 5 moving obstacles, on all cores and on one.
-pub fn planner(samples: usize, cycles: usize) -> Result<Vec<serde_json::Value>> {
+pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Vec<serde_json::Value>> {
     use planner::{CemPlanner, Obstacle, PlannerConfig, Problem};
     let obstacle = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
     let problem = Problem {
@@ -128,6 +128,21 @@ pub fn planner(samples: usize, cycles: usize) -> Result<Vec<serde_json::Value>> 
             obstacle(4.0, 5.25, 3.0),
         ],
     };
+    if let Some(iterations) = trace {
+        // The medians over a first cycle's samples after each iteration.
+        let planner = CemPlanner::new(PlannerConfig { samples, ..PlannerConfig::default() });
+        return Ok(planner
+            .trace(&problem, iterations)
+            .iter()
+            .map(|p| {
+                json!({
+                    "bench": "planner-trace", "threads": 1, "median_ms": null, "iteration": p.iteration,
+                    "cost": p.cost, "obstacle": p.obstacle, "road": p.road, "dynamics": p.dynamics,
+                    "feasible_share": p.feasible,
+                })
+            })
+            .collect());
+    }
     let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut rows = Vec::new();
     for threads in [threads_all, 1] {
@@ -252,7 +267,7 @@ pub fn all(no_run: bool, seeds: u64) -> Result<Vec<serde_json::Value>> {
     let mut rows = lidar(scene, 30)?;
     rows.extend(odometry(scene, 200)?);
     rows.extend(odometry(Path::new("scenes/traffic_mixed_buildings.yaml"), 200)?);
-    rows.extend(planner(1000, 20)?);
+    rows.extend(planner(1000, 20, None)?);
     rows.extend(ranker(scene, None, 30)?);
     if !no_run {
         let mut scenes: Vec<std::path::PathBuf> = std::fs::read_dir("scenes")?
@@ -333,12 +348,7 @@ pub fn print(rows: &[serde_json::Value], as_json: bool) {
             .filter(|(k, _)| !matches!(k.as_str(), "bench" | "threads" | "median_ms"))
             .map(|(k, v)| format!("{k}={v}"))
             .collect();
-        println!(
-            "{:<30} {:>7} {:>10.3}  {}",
-            r["bench"].as_str().unwrap_or(""),
-            r["threads"],
-            r["median_ms"].as_f64().unwrap_or(f64::NAN),
-            details.join(" "),
-        );
+        let ms = r["median_ms"].as_f64().map_or("-".into(), |ms| format!("{ms:.3}"));
+        println!("{:<30} {:>7} {:>10}  {}", r["bench"].as_str().unwrap_or(""), r["threads"], ms, details.join(" "));
     }
 }

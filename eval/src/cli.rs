@@ -120,6 +120,10 @@ pub enum BenchCommand {
         /// Cycles timed.
         #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..))]
         cycles: u64,
+        /// Instead of timing, the medians over a first cycle's samples
+        /// (cost, residuals, feasible share) after each of N optimizer iterations.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1000))]
+        trace: Option<u64>,
         /// Print JSON, one object per line.
         #[arg(long)]
         json: bool,

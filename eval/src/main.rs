@@ -149,7 +149,9 @@ fn study_command(opts: &study::StudyOptions, json: bool) -> Result<ExitCode> {
 fn bench_command(what: BenchCommand) -> Result<ExitCode> {
     let (rows, json) = match what {
         BenchCommand::Lidar { scene, scans, json } => (bench::lidar(&scene, scans as usize)?, json),
-        BenchCommand::Planner { samples, cycles, json } => (bench::planner(samples as usize, cycles as usize)?, json),
+        BenchCommand::Planner { samples, cycles, trace, json } => {
+            (bench::planner(samples as usize, cycles as usize, trace.map(|n| n as usize))?, json)
+        }
         BenchCommand::Ranker { scene, model, runs, json } => {
             (bench::ranker(&scene, model.as_deref(), runs as usize)?, json)
         }

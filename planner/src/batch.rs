@@ -216,6 +216,17 @@ impl BatchOptimizer {
 
     /// Runs `iterations` of alternating minimisation on every sample.
     pub fn optimize(&self, pr: &Problem, batch: &mut Batch, iterations: usize) {
+        self.optimize_observed(pr, batch, iterations, &mut |_, _| {});
+    }
+
+    /// `optimize`, showing `observe` the batch after each iteration (1-based).
+    pub fn optimize_observed(
+        &self,
+        pr: &Problem,
+        batch: &mut Batch,
+        iterations: usize,
+        observe: &mut dyn FnMut(usize, &Batch),
+    ) {
         let w = self.weights;
         let b = &self.basis;
         let (n, m) = (b.steps(), batch.cs.ncols());
@@ -316,6 +327,7 @@ impl BatchOptimizer {
                 batch.cs.column_mut(k).axpy(1.0, &offset_s, 1.0);
                 batch.cd.column_mut(k).axpy(1.0, &offset_d, 1.0);
             }
+            observe(iteration + 1, batch);
         }
     }
 

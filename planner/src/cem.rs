@@ -115,6 +115,24 @@ pub struct Plan {
     pub fallback: bool,
 }
 
+/// The batch's state after one optimizer iteration (`CemPlanner::trace`):
+/// medians over the samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TracePoint {
+    /// Iterations run (1-based).
+    pub iteration: usize,
+    /// Median cost (eq. 4's objective).
+    pub cost: f64,
+    /// Median obstacle residual (m, summed over steps).
+    pub obstacle: f64,
+    /// Median road-edge residual (m, summed over steps).
+    pub road: f64,
+    /// Median speed, reversing and acceleration residual (summed over steps).
+    pub dynamics: f64,
+    /// Share of the samples that are feasible.
+    pub feasible: f64,
+}
+
 /// Obstacle or road-edge residual (m, summed over steps) above which a
 /// plan counts as infeasible.
 pub const FEASIBILITY_TOLERANCE: f64 = 0.05;
@@ -336,6 +354,34 @@ impl CemPlanner {
             as_: v(&b.pddot, &cs),
             ad: v(&b.pddot, &cd),
         }
+    }
+
+    /// How a first cycle's batch (samples around the straight line)
+    /// converges: the medians over its samples after each of `iterations`
+    /// optimizer iterations, for `drbench bench planner --trace`.
+    pub fn trace(&self, pr: &Problem, iterations: usize) -> Vec<TracePoint> {
+        let nc = self.basis().coefficients();
+        let mut batch =
+            self.sample(pr, &self.straight_line(pr), &DMatrix::zeros(2 * nc, 2 * nc), 0, self.config.samples);
+        let median = |v: &[f64]| {
+            let mut v = v.to_vec();
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let mut out = Vec::new();
+        self.optimizer.optimize_observed(pr, &mut batch, iterations, &mut |iteration, b| {
+            let s = self.optimizer.score(pr, b, self.config.kappa_max);
+            let feasible = (0..s.cost.len()).filter(|&k| feasible(&s, k)).count() as f64 / s.cost.len() as f64;
+            out.push(TracePoint {
+                iteration,
+                cost: median(&s.cost),
+                obstacle: median(&s.obstacle),
+                road: median(&s.road),
+                dynamics: median(&s.dynamics),
+                feasible,
+            });
+        });
+        out
     }
 
     /// Optimises one problem from a single initial guess (no CEM): the

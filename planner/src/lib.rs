@@ -10,4 +10,4 @@ pub mod bernstein;
 pub mod cem;
 
 pub use batch::{Obstacle, Problem, Weights};
-pub use cem::{CemPlanner, Plan, PlannerConfig, Trajectory};
+pub use cem::{CemPlanner, Plan, PlannerConfig, TracePoint, Trajectory};
