@@ -167,6 +167,7 @@ fn cases() -> Vec<Case> {
         ),
         case("model file that is a scene", vec![good(), ("bad.bpk", good_scene())], &run_ours, &["bad.bpk"]),
         case("dataset missing", vec![], &["train", "nodata", "--out", "m.bpk"], &["nodata", "manifest.json"]),
+        case("dataset-stats of no dataset", vec![], &["dataset-stats", "nodata"], &["nodata", "manifest.json"]),
         case(
             "dataset manifest not JSON",
             vec![("data/manifest.json", b"{ samples".to_vec())],

@@ -30,6 +30,16 @@ pub enum Command {
     Dataset(DatasetOptions),
     /// Train the drift ranker on a dataset; saves the best model and its provenance.
     Train(TrainArgs),
+    /// What a dataset's labels can teach: the split-seed agreement on pairs
+    /// and triplets of offsets (a perfect predictor's ceiling) and trivial
+    /// baselines, before any model.
+    DatasetStats {
+        /// The dataset's directory.
+        dataset: PathBuf,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Pictures of the ranker's GradCAM on a dataset: one PNG per scene.
     Explain {
         /// The dataset's directory.

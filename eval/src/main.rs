@@ -16,6 +16,7 @@ fn main() -> ExitCode {
         Command::Dataset(opts) => dataset_command(opts),
         Command::Train(args) => train_command(args),
         Command::Explain { dataset, model, out } => explain_command(&dataset, model, &out),
+        Command::DatasetStats { dataset, json } => dataset_stats_command(&dataset, json),
         Command::Validate { scenes } => validate_command(&scenes),
         Command::Report { dirs, out } => report_command(&dirs, out),
         Command::Study { options, json } => study_command(&options, json),
@@ -105,6 +106,38 @@ fn explain_command(dataset: &Path, model: Option<PathBuf>, out: &Path) -> Result
     for p in ranker::explain_pictures(&ranker, &data, out)? {
         println!("{}", p.display());
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
+    let data = agents::drndef::Dataset::load(dataset)?;
+    let c = agents::drndef::ceiling::ceiling(&data.manifest.samples);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&c)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let show = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3}"));
+    println!(
+        "{}: {} samples, {} scenes, {} seeds, {} stations, offsets {:?} m",
+        dataset.display(),
+        c.samples,
+        c.scenes,
+        c.seeds,
+        c.stations,
+        c.offsets
+    );
+    println!(
+        "split-half agreement (a perfect predictor's ceiling): pairs {} (chance 0.5), triplets {} (chance 0.167)",
+        show(c.split_half_pairs),
+        show(c.split_half_triplets)
+    );
+    println!(
+        "baselines, pairwise accuracy: left {}, right {}, centre {}, outer {}",
+        show(c.baseline_left),
+        show(c.baseline_right),
+        show(c.baseline_centre),
+        show(c.baseline_outer)
+    );
     Ok(ExitCode::SUCCESS)
 }
 

@@ -2,6 +2,7 @@
 //! ranker, its dataset and training, GradCAM, and the features it hands to
 //! the planner.
 
+pub mod ceiling;
 pub mod dataset;
 pub mod features;
 pub mod gradcam;
