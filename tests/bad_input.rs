@@ -45,7 +45,7 @@ fn scene_with(from: &str, to: &str) -> Vec<u8> {
 }
 
 fn good_scene() -> Vec<u8> {
-    scene_with("seed:", "seed:")
+    fs::read(root().join("tests/scenes/short_poles.yaml")).unwrap()
 }
 
 fn manifest(samples: usize, drift: f64) -> Vec<u8> {

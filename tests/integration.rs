@@ -316,6 +316,15 @@ fn validate_refuses_a_bad_scene_with_a_clear_message() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown agent `nope`"));
 }
 
+/// `drbench run` of vc on one seed of the short test scene into `out`.
+fn run_short_vc(out: &Path, extra: &[&str]) -> Output {
+    let scene = test_scene("short_poles.yaml");
+    let mut args =
+        vec!["run", scene.to_str().unwrap(), "--agents", "vc", "--seeds", "1", "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    drbench(&args)
+}
+
 /// An episode past its wall-time limit is stopped: the run fails naming the
 /// episode and the limit, and leaves no metrics.json for it (it would count
 /// as finished); a limit that is no positive number is refused.
@@ -323,18 +332,7 @@ fn validate_refuses_a_bad_scene_with_a_clear_message() {
 fn an_episode_past_its_timeout_fails_the_run_and_leaves_no_metrics() {
     let dir = tmp_dir("timeout");
     let scene = test_scene("short_poles.yaml");
-    let out = drbench(&[
-        "run",
-        scene.to_str().unwrap(),
-        "--agents",
-        "vc",
-        "--seeds",
-        "1",
-        "--episode-timeout",
-        "1e-6",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
+    let out = run_short_vc(&dir, &["--episode-timeout", "1e-6"]);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("short_poles/vc-seed0") && err.contains("--episode-timeout"), "{err}");
@@ -357,17 +355,7 @@ fn an_episode_that_cannot_write_fails_the_run_and_leaves_no_metrics() {
         fs::create_dir_all(&episode).unwrap();
         let tmp = episode.join(format!("{file}.tmp"));
         std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
-        let scene = test_scene("short_poles.yaml");
-        let out = drbench(&[
-            "run",
-            scene.to_str().unwrap(),
-            "--agents",
-            "vc",
-            "--seeds",
-            "1",
-            "--out",
-            dir.to_str().unwrap(),
-        ]);
+        let out = run_short_vc(&dir, &[]);
         assert!(!out.status.success());
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(&tmp.display().to_string()) && err.contains("No space left on device"), "{err}");

@@ -153,14 +153,17 @@ struct Tally {
 }
 
 /// Loads one mutant and, if it is new and accepted, runs its frames.
-fn case(path: &Path, mutant: &[u8], seen: &Mutex<HashSet<String>>, tally: &Mutex<Tally>) {
+fn case(id: usize, path: &Path, mutant: &[u8], seen: &Mutex<HashSet<String>>, tally: &Mutex<Tally>) {
     let loaded = match std::str::from_utf8(mutant) {
         Ok(text) => Scene::from_yaml(text, path),
-        // Not UTF-8: what the loader says of such a file.
+        // Not UTF-8: what the loader says of such a file (one file per case:
+        // the workers run side by side).
         Err(_) => {
-            let file = std::env::temp_dir().join(format!("drbench-mutant-{}.yaml", std::process::id()));
+            let file = std::env::temp_dir().join(format!("drbench-mutant-{}-{id}.yaml", std::process::id()));
             std::fs::write(&file, mutant).unwrap();
-            Scene::load(&file)
+            let loaded = Scene::load(&file);
+            std::fs::remove_file(&file).unwrap();
+            loaded
         }
     };
     let mut t = tally.lock().unwrap();
@@ -188,14 +191,14 @@ fn case(path: &Path, mutant: &[u8], seen: &Mutex<HashSet<String>>, tally: &Mutex
 
 #[test]
 fn mutants_of_the_shipped_scenes_are_refused_or_run() {
-    for (path, text) in shipped_scenes() {
-        if let Err(e) = Scene::from_yaml(&text, &path) {
+    let scenes = Arc::new(shipped_scenes());
+    for (path, text) in scenes.iter() {
+        if let Err(e) = Scene::from_yaml(text, path) {
             panic!("a shipped scene must be valid (the limits too tight?): {e}");
         }
     }
     let key: u64 =
         std::env::var("DRBENCH_MUTANTS_KEY").map_or(0x5CE7E, |k| k.parse().expect("DRBENCH_MUTANTS_KEY is a number"));
-    let scenes = Arc::new(shipped_scenes());
     let next = Arc::new(AtomicUsize::new(0));
     let seen = Arc::new(Mutex::new(HashSet::new()));
     let tally = Arc::new(Mutex::new(Tally::default()));
@@ -215,7 +218,7 @@ fn mutants_of_the_shipped_scenes_are_refused_or_run() {
             let (path, text) = &scenes[i % scenes.len()];
             let mutant = mutate(text, &mut rng);
             report.send((i, Some(Instant::now()))).unwrap();
-            if let Err(panic) = catch_unwind(AssertUnwindSafe(|| case(path, &mutant, &seen, &tally))) {
+            if let Err(panic) = catch_unwind(AssertUnwindSafe(|| case(i, path, &mutant, &seen, &tally))) {
                 let message = panic
                     .downcast_ref::<String>()
                     .cloned()

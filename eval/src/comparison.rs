@@ -81,13 +81,57 @@ pub fn comparisons(groups: &[GroupRow], episodes: &[EpisodeMetrics]) -> Vec<Scen
     out
 }
 
+/// The changes of `ours` pooled over a group of scenes, each scene a stratum
+/// of the bootstrap.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PooledComparison {
+    /// "static" or "traffic".
+    pub group: String,
+    /// Scenes in the group.
+    pub scenes: usize,
+    /// APE of `ours` against `ladfn`, paired by (scene, seed).
+    pub ape_ours_vs_ladfn: Option<PairedChange>,
+    /// APE of `ours` against `vc`.
+    pub ape_ours_vs_vc: Option<PairedChange>,
+    /// DRL of `ours` against `ladfn`.
+    pub drl_ours_vs_ladfn: Option<PairedChange>,
+    /// DRL of `ours` against `vc`.
+    pub drl_ours_vs_vc: Option<PairedChange>,
+}
+
+/// The pooled changes over the static and over the traffic scenes (a group
+/// without scenes is left out).
+pub fn pooled(comparisons: &[SceneComparison], episodes: &[EpisodeMetrics]) -> Vec<PooledComparison> {
+    let mut out = Vec::new();
+    for (name, traffic) in [("static", false), ("traffic", true)] {
+        let scenes: Vec<&SceneComparison> = comparisons.iter().filter(|c| c.traffic == traffic).collect();
+        if scenes.is_empty() {
+            continue;
+        }
+        let change = |base: AgentKind, what: &str, measure: Measure| {
+            let strata: Vec<Vec<(f64, f64)>> =
+                scenes.iter().map(|c| pairs(episodes, &c.scene, base, measure)).collect();
+            paired_change(&strata, key(&format!("{name}/{what}/{base}")))
+        };
+        out.push(PooledComparison {
+            group: name.to_string(),
+            scenes: scenes.len(),
+            ape_ours_vs_ladfn: change(AgentKind::Ladfn, "ape", ape),
+            ape_ours_vs_vc: change(AgentKind::Vc, "ape", ape),
+            drl_ours_vs_ladfn: change(AgentKind::Ladfn, "drl", drl),
+            drl_ours_vs_vc: change(AgentKind::Vc, "drl", drl),
+        });
+    }
+    out
+}
+
 fn cell(c: &Option<PairedChange>) -> String {
     c.as_ref().map_or("-".into(), PairedChange::label)
 }
 
 /// The comparison table (APE per scene and agent, the changes of ours) and
 /// the pooled changes over the static and the traffic scenes.
-pub fn markdown(comparisons: &[SceneComparison], agents: &[String], episodes: &[EpisodeMetrics]) -> String {
+pub fn markdown(comparisons: &[SceneComparison], pooled: &[PooledComparison], agents: &[String]) -> String {
     let mut s = String::new();
     let _ = write!(s, "| scene |");
     for a in agents {
@@ -128,40 +172,32 @@ pub fn markdown(comparisons: &[SceneComparison], agents: &[String], episodes: &[
         "\nChanges are of the means over seeds, with the 95% paired-bootstrap interval over the seeds; n.d.: the interval covers 0, not distinguishable."
     );
     let mut lines = Vec::new();
-    for (name, traffic) in [("static", false), ("traffic", true)] {
-        let scenes: Vec<&SceneComparison> = comparisons.iter().filter(|c| c.traffic == traffic).collect();
-        if scenes.is_empty() {
-            continue;
-        }
-        let pooled = |base: AgentKind, what: &str, measure: Measure| {
-            let strata: Vec<Vec<(f64, f64)>> =
-                scenes.iter().map(|c| pairs(episodes, &c.scene, base, measure)).collect();
-            paired_change(&strata, key(&format!("{name}/{what}/{base}")))
-        };
+    for p in pooled {
+        let scenes: Vec<&SceneComparison> =
+            comparisons.iter().filter(|c| c.traffic == (p.group == "traffic")).collect();
+        // Scenes where ours is distinguishably lower, of those compared.
         let lower = |f: fn(&SceneComparison) -> &Option<PairedChange>| {
             let v: Vec<&PairedChange> = scenes.iter().filter_map(|c| f(c).as_ref()).collect();
             (v.iter().filter(|c| c.change_pct < 0.0 && c.distinguishable()).count(), v.len())
         };
-        let text = |c: Option<PairedChange>, lower: (usize, usize)| match c {
+        let text = |c: &Option<PairedChange>, (lower, of): (usize, usize)| match c {
             None => "-".to_string(),
             Some(c) => format!(
-                "{} ({}; Wilcoxon p = {:.3} over {} pairs; distinguishably lower on {} of {} scenes)",
-                c.label().trim_end_matches(" n.d."),
+                "{} ({}; Wilcoxon p = {:.3} over {} pairs; distinguishably lower on {lower} of {of} scenes)",
+                c.interval(),
                 if c.distinguishable() { "distinguishable" } else { "not distinguishable" },
                 c.wilcoxon_p,
                 c.pairs,
-                lower.0,
-                lower.1
             ),
         };
-        let drl = |c: Option<PairedChange>| c.map_or("-".into(), |c| c.label());
         lines.push(format!(
-            "- {name} scenes ({}): APE of ours against ladfn {}, against vc {}; DRL {} against ladfn, {} against vc.",
-            scenes.len(),
-            text(pooled(AgentKind::Ladfn, "ape", ape), lower(|c| &c.ape_ours_vs_ladfn)),
-            text(pooled(AgentKind::Vc, "ape", ape), lower(|c| &c.ape_ours_vs_vc)),
-            drl(pooled(AgentKind::Ladfn, "drl", self::drl)),
-            drl(pooled(AgentKind::Vc, "drl", self::drl)),
+            "- {} scenes ({}): APE of ours against ladfn {}, against vc {}; DRL {} against ladfn, {} against vc.",
+            p.group,
+            p.scenes,
+            text(&p.ape_ours_vs_ladfn, lower(|c| &c.ape_ours_vs_ladfn)),
+            text(&p.ape_ours_vs_vc, lower(|c| &c.ape_ours_vs_vc)),
+            cell(&p.drl_ours_vs_ladfn),
+            cell(&p.drl_ours_vs_vc),
         ));
     }
     if !lines.is_empty() {

@@ -33,6 +33,7 @@ impl EpisodeKey {
 
 /// Writes `bytes` to `path` through a temporary file in the same directory
 /// and a rename, so a reader never sees a half-written file.
+///
 /// A write that fails (a full disk, say) names the file and the OS error
 /// and removes its temporary file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {

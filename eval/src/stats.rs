@@ -53,12 +53,16 @@ impl PairedChange {
         self.ci95_pct.0 > 0.0 || self.ci95_pct.1 < 0.0
     }
 
-    /// E.g. `-12.3% [-20.1, -4.0]`, or `+1.0% [-5.2, +7.1] n.d.` when the
-    /// interval covers 0.
-    pub fn label(&self) -> String {
+    /// The change and its interval, e.g. `-12.3% [-20.1, -4.0]`.
+    pub fn interval(&self) -> String {
         let (lo, hi) = self.ci95_pct;
+        format!("{:+.1}% [{lo:+.1}, {hi:+.1}]", self.change_pct)
+    }
+
+    /// `interval`, with ` n.d.` when the interval covers 0.
+    pub fn label(&self) -> String {
         let nd = if self.distinguishable() { "" } else { " n.d." };
-        format!("{:+.1}% [{lo:+.1}, {hi:+.1}]{nd}", self.change_pct)
+        format!("{}{nd}", self.interval())
     }
 }
 

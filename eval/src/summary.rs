@@ -9,7 +9,7 @@ use agents::AgentKind;
 use anyhow::Result;
 use serde::Serialize;
 
-use crate::comparison::{self, SceneComparison};
+use crate::comparison::{self, PooledComparison, SceneComparison};
 use crate::metrics::EpisodeMetrics;
 use crate::output::write_atomic;
 
@@ -76,6 +76,8 @@ pub struct Summary {
     pub groups: Vec<GroupRow>,
     /// Per scene, the agents against each other.
     pub comparisons: Vec<SceneComparison>,
+    /// The changes of ours pooled over the static and the traffic scenes.
+    pub pooled: Vec<PooledComparison>,
     /// Every episode's metrics.
     pub episodes: Vec<EpisodeMetrics>,
 }
@@ -128,7 +130,9 @@ impl Summary {
                 time_to_finish_s: Spread::of(&finish),
             });
         }
-        Summary { comparisons: comparison::comparisons(&groups, &episodes), groups, episodes }
+        let comparisons = comparison::comparisons(&groups, &episodes);
+        let pooled = comparison::pooled(&comparisons, &episodes);
+        Summary { comparisons, pooled, groups, episodes }
     }
 
     /// The agents in the order the tables show them.
@@ -146,7 +150,7 @@ impl Summary {
     /// the changes of ours with their intervals; then the pooled changes
     /// over static and traffic scenes.
     pub fn comparison_markdown(&self) -> String {
-        comparison::markdown(&self.comparisons, &self.agents(), &self.episodes)
+        comparison::markdown(&self.comparisons, &self.pooled, &self.agents())
     }
 
     /// The full per-(scene, agent) table.

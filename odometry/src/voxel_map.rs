@@ -138,7 +138,7 @@ impl VoxelMap {
                 }
                 (Some((i, _)), MapUpdate::Nearer { factor }) => {
                     let m = &mut v[i];
-                    if (range as f64) < factor * m.range as f64 && voxel_key(&p, CELL) == key {
+                    if (range as f64) < factor * m.range as f64 {
                         (m.p, m.range) = (p, range);
                     }
                 }

@@ -149,6 +149,17 @@ pub struct Batch {
     pub cd: DMatrix<f64>,
 }
 
+impl Batch {
+    /// The batch of one sample whose coefficients are (c_s, c_d) stacked.
+    pub fn one(c: &DVector<f64>) -> Batch {
+        let nc = c.len() / 2;
+        Batch {
+            cs: DMatrix::from_column_slice(nc, 1, &c.as_slice()[..nc]),
+            cd: DMatrix::from_column_slice(nc, 1, &c.as_slice()[nc..]),
+        }
+    }
+}
+
 /// What a batch's samples are worth after optimisation.
 #[derive(Clone, Debug, Default)]
 pub struct Scores {
@@ -283,9 +294,9 @@ impl BatchOptimizer {
             let (vxs, vys) = (vx.as_mut_slice(), vy.as_mut_slice());
             let (uxs, uys) = (ux.as_mut_slice(), uy.as_mut_slice());
             for i in 0..xds.len() {
-                let (v2, speed) = velocity_target(xds[i], yds[i], pr.v_max);
-                (vxs[i], vys[i]) = v2;
-                (uxs[i], uys[i]) = (speed.0 * pr.v_des, speed.1 * pr.v_des);
+                let (projected, direction) = velocity_target(xds[i], yds[i], pr.v_max);
+                (vxs[i], vys[i]) = projected;
+                (uxs[i], uys[i]) = (direction.0 * pr.v_des, direction.1 * pr.v_des);
             }
             let (axs, ays) = (ax.as_mut_slice(), ay.as_mut_slice());
             for i in 0..xdds.len() {

@@ -154,8 +154,9 @@ fn feasible(s: &Scores, k: usize) -> bool {
 /// The samples best first: every feasible one before any infeasible one,
 /// each group by meta-cost (ties by index, so the order is reproducible).
 fn ranking(s: &Scores, meta: &[f64]) -> Vec<usize> {
+    let ok: Vec<bool> = (0..meta.len()).map(|k| feasible(s, k)).collect();
     let mut order: Vec<usize> = (0..meta.len()).collect();
-    order.sort_by(|&a, &b| feasible(s, b).cmp(&feasible(s, a)).then(meta[a].total_cmp(&meta[b])).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| ok[b].cmp(&ok[a]).then(meta[a].total_cmp(&meta[b])).then(a.cmp(&b)));
     order
 }
 
@@ -387,11 +388,7 @@ impl CemPlanner {
     /// Optimises one problem from a single initial guess (no CEM): the
     /// baseline that CEM's sampling must beat on non-convex scenes.
     pub fn plan_from(&self, pr: &Problem, init: &DVector<f64>) -> Plan {
-        let nc = self.basis().coefficients();
-        let mut batch = Batch {
-            cs: DMatrix::from_column_slice(nc, 1, &init.as_slice()[..nc]),
-            cd: DMatrix::from_column_slice(nc, 1, &init.as_slice()[nc..]),
-        };
+        let mut batch = Batch::one(init);
         self.optimizer.optimize(pr, &mut batch, self.config.inner_iterations * self.config.cem_iterations);
         let scores = self.optimizer.score(pr, &batch, self.config.kappa_max);
         let meta = meta_costs(&scores);
@@ -429,12 +426,7 @@ impl CemPlanner {
                 pr.s0[0] + v0 * (t.min(stop) - stop * (u.powi(3) - u.powi(4) / 2.0))
             })
             .collect();
-        let c = self.coefficients(&s, &vec![pr.d0[0]; t.len()]);
-        let nc = self.basis().coefficients();
-        let batch = Batch {
-            cs: DMatrix::from_column_slice(nc, 1, &c.as_slice()[..nc]),
-            cd: DMatrix::from_column_slice(nc, 1, &c.as_slice()[nc..]),
-        };
+        let batch = Batch::one(&self.coefficients(&s, &vec![pr.d0[0]; t.len()]));
         let scores = self.optimizer.score(pr, &batch, self.config.kappa_max);
         Plan { elites, fallback: true, ..self.plan_of(&batch, &scores, &meta_costs(&scores), &[0]) }
     }

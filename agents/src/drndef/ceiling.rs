@@ -6,11 +6,9 @@
 //! agreement is what a perfect predictor of one half scores on the other.
 //! Trivial baselines are scored against the full labels.
 
-use std::collections::BTreeMap;
-
 use serde::Serialize;
 
-use super::dataset::Sample;
+use super::dataset::{station_labels, Sample, StationLabels};
 
 /// A dataset's ceiling and baselines; shares of pairs or triplets of
 /// offsets at one station (`None` when there is none to count).
@@ -43,22 +41,6 @@ pub struct Ceiling {
     pub baseline_outer: Option<f64>,
 }
 
-/// A station's mean label per offset (keyed by the offset's bits).
-type StationLabels = BTreeMap<u64, f64>;
-/// Mean label per (scene, station) and offset.
-type Labels<'a> = BTreeMap<(&'a str, u32), StationLabels>;
-
-/// The labels of the samples `keep` accepts.
-fn labels<'a>(samples: &'a [Sample], keep: &dyn Fn(&Sample) -> bool) -> Labels<'a> {
-    let mut sums: BTreeMap<_, BTreeMap<u64, (f64, usize)>> = BTreeMap::new();
-    for s in samples.iter().filter(|s| keep(s)) {
-        let e = sums.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default();
-        e.0 += s.drift_m;
-        e.1 += 1;
-    }
-    sums.into_iter().map(|(k, m)| (k, m.into_iter().map(|(o, (sum, n))| (o, sum / n as f64)).collect())).collect()
-}
-
 /// The mean of per-item scores (1 agree, 0 disagree, a half for a tie);
 /// `None` for no items.
 fn share(scores: impl Iterator<Item = f64>) -> Option<f64> {
@@ -83,10 +65,11 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
     let seeds: Vec<u64> = distinct(&|s| s.seed).into_iter().collect();
     let mut offsets: Vec<f64> = distinct(&|s| s.offset_m.to_bits()).into_iter().map(f64::from_bits).collect();
     offsets.sort_by(f64::total_cmp);
-    let all = labels(samples, &|_| true);
+    let all = station_labels(samples, &|_| true);
     // Seeds alternate between the halves in sorted order.
     let in_a = |s: &Sample| seeds.iter().position(|&x| x == s.seed).is_some_and(|i| i % 2 == 0);
-    let (a, b) = (labels(samples, &|s| in_a(s)), labels(samples, &|s| !in_a(s)));
+    // With one seed the second half is empty: nothing to agree on.
+    let (a, b) = (station_labels(samples, &|s| in_a(s)), station_labels(samples, &|s| !in_a(s)));
     let pairs_of = |m: &StationLabels| {
         let keys: Vec<u64> = m.keys().copied().collect();
         let mut out = Vec::new();
@@ -130,12 +113,12 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
     };
     Ceiling {
         samples: samples.len(),
-        scenes: distinct(&|s| util::fnv1a(s.scene.as_bytes())).len(),
+        scenes: samples.iter().map(|s| &s.scene).collect::<std::collections::BTreeSet<_>>().len(),
         seeds: seeds.len(),
         stations: all.len(),
         offsets,
-        split_half_pairs: if seeds.len() >= 2 { split_half_pairs } else { None },
-        split_half_triplets: if seeds.len() >= 2 { split_half_triplets } else { None },
+        split_half_pairs,
+        split_half_triplets,
         baseline_left: baseline(|o| o),
         baseline_right: baseline(|o| -o),
         baseline_centre: baseline(|o| -o.abs()),

@@ -5,6 +5,7 @@
 //! the class each pixel saw (one byte, `sim::Class`), for the analysis of
 //! what GradCAM lights up (never an input of the network).
 
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -73,6 +74,23 @@ pub struct Triplet {
     pub positive: usize,
     /// Index of the image with more drift than the anchor.
     pub negative: usize,
+}
+
+/// A station's mean label per offset (keyed by the offset's bits).
+pub type StationLabels = BTreeMap<u64, f64>;
+/// Mean label per (scene, station) and offset.
+pub type Labels<'a> = BTreeMap<(&'a str, u32), StationLabels>;
+
+/// The mean drift over the seeds of each (scene, station, offset), of the
+/// samples `keep` accepts.
+pub fn station_labels<'a>(samples: &'a [Sample], keep: &dyn Fn(&Sample) -> bool) -> Labels<'a> {
+    let mut sums: BTreeMap<_, BTreeMap<u64, (f64, usize)>> = BTreeMap::new();
+    for s in samples.iter().filter(|s| keep(s)) {
+        let e = sums.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default();
+        e.0 += s.drift_m;
+        e.1 += 1;
+    }
+    sums.into_iter().map(|(k, m)| (k, m.into_iter().map(|(o, (sum, n))| (o, sum / n as f64)).collect())).collect()
 }
 
 /// Why a dataset cannot be read or written; each names the path.
@@ -221,14 +239,8 @@ impl Dataset {
     /// over a stretch is mostly sensor noise; the mean keeps what the place
     /// and the offset cause.
     pub fn labels(&self) -> Vec<f64> {
-        let key = |s: &Sample| (s.scene.clone(), s.offset_m.to_bits(), s.station);
-        let mut sums: std::collections::BTreeMap<(String, u64, u32), (f64, usize)> = Default::default();
-        for s in &self.manifest.samples {
-            let e = sums.entry(key(s)).or_default();
-            e.0 += s.drift_m;
-            e.1 += 1;
-        }
-        self.manifest.samples.iter().map(|s| sums[&key(s)].0 / sums[&key(s)].1 as f64).collect()
+        let means = station_labels(&self.manifest.samples, &|_| true);
+        self.manifest.samples.iter().map(|s| means[&(s.scene.as_str(), s.station)][&s.offset_m.to_bits()]).collect()
     }
 
     /// Every triplet of one station (same scene, seed and s, three offsets),
