@@ -1,62 +1,21 @@
 //! End-to-end tests of the drbench binary and of behaviour across crates.
 
+use std::borrow::Cow;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use agents::{Action, Agent, Observation};
+use agents::{Action, Agent, AgentFault, Observation};
 use drbench::episode::run_episode;
 use sim::{Control, Scene};
 
-const BIN: &str = env!("CARGO_BIN_EXE_drbench");
+mod common;
+use common::*;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn test_scene(name: &str) -> PathBuf {
-    root().join("tests/scenes").join(name)
-}
-
-/// A fresh directory for one test, removed when the test ends (pass or fail).
-struct TmpDir(PathBuf);
-
-impl std::ops::Deref for TmpDir {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl AsRef<Path> for TmpDir {
-    fn as_ref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TmpDir {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
-
-fn tmp_dir(name: &str) -> TmpDir {
-    let d = std::env::temp_dir().join(format!("drbench-test-{}-{name}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    TmpDir(d)
-}
-
-fn drbench(args: &[&str]) -> Output {
-    let out = Command::new(BIN).args(args).current_dir(root()).output().expect("run drbench");
-    out
-}
-
-fn ok(out: &Output) -> String {
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(out.status.success(), "drbench failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    stdout
+/// The telemetry scalar `name` of one frame.
+fn scalar(frame: &[(Cow<'static, str>, f64)], name: &str) -> f64 {
+    frame.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no telemetry `{name}`")).1
 }
 
 /// Every file below `dir`, relative path -> bytes, leaving out wall-clock timings (timing.json, run.json).
@@ -397,12 +356,12 @@ fn stanley_holds_the_lane_centre_on_straight_and_curved_roads() {
 /// Drives straight at 3 m/s whatever is ahead.
 struct Rammer;
 impl Agent for Rammer {
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         "rammer"
     }
     fn reset(&mut self) {}
-    fn act(&mut self, obs: &Observation) -> Action {
-        Action { control: Control { accel: 3.0 - obs.ego.state.speed, steer: 0.0 }, ..Default::default() }
+    fn act(&mut self, obs: &Observation) -> Result<Action, AgentFault> {
+        Ok(Action { control: Control { accel: 3.0 - obs.ego.state.speed, steer: 0.0 }, ..Default::default() })
     }
 }
 
@@ -432,7 +391,7 @@ fn the_planner_drives_through_traffic_within_its_limits() {
     assert!(m.finished, "{m:?}");
     assert_eq!((m.collisions, m.road_departures), (0, 0), "{m:?}");
     assert!(m.min_traffic_clearance_m.unwrap() > 0.3, "{m:?}");
-    let get = |frame: &Vec<(&str, f64)>, key: &str| frame.iter().find(|(k, _)| *k == key).map(|e| e.1).unwrap();
+    let get = |frame: &Vec<_>, key: &str| scalar(frame, key);
     let frames = &out.telemetry;
     let infeasible = frames.iter().filter(|f| get(f, "plan_feasible") < 0.5).count();
     assert!(infeasible * 50 <= frames.len(), "{infeasible} of {} plans infeasible", frames.len());
@@ -454,7 +413,7 @@ fn ladfn_moves_toward_the_side_with_more_edges() {
         let (_, d) = scene.road.to_frenet(last.x, last.y);
         // From the lane at -1.75 to well over on the poles' side.
         assert!(sign * d > 3.0, "ended at d = {d} with the poles on the {}", if sign > 0.0 { "left" } else { "right" });
-        let get = |f: &Vec<(&str, f64)>, k: &str| f.iter().find(|e| e.0 == k).unwrap().1;
+        let get = |f: &Vec<_>, k: &str| scalar(f, k);
         let f = &out.telemetry[50];
         let (l, r) = (get(f, "edges_left"), get(f, "edges_right"));
         assert!(if sign > 0.0 { l > r } else { r > l }, "edges left {l}, right {r}");
@@ -469,7 +428,7 @@ fn ours_moves_toward_the_side_its_gradcam_prefers() {
         let mut ours = agents::by_name("ours", None).unwrap();
         let out = run_episode(&scene, ours.as_mut(), 0);
         assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0);
-        let get = |f: &Vec<(&str, f64)>, k: &str| f.iter().find(|e| e.0 == k).unwrap().1;
+        let get = |f: &Vec<_>, k: &str| scalar(f, k);
         // Whichever half the map prefers, y_feat lies on that side of the
         // ego: the selection keeps that half, and its pixels re-project there.
         let mut agree = 0;

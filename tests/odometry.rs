@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use agents::{Action, Agent, Observation};
+use agents::{Action, Agent, AgentFault, Observation};
 use drbench::episode::{run_episode, EpisodeOutput};
 use drbench::study::{end_error, EndError};
 use sim::{Control, Scene};
@@ -21,12 +21,12 @@ fn drive(name: &str, seed: u64) -> EpisodeOutput {
 /// Brakes to a stop and stays there.
 struct Standstill;
 impl Agent for Standstill {
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         "standstill"
     }
     fn reset(&mut self) {}
-    fn act(&mut self, _: &Observation) -> Action {
-        Action { control: Control { accel: -1.0, steer: 0.0 }, ..Default::default() }
+    fn act(&mut self, _: &Observation) -> Result<Action, AgentFault> {
+        Ok(Action { control: Control { accel: -1.0, steer: 0.0 }, ..Default::default() })
     }
 }
 

@@ -58,7 +58,7 @@ impl FeatureSource for EdgeCount {
         };
         self.last = Some(y_feat);
         let telemetry = Telemetry {
-            scalars: vec![("edges_left", left.len() as f64), ("edges_right", right.len() as f64)],
+            scalars: vec![("edges_left".into(), left.len() as f64), ("edges_right".into(), right.len() as f64)],
             points: vec![("ladfn/edges", points)],
             ..Telemetry::default()
         };

@@ -6,11 +6,14 @@
 
 pub mod drndef;
 pub mod edge;
+pub mod external;
 pub mod lidar_input;
 pub mod ours;
 pub mod planned;
 pub mod stanley;
 pub mod tracking;
+
+use std::borrow::Cow;
 
 use sim::{Control, Road, Scan, TrafficState, VehicleParams, VehicleState};
 
@@ -57,8 +60,9 @@ pub struct Observation<'a> {
 /// coordinates, and named images (range image, GradCAM map).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Telemetry {
-    /// Named values per frame.
-    pub scalars: Vec<(&'static str, f64)>,
+    /// Named values per frame (the built-ins' names are static; an
+    /// external agent's come from its replies).
+    pub scalars: Vec<(Cow<'static, str>, f64)>,
     /// Named polylines in the world (m).
     pub paths: Vec<(&'static str, Vec<[f64; 3]>)>,
     /// Named point sets in the world (m).
@@ -90,12 +94,19 @@ pub struct Action {
 /// A driving policy. Stateful: `reset` starts a new episode.
 pub trait Agent: Send {
     /// The agent's name in outputs.
-    fn name(&self) -> &'static str;
+    fn name(&self) -> &str;
     /// Forgets everything of the last episode.
     fn reset(&mut self);
-    /// The control for this frame.
-    fn act(&mut self, obs: &Observation) -> Action;
+    /// The control for this frame, or the agent's own fault (an external
+    /// agent that crashed, hung or replied nonsense), which ends its episode.
+    fn act(&mut self, obs: &Observation) -> Result<Action, AgentFault>;
 }
+
+/// Why an agent gave no control: its own fault, which ends its episode as
+/// failed (and only that episode).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct AgentFault(pub String);
 
 /// Why an agent cannot be built.
 #[derive(Debug, thiserror::Error)]

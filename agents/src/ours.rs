@@ -93,9 +93,9 @@ impl FeatureSource for GradCamFeatures {
         let perception_ms = t.elapsed().as_secs_f64() * 1e3;
         let telemetry = Telemetry {
             scalars: vec![
-                ("rank_z", explained.rank as f64),
-                ("cam_left_share", chosen.left_sum / (chosen.left_sum + chosen.right_sum).max(1e-12)),
-                ("perception_ms", perception_ms),
+                ("rank_z".into(), explained.rank as f64),
+                ("cam_left_share".into(), chosen.left_sum / (chosen.left_sum + chosen.right_sum).max(1e-12)),
+                ("perception_ms".into(), perception_ms),
             ],
             points: vec![("ours/features", points)],
             images: vec![

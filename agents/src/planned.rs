@@ -7,7 +7,7 @@ use std::time::Instant;
 use planner::{CemPlanner, Obstacle, PlannerConfig, Problem};
 
 use crate::tracking;
-use crate::{Action, Agent, Observation, Telemetry};
+use crate::{Action, Agent, AgentFault, Observation, Telemetry};
 
 /// Perception: where the planner should take the ego laterally.
 pub trait FeatureSource: Send {
@@ -119,7 +119,7 @@ impl<F: FeatureSource> PlannerAgent<F> {
 }
 
 impl<F: FeatureSource> Agent for PlannerAgent<F> {
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         self.source.name()
     }
 
@@ -128,7 +128,7 @@ impl<F: FeatureSource> Agent for PlannerAgent<F> {
         self.source.reset();
     }
 
-    fn act(&mut self, obs: &Observation) -> Action {
+    fn act(&mut self, obs: &Observation) -> Result<Action, AgentFault> {
         let (y_feat, mut telemetry) = self.source.y_feat(obs);
         let pr = Self::problem(obs, y_feat, self.planner.config.max_obstacles);
         self.planner.config.period = obs.dt;
@@ -139,22 +139,25 @@ impl<F: FeatureSource> Agent for PlannerAgent<F> {
         let control = tracking::track(&plan.best, obs.road, obs.ego.s, st.pose, st.speed, obs.vehicle.wheelbase);
         let b = &plan.best;
         let max_of = |f: &dyn Fn(usize) -> f64| (0..b.t.len()).map(f).fold(0.0, f64::max);
-        telemetry.scalars.extend([
-            ("y_feat_m", pr.y_feat),
-            ("plan_meta_cost", plan.meta_cost),
-            ("plan_feasible", if plan.feasible { 1.0 } else { 0.0 }),
-            ("plan_fallback", if plan.fallback { 1.0 } else { 0.0 }),
-            ("plan_obstacle_residual", plan.obstacle_residual),
-            ("plan_road_residual", plan.road_residual),
-            ("plan_max_speed_excess", max_of(&|k| (b.vs[k].hypot(b.vd[k]) - pr.v_max).max(0.0))),
-            ("plan_max_accel_excess", max_of(&|k| (b.as_[k].hypot(b.ad[k]) - pr.a_max).max(0.0))),
-            ("plan_ms", plan_ms),
-        ]);
+        telemetry.scalars.extend(
+            [
+                ("y_feat_m", pr.y_feat),
+                ("plan_meta_cost", plan.meta_cost),
+                ("plan_feasible", if plan.feasible { 1.0 } else { 0.0 }),
+                ("plan_fallback", if plan.fallback { 1.0 } else { 0.0 }),
+                ("plan_obstacle_residual", plan.obstacle_residual),
+                ("plan_road_residual", plan.road_residual),
+                ("plan_max_speed_excess", max_of(&|k| (b.vs[k].hypot(b.vd[k]) - pr.v_max).max(0.0))),
+                ("plan_max_accel_excess", max_of(&|k| (b.as_[k].hypot(b.ad[k]) - pr.a_max).max(0.0))),
+                ("plan_ms", plan_ms),
+            ]
+            .map(|(name, v)| (name.into(), v)),
+        );
         telemetry.paths.push(("plan/best", tracking::to_world(&plan.best, obs.road, obs.ego.s)));
         for (k, e) in plan.elites.iter().enumerate().take(5) {
             const NAMES: [&str; 5] = ["plan/elite0", "plan/elite1", "plan/elite2", "plan/elite3", "plan/elite4"];
             telemetry.paths.push((NAMES[k], tracking::to_world(e, obs.road, obs.ego.s)));
         }
-        Action { control, telemetry }
+        Ok(Action { control, telemetry })
     }
 }

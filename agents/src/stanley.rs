@@ -5,7 +5,7 @@
 use sim::road::wrap_angle;
 use sim::Control;
 
-use crate::{Action, Agent, Observation, Telemetry};
+use crate::{Action, Agent, AgentFault, Observation, Telemetry};
 
 /// `vc`: Stanley lane keeping with a PI speed loop and gap keeping.
 #[derive(Clone, Debug)]
@@ -73,7 +73,7 @@ impl Stanley {
 }
 
 impl Agent for Stanley {
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         crate::AgentKind::Vc.name()
     }
 
@@ -81,18 +81,18 @@ impl Agent for Stanley {
         self.integral = 0.0;
     }
 
-    fn act(&mut self, obs: &Observation) -> Action {
+    fn act(&mut self, obs: &Observation) -> Result<Action, AgentFault> {
         let d_ref = self.target_d.unwrap_or(obs.lane_d);
         let steer = self.steer(obs, d_ref);
         let err = self.speed_target(obs) - obs.ego.state.speed;
         self.integral = (self.integral + err * obs.dt).clamp(-5.0, 5.0);
         let accel = self.kp * err + self.ki * self.integral;
-        Action {
+        Ok(Action {
             control: Control { accel, steer },
             telemetry: Telemetry {
-                scalars: vec![("cross_track_m", obs.ego.d - d_ref), ("target_d_m", d_ref)],
+                scalars: vec![("cross_track_m".into(), obs.ego.d - d_ref), ("target_d_m".into(), d_ref)],
                 ..Telemetry::default()
             },
-        }
+        })
     }
 }

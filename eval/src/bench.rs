@@ -287,7 +287,9 @@ pub fn all(no_run: bool, seeds: u64) -> Result<Vec<serde_json::Value>> {
 pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Result<Vec<serde_json::Value>> {
     let opts = crate::run::RunOptions {
         scenes,
-        agents: agents::AgentKind::ALL.to_vec(),
+        agents: Vec::new(),
+        agent_cmd: Vec::new(),
+        agent_timeout: 1.0,
         seeds,
         out: out.to_path_buf(),
         jobs: None,

@@ -47,7 +47,10 @@ fn drl(m: &EpisodeMetrics) -> f64 {
 /// (ours, base) of `measure` for every seed both ran on `scene`.
 fn pairs(episodes: &[EpisodeMetrics], scene: &str, base: AgentKind, measure: Measure) -> Vec<(f64, f64)> {
     let of = |agent: AgentKind, seed: u64| {
-        episodes.iter().find(|m| m.scene == scene && m.agent == agent.name() && m.seed == seed).map(measure)
+        episodes
+            .iter()
+            .find(|m| m.scene == scene && m.agent == agent.name() && m.seed == seed && m.failure.is_none())
+            .map(measure)
     };
     let mut seeds: Vec<u64> =
         episodes.iter().filter(|m| m.scene == scene && m.agent == AgentKind::Ours.name()).map(|m| m.seed).collect();

@@ -3,10 +3,13 @@
 //!
 //! Each frame the agent sees the ground truth and the latest sweep and acts;
 //! the world steps (the sweep is cast meanwhile); the odometry registers the
-//! new sweep; the tally counts the step. Observers (the rerun log, the KITTI
+//! new sweep; the tally counts the step. An agent's fault (an external
+//! agent that crashed or hung) ends the episode as failed, with the reason
+//! in its metrics. Observers (the rerun log, the KITTI
 //! export, progress bars, dataset capture) are shown each stage and never
 //! change what happens.
 
+use std::borrow::Cow;
 use std::time::Instant;
 
 use agents::lidar_input::sweep_of;
@@ -109,7 +112,7 @@ pub struct EpisodeOutput {
     /// The odometry's diagnostics per sweep.
     pub diagnostics: Vec<Diagnostics>,
     /// The agent's telemetry scalars, per frame.
-    pub telemetry: Vec<Vec<(&'static str, f64)>>,
+    pub telemetry: Vec<Vec<(Cow<'static, str>, f64)>>,
     /// Wall-clock costs (`timing.json`).
     pub timing: EpisodeTiming,
 }
@@ -141,13 +144,20 @@ pub fn run_observed(
     let mut odometry = Odometry::start(groundtruth[0].pose, &scan, world.time, &mut times);
     let mut tally = Tally::new(&world);
     let mut telemetry = Vec::new();
+    let mut failure = None;
 
     loop {
         // 1. Observe: the ground-truth state and the latest sweep.
         let traffic = world.traffic_states();
         let obs = observe(&world, &scan, &traffic, lane_d);
-        // 2. Act.
-        let action = StageTimes::time(&mut times.agent_ms, || agent.act(&obs));
+        // 2. Act, unless the agent fails.
+        let action = match StageTimes::time(&mut times.agent_ms, || agent.act(&obs)) {
+            Ok(action) => action,
+            Err(fault) => {
+                failure = Some(fault.0);
+                break;
+            }
+        };
         telemetry.push(action.telemetry.scalars.clone());
         notify_frame(observers, &world, &scan, &action.telemetry, &odometry, &groundtruth)?;
         // 3. Step the world: ego, traffic and the sweep cast meanwhile.
@@ -165,7 +175,7 @@ pub fn run_observed(
     }
     notify_frame(observers, &world, &scan, &Telemetry::default(), &odometry, &groundtruth)?;
 
-    let metrics = EpisodeMetrics::of(&EpisodeTrace {
+    let mut metrics = EpisodeMetrics::of(&EpisodeTrace {
         scene,
         agent: agent.name(),
         seed,
@@ -176,6 +186,7 @@ pub fn run_observed(
         odometry: &odometry.poses,
         diagnostics: &odometry.diagnostics,
     });
+    metrics.failure = failure;
     let timing = times.summary(wall.elapsed().as_secs_f64());
     Ok(EpisodeOutput {
         metrics,

@@ -20,6 +20,7 @@ pub mod output;
 pub mod plots;
 pub mod ranker;
 pub mod recording;
+pub mod roster;
 pub mod run;
 pub mod stats;
 pub mod study;

@@ -27,6 +27,11 @@ pub struct EpisodeMetrics {
     pub drbench_version: String,
     /// The run length was covered.
     pub finished: bool,
+    /// The agent's fault that ended the episode early (an external agent
+    /// that crashed, hung or replied nonsense); the summary's means leave
+    /// such episodes out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
     /// Frames stepped.
     pub frames: u64,
     /// Simulated time when the episode ended (s).
@@ -87,6 +92,14 @@ pub struct EpisodeMetrics {
     /// so that resuming with another model redoes its episodes.
     #[serde(default)]
     pub model_hash: Option<String>,
+    /// An external agent's command line, and the FNV-1a of it and of the
+    /// files it names (`ExternalSpec::fingerprint`), so that resuming after
+    /// the agent changed redoes its episodes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub agent_command: Option<String>,
+    /// The fingerprint of the external agent's command and files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub agent_hash: Option<String>,
 }
 
 /// Wall-clock cost per frame (`timing.json`): not reproducible, so kept
@@ -209,6 +222,9 @@ impl EpisodeMetrics {
             odometry_failed_sweeps: diagnostics.iter().filter(|d| d.map_status.is_failure()).count() as u64,
             odometry_dropped_points: diagnostics.iter().map(|d| d.dropped_points as u64).sum(),
             model_hash: None,
+            failure: None,
+            agent_command: None,
+            agent_hash: None,
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Files on disk: atomic writes (temp + rename), TUM trajectories, and the
 //! layout of a run's directory.
 
+use std::borrow::Cow;
 use std::fmt::Write as _;
 use std::fs;
 use std::io::Write as _;
@@ -71,6 +72,28 @@ pub fn tum(poses: &[StampedPose]) -> String {
     out
 }
 
+/// The agent's telemetry scalars as CSV: a row per frame it acted on (its
+/// time from `truth`, the true poses at each frame), a column per name in
+/// order of first appearance, empty where a frame did not give it.
+pub fn telemetry_csv(frames: &[Vec<(Cow<'static, str>, f64)>], truth: &[StampedPose]) -> String {
+    let mut names: Vec<&str> = Vec::new();
+    for (name, _) in frames.iter().flatten() {
+        if !names.contains(&name.as_ref()) {
+            names.push(name);
+        }
+    }
+    let mut out = format!("frame,time_s{}\n", names.iter().map(|n| format!(",{n}")).collect::<String>());
+    for (k, (frame, pose)) in frames.iter().zip(truth).enumerate() {
+        let _ = write!(out, "{k},{:.3}", pose.t);
+        for name in &names {
+            let value = frame.iter().find(|(n, _)| n == name).map_or(String::new(), |(_, v)| v.to_string());
+            let _ = write!(out, ",{value}");
+        }
+        out.push('\n');
+    }
+    out
+}
+
 /// The odometry's per-sweep diagnostics as CSV (wall-clock times are left
 /// to timing.json, so this file is reproducible).
 pub fn diagnostics_csv(diags: &[Diagnostics]) -> String {
@@ -117,6 +140,8 @@ pub const GROUNDTRUTH: &str = "groundtruth.tum";
 pub const ODOMETRY: &str = "odometry.tum";
 /// The odometry's diagnostics per sweep (CSV).
 pub const DIAGNOSTICS: &str = "odometry.csv";
+/// The agent's telemetry scalars per frame (CSV).
+pub const TELEMETRY: &str = "telemetry.csv";
 /// Wall-clock costs (not reproducible).
 pub const TIMING: &str = "timing.json";
 /// The rerun log, with `--rerun`.
@@ -125,12 +150,20 @@ pub const RERUN: &str = "episode.rrd";
 pub const KITTI: &str = "kitti";
 
 /// The metrics of a finished episode in `dir`, if it is there and was run
-/// on the same scene file (and ranker model) by this drbench version. `metrics.json` is written
+/// on the same scene file (and ranker model, or external agent) by this drbench version. `metrics.json` is written
 /// last, so its presence marks a complete episode.
-pub fn finished_metrics(dir: &Path, scene_hash: &str, model_hash: Option<&str>) -> Option<EpisodeMetrics> {
+pub fn finished_metrics(
+    dir: &Path,
+    scene_hash: &str,
+    model_hash: Option<&str>,
+    agent_hash: Option<&str>,
+) -> Option<EpisodeMetrics> {
     let text = fs::read_to_string(dir.join(METRICS)).ok()?;
     let m: EpisodeMetrics = serde_json::from_str(&text).ok()?;
-    (m.scene_hash == scene_hash && m.drbench_version == crate::VERSION && m.model_hash.as_deref() == model_hash)
+    (m.scene_hash == scene_hash
+        && m.drbench_version == crate::VERSION
+        && m.model_hash.as_deref() == model_hash
+        && m.agent_hash.as_deref() == agent_hash)
         .then_some(m)
 }
 

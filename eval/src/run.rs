@@ -6,7 +6,6 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use agents::drndef::DriftRanker;
-use agents::AgentKind;
 use anyhow::{bail, Context, Result};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -18,6 +17,7 @@ use crate::metrics::{EpisodeMetrics, EpisodeTiming};
 use crate::output::{self, write_atomic, EpisodeKey};
 use crate::plots;
 use crate::recording::Recorder;
+use crate::roster::{self, AgentChoice};
 use crate::summary::Summary;
 
 /// Seeds per (scene, agent) of `drbench run` by default: the 3 x 10 x 2
@@ -30,9 +30,17 @@ pub struct RunOptions {
     /// Scene files.
     #[arg(required = true)]
     pub scenes: Vec<PathBuf>,
-    /// Comma-separated agents.
-    #[arg(long, value_delimiter = ',', default_value = "vc,ladfn,ours")]
-    pub agents: Vec<AgentKind>,
+    /// Comma-separated agents [default: vc,ladfn,ours and every --agent-cmd].
+    #[arg(long, value_delimiter = ',')]
+    pub agents: Vec<String>,
+    /// An external agent, a program driving over the process protocol
+    /// (docs/agent-protocol.md), e.g. mine="python3 my_agent.py"; repeatable.
+    #[arg(long = "agent-cmd", value_name = "NAME=COMMAND")]
+    pub agent_cmd: Vec<String>,
+    /// Seconds an external agent may take to answer an observation; a
+    /// later answer ends its episode as failed.
+    #[arg(long, default_value_t = 1.0, value_parser = parse_timeout)]
+    pub agent_timeout: f64,
     /// Seeds per (scene, agent): 0..N.
     #[arg(long, default_value_t = DEFAULT_SEEDS, value_parser = clap::value_parser!(u64).range(1..))]
     pub seeds: u64,
@@ -146,7 +154,7 @@ pub struct Episode {
     /// The scene.
     pub scene: Arc<Scene>,
     /// The agent.
-    pub agent: AgentKind,
+    pub agent: AgentChoice,
     /// Where its outputs go.
     pub key: EpisodeKey,
 }
@@ -155,7 +163,7 @@ pub struct Episode {
 /// then the shard's share of it: every N-th episode from the K-th.
 pub fn episode_list(
     scenes: &[Arc<Scene>],
-    agents: &[AgentKind],
+    agents: &[AgentChoice],
     seeds: u64,
     shard: Option<(usize, usize)>,
 ) -> Vec<Episode> {
@@ -166,7 +174,7 @@ pub fn episode_list(
         for agent in agents {
             for seed in 0..seeds {
                 let key = EpisodeKey { scene: scene.name.clone(), agent: agent.name().to_string(), seed };
-                list.push(Episode { scene: scene.clone(), agent: *agent, key });
+                list.push(Episode { scene: scene.clone(), agent: agent.clone(), key });
             }
         }
     }
@@ -184,8 +192,7 @@ fn run_one(
 ) -> Result<EpisodeTiming> {
     let dir = output::episode_dir(&opts.out, key);
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let kind = *agent;
-    let mut agent = kind.build(ranker)?;
+    let mut driver = agent.build(ranker, scene, key.seed, &dir)?;
     let mut recorder =
         if opts.rerun { Some(Recorder::create(&dir.join(output::RERUN), opts.rerun_scan_every)?) } else { None };
     let mut kitti = opts.save_scans.then(|| KittiWriter::new(&dir.join(output::KITTI)));
@@ -198,9 +205,14 @@ fn run_one(
     if let Some(k) = kitti.as_mut() {
         observers.push(k);
     }
-    let mut out = run_observed(scene, agent.as_mut(), key.seed, &mut observers)?;
-    if kind.uses_ranker() {
+    let mut out = run_observed(scene, driver.as_mut(), key.seed, &mut observers)?;
+    drop(driver); // an external agent's process is reaped here
+    if agent.uses_ranker() {
         out.metrics.model_hash = ranker.map(|r| r.file_hash.clone());
+    }
+    if let AgentChoice::External(spec) = agent {
+        out.metrics.agent_command = Some(spec.command.clone());
+        out.metrics.agent_hash = agent.fingerprint();
     }
     if let Some(k) = kitti {
         k.finish(&out.groundtruth)?;
@@ -211,6 +223,7 @@ fn run_one(
     write_atomic(&dir.join(output::GROUNDTRUTH), output::tum(&out.groundtruth).as_bytes())?;
     write_atomic(&dir.join(output::ODOMETRY), output::tum(&out.odometry).as_bytes())?;
     write_atomic(&dir.join(output::DIAGNOSTICS), output::diagnostics_csv(&out.diagnostics).as_bytes())?;
+    write_atomic(&dir.join(output::TELEMETRY), output::telemetry_csv(&out.telemetry, &out.groundtruth).as_bytes())?;
     write_atomic(&dir.join(output::TIMING), serde_json::to_string_pretty(&out.timing)?.as_bytes())?;
     // Last: its presence marks the episode complete.
     write_atomic(&dir.join(output::METRICS), serde_json::to_string_pretty(&out.metrics)?.as_bytes())?;
@@ -221,8 +234,9 @@ fn run_one(
 pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let start = Instant::now();
     let scenes = load_scenes(&opts.scenes)?;
+    let agents = roster::resolve(&opts.agents, &opts.agent_cmd, opts.agent_timeout)?;
     // Loaded once, before any episode, so a bad model file stops the run at once.
-    let ranker = if opts.agents.iter().any(|a| a.uses_ranker()) {
+    let ranker = if agents.iter().any(|a| a.uses_ranker()) {
         Some(DriftRanker::load_or_built_in(opts.model.as_deref())?)
     } else {
         None
@@ -230,11 +244,13 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     if opts.seeds == 0 {
         bail!("--seeds must be at least 1");
     }
-    let list = episode_list(&scenes, &opts.agents, opts.seeds, opts.shard);
+    let list = episode_list(&scenes, &agents, opts.seeds, opts.shard);
+    let fingerprints: Vec<Option<String>> = agents.iter().map(AgentChoice::fingerprint).collect();
     let (todo, done): (Vec<_>, Vec<_>) = list.into_iter().partition(|e| {
         let model = ranker.as_ref().filter(|_| e.agent.uses_ranker()).map(|r| r.file_hash.as_str());
+        let fingerprint = agents.iter().position(|a| *a == e.agent).and_then(|i| fingerprints[i].as_deref());
         let hash = format!("{:016x}", e.scene.content_hash);
-        output::finished_metrics(&output::episode_dir(&opts.out, &e.key), &hash, model).is_none()
+        output::finished_metrics(&output::episode_dir(&opts.out, &e.key), &hash, model, fingerprint).is_none()
     });
 
     let multi = MultiProgress::new();

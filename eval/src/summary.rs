@@ -41,6 +41,9 @@ pub struct GroupRow {
     pub episodes: usize,
     /// Episodes that covered the run length.
     pub finished: usize,
+    /// Episodes its agent ended by a fault; the means and spreads below
+    /// are over the others.
+    pub failed: usize,
     /// The headline: APE in the ground plane, mean per episode (no
     /// alignment, m). This and the spreads below are the mean and spread
     /// over seeds.
@@ -82,6 +85,16 @@ pub struct Summary {
     pub episodes: Vec<EpisodeMetrics>,
 }
 
+/// `text` as one CSV field: quoted, with quotes doubled, when it holds a
+/// comma, a quote or a line break.
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
 /// A scene name with its runs of digits compared as numbers, so that
 /// `pole_spacing_4m` comes before `pole_spacing_10m`.
 fn natural_key(name: &str) -> Vec<(String, u64)> {
@@ -105,17 +118,19 @@ impl Summary {
             natural_key(&a.scene).cmp(&natural_key(&b.scene)).then((&a.agent, a.seed).cmp(&(&b.agent, b.seed)))
         });
         let mut groups: Vec<GroupRow> = Vec::new();
-        for chunk in episodes.chunk_by(|a, b| a.scene == b.scene && a.agent == b.agent) {
+        for all in episodes.chunk_by(|a, b| a.scene == b.scene && a.agent == b.agent) {
+            let chunk: Vec<&EpisodeMetrics> = all.iter().filter(|m| m.failure.is_none()).collect();
             let drl: Vec<f64> = chunk.iter().map(|m| m.drl_m).collect();
-            let over = |f: fn(&EpisodeMetrics) -> f64| Spread::of(&chunk.iter().map(f).collect::<Vec<_>>());
+            let over = |f: fn(&EpisodeMetrics) -> f64| Spread::of(&chunk.iter().map(|m| f(m)).collect::<Vec<_>>());
             let finish: Vec<f64> = chunk.iter().filter_map(|m| m.time_to_finish_s).collect();
-            let run_length = chunk[0].run_length_m;
+            let run_length = all[0].run_length_m;
             let drl_mean = Spread::of(&drl).mean;
             groups.push(GroupRow {
-                scene: chunk[0].scene.clone(),
-                agent: chunk[0].agent.clone(),
-                episodes: chunk.len(),
+                scene: all[0].scene.clone(),
+                agent: all[0].agent.clone(),
+                episodes: all.len(),
                 finished: chunk.iter().filter(|m| m.finished).count(),
+                failed: all.len() - chunk.len(),
                 ape_xy_mean_m: over(|m| m.ape_xy_m.mean),
                 ape_mean_m: over(|m| m.ape_m.mean),
                 ape_rmse_m: over(|m| m.ape_m.rmse),
@@ -189,12 +204,12 @@ impl Summary {
 
     /// Every episode's metrics as CSV, one line each.
     pub fn csv(&self) -> String {
-        let mut s = String::from("scene,agent,seed,finished,frames,run_length_m,progress_m,drl_m,ape_xy_mean_m,ape_mean_m,ape_rmse_m,ape_median_m,ape_max_m,ape_std_m,ape_aligned_rmse_m,rpe_10m_mean_m,final_error_m,drift_pct,median_min_eigenvalue,collisions,min_traffic_clearance_m,road_departures,time_off_road_s,time_to_finish_s,mean_speed_mps,max_abs_d_m\n");
+        let mut s = String::from("scene,agent,seed,finished,frames,run_length_m,progress_m,drl_m,ape_xy_mean_m,ape_mean_m,ape_rmse_m,ape_median_m,ape_max_m,ape_std_m,ape_aligned_rmse_m,rpe_10m_mean_m,final_error_m,drift_pct,median_min_eigenvalue,collisions,min_traffic_clearance_m,road_departures,time_off_road_s,time_to_finish_s,mean_speed_mps,max_abs_d_m,failure\n");
         for m in &self.episodes {
             let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 m.scene,
                 m.agent,
                 m.seed,
@@ -221,6 +236,7 @@ impl Summary {
                 opt(m.time_to_finish_s),
                 m.mean_speed_mps,
                 m.max_abs_d_m,
+                csv_field(m.failure.as_deref().unwrap_or("")),
             );
         }
         s
@@ -231,6 +247,15 @@ impl Summary {
         let mut md = format!("# drbench summary\n\n{} episodes.\n\n", self.episodes.len());
         let _ = writeln!(md, "## Drift (APE) and control cost (DRL) per scene\n\nMean ± spread over seeds; relative changes are of the means (negative: ours lower), with their 95% intervals.\n\n{}", self.comparison_markdown());
         let _ = writeln!(md, "## Every (scene, agent)\n\n{}", self.markdown());
+        let failed: Vec<&EpisodeMetrics> = self.episodes.iter().filter(|m| m.failure.is_some()).collect();
+        if !failed.is_empty() {
+            let _ = writeln!(md, "## Failed episodes\n\nEnded by their agent's fault; left out of the means above.\n");
+            for m in failed {
+                let _ =
+                    writeln!(md, "- {}/{}-seed{}: {}", m.scene, m.agent, m.seed, m.failure.as_deref().unwrap_or(""));
+            }
+            md.push('\n');
+        }
         let _ = writeln!(md, "## Figures\n");
         let _ = writeln!(md, "![APE against DRL](plots/ape_vs_drl.png)\n");
         if self.groups.iter().any(|g| g.scene.starts_with("pole_spacing_")) {
