@@ -149,6 +149,30 @@ fn cases() -> Vec<Case> {
         ),
         case("--seeds 0", vec![good()], &["run", "good.yaml", "--seeds", "0", "--out", "out"], &["--seeds"]),
         case("unknown agent", vec![good()], &["run", "good.yaml", "--agents", "nope", "--out", "out"], &["nope"]),
+        case(
+            "--agent-cmd without a name",
+            vec![good()],
+            &["run", "good.yaml", "--agent-cmd", "python3 mine.py", "--out", "out"],
+            &["--agent-cmd", "NAME=COMMAND"],
+        ),
+        case(
+            "--agent-cmd with a path for a name",
+            vec![good()],
+            &["run", "good.yaml", "--agent-cmd", "../x=python3 mine.py", "--out", "out"],
+            &["--agent-cmd", "../x"],
+        ),
+        case(
+            "--agent-cmd named like a built-in",
+            vec![good()],
+            &["run", "good.yaml", "--agent-cmd", "vc=python3 mine.py", "--out", "out"],
+            &["--agent-cmd", "built-in"],
+        ),
+        case(
+            "--agent-timeout 0",
+            vec![good()],
+            &["run", "good.yaml", "--agent-timeout", "0", "--out", "out"],
+            &["--agent-timeout", "positive number of seconds"],
+        ),
         case("--shard 3/2", vec![good()], &["run", "good.yaml", "--shard", "3/2", "--out", "out"], &["3/2"]),
         case(
             "--episode-timeout nan",
@@ -222,7 +246,10 @@ fn bad_input_gets_a_clear_error_as_the_table_says() {
         if out.status.success() || err.contains("panicked") || !c.expect.iter().all(|e| err.contains(e)) {
             problems.push(format!("{}: status {}, expected {:?} in:\n{err}", c.case, out.status, c.expect));
         }
-        table.push_str(&format!("| {} | `drbench {}` | {message} |\n", c.case, c.args.join(" ")));
+        // Arguments with spaces quoted, as a shell needs them.
+        let args: Vec<String> =
+            c.args.iter().map(|a| if a.contains(' ') { format!("\"{a}\"") } else { a.to_string() }).collect();
+        table.push_str(&format!("| {} | `drbench {}` | {message} |\n", c.case, args.join(" ")));
         let _ = fs::remove_dir_all(&dir);
     }
     assert!(problems.is_empty(), "{}", problems.join("\n\n"));

@@ -205,3 +205,21 @@ fn resume_redoes_an_external_agents_episodes_when_its_program_changes() {
     fs::write(&script, fs::read_to_string(&script).unwrap() + "\n# changed\n").unwrap();
     assert!(run().contains("1 episodes run, 0 already finished"));
 }
+
+#[test]
+fn the_protocol_documents_example_agent_drives_as_printed() {
+    let doc = fs::read_to_string(root().join("docs/agent-protocol.md")).unwrap();
+    let section = &doc[doc.find("## A complete agent").expect("the section is there")..];
+    let start = section.find("```python\n").expect("a python block") + "```python\n".len();
+    let code = &section[start..start + section[start..].find("```").unwrap()];
+    let dir = tmp_dir("doc-agent");
+    let script = dir.join("doc_agent.py");
+    fs::write(&script, code).unwrap();
+    let agent = format!("doc=python3 {}", script.display());
+    let scene = test_scene("short_poles.yaml");
+    let out = dir.join("run");
+    let args = ["run", scene.to_str().unwrap(), "--agent-cmd", &agent, "--agents", "doc", "--seeds", "1"];
+    ok(&drbench(&[&args[..], &["--out", out.to_str().unwrap()]].concat()));
+    let m = metrics(&out, "short_poles/doc-seed0");
+    assert_eq!((m["finished"].as_bool(), m["collisions"].as_u64()), (Some(true), Some(0)), "{m}");
+}

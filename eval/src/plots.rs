@@ -29,7 +29,18 @@ fn agent_color(agent: &str) -> RGBColor {
         Ok(agents::AgentKind::Vc) => RGBColor(31, 119, 180),
         Ok(agents::AgentKind::Ladfn) => RGBColor(255, 127, 14),
         Ok(agents::AgentKind::Ours) => RGBColor(44, 160, 44),
-        Err(_) => RGBColor(120, 120, 120),
+        // Other agents (external ones): the rest of the tab10 palette, by name.
+        Err(_) => {
+            const OTHERS: [RGBColor; 6] = [
+                RGBColor(214, 39, 40),
+                RGBColor(148, 103, 189),
+                RGBColor(140, 86, 75),
+                RGBColor(227, 119, 194),
+                RGBColor(188, 189, 34),
+                RGBColor(23, 190, 207),
+            ];
+            OTHERS[(util::fnv1a(agent.as_bytes()) % OTHERS.len() as u64) as usize]
+        }
     }
 }
 

@@ -1,6 +1,8 @@
-//! An external agent's faults are its own: each ends with a reason that
-//! says what happened at which frame, its stderr is kept, and its process is
-//! reaped. The agents here are `sh` one-liners, so no interpreter is needed.
+//! The external-agent protocol: its messages carry the documented fields
+//! (docs/agent-protocol.md), and an agent's faults are its own: each ends
+//! with a reason that says what happened at which frame, its stderr is kept,
+//! and its process is reaped. The agents here are `sh` one-liners, so no
+//! interpreter is needed.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -8,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use agents::external::{ExternalAgent, ExternalSpec};
 use agents::{Agent, AgentFault, EgoObservation, Observation};
-use sim::{Scene, World};
+use sim::{Scan, Scene, TrafficState, World};
 
 const HELLO: &str = r#"echo '{"type":"hello","protocol":1}'"#;
 
@@ -37,18 +39,8 @@ fn drive_spec(spec: ExternalSpec, frames: usize) -> (Option<AgentFault>, Vec<u32
     let mut agent = ExternalAgent::new(Arc::new(spec), scene.clone(), 0, log.clone());
     let world = World::new(&scene, 0);
     let scan = world.initial_scan();
-    let (s, d) = world.ego_frenet();
-    let obs = Observation {
-        time: 0.0,
-        dt: world.period(),
-        scan: &scan,
-        ego: EgoObservation { state: world.ego_state(), s, d, heading_error: 0.0 },
-        vehicle: &world.ego.params,
-        traffic: &[],
-        road: &scene.road,
-        v_des: scene.spec.ego.v_des,
-        lane_d: scene.road.lane_center(scene.spec.ego.lane),
-    };
+    let traffic = world.traffic_states();
+    let obs = first_observation(&world, &scan, &traffic);
     agent.reset();
     let mut pids = Vec::new();
     let mut fault = None;
@@ -62,6 +54,23 @@ fn drive_spec(spec: ExternalSpec, frames: usize) -> (Option<AgentFault>, Vec<u32
     }
     drop(agent);
     (fault, pids, std::fs::read_to_string(&log).unwrap_or_default())
+}
+
+/// What an agent sees at the world's first frame.
+fn first_observation<'a>(world: &'a World, scan: &'a Scan, traffic: &'a [TrafficState]) -> Observation<'a> {
+    let scene = &world.scene;
+    let (s, d) = world.ego_frenet();
+    Observation {
+        time: 0.0,
+        dt: world.period(),
+        scan,
+        ego: EgoObservation { state: world.ego_state(), s, d, heading_error: 0.0 },
+        vehicle: &world.ego.params,
+        traffic,
+        road: &scene.road,
+        v_des: scene.spec.ego.v_des,
+        lane_d: scene.road.lane_center(scene.spec.ego.lane),
+    }
 }
 
 /// A process that is gone and reaped has no /proc entry (a zombie keeps one).
@@ -140,4 +149,86 @@ fn handshake_faults_are_named() {
     let spec = ExternalSpec::parse("missing=/no/such/agent --flag", Duration::from_secs(1)).unwrap();
     let (fault, pids, _) = drive_spec(spec, 1);
     assert!(reason(fault).contains("cannot start `/no/such/agent`") && pids.is_empty());
+}
+
+/// The keys of a JSON object, sorted.
+fn keys(v: &serde_json::Value) -> Vec<&str> {
+    let mut k: Vec<&str> = v.as_object().expect("an object").keys().map(String::as_str).collect();
+    k.sort_unstable();
+    k
+}
+
+#[test]
+fn messages_carry_the_documented_fields() {
+    use agents::external::protocol::{binary_scan, ObservationMessage, ScanFormat};
+    let scene = scene();
+    let world = World::new(&scene, 0);
+    let scan = world.initial_scan();
+    let traffic = world.traffic_states();
+    let obs = first_observation(&world, &scan, &traffic);
+    let message = |format| serde_json::to_value(ObservationMessage::of(&obs, 7, format)).unwrap();
+    let m = message(ScanFormat::Binary);
+    assert_eq!(keys(&m), ["ego", "frame", "scan", "time", "traffic", "type"]);
+    assert_eq!((m["type"].as_str(), m["frame"].as_u64()), (Some("observation"), Some(7)));
+    assert_eq!(keys(&m["ego"]), ["accel", "d", "heading_error", "pose", "s", "speed", "steer"]);
+    assert_eq!(keys(&m["ego"]["pose"]), ["x", "y", "yaw"]);
+    assert_eq!(keys(&m["traffic"][0]), ["d", "height", "length", "pose", "s", "speed_s", "width"]);
+    assert_eq!(keys(&m["scan"]), ["bytes", "columns", "rings", "stamp"]);
+    // 16 x 1800 ranges, then as many points (x, y, z), little-endian f32.
+    assert_eq!(m["scan"]["bytes"].as_u64(), Some(460_800));
+    let bytes = binary_scan(&scan);
+    assert_eq!(bytes.len(), 460_800);
+    let i = (0..scan.range.len()).find(|&i| scan.has_return(i)).unwrap();
+    let f32_at = |k: usize| f32::from_le_bytes(bytes[4 * k..4 * k + 4].try_into().unwrap());
+    assert_eq!(f32_at(i), scan.range[i]);
+    assert_eq!([f32_at(28_800 + 3 * i), f32_at(28_800 + 3 * i + 1), f32_at(28_800 + 3 * i + 2)], scan.points[i]);
+    let json = message(ScanFormat::Json);
+    assert_eq!(keys(&json["scan"]), ["columns", "range", "rings", "stamp"]);
+    assert_eq!(json["scan"]["range"].as_array().unwrap().len(), 28_800);
+    assert!(message(ScanFormat::None).get("scan").is_none());
+}
+
+#[test]
+fn the_episode_message_carries_the_road_the_car_the_sensor_and_the_objects() {
+    let saved = log_path("episode").with_file_name("episode.json");
+    let script = format!(
+        r#"read h; echo '{{"type":"hello","protocol":1,"objects":true}}'; read e; printf '%s\n' "$e" > {}; exec sleep 60"#,
+        shlex::try_quote(saved.to_str().unwrap()).unwrap()
+    );
+    let (fault, _, _) = drive("episode", &script, 1);
+    assert!(reason(fault).contains("no control"));
+    let e: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&saved).unwrap()).unwrap();
+    let top = ["dt", "lane_d", "objects", "road", "run_length", "sensor", "time_limit", "type", "v_des", "vehicle"];
+    assert_eq!(keys(&e), top);
+    let road = ["centerline", "curb_height", "lane_centers", "lanes", "length", "sidewalk_width", "width"];
+    assert_eq!(keys(&e["road"]), road);
+    let sensor = ["azimuths", "columns", "elevations", "max_range", "min_range", "mount_height", "period", "rings"];
+    assert_eq!(keys(&e["sensor"]), sensor);
+    let vehicle = [
+        "height",
+        "length",
+        "max_accel",
+        "max_decel",
+        "max_speed",
+        "max_steer",
+        "max_steer_rate",
+        "rear_axle_to_center",
+        "wheelbase",
+        "width",
+    ];
+    assert_eq!(keys(&e["vehicle"]), vehicle);
+    // short_poles: a 60 m straight, sampled every metre, both ends included.
+    let centerline = e["road"]["centerline"].as_array().unwrap();
+    assert_eq!(centerline.len(), 61);
+    assert_eq!(centerline[60], serde_json::json!([60.0, 60.0, 0.0, 0.0, 0.0, 0.0]));
+    assert_eq!(
+        (e["sensor"]["elevations"].as_array().unwrap().len(), e["sensor"]["azimuths"].as_array().unwrap().len()),
+        (16, 1800)
+    );
+    let objects = e["objects"].as_array().unwrap();
+    let pole = objects.iter().find(|o| o["class"] == "pole").expect("the scene has poles");
+    assert_eq!(keys(pole), ["base", "class", "height", "lean", "radius", "shape"]);
+    assert_eq!(pole["shape"], "cylinder");
+    let canopy = objects.iter().find(|o| o["class"] == "canopy").expect("the scene has trees");
+    assert_eq!(keys(canopy), ["center", "class", "density", "radius", "shape"]);
 }
