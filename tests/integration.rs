@@ -61,6 +61,7 @@ fn same_seed_gives_the_same_bytes_on_one_and_two_threads() {
         "short_poles/vc-seed1/groundtruth.tum",
         "short_poles/ours-seed1/odometry.tum",
         "short_poles/ladfn-seed0/odometry.csv",
+        "short_poles/ladfn-seed0/telemetry.csv",
         "plots/paths_short_poles.png",
         "plots/ape_vs_drl.png",
         "summary.md",

@@ -63,6 +63,9 @@ pub struct Telemetry {
     /// Named values per frame (the built-ins' names are static; an
     /// external agent's come from its replies).
     pub scalars: Vec<(Cow<'static, str>, f64)>,
+    /// Named wall-clock durations (ms): shown in rerun, kept out of the
+    /// files that must be reproducible (telemetry.csv).
+    pub timings: Vec<(&'static str, f64)>,
     /// Named polylines in the world (m).
     pub paths: Vec<(&'static str, Vec<[f64; 3]>)>,
     /// Named point sets in the world (m).

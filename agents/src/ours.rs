@@ -95,8 +95,8 @@ impl FeatureSource for GradCamFeatures {
             scalars: vec![
                 ("rank_z".into(), explained.rank as f64),
                 ("cam_left_share".into(), chosen.left_sum / (chosen.left_sum + chosen.right_sum).max(1e-12)),
-                ("perception_ms".into(), perception_ms),
             ],
+            timings: vec![("perception_ms", perception_ms)],
             points: vec![("ours/features", points)],
             images: vec![
                 ("ours/range_image", GrayImage { rows: ROWS, columns: COLUMNS, data: input }),

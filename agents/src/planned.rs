@@ -149,10 +149,10 @@ impl<F: FeatureSource> Agent for PlannerAgent<F> {
                 ("plan_road_residual", plan.road_residual),
                 ("plan_max_speed_excess", max_of(&|k| (b.vs[k].hypot(b.vd[k]) - pr.v_max).max(0.0))),
                 ("plan_max_accel_excess", max_of(&|k| (b.as_[k].hypot(b.ad[k]) - pr.a_max).max(0.0))),
-                ("plan_ms", plan_ms),
             ]
             .map(|(name, v)| (name.into(), v)),
         );
+        telemetry.timings.push(("plan_ms", plan_ms));
         telemetry.paths.push(("plan/best", tracking::to_world(&plan.best, obs.road, obs.ego.s)));
         for (k, e) in plan.elites.iter().enumerate().take(5) {
             const NAMES: [&str; 5] = ["plan/elite0", "plan/elite1", "plan/elite2", "plan/elite3", "plan/elite4"];

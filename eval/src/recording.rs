@@ -209,8 +209,9 @@ impl Recorder {
         put(rec, "ego/speed_mps", &rerun::Scalars::single(st.speed))?;
         put(rec, "ego/d_m", &rerun::Scalars::single(d))?;
         put(rec, "ego/steer_rad", &rerun::Scalars::single(st.steer))?;
-        for (name, v) in &telemetry.scalars {
-            put(rec, format!("agent/{name}"), &rerun::Scalars::single(*v))?;
+        let scalars = telemetry.scalars.iter().map(|(name, v)| (name.as_ref(), *v));
+        for (name, v) in scalars.chain(telemetry.timings.iter().copied()) {
+            put(rec, format!("agent/{name}"), &rerun::Scalars::single(v))?;
         }
         for (name, pts) in &telemetry.points {
             let pts: Vec<[f32; 3]> = pts.iter().map(|p| p.map(|v| v as f32)).collect();
