@@ -251,3 +251,39 @@ fn the_trace_shows_the_batch_converging_on_the_obstacles() {
     assert!(trace.iter().all(|p| p.cost.is_finite() && (0.0..=1.0).contains(&p.feasible)));
     assert!(trace[19].obstacle < 0.1 * trace[0].obstacle, "{:?} -> {:?}", trace[0], trace[19]);
 }
+
+/// The medians (cost, obstacle, road and dynamics residuals, feasible share)
+/// after 10 iterations on the first cycle's samples, as the optimizer gave
+/// them before it was made faster (commit 50a6364's code): a faster one must
+/// be no worse on any, to rounding.
+#[test]
+fn the_optimizer_is_no_worse_than_its_reference() {
+    let obstacle = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
+    let cases = [
+        ("free", problem(4.0, vec![]), [505.280, 0.0, 0.0, 0.737, 0.898]),
+        ("head-on", problem(-1.75, vec![obstacle(25.0, -1.75, -3.0)]), [100.388, 0.0, 0.0, 0.0, 0.765]),
+        (
+            "bench",
+            problem(
+                4.0,
+                vec![
+                    obstacle(9.0, -1.75, 1.0),
+                    obstacle(-6.0, 1.75, 4.0),
+                    obstacle(20.0, 5.25, -3.0),
+                    obstacle(30.0, -5.25, 2.0),
+                    obstacle(4.0, 5.25, 3.0),
+                ],
+            ),
+            [616.020, 0.437, 0.0, 1.045, 0.227],
+        ),
+    ];
+    let planner = CemPlanner::new(PlannerConfig::default());
+    for (name, pr, [cost, obstacle, road, dynamics, feasible]) in cases {
+        let p = planner.trace(&pr, 10)[9];
+        let got = format!("{name}: {p:?}");
+        assert!(p.cost <= cost * 1.005 + 0.01, "{got}");
+        assert!(p.obstacle <= obstacle + 0.005 && p.road <= road + 0.005, "{got}");
+        assert!(p.dynamics <= dynamics + 0.01, "{got}");
+        assert!(p.feasible >= feasible - 0.01, "{got}");
+    }
+}
