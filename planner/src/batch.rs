@@ -13,20 +13,99 @@ use crate::bernstein::Basis;
 /// The projection of a velocity (vx, vy) onto the plans' set: no faster
 /// than `v_max` and never backwards along s (the half-disc vx >= 0, |v| <=
 /// v_max), and the unit direction of the speed term's target (along s when
-/// the velocity is zero).
+/// the velocity is zero). Branch-free, so that the loops over it vectorise.
+#[inline(always)]
 fn velocity_target(vx: f64, vy: f64, v_max: f64) -> ((f64, f64), (f64, f64)) {
     let v2 = vx * vx + vy * vy;
-    let projected = if vx < 0.0 {
-        // Nearest point of the half-disc: on its straight edge.
-        (0.0, vy.clamp(-v_max, v_max))
-    } else if v2 > v_max * v_max {
-        let scale = v_max / v2.sqrt();
-        (vx * scale, vy * scale)
-    } else {
-        (vx, vy)
-    };
-    let direction = if v2 > 1e-12 { (vx / v2.sqrt(), vy / v2.sqrt()) } else { (1.0, 0.0) };
+    let norm = v2.sqrt();
+    let scale = if v2 > v_max * v_max { v_max / norm } else { 1.0 };
+    // Behind the half-disc's straight edge the nearest point is on it.
+    let backwards = vx < 0.0;
+    let projected =
+        (if backwards { 0.0 } else { vx * scale }, if backwards { vy.clamp(-v_max, v_max) } else { vy * scale });
+    let moving = v2 > 1e-12;
+    let inv = if moving { 1.0 / norm } else { 0.0 };
+    let direction = (if moving { vx * inv } else { 1.0 }, vy * inv);
     (projected, direction)
+}
+
+/// The closed-form projections of one iteration, for one sample at a time.
+struct Projection<'a> {
+    pr: &'a Problem,
+    weights: Weights,
+    /// The problem's obstacles: centre per step (s, d) and semi-axes (a, b).
+    tracks: Vec<(Vec<f64>, Vec<f64>, f64, f64)>,
+    /// Obstacle slots the problem leaves empty.
+    empty_slots: f64,
+    /// Steps.
+    n: usize,
+}
+
+impl Projection<'_> {
+    /// One sample's targets from its trajectories `traj` ([x; x'; x''] along
+    /// s and d): each constraint group's projection times its penalty, in
+    /// `target` (same layout), and the speed term's targets in `speed`.
+    fn sample(&self, traj: (&[f64], &[f64]), target: (&mut [f64], &mut [f64]), speed: (&mut [f64], &mut [f64])) {
+        let (n, w, pr) = (self.n, &self.weights, self.pr);
+        let (x, y) = (&traj.0[..n], &traj.1[..n]);
+        let (ox, oy) = (&mut target.0[..n], &mut target.1[..n]);
+        // Obstacles: the nearest point outside each ellipse, summed over
+        // slots (an empty slot's projection is the point itself).
+        for t in 0..n {
+            ox[t] = self.empty_slots * x[t];
+            oy[t] = self.empty_slots * y[t];
+        }
+        for (cs, cd, a, b) in &self.tracks {
+            let (cs, cd, ia2, ib2) = (&cs[..n], &cd[..n], 1.0 / (a * a), 1.0 / (b * b));
+            let r2 = |t: usize| {
+                let (dx, dy) = (x[t] - cs[t], y[t] - cd[t]);
+                dx * dx * ia2 + dy * dy * ib2
+            };
+            // Most samples pass most obstacles by: one cheap pass (it
+            // vectorises) finds those, whose projection is the point itself.
+            if (0..n).map(r2).fold(f64::INFINITY, f64::min) >= 1.0 {
+                for t in 0..n {
+                    ox[t] += x[t];
+                    oy[t] += y[t];
+                }
+                continue;
+            }
+            for t in 0..n {
+                let r2 = r2(t);
+                let (px, py) = if r2 >= 1.0 {
+                    (x[t], y[t])
+                } else if r2 > 1e-18 {
+                    // Onto the boundary along the ray from the centre.
+                    let r = r2.sqrt();
+                    (cs[t] + (x[t] - cs[t]) / r, cd[t] + (y[t] - cd[t]) / r)
+                } else {
+                    // A point at the centre is pushed sideways.
+                    (cs[t], cd[t] + b)
+                };
+                ox[t] += px;
+                oy[t] += py;
+            }
+        }
+        for t in 0..n {
+            ox[t] *= w.rho_obstacle;
+            oy[t] = w.rho_obstacle * oy[t] + w.rho_lane * y[t].clamp(pr.d_min, pr.d_max);
+        }
+        let (xd, yd) = (&traj.0[n..2 * n], &traj.1[n..2 * n]);
+        let (vx, vy) = (&mut target.0[n..2 * n], &mut target.1[n..2 * n]);
+        let (ux, uy) = (&mut speed.0[..n], &mut speed.1[..n]);
+        for t in 0..n {
+            let (projected, direction) = velocity_target(xd[t], yd[t], pr.v_max);
+            (vx[t], vy[t]) = (w.rho_velocity * projected.0, w.rho_velocity * projected.1);
+            (ux[t], uy[t]) = (direction.0 * pr.v_des, direction.1 * pr.v_des);
+        }
+        let (xdd, ydd) = (&traj.0[2 * n..], &traj.1[2 * n..]);
+        let (ax, ay) = (&mut target.0[2 * n..], &mut target.1[2 * n..]);
+        for t in 0..n {
+            let a2 = xdd[t] * xdd[t] + ydd[t] * ydd[t];
+            let scale = w.rho_acceleration * if a2 > pr.a_max * pr.a_max { pr.a_max / a2.sqrt() } else { 1.0 };
+            (ax[t], ay[t]) = (xdd[t] * scale, ydd[t] * scale);
+        }
+    }
 }
 
 /// A traffic vehicle, predicted at constant velocity, in the ego-centred
@@ -133,10 +212,16 @@ pub struct BatchOptimizer {
     pub weights: Weights,
     qp_s: AxisQp,
     qp_d: AxisQp,
-    /// Gram matrices for the multiplier updates.
-    ptp: DMatrix<f64>,
-    pdtpd: DMatrix<f64>,
-    pddtpdd: DMatrix<f64>,
+    /// Position, velocity and acceleration at every step from the
+    /// coefficients: [P; P'; P''] (3 steps x coefficients), and its transpose.
+    forward: DMatrix<f64>,
+    backward: DMatrix<f64>,
+    /// The velocity block's transpose, for the speed term's targets.
+    pdot_t: DMatrix<f64>,
+    /// The constraint groups' Gram matrix, sum of rho A^T A, per axis:
+    /// the multipliers' update is A^T (rho target) minus this times c.
+    gram_s: DMatrix<f64>,
+    gram_d: DMatrix<f64>,
     obstacles: usize,
 }
 
@@ -201,7 +286,23 @@ impl BatchOptimizer {
         let a_d = rows(&[(p, 0), (pd, 0), (pdd, 0), (pd, last), (pdd, last)]);
         let qp_s = AxisQp::new(&h_s, a_s);
         let qp_d = AxisQp::new(&h_d, a_d);
-        BatchOptimizer { basis, weights, qp_s, qp_d, ptp, pdtpd, pddtpdd, obstacles }
+        let forward = DMatrix::from_rows(
+            &p.row_iter().chain(pd.row_iter()).chain(pdd.row_iter()).map(|r| r.into_owned()).collect::<Vec<_>>(),
+        );
+        let gram_s = &ptp * (w.rho_obstacle * m) + &pdtpd * w.rho_velocity + &pddtpdd * w.rho_acceleration;
+        let gram_d = &gram_s + &ptp * w.rho_lane;
+        BatchOptimizer {
+            qp_s,
+            qp_d,
+            backward: forward.transpose(),
+            forward,
+            pdot_t: pd.transpose(),
+            gram_s,
+            gram_d,
+            obstacles,
+            basis,
+            weights,
+        }
     }
 
     /// The equality right-hand sides of a problem, per axis.
@@ -211,17 +312,13 @@ impl BatchOptimizer {
         (s, d)
     }
 
-    /// Obstacle positions per step, padded to the factorised slot count
-    /// with obstacles far behind.
+    /// The problem's obstacles' centres per step: (s, d, semi-axis a, semi-axis b).
     fn obstacle_tracks(&self, pr: &Problem) -> Vec<(Vec<f64>, Vec<f64>, f64, f64)> {
         let t = &self.basis.times;
-        (0..self.obstacles)
-            .map(|j| match pr.obstacles.get(j) {
-                Some(o) => {
-                    (t.iter().map(|t| o.s + o.vs * t).collect(), t.iter().map(|t| o.d + o.vd * t).collect(), o.a, o.b)
-                }
-                None => (vec![-1e4; t.len()], vec![0.0; t.len()], 1.0, 1.0),
-            })
+        pr.obstacles
+            .iter()
+            .take(self.obstacles)
+            .map(|o| (t.iter().map(|t| o.s + o.vs * t).collect(), t.iter().map(|t| o.d + o.vd * t).collect(), o.a, o.b))
             .collect()
     }
 
@@ -231,6 +328,13 @@ impl BatchOptimizer {
     }
 
     /// `optimize`, showing `observe` the batch after each iteration (1-based).
+    ///
+    /// Each iteration: the trajectories from the coefficients; their
+    /// closed-form projections onto the constraint sets (the targets); the
+    /// multipliers' update, A^T (rho target) - (sum rho A^T A) c per axis;
+    /// the QP for every sample at once. Obstacle slots the problem leaves
+    /// empty project every point onto itself (as an obstacle far away would),
+    /// so they add rho x to the targets without a projection.
     pub fn optimize_observed(
         &self,
         pr: &Problem,
@@ -240,100 +344,54 @@ impl BatchOptimizer {
     ) {
         let w = self.weights;
         let b = &self.basis;
-        let (n, m) = (b.steps(), batch.cs.ncols());
+        let (n, nc, m) = (b.steps(), b.coefficients(), batch.cs.ncols());
         let (bs, bd) = self.b_eq(pr);
+        // The objective's linear term toward y_feat, constant like the
+        // equality constraints, joins their part of the QP's solution.
+        let lateral = DVector::from_fn(nc, |i, _| b.p.column(i).sum() * w.lateral * pr.y_feat);
         let offset_s = &self.qp_s.m2 * &bs;
-        let offset_d = &self.qp_d.m2 * &bd;
+        let offset_d = &self.qp_d.m2 * &bd + &self.qp_d.m1 * &lateral;
         let tracks = self.obstacle_tracks(pr);
-        let (pt, pdt, pddt) = (b.p.transpose(), b.pdot.transpose(), b.pddot.transpose());
-        let mut lam_s = DMatrix::<f64>::zeros(b.coefficients(), m);
-        let mut lam_d = DMatrix::<f64>::zeros(b.coefficients(), m);
-        let (mut ox, mut oy) = (DMatrix::<f64>::zeros(n, m), DMatrix::<f64>::zeros(n, m));
-        let (mut vx, mut vy) = (DMatrix::<f64>::zeros(n, m), DMatrix::<f64>::zeros(n, m));
-        let (mut ax, mut ay) = (DMatrix::<f64>::zeros(n, m), DMatrix::<f64>::zeros(n, m));
-        let mut lane = DMatrix::<f64>::zeros(n, m);
-        let mo = self.obstacles as f64 * w.rho_obstacle;
-        // The speed term's targets: v_des along the current velocity, since
-        // (|v| - v_des)^2 = min over unit u of |v - v_des u|^2 (paper eq. 4).
-        let (mut ux, mut uy) = (DMatrix::<f64>::zeros(n, m), DMatrix::<f64>::zeros(n, m));
-        // The objective's linear term toward y_feat.
-        let lateral_term = DMatrix::from_fn(b.coefficients(), m, |i, _| pt.row(i).sum() * w.lateral * pr.y_feat);
+        let projection = Projection { pr, weights: w, empty_slots: (self.obstacles - tracks.len()) as f64, tracks, n };
+        // Per axis: trajectories [x; x'; x''] and targets (3 steps x samples),
+        // A^T targets, multipliers and the QP's right-hand side
+        // (coefficients x samples); the speed term's targets (steps x samples).
+        let buffer = |rows| (DMatrix::<f64>::zeros(rows, m), DMatrix::<f64>::zeros(rows, m));
+        let ((mut traj_s, mut traj_d), (mut target_s, mut target_d)) = (buffer(3 * n), buffer(3 * n));
+        let ((mut back_s, mut back_d), (mut lam_s, mut lam_d), (mut q_s, mut q_d)) =
+            (buffer(nc), buffer(nc), buffer(nc));
+        let (mut speed_s, mut speed_d) = buffer(n);
         for iteration in 0..iterations {
-            let (x, y) = (&b.p * &batch.cs, &b.p * &batch.cd);
-            let (xd, yd) = (&b.pdot * &batch.cs, &b.pdot * &batch.cd);
-            let (xdd, ydd) = (&b.pddot * &batch.cs, &b.pddot * &batch.cd);
-            // Closed-form projections onto the constraint sets (column-major
-            // slices: step t of sample k is at k n + t).
-            ox.fill(0.0);
-            oy.fill(0.0);
-            let (xs, ys) = (x.as_slice(), y.as_slice());
-            for (ts, td, a, bb) in &tracks {
-                let (ia, ib) = (1.0 / a, 1.0 / bb);
-                let (oxs, oys) = (ox.as_mut_slice(), oy.as_mut_slice());
-                for col in 0..m {
-                    for t in 0..n {
-                        let i = col * n + t;
-                        let (dx, dy) = (xs[i] - ts[t], ys[i] - td[t]);
-                        let r2 = (dx * ia).powi(2) + (dy * ib).powi(2);
-                        if r2 >= 1.0 {
-                            oxs[i] += xs[i];
-                            oys[i] += ys[i];
-                        } else if r2 > 1e-18 {
-                            let r = r2.sqrt();
-                            oxs[i] += ts[t] + dx / r;
-                            oys[i] += td[t] + dy / r;
-                        } else {
-                            // A point at the centre is pushed sideways.
-                            oxs[i] += ts[t];
-                            oys[i] += td[t] + bb;
-                        }
-                    }
-                }
+            traj_s.gemm(1.0, &self.forward, &batch.cs, 0.0);
+            traj_d.gemm(1.0, &self.forward, &batch.cd, 0.0);
+            // Column-major: sample k's trajectory is column k, contiguous.
+            let columns = traj_s.as_slice().chunks_exact(3 * n).zip(traj_d.as_slice().chunks_exact(3 * n));
+            let targets =
+                target_s.as_mut_slice().chunks_exact_mut(3 * n).zip(target_d.as_mut_slice().chunks_exact_mut(3 * n));
+            let speeds = speed_s.as_mut_slice().chunks_exact_mut(n).zip(speed_d.as_mut_slice().chunks_exact_mut(n));
+            for ((traj, target), speed) in columns.zip(targets).zip(speeds) {
+                projection.sample(traj, target, speed);
             }
-            let (xds, yds, xdds, ydds) = (xd.as_slice(), yd.as_slice(), xdd.as_slice(), ydd.as_slice());
-            let (vxs, vys) = (vx.as_mut_slice(), vy.as_mut_slice());
-            let (uxs, uys) = (ux.as_mut_slice(), uy.as_mut_slice());
-            for i in 0..xds.len() {
-                let (projected, direction) = velocity_target(xds[i], yds[i], pr.v_max);
-                (vxs[i], vys[i]) = projected;
-                (uxs[i], uys[i]) = (direction.0 * pr.v_des, direction.1 * pr.v_des);
-            }
-            let (axs, ays) = (ax.as_mut_slice(), ay.as_mut_slice());
-            for i in 0..xdds.len() {
-                let a2 = xdds[i] * xdds[i] + ydds[i] * ydds[i];
-                let sa = if a2 > pr.a_max * pr.a_max { pr.a_max / a2.sqrt() } else { 1.0 };
-                axs[i] = xdds[i] * sa;
-                ays[i] = ydds[i] * sa;
-            }
-            for (l, &yi) in lane.as_mut_slice().iter_mut().zip(ys) {
-                *l = yi.clamp(pr.d_min, pr.d_max);
-            }
-            // Back-projections of the targets (A^T target per group).
-            let back_os = &pt * &ox * w.rho_obstacle;
-            let back_od = &pt * &oy * w.rho_obstacle;
-            let back_vs = &pdt * &vx * w.rho_velocity;
-            let back_vd = &pdt * &vy * w.rho_velocity;
-            let speed_s = &pdt * &ux * w.speed;
-            let speed_d = &pdt * &uy * w.speed;
-            let back_as = &pddt * &ax * w.rho_acceleration;
-            let back_ad = &pddt * &ay * w.rho_acceleration;
-            let back_ld = &pt * &lane * w.rho_lane;
-            // Multipliers: minus rho A^T (A c - target) per group, for the
-            // current coefficients against their own projections (so a
+            back_s.gemm(1.0, &self.backward, &target_s, 0.0);
+            back_d.gemm(1.0, &self.backward, &target_d, 0.0);
+            // The multipliers: A^T (rho target) - (sum rho A^T A) c for the
+            // current coefficients against their own projections (a
             // satisfied constraint leaves them be).
             if iteration > 0 {
-                let grad = |c: &DMatrix<f64>| {
-                    (&self.ptp * c) * mo + (&self.pdtpd * c) * w.rho_velocity + (&self.pddtpdd * c) * w.rho_acceleration
-                };
-                lam_s -= grad(&batch.cs) - &back_os - &back_vs - &back_as;
-                lam_d -=
-                    grad(&batch.cd) + (&self.ptp * &batch.cd) * w.rho_lane - &back_od - &back_vd - &back_ad - &back_ld;
+                lam_s.gemm(-1.0, &self.gram_s, &batch.cs, 1.0);
+                lam_s += &back_s;
+                lam_d.gemm(-1.0, &self.gram_d, &batch.cd, 1.0);
+                lam_d += &back_d;
             }
             // The QP for all samples at once.
-            let qs = &back_os + (&back_vs + &speed_s) + &back_as + &lam_s;
-            let qd = &back_od + (&back_vd + &speed_d) + &back_ad + (&back_ld + &lateral_term) + &lam_d;
-            batch.cs = &self.qp_s.m1 * qs;
-            batch.cd = &self.qp_d.m1 * qd;
+            q_s.gemm(w.speed, &self.pdot_t, &speed_s, 0.0);
+            q_s += &back_s;
+            q_s += &lam_s;
+            q_d.gemm(w.speed, &self.pdot_t, &speed_d, 0.0);
+            q_d += &back_d;
+            q_d += &lam_d;
+            batch.cs.gemm(1.0, &self.qp_s.m1, &q_s, 0.0);
+            batch.cd.gemm(1.0, &self.qp_d.m1, &q_d, 0.0);
             for k in 0..m {
                 batch.cs.column_mut(k).axpy(1.0, &offset_s, 1.0);
                 batch.cd.column_mut(k).axpy(1.0, &offset_d, 1.0);
@@ -345,11 +403,9 @@ impl BatchOptimizer {
     /// Cost and residuals of every sample.
     pub fn score(&self, pr: &Problem, batch: &Batch, kappa_max: f64) -> Scores {
         let w = self.weights;
-        let b = &self.basis;
-        let (n, m) = (b.steps(), batch.cs.ncols());
-        let (x, y) = (&b.p * &batch.cs, &b.p * &batch.cd);
-        let (xd, yd) = (&b.pdot * &batch.cs, &b.pdot * &batch.cd);
-        let (xdd, ydd) = (&b.pddot * &batch.cs, &b.pddot * &batch.cd);
+        let n = self.basis.steps();
+        let m = batch.cs.ncols();
+        let (traj_s, traj_d) = (&self.forward * &batch.cs, &self.forward * &batch.cd);
         let tracks = self.obstacle_tracks(pr);
         let mut s = Scores {
             cost: vec![0.0; m],
@@ -358,21 +414,23 @@ impl BatchOptimizer {
             dynamics: vec![0.0; m],
             curvature: vec![0.0; m],
         };
-        for k in 0..m {
+        let columns = traj_s.as_slice().chunks_exact(3 * n).zip(traj_d.as_slice().chunks_exact(3 * n));
+        for (k, (ts, td)) in columns.enumerate() {
+            let (x, xd, xdd) = (&ts[..n], &ts[n..2 * n], &ts[2 * n..]);
+            let (y, yd, ydd) = (&td[..n], &td[n..2 * n], &td[2 * n..]);
             for t in 0..n {
-                let (vxk, vyk, axk, ayk) = (xd[(t, k)], yd[(t, k)], xdd[(t, k)], ydd[(t, k)]);
-                s.cost[k] += w.acceleration * (axk * axk + ayk * ayk)
-                    + w.lateral * (y[(t, k)] - pr.y_feat).powi(2)
-                    + w.speed * (vxk.hypot(vyk) - pr.v_des).powi(2);
-                for (ts, td, a, bb) in &tracks {
-                    let r = (((x[(t, k)] - ts[t]) / a).powi(2) + ((y[(t, k)] - td[t]) / bb).powi(2)).sqrt();
+                let speed = (xd[t] * xd[t] + yd[t] * yd[t]).sqrt();
+                let accel = (xdd[t] * xdd[t] + ydd[t] * ydd[t]).sqrt();
+                s.cost[k] += w.acceleration * accel * accel
+                    + w.lateral * (y[t] - pr.y_feat).powi(2)
+                    + w.speed * (speed - pr.v_des).powi(2);
+                for (cs, cd, a, b) in &tracks {
+                    let r = (((x[t] - cs[t]) / a).powi(2) + ((y[t] - cd[t]) / b).powi(2)).sqrt();
                     s.obstacle[k] += (1.0 - r).max(0.0);
                 }
-                s.road[k] += (y[(t, k)] - pr.d_max).max(0.0) + (pr.d_min - y[(t, k)]).max(0.0);
-                s.dynamics[k] +=
-                    (vxk.hypot(vyk) - pr.v_max).max(0.0) + (-vxk).max(0.0) + (axk.hypot(ayk) - pr.a_max).max(0.0);
-                let speed = vxk.hypot(vyk);
-                let kappa = (vxk * ayk - vyk * axk) / (speed.powi(3) + 1e-3);
+                s.road[k] += (y[t] - pr.d_max).max(0.0) + (pr.d_min - y[t]).max(0.0);
+                s.dynamics[k] += (speed - pr.v_max).max(0.0) + (-xd[t]).max(0.0) + (accel - pr.a_max).max(0.0);
+                let kappa = (xd[t] * ydd[t] - yd[t] * xdd[t]) / (speed.powi(3) + 1e-3);
                 s.curvature[k] += (kappa.abs() - kappa_max).max(0.0);
             }
         }

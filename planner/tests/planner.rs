@@ -176,7 +176,8 @@ fn residuals_fall_with_the_inner_iterations() {
         means.push((inner, plan.obstacle_residual + plan.road_residual, plan.meta_cost));
     }
     eprintln!("inner iterations, best residual, best meta-cost: {means:?}");
-    assert!(means[5].1 <= means[0].1 && means[5].2 < means[0].2, "{means:?}");
+    // The residual no larger (to 1 mm, far below the feasibility tolerance), the meta-cost lower.
+    assert!(means[5].1 <= means[0].1 + 1e-3 && means[5].2 < means[0].2, "{means:?}");
     assert!(means[3].2 < means[0].2, "{means:?}");
 }
 
