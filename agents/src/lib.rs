@@ -158,7 +158,11 @@ impl AgentKind {
 
     /// A fresh agent; `ours` runs `ranker`, or the built-in model if none.
     pub fn build(self, ranker: Option<&drndef::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
-        let planner = planner::PlannerConfig::default;
+        // Episodes are the unit of parallelism: a planner inside one stays
+        // on its thread. Nested in the episodes' pool, a planner waiting for
+        // its chunks could take up another episode's work, and its plan_ms
+        // counted it; now plan_ms is one cycle on one core.
+        let planner = || planner::PlannerConfig { parallel: false, ..planner::PlannerConfig::default() };
         Ok(match self {
             AgentKind::Vc => Box::new(Stanley::default()),
             AgentKind::Ladfn => Box::new(planned::PlannerAgent::new(edge::EdgeCount::default(), planner())),

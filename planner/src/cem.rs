@@ -45,6 +45,9 @@ pub struct PlannerConfig {
     /// Time between two cycles (s): how far the warm start advances the
     /// last plan. The agents set it to the control period.
     pub period: f64,
+    /// Sample and optimise on rayon's threads; false keeps the planner on
+    /// the calling thread (the plan is the same either way).
+    pub parallel: bool,
 }
 
 impl Default for PlannerConfig {
@@ -65,6 +68,7 @@ impl Default for PlannerConfig {
             lateral_share: 0.2,
             seed: 0,
             period: 0.1,
+            parallel: true,
         }
     }
 }
@@ -292,49 +296,52 @@ impl CemPlanner {
         let nc = self.basis().coefficients();
         let lateral_from = samples - (samples as f64 * self.config.lateral_share) as usize;
         let d_end = (self.basis().p.row(self.basis().steps() - 1) * mean.rows(nc, nc))[0];
-        let cols: Vec<DVector<f64>> = (0..samples)
-            .into_par_iter()
-            .map(|k| {
-                if k == 0 {
-                    return mean.clone(); // the mean itself is always tried
-                }
-                let mut rng = KeyedRng::new(&[self.config.seed, self.cycle, iteration as u64, k as u64]);
-                let z = DVector::from_fn(2 * nc, |_, _| rng.normal());
-                let zs = DVector::from_fn(nc, |_, _| rng.normal());
-                let zd = DVector::from_fn(nc, |_, _| rng.normal());
-                let mut c = mean + cov_l * z;
-                c.rows_mut(0, nc).axpy(1.0, &(&self.stomp_s * zs), 1.0);
-                c.rows_mut(nc, nc).axpy(1.0, &(&self.stomp_d * zd), 1.0);
-                if k >= lateral_from {
-                    let shift = pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end;
-                    c.rows_mut(nc, nc).axpy(shift, &self.ramp, 1.0);
-                }
-                c
-            })
-            .collect();
+        let cols: Vec<DVector<f64>> = self.map_indices(samples, |k| {
+            if k == 0 {
+                return mean.clone(); // the mean itself is always tried
+            }
+            let mut rng = KeyedRng::new(&[self.config.seed, self.cycle, iteration as u64, k as u64]);
+            let z = DVector::from_fn(2 * nc, |_, _| rng.normal());
+            let zs = DVector::from_fn(nc, |_, _| rng.normal());
+            let zd = DVector::from_fn(nc, |_, _| rng.normal());
+            let mut c = mean + cov_l * z;
+            c.rows_mut(0, nc).axpy(1.0, &(&self.stomp_s * zs), 1.0);
+            c.rows_mut(nc, nc).axpy(1.0, &(&self.stomp_d * zd), 1.0);
+            if k >= lateral_from {
+                let shift = pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end;
+                c.rows_mut(nc, nc).axpy(shift, &self.ramp, 1.0);
+            }
+            c
+        });
         let cs = DMatrix::from_fn(nc, samples, |i, k| cols[k][i]);
         let cd = DMatrix::from_fn(nc, samples, |i, k| cols[k][nc + i]);
         Batch { cs, cd }
     }
 
-    /// Optimises a batch in fixed-size chunks in parallel: the same result
-    /// whatever the thread count.
+    /// `f` of 0..n in order, on rayon's threads if the planner is parallel.
+    fn map_indices<T: Send>(&self, n: usize, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
+        if self.config.parallel {
+            (0..n).into_par_iter().map(f).collect()
+        } else {
+            (0..n).map(f).collect()
+        }
+    }
+
+    /// Optimises a batch in fixed-size chunks, in parallel if the planner
+    /// is: the same result whatever the thread count.
     fn optimize(&self, pr: &Problem, batch: &mut Batch, iterations: usize) {
         const CHUNK: usize = 125;
         let m = batch.cs.ncols();
         let nc = batch.cs.nrows();
-        let chunks: Vec<Batch> = (0..m.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(m));
-                let mut part = Batch {
-                    cs: batch.cs.columns(lo, hi - lo).into_owned(),
-                    cd: batch.cd.columns(lo, hi - lo).into_owned(),
-                };
-                self.optimizer.optimize(pr, &mut part, iterations);
-                part
-            })
-            .collect();
+        let chunks: Vec<Batch> = self.map_indices(m.div_ceil(CHUNK), |c| {
+            let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(m));
+            let mut part = Batch {
+                cs: batch.cs.columns(lo, hi - lo).into_owned(),
+                cd: batch.cd.columns(lo, hi - lo).into_owned(),
+            };
+            self.optimizer.optimize(pr, &mut part, iterations);
+            part
+        });
         for (c, part) in chunks.into_iter().enumerate() {
             let lo = c * CHUNK;
             batch.cs.view_mut((0, lo), (nc, part.cs.ncols())).copy_from(&part.cs);

@@ -128,6 +128,12 @@ fn the_same_seed_gives_the_same_plan_on_one_and_two_threads() {
         })
     };
     assert_eq!(run(1), run(2));
+    let sequential = {
+        let mut planner = CemPlanner::new(PlannerConfig { seed: 7, parallel: false, ..PlannerConfig::default() });
+        let pr = problem(3.0, cars.clone());
+        (0..3).map(|_| planner.plan(&pr).best).collect::<Vec<_>>()
+    };
+    assert_eq!(sequential, run(2), "on the calling thread alone, the same plans");
     let other = {
         let mut planner = CemPlanner::new(PlannerConfig { seed: 8, ..PlannerConfig::default() });
         planner.plan(&problem(3.0, cars.clone())).best
