@@ -147,6 +147,7 @@ impl<F: FeatureSource> Agent for PlannerAgent<F> {
                 ("plan_fallback", if plan.fallback { 1.0 } else { 0.0 }),
                 ("plan_obstacle_residual", plan.obstacle_residual),
                 ("plan_road_residual", plan.road_residual),
+                ("plan_dynamics_residual", plan.dynamics_residual),
                 ("plan_max_speed_excess", max_of(&|k| (b.vs[k].hypot(b.vd[k]) - pr.v_max).max(0.0))),
                 ("plan_max_accel_excess", max_of(&|k| (b.as_[k].hypot(b.ad[k]) - pr.a_max).max(0.0))),
             ]

@@ -172,14 +172,16 @@ pub struct Weights {
 
 impl Default for Weights {
     fn default() -> Self {
-        // The paper's eq. 4 weighs its three terms equally.
+        // The paper's eq. 4 weighs its three terms equally. The speed and
+        // acceleration bounds' penalties are ten times the others': at 1
+        // the batches' residual in them grew with the iterations (docs/planner.md).
         Self {
             acceleration: 1.0,
             lateral: 1.0,
             speed: 1.0,
             rho_obstacle: 3.0,
-            rho_velocity: 1.0,
-            rho_acceleration: 1.0,
+            rho_velocity: 10.0,
+            rho_acceleration: 10.0,
             rho_lane: 2.0,
         }
     }

@@ -137,22 +137,18 @@ pub struct TracePoint {
     pub feasible: f64,
 }
 
-/// Obstacle or road-edge residual (m, summed over steps) above which a
-/// plan counts as infeasible.
+/// Residual of every constraint group (obstacle and road-edge in m, speed
+/// and acceleration in m/s and m/s^2, each summed over the steps) above
+/// which a plan counts as infeasible. One tolerance for all since the
+/// speed and acceleration penalties are stiff enough for the batches to
+/// meet their bounds (`Weights::default`, docs/planner.md).
 pub const FEASIBILITY_TOLERANCE: f64 = 0.05;
-
-/// Speed, reversing and acceleration residual (m/s and m/s^2, summed over
-/// the 30 steps) above which a plan counts as infeasible: 0.1 m/s^2 over
-/// the plans' 2 m/s^2 bound for 10 steps (1.7 s). The bound is below the
-/// car's own (2.5 m/s^2), which its tracker clamps to. Measured: with
-/// 0.05, `ladfn` on `dense_one_side` (no traffic) found nothing feasible
-/// on 92 of 749 frames. The best sample's dynamics residuals were then
-/// 0.05 to 0.86 (median 0.23), and the car braked for them.
-pub const DYNAMICS_TOLERANCE: f64 = 1.0;
 
 /// Whether sample `k` keeps every constraint within its tolerance.
 fn feasible(s: &Scores, k: usize) -> bool {
-    s.obstacle[k] <= FEASIBILITY_TOLERANCE && s.road[k] <= FEASIBILITY_TOLERANCE && s.dynamics[k] <= DYNAMICS_TOLERANCE
+    s.obstacle[k] <= FEASIBILITY_TOLERANCE
+        && s.road[k] <= FEASIBILITY_TOLERANCE
+        && s.dynamics[k] <= FEASIBILITY_TOLERANCE
 }
 
 /// The samples best first: every feasible one before any infeasible one,

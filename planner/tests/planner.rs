@@ -260,15 +260,17 @@ fn the_trace_shows_the_batch_converging_on_the_obstacles() {
 }
 
 /// The medians (cost, obstacle, road and dynamics residuals, feasible share)
-/// after 10 iterations on the first cycle's samples, as the optimizer gave
-/// them before it was made faster (commit 50a6364's code): a faster one must
-/// be no worse on any, to rounding.
+/// after 10 iterations on the first cycle's samples, recorded with the
+/// default weights and tolerance when they last changed (the bounds'
+/// penalties to 10, one tolerance of 0.05): a faster optimizer must be no
+/// worse on any, to rounding. (The stacked iteration gave the medians of the
+/// one before it to 1e-12.)
 #[test]
 fn the_optimizer_is_no_worse_than_its_reference() {
     let obstacle = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
     let cases = [
-        ("free", problem(4.0, vec![]), [505.280, 0.0, 0.0, 0.737, 0.898]),
-        ("head-on", problem(-1.75, vec![obstacle(25.0, -1.75, -3.0)]), [100.388, 0.0, 0.0, 0.0, 0.765]),
+        ("free", problem(4.0, vec![]), [552.162, 0.0, 0.0, 0.126, 0.392]),
+        ("head-on", problem(-1.75, vec![obstacle(25.0, -1.75, -3.0)]), [83.666, 0.0, 0.0, 0.0, 0.56]),
         (
             "bench",
             problem(
@@ -281,16 +283,16 @@ fn the_optimizer_is_no_worse_than_its_reference() {
                     obstacle(4.0, 5.25, 3.0),
                 ],
             ),
-            [616.020, 0.437, 0.0, 1.045, 0.227],
+            [631.277, 0.316, 0.0, 0.322, 0.101],
         ),
     ];
     let planner = CemPlanner::new(PlannerConfig::default());
-    for (name, pr, [cost, obstacle, road, dynamics, feasible]) in cases {
-        let p = planner.trace(&pr, 10)[9];
-        let got = format!("{name}: {p:?}");
-        assert!(p.cost <= cost * 1.005 + 0.01, "{got}");
-        assert!(p.obstacle <= obstacle + 0.005 && p.road <= road + 0.005, "{got}");
-        assert!(p.dynamics <= dynamics + 0.01, "{got}");
-        assert!(p.feasible >= feasible - 0.01, "{got}");
+    let got: Vec<_> = cases.iter().map(|(name, pr, _)| (name, planner.trace(pr, 10)[9])).collect();
+    for ((_, _, [cost, obstacle, road, dynamics, feasible]), (name, p)) in cases.iter().zip(&got) {
+        let all = format!("{name} is worse; all: {got:#?}");
+        assert!(p.cost <= cost * 1.005 + 0.01, "{all}");
+        assert!(p.obstacle <= obstacle + 0.005 && p.road <= road + 0.005, "{all}");
+        assert!(p.dynamics <= dynamics + 0.01, "{all}");
+        assert!(p.feasible >= feasible - 0.01, "{all}");
     }
 }
