@@ -4,7 +4,11 @@
 //! in polar form and projected in closed form for every sample, step and
 //! obstacle; the coefficients then come from a QP whose KKT matrix is the
 //! same for every sample, factorised once and applied to the whole batch as
-//! one matrix product; Lagrange multipliers accumulate what is left.
+//! one matrix product. The convex groups (speed and acceleration bounds,
+//! road edges) carry scaled-ADMM duals per step, so that a batch converges
+//! to the QP's optimum when its bounds are active (tests/qp_optimum.rs); the
+//! obstacles keep the reference's multipliers per coefficient, which make
+//! samples collision-free in fewer iterations.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -42,11 +46,37 @@ struct Projection<'a> {
 }
 
 impl Projection<'_> {
+    /// Dual values per sample: velocity and acceleration (x, y) and the
+    /// lane, each per step.
+    fn duals(&self) -> usize {
+        5 * self.n
+    }
+
     /// One sample's targets from its trajectories `traj` ([x; x'; x''] along
-    /// s and d): each constraint group's projection times its penalty, in
-    /// `target` (same layout), and the speed term's targets in `speed`.
-    fn sample(&self, traj: (&[f64], &[f64]), target: (&mut [f64], &mut [f64]), speed: (&mut [f64], &mut [f64])) {
+    /// s and d), each constraint group's times its penalty, in `target`
+    /// (same layout); the speed term's targets in `speed`.
+    ///
+    /// The convex groups (speed and acceleration bounds, road edges) as
+    /// scaled ADMM has them: for a group's value a (A c) and dual u, p = a + u
+    /// is projected onto the group's set, z = proj(p); the dual becomes
+    /// u = p - z and the target is z - u = 2 z - p. At a fixed point the duals
+    /// are the constraints' scaled multipliers, so an active bound is held
+    /// where the optimum holds it, not wherever the sample first met it. The
+    /// obstacles (non-convex) keep the reference's form: the target is the
+    /// projection of the point itself, and their residual, penalty times
+    /// (projection - point) summed over slots, goes in `obstacle_residual`
+    /// for the multipliers kept per coefficient.
+    fn sample(
+        &self,
+        traj: (&[f64], &[f64]),
+        dual: &mut [f64],
+        target: (&mut [f64], &mut [f64]),
+        speed: (&mut [f64], &mut [f64]),
+        obstacle_residual: (&mut [f64], &mut [f64]),
+    ) {
         let (n, w, pr) = (self.n, &self.weights, self.pr);
+        let (dual_v, rest) = dual.split_at_mut(2 * n);
+        let (dual_a, dual_lane) = rest.split_at_mut(2 * n);
         let (x, y) = (&traj.0[..n], &traj.1[..n]);
         let (ox, oy) = (&mut target.0[..n], &mut target.1[..n]);
         // Obstacles: the nearest point outside each ellipse, summed over
@@ -61,8 +91,8 @@ impl Projection<'_> {
                 let (dx, dy) = (x[t] - cs[t], y[t] - cd[t]);
                 dx * dx * ia2 + dy * dy * ib2
             };
-            // Most samples pass most obstacles by: one cheap pass (it
-            // vectorises) finds those, whose projection is the point itself.
+            // Most samples pass most obstacles by: one cheap pass finds
+            // those, whose projection is the point itself.
             if (0..n).map(r2).fold(f64::INFINITY, f64::min) >= 1.0 {
                 for t in 0..n {
                     ox[t] += x[t];
@@ -86,24 +116,41 @@ impl Projection<'_> {
                 oy[t] += py;
             }
         }
+        let slots = self.empty_slots + self.tracks.len() as f64;
+        let (rx, ry) = (&mut obstacle_residual.0[..n], &mut obstacle_residual.1[..n]);
         for t in 0..n {
+            rx[t] = w.rho_obstacle * (ox[t] - slots * x[t]);
+            ry[t] = w.rho_obstacle * (oy[t] - slots * y[t]);
+        }
+        for t in 0..n {
+            let p = y[t] + dual_lane[t];
+            let z = p.clamp(pr.d_min, pr.d_max);
+            dual_lane[t] = p - z;
             ox[t] *= w.rho_obstacle;
-            oy[t] = w.rho_obstacle * oy[t] + w.rho_lane * y[t].clamp(pr.d_min, pr.d_max);
+            oy[t] = w.rho_obstacle * oy[t] + w.rho_lane * (2.0 * z - p);
         }
         let (xd, yd) = (&traj.0[n..2 * n], &traj.1[n..2 * n]);
         let (vx, vy) = (&mut target.0[n..2 * n], &mut target.1[n..2 * n]);
-        let (ux, uy) = (&mut speed.0[..n], &mut speed.1[..n]);
+        let (sx, sy) = (&mut speed.0[..n], &mut speed.1[..n]);
+        let (dvx, dvy) = dual_v.split_at_mut(n);
         for t in 0..n {
-            let (projected, direction) = velocity_target(xd[t], yd[t], pr.v_max);
-            (vx[t], vy[t]) = (w.rho_velocity * projected.0, w.rho_velocity * projected.1);
-            (ux[t], uy[t]) = (direction.0 * pr.v_des, direction.1 * pr.v_des);
+            let (px, py) = (xd[t] + dvx[t], yd[t] + dvy[t]);
+            let (z, _) = velocity_target(px, py, pr.v_max);
+            (dvx[t], dvy[t]) = (px - z.0, py - z.1);
+            (vx[t], vy[t]) = (w.rho_velocity * (2.0 * z.0 - px), w.rho_velocity * (2.0 * z.1 - py));
+            let (_, direction) = velocity_target(xd[t], yd[t], pr.v_max);
+            (sx[t], sy[t]) = (direction.0 * pr.v_des, direction.1 * pr.v_des);
         }
         let (xdd, ydd) = (&traj.0[2 * n..], &traj.1[2 * n..]);
         let (ax, ay) = (&mut target.0[2 * n..], &mut target.1[2 * n..]);
+        let (dax, day) = dual_a.split_at_mut(n);
         for t in 0..n {
-            let a2 = xdd[t] * xdd[t] + ydd[t] * ydd[t];
-            let scale = w.rho_acceleration * if a2 > pr.a_max * pr.a_max { pr.a_max / a2.sqrt() } else { 1.0 };
-            (ax[t], ay[t]) = (xdd[t] * scale, ydd[t] * scale);
+            let (px, py) = (xdd[t] + dax[t], ydd[t] + day[t]);
+            let a2 = px * px + py * py;
+            let scale = if a2 > pr.a_max * pr.a_max { pr.a_max / a2.sqrt() } else { 1.0 };
+            let (zx, zy) = (px * scale, py * scale);
+            (dax[t], day[t]) = (px - zx, py - zy);
+            (ax[t], ay[t]) = (w.rho_acceleration * (2.0 * zx - px), w.rho_acceleration * (2.0 * zy - py));
         }
     }
 }
@@ -220,10 +267,8 @@ pub struct BatchOptimizer {
     backward: DMatrix<f64>,
     /// The velocity block's transpose, for the speed term's targets.
     pdot_t: DMatrix<f64>,
-    /// The constraint groups' Gram matrix, sum of rho A^T A, per axis:
-    /// the multipliers' update is A^T (rho target) minus this times c.
-    gram_s: DMatrix<f64>,
-    gram_d: DMatrix<f64>,
+    /// The position block's transpose, for the obstacles' multipliers.
+    p_t: DMatrix<f64>,
     obstacles: usize,
 }
 
@@ -291,16 +336,13 @@ impl BatchOptimizer {
         let forward = DMatrix::from_rows(
             &p.row_iter().chain(pd.row_iter()).chain(pdd.row_iter()).map(|r| r.into_owned()).collect::<Vec<_>>(),
         );
-        let gram_s = &ptp * (w.rho_obstacle * m) + &pdtpd * w.rho_velocity + &pddtpdd * w.rho_acceleration;
-        let gram_d = &gram_s + &ptp * w.rho_lane;
         BatchOptimizer {
             qp_s,
             qp_d,
             backward: forward.transpose(),
             forward,
             pdot_t: pd.transpose(),
-            gram_s,
-            gram_d,
+            p_t: p.transpose(),
             obstacles,
             basis,
             weights,
@@ -356,13 +398,13 @@ impl BatchOptimizer {
         let tracks = self.obstacle_tracks(pr);
         let projection = Projection { pr, weights: w, empty_slots: (self.obstacles - tracks.len()) as f64, tracks, n };
         // Per axis: trajectories [x; x'; x''] and targets (3 steps x samples),
-        // A^T targets, multipliers and the QP's right-hand side
-        // (coefficients x samples); the speed term's targets (steps x samples).
+        // A^T targets and the QP's right-hand side (coefficients x
+        // samples); the speed term's targets (steps x samples); the duals.
         let buffer = |rows| (DMatrix::<f64>::zeros(rows, m), DMatrix::<f64>::zeros(rows, m));
         let ((mut traj_s, mut traj_d), (mut target_s, mut target_d)) = (buffer(3 * n), buffer(3 * n));
-        let ((mut back_s, mut back_d), (mut lam_s, mut lam_d), (mut q_s, mut q_d)) =
-            (buffer(nc), buffer(nc), buffer(nc));
-        let (mut speed_s, mut speed_d) = buffer(n);
+        let ((mut back_s, mut back_d), (mut speed_s, mut speed_d)) = (buffer(nc), buffer(n));
+        let ((mut residual_s, mut residual_d), (mut lam_s, mut lam_d)) = (buffer(n), buffer(nc));
+        let mut duals = vec![0.0; projection.duals() * m];
         for iteration in 0..iterations {
             traj_s.gemm(1.0, &self.forward, &batch.cs, 0.0);
             traj_d.gemm(1.0, &self.forward, &batch.cd, 0.0);
@@ -371,29 +413,30 @@ impl BatchOptimizer {
             let targets =
                 target_s.as_mut_slice().chunks_exact_mut(3 * n).zip(target_d.as_mut_slice().chunks_exact_mut(3 * n));
             let speeds = speed_s.as_mut_slice().chunks_exact_mut(n).zip(speed_d.as_mut_slice().chunks_exact_mut(n));
-            for ((traj, target), speed) in columns.zip(targets).zip(speeds) {
-                projection.sample(traj, target, speed);
+            let per_sample = duals.chunks_exact_mut(projection.duals());
+            let residuals =
+                residual_s.as_mut_slice().chunks_exact_mut(n).zip(residual_d.as_mut_slice().chunks_exact_mut(n));
+            for ((((traj, target), speed), dual), residual) in
+                columns.zip(targets).zip(speeds).zip(per_sample).zip(residuals)
+            {
+                projection.sample(traj, dual, target, speed, residual);
             }
+            // The obstacles' multipliers: A^T rho (projection - A c) for the
+            // current coefficients (a satisfied constraint leaves them be).
+            if iteration > 0 {
+                lam_s.gemm(1.0, &self.p_t, &residual_s, 1.0);
+                lam_d.gemm(1.0, &self.p_t, &residual_d, 1.0);
+            }
+            // The QP for all samples at once: A^T (rho target), the speed
+            // term and the obstacles' multipliers.
             back_s.gemm(1.0, &self.backward, &target_s, 0.0);
             back_d.gemm(1.0, &self.backward, &target_d, 0.0);
-            // The multipliers: A^T (rho target) - (sum rho A^T A) c for the
-            // current coefficients against their own projections (a
-            // satisfied constraint leaves them be).
-            if iteration > 0 {
-                lam_s.gemm(-1.0, &self.gram_s, &batch.cs, 1.0);
-                lam_s += &back_s;
-                lam_d.gemm(-1.0, &self.gram_d, &batch.cd, 1.0);
-                lam_d += &back_d;
-            }
-            // The QP for all samples at once.
-            q_s.gemm(w.speed, &self.pdot_t, &speed_s, 0.0);
-            q_s += &back_s;
-            q_s += &lam_s;
-            q_d.gemm(w.speed, &self.pdot_t, &speed_d, 0.0);
-            q_d += &back_d;
-            q_d += &lam_d;
-            batch.cs.gemm(1.0, &self.qp_s.m1, &q_s, 0.0);
-            batch.cd.gemm(1.0, &self.qp_d.m1, &q_d, 0.0);
+            back_s.gemm(w.speed, &self.pdot_t, &speed_s, 1.0);
+            back_d.gemm(w.speed, &self.pdot_t, &speed_d, 1.0);
+            back_s += &lam_s;
+            back_d += &lam_d;
+            batch.cs.gemm(1.0, &self.qp_s.m1, &back_s, 0.0);
+            batch.cd.gemm(1.0, &self.qp_d.m1, &back_d, 0.0);
             for k in 0..m {
                 batch.cs.column_mut(k).axpy(1.0, &offset_s, 1.0);
                 batch.cd.column_mut(k).axpy(1.0, &offset_d, 1.0);

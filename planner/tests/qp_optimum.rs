@@ -95,12 +95,11 @@ fn with_its_bounds_inactive_the_batch_optimizer_converges_to_the_qp_optimum() {
     }
 }
 
-/// With the acceleration bound active the batch optimizer stops at a
-/// feasible point 53-62% above the optimum (rho 1 / 10): its multipliers,
-/// kept per coefficient as in the reference, stop changing once a sample
-/// is feasible, whatever their value (docs/planner.md).
+/// With the acceleration bound active. The reference's multipliers, kept
+/// per coefficient, stopped changing once a sample was feasible, whatever
+/// their value: 53-62% above the optimum after 1000 iterations (rho 1 / 10).
+/// The bounds' ADMM duals hold it where the optimum does (docs/planner.md).
 #[test]
-#[ignore = "the multiplier update freezes at feasible, non-optimal points (issue 13)"]
 fn with_its_acceleration_bound_active_the_batch_optimizer_converges_to_the_qp_optimum() {
     let pr = problem(1.0, 4.0, 0.5);
     let optimum = qp_optimum(&pr, &PlannerConfig::default());
