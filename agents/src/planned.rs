@@ -104,11 +104,17 @@ impl<F: FeatureSource> PlannerAgent<F> {
         if d_min > d_max {
             (d_min, d_max) = (-half_road, half_road);
         }
+        // An ego already in the closed lane cannot keep out of it from the
+        // plan's first step: every sample would be infeasible and the
+        // fallback would brake in the oncoming car's path. The bound then
+        // stays where the ego is, and the target lies out of the lane.
+        let y_feat = y_feat.clamp(d_min, d_max);
+        let (d_min, d_max) = (d_min.min(obs.ego.d), d_max.max(obs.ego.d));
         Problem {
             s0: [v.rear_axle_to_center, vs, st.accel.clamp(-PLAN_ACCEL, PLAN_ACCEL)],
             d0: [obs.ego.d, vd, 0.0],
             v_des: obs.v_des,
-            y_feat: y_feat.clamp(d_min, d_max),
+            y_feat,
             d_min,
             d_max,
             v_max: (obs.v_des * 2.0).min(v.max_speed),
@@ -160,5 +166,59 @@ impl<F: FeatureSource> Agent for PlannerAgent<F> {
             telemetry.paths.push((NAMES[k], tracking::to_world(e, obs.road, obs.ego.s)));
         }
         Ok(Action { control, telemetry })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sim::{Scene, World};
+
+    /// The problem of the first frame of a four-lane test scene with the ego
+    /// at lateral offset `d` and one car coming 40 m ahead in the leftmost
+    /// lane; and that lane's right edge.
+    fn problem_at(d: f64) -> (Problem, f64) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/scenes/short_poles.yaml");
+        let scene = Scene::load(&path).unwrap();
+        let world = World::new(&scene, 0);
+        let scan = world.initial_scan();
+        let (s, _) = world.ego_frenet();
+        let lane = scene.road.lane_center(3);
+        let oncoming = sim::TrafficState {
+            pose: sim::Pose2 { x: s + 40.0, y: lane, yaw: std::f64::consts::PI },
+            s: s + 40.0,
+            d: lane,
+            speed_s: -4.0,
+            length: 4.5,
+            width: 1.9,
+            height: 1.6,
+        };
+        let traffic = [oncoming];
+        let mut state = world.ego_state();
+        state.pose.y = d;
+        let obs = Observation {
+            time: 0.0,
+            dt: world.period(),
+            scan: &scan,
+            ego: crate::EgoObservation { state, s, d, heading_error: 0.0 },
+            vehicle: &world.ego.params,
+            traffic: &traffic,
+            road: &scene.road,
+            v_des: scene.spec.ego.v_des,
+            lane_d: scene.road.lane_center(scene.spec.ego.lane),
+        };
+        let closed_lane_edge = scene.road.lane_bounds(3).0;
+        (PlannerAgent::<LaneCentre>::problem(&obs, 6.0, 5), closed_lane_edge)
+    }
+
+    #[test]
+    fn an_ego_in_the_lane_of_an_oncoming_car_is_sent_out_of_it_not_held_infeasible() {
+        let keep = sim::VehicleParams::default().width / 2.0 + EDGE_MARGIN;
+        let (outside, edge) = problem_at(-1.75);
+        assert!((outside.d_max - (edge - keep)).abs() < 1e-9, "{outside:?}");
+        // In that lane: the bound stays at the ego, the target out of the lane.
+        let (inside, edge) = problem_at(4.5);
+        assert!(inside.d_max >= 4.5 && inside.d0[0] <= inside.d_max, "{inside:?}");
+        assert!(inside.y_feat <= edge - keep + 1e-9, "{inside:?}");
     }
 }
