@@ -131,7 +131,8 @@ fn faulty_agents_fail_their_own_episodes_and_the_run_goes_on() {
     ];
     let scene = test_scene("short_poles.yaml");
     let mut args = vec!["run", scene.to_str().unwrap(), "--seeds", "1", "--out", out.to_str().unwrap()];
-    args.extend(["--agent-timeout", "0.5", "--agents", "crash,hang,nan,garbage,keep_lane"]);
+    // A timeout well above a healthy reply (0.2 ms) on a loaded machine.
+    args.extend(["--agent-timeout", "2", "--agents", "crash,hang,nan,garbage,keep_lane"]);
     for a in &agents {
         args.extend(["--agent-cmd", a]);
     }
@@ -140,7 +141,7 @@ fn faulty_agents_fail_their_own_episodes_and_the_run_goes_on() {
 
     for (agent, reason) in [
         ("crash", "its output closed before a control: it exited (exit status: 1)"),
-        ("hang", "no control within 0.5 s"),
+        ("hang", "no control within 2 s"),
         ("nan", "not a control: expected value at line 1 column 30: `{\"type\": \"control\", \"accel\": NaN"),
         ("garbage", "not a control: expected value at line 1 column 1: `I am not JSON`"),
     ] {
@@ -161,10 +162,7 @@ fn faulty_agents_fail_their_own_episodes_and_the_run_goes_on() {
 
     let summary = fs::read_to_string(out.join("summary.md")).unwrap();
     assert!(summary.contains("## Failed episodes"), "{summary}");
-    assert!(
-        summary.contains("- short_poles/hang-seed0: agent `hang` at frame 3: no control within 0.5 s"),
-        "{summary}"
-    );
+    assert!(summary.contains("- short_poles/hang-seed0: agent `hang` at frame 3: no control within 2 s"), "{summary}");
     let csv = fs::read_to_string(out.join("summary.csv")).unwrap();
     let crash_row = csv.lines().find(|l| l.starts_with("short_poles,crash,")).unwrap();
     assert!(crash_row.ends_with("(its stderr is in agent.log)"), "{crash_row}");

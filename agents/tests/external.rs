@@ -28,7 +28,7 @@ fn log_path(name: &str) -> PathBuf {
 /// Runs the agent `script` (an `sh -c` body) for up to `frames` frames.
 fn drive(name: &str, script: &str, frames: usize) -> (Option<AgentFault>, Vec<u32>, String) {
     let command = format!("sh -c {}", shlex::try_quote(script).unwrap());
-    drive_spec(ExternalSpec::parse(&format!("{name}={command}"), Duration::from_millis(300)).unwrap(), frames)
+    drive_spec(ExternalSpec::parse(&format!("{name}={command}"), Duration::from_secs(1)).unwrap(), frames)
 }
 
 /// Runs `spec` for up to `frames` frames on the world's first state: the
@@ -109,7 +109,7 @@ fn a_hang_past_the_timeout_is_killed_and_reaped() {
     let start = Instant::now();
     let (fault, pids, _) = drive("hang", &format!("read h; {HELLO}; read e; read o; exec sleep 60"), 5);
     let reason = reason(fault);
-    assert!(reason.contains("at frame 0: no control within 0.3 s"), "{reason}");
+    assert!(reason.contains("at frame 0: no control within 1 s"), "{reason}");
     assert!(reaped(pids[0]), "the hanging agent still runs");
     assert!(start.elapsed() < Duration::from_secs(30), "the harness waited for the hang");
 }
