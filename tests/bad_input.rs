@@ -6,14 +6,15 @@
 //! docs/bad-input.md says. `DRBENCH_BLESS=1` rewrites the document from the
 //! messages.
 
+mod common;
+
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use agents::drndef::dataset::{FORMAT, IMAGES, MANIFEST};
 use agents::drndef::{Manifest, Sample};
-
-const BIN: &str = env!("CARGO_BIN_EXE_drbench");
+use common::{root, BIN};
 
 /// One bad input: what it is, the files it needs (path, bytes) and the
 /// arguments; `expect` are parts the message must contain.
@@ -31,10 +32,6 @@ fn case(
     expect: &[&'static str],
 ) -> Case {
     Case { case, files, args: args.to_vec(), expect: expect.to_vec() }
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 /// The short test scene with `from` replaced by `to` (which must be there).

@@ -15,7 +15,8 @@ pub mod tracking;
 
 use std::borrow::Cow;
 
-use sim::{Control, Road, Scan, TrafficState, VehicleParams, VehicleState};
+use sim::road::wrap_angle;
+use sim::{Control, Road, Scan, TrafficState, VehicleParams, VehicleState, World};
 
 pub use stanley::Stanley;
 
@@ -53,6 +54,33 @@ pub struct Observation<'a> {
     pub v_des: f64,
     /// Lateral offset of the lane the scene starts the ego in (m).
     pub lane_d: f64,
+}
+
+impl<'a> Observation<'a> {
+    /// What the agent sees of `world` now: its ground truth, the latest
+    /// sweep `scan` and the traffic's states `traffic` (`World::traffic_states`).
+    pub fn of_world(world: &'a World, scan: &'a Scan, traffic: &'a [TrafficState]) -> Observation<'a> {
+        let scene = &world.scene;
+        let ego = &scene.spec.ego;
+        let state = world.ego_state();
+        let (s, d) = world.ego_frenet();
+        Observation {
+            time: world.time,
+            dt: world.period(),
+            scan,
+            ego: EgoObservation {
+                state,
+                s,
+                d,
+                heading_error: wrap_angle(scene.road.center(s).heading - state.pose.yaw),
+            },
+            vehicle: &world.ego.params,
+            traffic,
+            road: &scene.road,
+            v_des: ego.v_des,
+            lane_d: ego.d.unwrap_or_else(|| scene.road.lane_center(ego.lane)),
+        }
+    }
 }
 
 /// What an agent wants shown beside the drive: named scalars, named

@@ -104,10 +104,11 @@ impl<F: FeatureSource> PlannerAgent<F> {
         if d_min > d_max {
             (d_min, d_max) = (-half_road, half_road);
         }
-        // An ego already in the closed lane cannot keep out of it from the
-        // plan's first step: every sample would be infeasible and the
-        // fallback would brake in the oncoming car's path. The bound then
-        // stays where the ego is, and the target lies out of the lane.
+        // A bound the ego is already past (in a lane an oncoming car just
+        // closed, above all) cannot hold from the plan's first step: every
+        // sample would be infeasible and the fallback would brake there, in
+        // the oncoming car's path. The bound then stays where the ego is,
+        // and the target lies within the bounds.
         let y_feat = y_feat.clamp(d_min, d_max);
         let (d_min, d_max) = (d_min.min(obs.ego.d), d_max.max(obs.ego.d));
         Problem {
@@ -182,7 +183,7 @@ mod tests {
         let scene = Scene::load(&path).unwrap();
         let world = World::new(&scene, 0);
         let scan = world.initial_scan();
-        let (s, _) = world.ego_frenet();
+        let s = world.ego_frenet().0;
         let lane = scene.road.lane_center(3);
         let oncoming = sim::TrafficState {
             pose: sim::Pose2 { x: s + 40.0, y: lane, yaw: std::f64::consts::PI },
@@ -194,19 +195,9 @@ mod tests {
             height: 1.6,
         };
         let traffic = [oncoming];
-        let mut state = world.ego_state();
-        state.pose.y = d;
-        let obs = Observation {
-            time: 0.0,
-            dt: world.period(),
-            scan: &scan,
-            ego: crate::EgoObservation { state, s, d, heading_error: 0.0 },
-            vehicle: &world.ego.params,
-            traffic: &traffic,
-            road: &scene.road,
-            v_des: scene.spec.ego.v_des,
-            lane_d: scene.road.lane_center(scene.spec.ego.lane),
-        };
+        let mut obs = Observation::of_world(&world, &scan, &traffic);
+        obs.ego.state.pose.y = d;
+        obs.ego.d = d;
         let closed_lane_edge = scene.road.lane_bounds(3).0;
         (PlannerAgent::<LaneCentre>::problem(&obs, 6.0, 5), closed_lane_edge)
     }

@@ -9,8 +9,8 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use agents::external::{ExternalAgent, ExternalSpec};
-use agents::{Agent, AgentFault, EgoObservation, Observation};
-use sim::{Scan, Scene, TrafficState, World};
+use agents::{Agent, AgentFault, Observation};
+use sim::{Scene, World};
 
 const HELLO: &str = r#"echo '{"type":"hello","protocol":1}'"#;
 
@@ -40,7 +40,7 @@ fn drive_spec(spec: ExternalSpec, frames: usize) -> (Option<AgentFault>, Vec<u32
     let world = World::new(&scene, 0);
     let scan = world.initial_scan();
     let traffic = world.traffic_states();
-    let obs = first_observation(&world, &scan, &traffic);
+    let obs = Observation::of_world(&world, &scan, &traffic);
     agent.reset();
     let mut pids = Vec::new();
     let mut fault = None;
@@ -54,23 +54,6 @@ fn drive_spec(spec: ExternalSpec, frames: usize) -> (Option<AgentFault>, Vec<u32
     }
     drop(agent);
     (fault, pids, std::fs::read_to_string(&log).unwrap_or_default())
-}
-
-/// What an agent sees at the world's first frame.
-fn first_observation<'a>(world: &'a World, scan: &'a Scan, traffic: &'a [TrafficState]) -> Observation<'a> {
-    let scene = &world.scene;
-    let (s, d) = world.ego_frenet();
-    Observation {
-        time: 0.0,
-        dt: world.period(),
-        scan,
-        ego: EgoObservation { state: world.ego_state(), s, d, heading_error: 0.0 },
-        vehicle: &world.ego.params,
-        traffic,
-        road: &scene.road,
-        v_des: scene.spec.ego.v_des,
-        lane_d: scene.road.lane_center(scene.spec.ego.lane),
-    }
 }
 
 /// A process that is gone and reaped has no /proc entry (a zombie keeps one).
@@ -165,7 +148,7 @@ fn messages_carry_the_documented_fields() {
     let world = World::new(&scene, 0);
     let scan = world.initial_scan();
     let traffic = world.traffic_states();
-    let obs = first_observation(&world, &scan, &traffic);
+    let obs = Observation::of_world(&world, &scan, &traffic);
     let message = |format| serde_json::to_value(ObservationMessage::of(&obs, 7, format)).unwrap();
     let m = message(ScanFormat::Binary);
     assert_eq!(keys(&m), ["ego", "frame", "scan", "time", "traffic", "type"]);

@@ -13,12 +13,11 @@ use std::borrow::Cow;
 use std::time::Instant;
 
 use agents::lidar_input::sweep_of;
-use agents::{Agent, EgoObservation, Observation, Telemetry};
+use agents::{Agent, Observation, Telemetry};
 use anyhow::Result;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use odometry::{Diagnostics, Loam, OdometryConfig, SweepEstimate};
-use sim::road::wrap_angle;
-use sim::{Scan, Scene, TrafficState, World};
+use sim::{Scan, Scene, World};
 
 use crate::drift::{Pose, StampedPose};
 use crate::metrics::{EpisodeMetrics, EpisodeTiming, EpisodeTrace, StageTimes};
@@ -132,7 +131,6 @@ pub fn run_observed(
     let wall = Instant::now();
     let mut world = World::new(scene, seed);
     agent.reset();
-    let lane_d = scene.spec.ego.d.unwrap_or_else(|| scene.road.lane_center(scene.spec.ego.lane));
     let mut times = StageTimes::default();
     for o in observers.iter_mut() {
         o.on_start(&world)?;
@@ -149,7 +147,7 @@ pub fn run_observed(
     loop {
         // 1. Observe: the ground-truth state and the latest sweep.
         let traffic = world.traffic_states();
-        let obs = observe(&world, &scan, &traffic, lane_d);
+        let obs = Observation::of_world(&world, &scan, &traffic);
         // 2. Act, unless the agent fails.
         let action = match StageTimes::time(&mut times.agent_ms, || agent.act(&obs)) {
             Ok(action) => action,
@@ -203,24 +201,6 @@ fn sensor_pose(world: &World) -> StampedPose {
     let p = world.sensor_pose();
     let rotation = UnitQuaternion::from_euler_angles(p.roll, p.pitch, p.yaw);
     StampedPose { t: world.time, pose: Isometry3::from_parts(Translation3::new(p.x, p.y, p.z), rotation) }
-}
-
-/// What the agent sees at this frame.
-fn observe<'a>(world: &'a World, scan: &'a Scan, traffic: &'a [TrafficState], lane_d: f64) -> Observation<'a> {
-    let scene = &world.scene;
-    let state = world.ego_state();
-    let (s, d) = world.ego_frenet();
-    Observation {
-        time: world.time,
-        dt: world.period(),
-        scan,
-        ego: EgoObservation { state, s, d, heading_error: wrap_angle(scene.road.center(s).heading - state.pose.yaw) },
-        vehicle: &world.ego.params,
-        traffic,
-        road: &scene.road,
-        v_des: scene.spec.ego.v_des,
-        lane_d,
-    }
 }
 
 /// The odometry's run over the episode: its latest estimate, the poses it

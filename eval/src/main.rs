@@ -110,8 +110,8 @@ fn explain_command(dataset: &Path, model: Option<PathBuf>, out: &Path) -> Result
 }
 
 fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
-    let data = agents::drndef::Dataset::load(dataset)?;
-    let c = agents::drndef::ceiling::ceiling(&data.manifest.samples);
+    let manifest = agents::drndef::dataset::Manifest::load(dataset)?;
+    let c = agents::drndef::ceiling::ceiling(&manifest.samples);
     if json {
         println!("{}", serde_json::to_string_pretty(&c)?);
         return Ok(ExitCode::SUCCESS);

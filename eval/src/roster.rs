@@ -39,10 +39,10 @@ impl AgentChoice {
     }
 
     /// An external agent's fingerprint (its command and the files it names).
-    pub fn fingerprint(&self) -> Option<String> {
+    pub fn fingerprint(&self) -> Option<&str> {
         match self {
             AgentChoice::BuiltIn(_) => None,
-            AgentChoice::External(spec) => Some(spec.fingerprint()),
+            AgentChoice::External(spec) => Some(&spec.fingerprint),
         }
     }
 

@@ -212,7 +212,7 @@ fn run_one(
     }
     if let AgentChoice::External(spec) = agent {
         out.metrics.agent_command = Some(spec.command.clone());
-        out.metrics.agent_hash = agent.fingerprint();
+        out.metrics.agent_hash = Some(spec.fingerprint.clone());
     }
     if let Some(k) = kitti {
         k.finish(&out.groundtruth)?;
@@ -245,12 +245,10 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
         bail!("--seeds must be at least 1");
     }
     let list = episode_list(&scenes, &agents, opts.seeds, opts.shard);
-    let fingerprints: Vec<Option<String>> = agents.iter().map(AgentChoice::fingerprint).collect();
     let (todo, done): (Vec<_>, Vec<_>) = list.into_iter().partition(|e| {
         let model = ranker.as_ref().filter(|_| e.agent.uses_ranker()).map(|r| r.file_hash.as_str());
-        let fingerprint = agents.iter().position(|a| *a == e.agent).and_then(|i| fingerprints[i].as_deref());
         let hash = format!("{:016x}", e.scene.content_hash);
-        output::finished_metrics(&output::episode_dir(&opts.out, &e.key), &hash, model, fingerprint).is_none()
+        output::finished_metrics(&output::episode_dir(&opts.out, &e.key), &hash, model, e.agent.fingerprint()).is_none()
     });
 
     let multi = MultiProgress::new();

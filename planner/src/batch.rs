@@ -15,22 +15,31 @@ use nalgebra::{DMatrix, DVector};
 use crate::bernstein::Basis;
 
 /// The projection of a velocity (vx, vy) onto the plans' set: no faster
-/// than `v_max` and never backwards along s (the half-disc vx >= 0, |v| <=
-/// v_max), and the unit direction of the speed term's target (along s when
-/// the velocity is zero). Branch-free, so that the loops over it vectorise.
-#[inline(always)]
-fn velocity_target(vx: f64, vy: f64, v_max: f64) -> ((f64, f64), (f64, f64)) {
+/// than `v_max` and never backwards along s (the half-disc vx >= 0,
+/// |v| <= v_max).
+fn project_velocity(vx: f64, vy: f64, v_max: f64) -> (f64, f64) {
     let v2 = vx * vx + vy * vy;
-    let norm = v2.sqrt();
-    let scale = if v2 > v_max * v_max { v_max / norm } else { 1.0 };
-    // Behind the half-disc's straight edge the nearest point is on it.
-    let backwards = vx < 0.0;
-    let projected =
-        (if backwards { 0.0 } else { vx * scale }, if backwards { vy.clamp(-v_max, v_max) } else { vy * scale });
-    let moving = v2 > 1e-12;
-    let inv = if moving { 1.0 / norm } else { 0.0 };
-    let direction = (if moving { vx * inv } else { 1.0 }, vy * inv);
-    (projected, direction)
+    if vx < 0.0 {
+        // Behind the half-disc's straight edge the nearest point is on it.
+        (0.0, vy.clamp(-v_max, v_max))
+    } else if v2 > v_max * v_max {
+        let scale = v_max / v2.sqrt();
+        (vx * scale, vy * scale)
+    } else {
+        (vx, vy)
+    }
+}
+
+/// The unit direction of a velocity (vx, vy), along s when it is zero: the
+/// direction of the speed term's target.
+fn direction(vx: f64, vy: f64) -> (f64, f64) {
+    let v2 = vx * vx + vy * vy;
+    if v2 > 1e-12 {
+        let inv = 1.0 / v2.sqrt();
+        (vx * inv, vy * inv)
+    } else {
+        (1.0, 0.0)
+    }
 }
 
 /// The closed-form projections of one iteration, for one sample at a time.
@@ -135,11 +144,11 @@ impl Projection<'_> {
         let (dvx, dvy) = dual_v.split_at_mut(n);
         for t in 0..n {
             let (px, py) = (xd[t] + dvx[t], yd[t] + dvy[t]);
-            let (z, _) = velocity_target(px, py, pr.v_max);
+            let z = project_velocity(px, py, pr.v_max);
             (dvx[t], dvy[t]) = (px - z.0, py - z.1);
             (vx[t], vy[t]) = (w.rho_velocity * (2.0 * z.0 - px), w.rho_velocity * (2.0 * z.1 - py));
-            let (_, direction) = velocity_target(xd[t], yd[t], pr.v_max);
-            (sx[t], sy[t]) = (direction.0 * pr.v_des, direction.1 * pr.v_des);
+            let u = direction(xd[t], yd[t]);
+            (sx[t], sy[t]) = (u.0 * pr.v_des, u.1 * pr.v_des);
         }
         let (xdd, ydd) = (&traj.0[2 * n..], &traj.1[2 * n..]);
         let (ax, ay) = (&mut target.0[2 * n..], &mut target.1[2 * n..]);
@@ -308,8 +317,8 @@ pub struct Scores {
 }
 
 impl BatchOptimizer {
-    /// `obstacles`: how many obstacle slots the factorisation is for (fewer
-    /// are padded with far-away ones).
+    /// `obstacles`: how many obstacle slots the factorisation is for (a
+    /// slot the problem leaves empty projects every point onto itself).
     pub fn new(basis: Basis, weights: Weights, obstacles: usize) -> BatchOptimizer {
         let w = weights;
         let (p, pd, pdd) = (&basis.p, &basis.pdot, &basis.pddot);
@@ -374,8 +383,8 @@ impl BatchOptimizer {
     /// `optimize`, showing `observe` the batch after each iteration (1-based).
     ///
     /// Each iteration: the trajectories from the coefficients; their
-    /// closed-form projections onto the constraint sets (the targets); the
-    /// multipliers' update, A^T (rho target) - (sum rho A^T A) c per axis;
+    /// closed-form projections onto the constraint sets, the bounds' duals
+    /// and the targets (`Projection::sample`); the obstacles' multipliers;
     /// the QP for every sample at once. Obstacle slots the problem leaves
     /// empty project every point onto itself (as an obstacle far away would),
     /// so they add rho x to the targets without a projection.

@@ -122,6 +122,30 @@ pub struct Dataset {
     classes: Vec<Class>,
 }
 
+impl Manifest {
+    /// The manifest of the dataset in `dir`, checked, without its images
+    /// (what `drbench dataset-stats` needs).
+    pub fn load(dir: &Path) -> Result<Manifest, DatasetError> {
+        let path = dir.join(MANIFEST);
+        let invalid = |reason: String| DatasetError::Invalid { path: path.clone(), reason };
+        let text = std::fs::read(&path).map_err(|error| DatasetError::Io { path: path.clone(), error })?;
+        let manifest: Manifest = serde_json::from_slice(&text).map_err(|e| invalid(e.to_string()))?;
+        if manifest.format != FORMAT {
+            return Err(invalid(format!("format is {:?}, this drbench reads {FORMAT:?}", manifest.format)));
+        }
+        if (manifest.rows, manifest.columns) != (ROWS, COLUMNS) {
+            return Err(invalid(format!(
+                "images are {}x{}, the ranker takes {ROWS}x{COLUMNS}",
+                manifest.rows, manifest.columns
+            )));
+        }
+        if let Some((i, s)) = manifest.samples.iter().enumerate().find(|(_, s)| !s.drift_m.is_finite()) {
+            return Err(invalid(format!("samples[{i}].drift_m is {} (scene {})", s.drift_m, s.scene)));
+        }
+        Ok(manifest)
+    }
+}
+
 impl Dataset {
     /// An empty dataset with `manifest`'s settings (its samples are replaced).
     pub fn new(manifest: Manifest) -> Self {
@@ -173,22 +197,8 @@ impl Dataset {
 
     /// Loads the dataset in `dir`, checking its files agree.
     pub fn load(dir: &Path) -> Result<Self, DatasetError> {
-        let mpath = dir.join(MANIFEST);
         let invalid = |path: &Path, reason: String| DatasetError::Invalid { path: path.to_path_buf(), reason };
-        let text = std::fs::read(&mpath).map_err(|error| DatasetError::Io { path: mpath.clone(), error })?;
-        let manifest: Manifest = serde_json::from_slice(&text).map_err(|e| invalid(&mpath, e.to_string()))?;
-        if manifest.format != FORMAT {
-            return Err(invalid(&mpath, format!("format is {:?}, this drbench reads {FORMAT:?}", manifest.format)));
-        }
-        if (manifest.rows, manifest.columns) != (ROWS, COLUMNS) {
-            return Err(invalid(
-                &mpath,
-                format!("images are {}x{}, the ranker takes {ROWS}x{COLUMNS}", manifest.rows, manifest.columns),
-            ));
-        }
-        if let Some((i, s)) = manifest.samples.iter().enumerate().find(|(_, s)| !s.drift_m.is_finite()) {
-            return Err(invalid(&mpath, format!("samples[{i}].drift_m is {} (scene {})", s.drift_m, s.scene)));
-        }
+        let manifest = Manifest::load(dir)?;
         let ipath = dir.join(IMAGES);
         let bytes = std::fs::read(&ipath).map_err(|error| DatasetError::Io { path: ipath.clone(), error })?;
         let expected = manifest.samples.len() * PIXELS * 2;

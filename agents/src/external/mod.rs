@@ -41,6 +41,9 @@ pub struct ExternalSpec {
     pub argv: Vec<String>,
     /// How long a reply to an observation may take.
     pub timeout: Duration,
+    /// FNV-1a of the command and of every file it names (its script, say),
+    /// taken when the spec is parsed: what tells a stale episode on resume.
+    pub fingerprint: String,
 }
 
 impl ExternalSpec {
@@ -64,20 +67,20 @@ impl ExternalSpec {
         if argv.is_empty() {
             return Err(format!("`{arg}`: the command is empty"));
         }
-        Ok(ExternalSpec { name: name.to_string(), command: command.to_string(), argv, timeout })
+        let fingerprint = fingerprint(command, &argv);
+        Ok(ExternalSpec { name: name.to_string(), command: command.to_string(), argv, timeout, fingerprint })
     }
+}
 
-    /// FNV-1a of the command and of every file it names (its script, say),
-    /// so that resuming after the agent changed redoes its episodes.
-    pub fn fingerprint(&self) -> String {
-        let mut h = util::fnv1a(self.command.as_bytes());
-        for word in &self.argv {
-            if let Ok(bytes) = std::fs::read(word) {
-                h = util::fnv1a_continue(util::fnv1a_continue(h, word.as_bytes()), &bytes);
-            }
+/// FNV-1a of `command` and of every file among its words `argv`.
+fn fingerprint(command: &str, argv: &[String]) -> String {
+    let mut h = util::fnv1a(command.as_bytes());
+    for word in argv {
+        if let Ok(bytes) = std::fs::read(word) {
+            h = util::fnv1a_continue(util::fnv1a_continue(h, word.as_bytes()), &bytes);
         }
-        format!("{h:016x}")
     }
+    format!("{h:016x}")
 }
 
 /// The running agent of one episode, after the hellos.
