@@ -11,8 +11,9 @@ default configuration: deskew on, 100 m range, 1 m voxels) on the sweeps as
 fired, ground kept, with each point's time in the sweep from its azimuth
 (KISS-ICP's KITTI convention, which is also drbench's firing order), and
 prints, in the first sweep's frame, both odometries' APE in the ground plane
-(mean over frames, as drbench's `ape_xy_m`), their height error at the end,
-and the distance KISS-ICP believes it travelled against the truth (a stuck
+(mean over frames, as drbench's `ape_xy_m`), their end errors along the
+direction of travel, to its left and in height (in the true end pose's
+frame, as `drbench study`), and the distance KISS-ICP believes it travelled against the truth (a stuck
 odometry shows as a ratio near 0). Not part of the Rust test suite.
 """
 
@@ -77,12 +78,15 @@ def kiss_icp_poses(velodyne, max_frames, drop_below=None, voxel_size=None, keep_
 
 
 def errors(truth, estimate):
+    """APE in the ground plane, the end error along the direction of travel
+    and to its left (in the true end pose's frame) and in height, and the
+    path length ratio."""
     n = min(len(truth), len(estimate))
     d = truth[:n, :3, 3] - estimate[:n, :3, 3]
     ape_xy = float(np.mean(np.hypot(d[:, 0], d[:, 1])))
-    height_end = float(-d[-1, 2])
+    along, left, up = -(truth[n - 1, :3, :3].T @ d[-1])
     steps = lambda p: np.linalg.norm(np.diff(p[:n, :3, 3], axis=0), axis=1).sum()
-    return ape_xy, height_end, float(steps(estimate) / max(steps(truth), 1e-9))
+    return ape_xy, float(along), float(left), float(up), float(steps(estimate) / max(steps(truth), 1e-9))
 
 
 def main():
@@ -115,8 +119,11 @@ def main():
         episodes = [e for e in episodes if e.name.startswith(args.agent + "-seed")]
     if not episodes:
         sys.exit(f"{args.run_dir}: no episode with a kitti/ export (run with --save-scans)")
-    print("| episode | APE xy drbench (m) | APE xy KISS-ICP (m) | end height drbench (m) | end height KISS-ICP (m) | KISS-ICP path / true path |")
-    print("|---|---:|---:|---:|---:|---:|")
+    print(
+        "| episode | APE xy drbench (m) | KISS-ICP | end along drbench (m) | KISS-ICP | end lateral drbench (m) "
+        "| KISS-ICP | end height drbench (m) | KISS-ICP | KISS-ICP path / true path |"
+    )
+    print("|---|" + "---:|" * 9)
     for ep in episodes:
         truth = kitti_poses(ep / "kitti" / "poses.txt")
         gt_world, ours_world = tum_poses(ep / "groundtruth.tum"), tum_poses(ep / "odometry.tum")
@@ -126,7 +133,8 @@ def main():
         peer = kiss_icp_poses(ep / "kitti" / "velodyne", args.max_frames, args.drop_below, args.voxel_size, args.keep_below)
         o, k = errors(truth, ours[: len(peer)]), errors(truth, peer)
         name = f"{ep.parent.name}/{ep.name}"
-        print(f"| {name} | {o[0]:.3f} | {k[0]:.3f} | {o[1]:+.3f} | {k[1]:+.3f} | {k[2]:.2f} |")
+        pairs = " | ".join(f"{a:+.3f} | {b:+.3f}" for a, b in zip(o[1:4], k[1:4]))
+        print(f"| {name} | {o[0]:.3f} | {k[0]:.3f} | {pairs} | {k[4]:.2f} |")
 
 
 if __name__ == "__main__":

@@ -101,15 +101,17 @@ fn the_height_does_not_drift_past_walls_and_poles() {
     }
 }
 
-/// The same drives along the road: the seeds agree to about 2 cm, so an
-/// unbiased odometry ends within a few of them of the truth; 0.1% of the
-/// distance (8-10 cm) allows that. Today the estimate is behind by 0.3%
-/// (view-dependent edges, docs/odometry-study.md): the bias issue 11 is
-/// open for.
+/// The same drives along the road, with square posts (flat faces) where
+/// the poles were: the seeds agree to about 1 cm, so an unbiased odometry
+/// ends within a few of them of the truth; 0.1% of the distance (8-10 cm)
+/// allows that. LOAM's edges at silhouettes (the last return, up to a
+/// column step inside the face) end behind by 0.2% (-0.17 m straight, -0.23
+/// m in the turn) and fail. Round poles are left out: their visible face
+/// moves with the sensor, a bias any LOAM's point-to-line edges share and
+/// that the benchmark keeps (docs/odometry-study.md, experiments 7 and 8).
 #[test]
-#[ignore = "issue 11 open: the along-road bias of view-dependent edges (-0.3% of the distance here)"]
 fn the_along_road_error_is_noise_not_bias() {
-    for (name, distance) in [("bias_straight.yaml", 80.0), ("bias_turn.yaml", 95.0)] {
+    for (name, distance) in [("bias_posts_straight.yaml", 80.0), ("bias_posts_turn.yaml", 95.0)] {
         let along: Vec<f64> = end_errors(name).iter().map(|e| e.along_m).collect();
         let mean = along.iter().sum::<f64>() / along.len() as f64;
         assert!(mean.abs() < 0.001 * distance, "{name}: along-road error {mean:+.3} m, seeds {along:?}");

@@ -26,7 +26,7 @@ use crate::stats::mean_ci95;
 type Variant<T> = (&'static str, fn(&mut T));
 
 /// The sensor variants: the default VLP-16 model or one cause removed.
-const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 8] = [
+const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 10] = [
     ("default", |_| {}),
     ("no-noise", |l| l.range_noise_sigma = 0.0),
     ("half-noise", |l| l.range_noise_sigma /= 2.0),
@@ -35,6 +35,9 @@ const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 8] = [
     ("rays", |l| l.beam_divergence = 0.0),
     ("detect-all", |l| l.detection_range = f64::INFINITY),
     ("ideal", |l| *l = l.ideal()),
+    // A finer azimuth step: what scales with it is the sampling of the sweep.
+    ("columns-x2", |l| l.columns *= 2),
+    ("columns-x4", |l| l.columns *= 4),
 ];
 
 /// The world variants: all of the physics, or a part of it switched off.
@@ -53,14 +56,16 @@ struct Replay {
     true_deskew: bool,
     /// Every point taken as fired at the sweep's end.
     no_deskew: bool,
-    /// The sweeps without their returns from foliage (crowns, hedges).
-    no_foliage: bool,
+    /// Classes whose returns are taken out of the sweeps (what the
+    /// odometry would see if they returned nothing).
+    dropped: &'static [Class],
 }
 
 /// The odometry variants: the default, or one part changed or removed.
-const ODOMETRY_VARIANTS: [Variant<Replay>; 14] = [
+const ODOMETRY_VARIANTS: [Variant<Replay>; 17] = [
     ("default", |_| {}),
-    ("no-foliage", |r| r.no_foliage = true),
+    ("no-foliage", |r| r.dropped = &[Class::Canopy, Class::Hedge]),
+    ("no-traffic", |r| r.dropped = &[Class::Vehicle]),
     ("true-deskew", |r| r.true_deskew = true),
     ("no-deskew", |r| r.no_deskew = true),
     ("no-prior", |r| r.config.prior_weight = 0.0),
@@ -73,6 +78,8 @@ const ODOMETRY_VARIANTS: [Variant<Replay>; 14] = [
     ("map-newest", |r| r.config.map_update = odometry::MapUpdate::Average { memory: 0 }),
     ("map-mean", |r| r.config.map_update = odometry::MapUpdate::Average { memory: u32::MAX }),
     ("map-nearer", |r| r.config.map_update = odometry::MapUpdate::Nearer { factor: 0.5 }),
+    ("loam-silhouettes", |r| r.config.features.silhouette_shift = 0.0),
+    ("ray-silhouettes", |r| r.config.features.silhouette_shift = 0.5),
 ];
 
 fn odometry_variant(name: &str) -> Result<fn(&mut Replay)> {
@@ -145,23 +152,19 @@ pub fn record(scene: &Scene, seed: u64) -> Result<Drive> {
     Ok(Drive { sweeps, deskewed, classes, truth })
 }
 
-/// `sweep` without its returns from crowns and hedges (`classes` as in its
-/// scan): what the odometry would see if foliage returned nothing.
-fn without_foliage(sweep: &Sweep, classes: &[Class]) -> Sweep {
+/// `sweep` without its returns from the `dropped` classes (`classes` as in
+/// its scan).
+fn without(sweep: &Sweep, classes: &[Class], dropped: &[Class]) -> Sweep {
     let columns = classes.len() / sweep.rings.len().max(1);
-    let foliage =
-        |r: usize, column: u32| matches!(classes[r * columns + column as usize], Class::Canopy | Class::Hedge);
-    let rings = sweep
-        .rings
-        .iter()
-        .enumerate()
-        .map(|(r, ring)| ring.iter().filter(|p| !foliage(r, p.column)).copied().collect());
+    let drop = |r: usize, column: u32| dropped.contains(&classes[r * columns + column as usize]);
+    let rings =
+        sweep.rings.iter().enumerate().map(|(r, ring)| ring.iter().filter(|p| !drop(r, p.column)).copied().collect());
     Sweep { rings: rings.collect() }
 }
 
 /// The odometry's poses over a drive, anchored at the true start pose.
 pub fn replay(drive: &Drive, variant: &str) -> Result<Vec<Pose>> {
-    let mut r = Replay { config: OdometryConfig::default(), true_deskew: false, no_deskew: false, no_foliage: false };
+    let mut r = Replay { config: OdometryConfig::default(), true_deskew: false, no_deskew: false, dropped: &[] };
     odometry_variant(variant)?(&mut r);
     let sweeps = if r.true_deskew { &drive.deskewed } else { &drive.sweeps };
     let mut loam = Loam::new(r.config);
@@ -174,8 +177,8 @@ pub fn replay(drive: &Drive, variant: &str) -> Result<Vec<Pose>> {
                 let mut s = s.clone();
                 s.rings.iter_mut().flatten().for_each(|p| p.time = 1.0);
                 loam.process(&s).pose
-            } else if r.no_foliage {
-                loam.process(&without_foliage(s, classes)).pose
+            } else if !r.dropped.is_empty() {
+                loam.process(&without(s, classes, r.dropped)).pose
             } else {
                 loam.process(s).pose
             };

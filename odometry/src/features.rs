@@ -6,6 +6,7 @@
 
 use nalgebra::Vector3;
 
+use crate::silhouette;
 use crate::sweep::Sweep;
 
 /// LOAM's feature selection (A-LOAM's values unless a field says otherwise).
@@ -37,6 +38,15 @@ pub struct FeatureConfig {
     /// few in a row); wider gaps lie between objects and keep LOAM's
     /// curvature. 0: LOAM's curvature everywhere.
     pub max_gap: usize,
+    /// Where an edge at a silhouette is put, in face steps beyond the last
+    /// return on the object (0: at the return, as LOAM). The VLP-16 model
+    /// puts its last return 0.30 column steps inside an edge square to the
+    /// view, on average (0.24-0.31 at 5-40 m, 0.5 for a ray sampler; the
+    /// example `silhouette_offset`, docs/odometry-study.md experiment 8):
+    /// half the 0.2 deg step less the quarter of the 3 mrad footprint by
+    /// which its outer half-beam reaches past the centre, (0.5 - 0.75 /
+    /// 3.49) = 0.29.
+    pub silhouette_shift: f64,
 }
 
 impl Default for FeatureConfig {
@@ -51,6 +61,7 @@ impl Default for FeatureConfig {
             less_flat_voxel: 0.2,
             level_angle_deg: 10.0,
             max_gap: 4,
+            silhouette_shift: 0.3,
         }
     }
 }
@@ -167,19 +178,14 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
     let mut picked = vec![false; n];
     for i in NEIGHBOURS..n - NEIGHBOURS - 1 {
         let (a, b) = (p(i), p(i + 1));
-        let gap2 = (b - a).norm_squared();
-        if gap2 > 0.1 {
-            // Occlusion boundary: the farther side is hidden behind the nearer.
-            let (da, db) = (a.norm(), b.norm());
-            if da > db {
-                if (b - a * (db / da)).norm() / db < 0.1 {
-                    picked[i - NEIGHBOURS..=i].fill(true);
-                }
-            } else if (b * (da / db) - a).norm() / da < 0.1 {
-                picked[i + 1..=i + 1 + NEIGHBOURS].fill(true);
-            }
+        // Occlusion boundary: the farther side is hidden behind the nearer.
+        if silhouette::hides(&b, &a) && b.norm() < a.norm() {
+            picked[i - NEIGHBOURS..=i].fill(true);
+        } else if silhouette::hides(&a, &b) {
+            picked[i + 1..=i + 1 + NEIGHBOURS].fill(true);
         }
         // Beam nearly parallel to the surface: both gaps large for the range.
+        let gap2 = (b - a).norm_squared();
         let prev2 = (a - p(i - 1)).norm_squared();
         if prev2 > 0.0002 * a.norm_squared() && gap2 > 0.0002 * a.norm_squared() {
             picked[i] = true;
@@ -207,7 +213,8 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
             if sharp_count > cfg.less_sharp_per_sector {
                 break;
             }
-            let fp = FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column, level: level[i] };
+            let p = silhouette::edge_position(pts, i, cfg.silhouette_shift);
+            let fp = FeaturePoint { p, time: pts[i].time, ring, column: pts[i].column, level: level[i] };
             if sharp_count <= cfg.sharp_per_sector {
                 out.sharp.push(fp);
             }

@@ -19,6 +19,7 @@ pub mod fit;
 pub mod mapping;
 pub mod registration;
 pub mod se3;
+pub mod silhouette;
 pub mod sweep;
 #[cfg(test)]
 mod test_rng;

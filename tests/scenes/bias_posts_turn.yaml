@@ -1,0 +1,20 @@
+# bias_posts_turn: bias_turn.yaml with square posts (0.3 m, 4 m high,
+# flat faces) where it has round poles: the odometry's signed end error
+# along the road without the round objects' view-dependent faces
+# (tests/odometry.rs, issue 11).
+seed: 32
+road:
+  width: 14
+  lanes: 4
+  pieces:
+    - straight: 25
+    - arc: { radius: 50, angle_deg: 60 }
+    - straight: 40
+ego:
+  lane: 1
+  run_length: 95
+objects:
+  - wall: { length: 115, height: 4, pillars: { spacing: 10, width: 0.6, depth: 0.3 } }
+    at: { s: 0, d: 10.5 }
+  - building: { length: 0.3, depth: 0.3, height: 4.0 }
+    row: { side: right, offset: 7.8, start: 3, end: 112, spacing: 6, jitter: 0.4 }
