@@ -151,29 +151,26 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
         return;
     }
     let p = |i: usize| pts[i].p;
-    let column = |i: usize| pts[i].column as f64;
     // c_i = |sum of the 5 neighbours each side - 10 p_i|^2; 0 at the ends.
-    let curvature: Vec<f64> = (0..n)
-        .map(|i| {
-            if i < NEIGHBOURS || i + NEIGHBOURS >= n {
-                return 0.0;
-            }
-            let mut s = (1..=NEIGHBOURS).fold(-2.0 * NEIGHBOURS as f64 * p(i), |s, k| s + p(i - k) + p(i + k));
-            // The sum vanishes on a straight, evenly sampled line. Where a
-            // few returns are missing in the window, a straight line sums
-            // to its step per column times the columns' offsets: that term
-            // is removed, or a smooth face with dropouts reads as edges.
-            // (A window of consecutive columns has no such term.)
-            let (a, b) = (i - NEIGHBOURS, i + NEIGHBOURS);
-            let span = column(b) - column(a);
-            if span > (2 * NEIGHBOURS) as f64 && span <= (2 * NEIGHBOURS + cfg.max_gap) as f64 {
-                let offsets = (1..=NEIGHBOURS)
-                    .fold(-2.0 * NEIGHBOURS as f64 * column(i), |s, k| s + column(i - k) + column(i + k));
-                s -= (p(b) - p(a)) * (offsets / span);
-            }
-            s.norm_squared()
-        })
-        .collect();
+    let mut curvature = vec![0.0; n];
+    let m = NEIGHBOURS;
+    for (w, c) in pts.windows(2 * m + 1).zip(&mut curvature[m..]) {
+        // As an array, so that the window's indices need no checks.
+        let w: &[crate::sweep::SweepPoint; 2 * NEIGHBOURS + 1] = w.try_into().expect("windows of 2m + 1");
+        let mut s = (1..=m).fold(-2.0 * m as f64 * w[m].p, |s, k| s + w[m - k].p + w[m + k].p);
+        // The sum vanishes on a straight, evenly sampled line. Where a
+        // few returns are missing in the window, a straight line sums
+        // to its step per column times the columns' offsets: that term
+        // is removed, or a smooth face with dropouts reads as edges.
+        // (A window of consecutive columns has no such term.)
+        let column = |j: usize| w[j].column as f64;
+        let span = column(2 * m) - column(0);
+        if span > (2 * m) as f64 && span <= (2 * m + cfg.max_gap) as f64 {
+            let offsets = (1..=m).fold(-2.0 * m as f64 * column(m), |s, k| s + column(m - k) + column(m + k));
+            s -= (w[2 * m].p - w[0].p) * (offsets / span);
+        }
+        *c = s.norm_squared();
+    }
     // `picked` points are neither edges nor planes.
     let mut picked = vec![false; n];
     for i in NEIGHBOURS..n - NEIGHBOURS - 1 {
@@ -246,10 +243,10 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
             flat_count += 1;
             suppress(&mut picked, pts, i);
         }
-        // Everything that is not an edge is less-flat, downsampled below.
-        let start = out.less_flat.len();
+        // Everything that is not an edge is less-flat, the first per voxel.
+        let mut voxels = FirstPerVoxel::new(cfg.less_flat_voxel, ep - sp);
         for i in sp..ep {
-            if !is_sharp[i] && curvature[i] < cfg.flat_threshold {
+            if !is_sharp[i] && curvature[i] < cfg.flat_threshold && voxels.first(&p(i)) {
                 out.less_flat.push(FeaturePoint {
                     p: p(i),
                     time: pts[i].time,
@@ -259,9 +256,6 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
                 });
             }
         }
-        let kept = first_per_voxel(&out.less_flat[start..], cfg.less_flat_voxel);
-        out.less_flat.truncate(start);
-        out.less_flat.extend(kept);
     }
 }
 
@@ -286,8 +280,37 @@ fn suppress(picked: &mut [bool], pts: &[crate::sweep::SweepPoint], i: usize) {
 /// The first point of each voxel (side `voxel`, m), in order: LOAM's
 /// downsampling of feature sets, here without averaging.
 pub fn first_per_voxel(points: &[FeaturePoint], voxel: f64) -> Vec<FeaturePoint> {
-    let mut seen = crate::voxel_map::KeySet::default();
-    points.iter().filter(|f| seen.insert(crate::voxel_map::voxel_key(&f.p, voxel))).copied().collect()
+    let mut voxels = FirstPerVoxel::new(voxel, points.len());
+    points.iter().filter(|f| voxels.first(&f.p)).copied().collect()
+}
+
+/// Which points are the first of their voxel, as they come.
+struct FirstPerVoxel {
+    voxel: f64,
+    seen: crate::voxel_map::KeySet,
+    /// The last point's voxel: neighbours along a ring mostly share one,
+    /// which is then already seen and checked without hashing.
+    last: Option<crate::voxel_map::VoxelKey>,
+}
+
+impl FirstPerVoxel {
+    /// For voxels of side `voxel` (m), sized for about `points` points.
+    fn new(voxel: f64, points: usize) -> Self {
+        Self {
+            voxel,
+            seen: crate::voxel_map::KeySet::with_capacity_and_hasher(points / 4, Default::default()),
+            last: None,
+        }
+    }
+
+    /// Whether `p` is the first point of its voxel.
+    fn first(&mut self, p: &Vector3<f64>) -> bool {
+        let key = crate::voxel_map::voxel_key(p, self.voxel);
+        self.last != Some(key) && {
+            self.last = Some(key);
+            self.seen.insert(key)
+        }
+    }
 }
 
 #[cfg(test)]

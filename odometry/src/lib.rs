@@ -162,14 +162,22 @@ pub struct Loam {
     sweeps: u64,
 }
 
-/// Moves a point fired at sweep fraction `time` into the sweep-end frame,
+/// Moves points fired at sweep fraction `time` into the sweep-end frame,
 /// given the sweep's motion (end of previous -> end of this one) at constant
 /// velocity: p_end = motion^(time - 1) p.
-fn deskew(points: &mut [FeaturePoint], motion: &Pose) {
+fn deskew(sets: [&mut Vec<FeaturePoint>; 4], motion: &Pose) {
     let twist = se3::Twist::of(motion);
-    for f in points {
-        let back = twist.scaled(1.0 - f.time).inverse();
-        f.p = (back * Point3::from(f.p)).coords;
+    // The points of a column share a firing time, so each column's pose is
+    // computed once (its exponential was a twentieth of the odometry's work).
+    let columns = sets.iter().flat_map(|s| s.iter()).map(|f| f.column as usize + 1).max().unwrap_or(0);
+    let mut back: Vec<Option<(f64, Pose)>> = vec![None; columns];
+    for f in sets.into_iter().flatten() {
+        let slot = &mut back[f.column as usize];
+        let pose = match slot {
+            Some((time, pose)) if *time == f.time => *pose,
+            _ => slot.insert((f.time, twist.scaled(1.0 - f.time).inverse())).1,
+        };
+        f.p = (pose * Point3::from(f.p)).coords;
     }
 }
 
@@ -218,9 +226,7 @@ impl Loam {
         // error back into the height: the ground fixes the height at
         // mid-sweep, not at the end, and the loop stops being damped.
         let mut feats = raw;
-        for set in [&mut feats.sharp, &mut feats.less_sharp, &mut feats.flat, &mut feats.less_flat] {
-            deskew(set, &self.motion);
-        }
+        deskew([&mut feats.sharp, &mut feats.less_sharp, &mut feats.flat, &mut feats.less_flat], &self.motion);
 
         // Scan-to-map, from the constant-velocity prediction.
         let t = Instant::now();
@@ -337,12 +343,12 @@ fn drop_off_surface(corr: &mut Vec<registration::Correspondence>, edges: usize, 
     if gate == f64::INFINITY {
         return false;
     }
-    let mut planes = corr.split_off(edges);
-    let before = planes.len();
-    planes.retain(|c| c.residual(pose) <= gate);
-    let dropped = planes.len() < before;
-    corr.append(&mut planes);
-    dropped
+    let (before, mut index) = (corr.len(), 0);
+    corr.retain(|c| {
+        index += 1;
+        index <= edges || c.residual(pose) <= gate
+    });
+    corr.len() < before
 }
 
 #[cfg(test)]

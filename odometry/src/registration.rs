@@ -144,24 +144,39 @@ fn huber_cost(r: f64, k: f64) -> f64 {
 
 /// Normal equations at `pose`: (H, g, mean robust cost).
 fn linearise(pose: &Pose, corr: &[Correspondence], huber: f64) -> (Matrix6<f64>, Vector6<f64>, f64) {
-    let mut h = Matrix6::zeros();
+    // H is symmetric: its upper triangle, row by row, is summed and mirrored
+    // once at the end (21 of its 36 products per match).
+    let mut upper = [0.0; 21];
+    let mut add = |w: f64, j: &Vector6<f64>| {
+        let mut k = 0;
+        for r in 0..6 {
+            let wj = w * j[r];
+            for c in r..6 {
+                upper[k] += wj * j[c];
+                k += 1;
+            }
+        }
+    };
     let mut g = Vector6::zeros();
     let mut cost = 0.0;
+    let rot = pose.rotation.to_rotation_matrix();
     for c in corr {
-        let x = pose.rotation * c.p;
+        let x = rot * c.p;
         let q = x + pose.translation.vector;
         match c.target {
             Target::Plane { n, d } => {
                 let r = n.dot(&q) + d;
-                let j = Vector6::new(0.0, 0.0, 0.0, n.x, n.y, n.z);
                 let jr = x.cross(&n);
-                let j = Vector6::new(jr.x, jr.y, jr.z, j[3], j[4], j[5]);
+                let j = Vector6::new(jr.x, jr.y, jr.z, n.x, n.y, n.z);
                 let w = huber_weight(r.abs(), huber);
-                h += w * j * j.transpose();
+                add(w, &j);
                 g += w * r * j;
                 cost += huber_cost(r.abs(), huber);
             }
             Target::Line { a, u } => {
+                // The residual e = P (q - a), P = I - u u^T; its Jacobian is
+                // P [-skew(x) | I]. P is a projection (P^T P = P), so J^T J
+                // sums as the outer products of three rows of J.
                 let proj = Matrix3::identity() - u * u.transpose();
                 let e = proj * (q - a);
                 let mut j = nalgebra::Matrix3x6::zeros();
@@ -169,10 +184,20 @@ fn linearise(pose: &Pose, corr: &[Correspondence], huber: f64) -> (Matrix6<f64>,
                 j.fixed_view_mut::<3, 3>(0, 3).copy_from(&proj);
                 let r = e.norm();
                 let w = huber_weight(r, huber);
-                h += w * j.transpose() * j;
+                for row in 0..3 {
+                    add(w, &j.row(row).transpose());
+                }
                 g += w * j.transpose() * e;
                 cost += huber_cost(r, huber);
             }
+        }
+    }
+    let mut h = Matrix6::zeros();
+    let mut k = 0;
+    for r in 0..6 {
+        for c in r..6 {
+            (h[(r, c)], h[(c, r)]) = (upper[k], upper[k]);
+            k += 1;
         }
     }
     (h, g, cost / corr.len().max(1) as f64)

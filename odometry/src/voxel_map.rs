@@ -192,15 +192,10 @@ impl<'a> Searcher<'a> {
         // q's offset inside its cell, per axis, to bound the distance to each
         // neighbouring cell; the home cell first, so the bound tightens early.
         let frac = [q.x / CELL - c.0 as f64, q.y / CELL - c.1 as f64, q.z / CELL - c.2 as f64];
-        let gap = |axis: usize, d: i32| -> f64 {
-            match d {
-                -1 => frac[axis] * CELL,
-                1 => (1.0 - frac[axis]) * CELL,
-                _ => 0.0,
-            }
-        };
+        // Per axis, the squared gap to the cell below, q's own and the one above.
+        let gap2 = frac.map(|f| [(f * CELL).powi(2), 0.0, ((1.0 - f) * CELL).powi(2)]);
         for (i, (dx, dy, dz)) in NEIGHBOURS.into_iter().enumerate() {
-            let lower = gap(0, dx).powi(2) + gap(1, dy).powi(2) + gap(2, dz).powi(2);
+            let lower = gap2[0][(dx + 1) as usize] + gap2[1][(dy + 1) as usize] + gap2[2][(dz + 1) as usize];
             let bound = if out.len() < k { CELL * CELL } else { out[k - 1].1 };
             if lower > bound {
                 continue;
@@ -211,9 +206,17 @@ impl<'a> Searcher<'a> {
             for m in cell {
                 let d2 = (m.p - q).norm_squared();
                 if d2 <= CELL * CELL && (out.len() < k || d2 < out[k - 1].1) {
-                    let pos = out.partition_point(|e| e.1 <= d2);
-                    out.insert(pos, (m.p, d2));
-                    out.truncate(k);
+                    // Into place after the points no farther, dropping the k+1-th.
+                    if out.len() < k {
+                        out.push((m.p, d2));
+                    } else {
+                        out[k - 1] = (m.p, d2);
+                    }
+                    let mut j = out.len() - 1;
+                    while j > 0 && out[j - 1].1 > d2 {
+                        out.swap(j - 1, j);
+                        j -= 1;
+                    }
                 }
             }
         }
