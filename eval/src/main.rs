@@ -126,18 +126,20 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
         c.stations,
         c.offsets
     );
+    let both =
+        |a: &agents::drndef::ceiling::Accuracy| format!("pairs {}, triplets {}", show(a.pairs), show(a.triplets));
     println!(
-        "split-half agreement (a perfect predictor's ceiling): pairs {} (chance 0.5), triplets {} (chance 0.167)",
-        show(c.split_half_pairs),
-        show(c.split_half_triplets)
+        "split-half agreement (a perfect predictor's ceiling; chance: pairs 0.5, triplets 0.167): {}",
+        both(&c.split_half)
     );
-    println!(
-        "baselines, pairwise accuracy: left {}, right {}, centre {}, outer {}",
-        show(c.baseline_left),
-        show(c.baseline_right),
-        show(c.baseline_centre),
-        show(c.baseline_outer)
-    );
+    for (name, a) in [
+        ("left drifts less", &c.baseline_left),
+        ("right drifts less", &c.baseline_right),
+        ("the centre drifts less", &c.baseline_centre),
+        ("further out drifts less", &c.baseline_outer),
+    ] {
+        println!("baseline \"{name}\": {}", both(a));
+    }
     Ok(ExitCode::SUCCESS)
 }
 

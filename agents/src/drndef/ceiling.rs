@@ -10,8 +10,18 @@ use serde::Serialize;
 
 use super::dataset::{station_labels, Sample, StationLabels};
 
-/// A dataset's ceiling and baselines; shares of pairs or triplets of
-/// offsets at one station (`None` when there is none to count).
+/// How often a predictor orders the offsets of a station as the labels do:
+/// shares of pairs (chance 0.5) and of triplets (chance 1/6); `None` when
+/// there is none to count.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Accuracy {
+    /// Pairs of offsets ordered the same way (a tie counts a half).
+    pub pairs: Option<f64>,
+    /// Triplets ranked the same way (a tie counts as each order it allows).
+    pub triplets: Option<f64>,
+}
+
+/// A dataset's ceiling and baselines.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Ceiling {
     /// Samples.
@@ -24,39 +34,65 @@ pub struct Ceiling {
     pub stations: usize,
     /// Distinct offsets (m).
     pub offsets: Vec<f64>,
-    /// Pairs of offsets whose order the two halves of the seeds agree on
-    /// (chance 0.5): the pairwise accuracy a perfect predictor of one half
-    /// gets on the other.
-    pub split_half_pairs: Option<f64>,
-    /// Triplets the two halves order the same way (chance 1/6).
-    pub split_half_triplets: Option<f64>,
-    /// Pairwise accuracy against the full labels of: the offset further
-    /// left drifts less; further right; nearer the centreline; further out.
-    pub baseline_left: Option<f64>,
+    /// How often the two halves of the seeds agree: the accuracy a perfect
+    /// predictor of one half gets on the other.
+    pub split_half: Accuracy,
+    /// Against the full labels: the offset further left drifts less.
+    pub baseline_left: Accuracy,
     /// Further right drifts less.
-    pub baseline_right: Option<f64>,
+    pub baseline_right: Accuracy,
     /// Nearer the centreline (smaller |offset|) drifts less.
-    pub baseline_centre: Option<f64>,
+    pub baseline_centre: Accuracy,
     /// Further out (larger |offset|) drifts less.
-    pub baseline_outer: Option<f64>,
+    pub baseline_outer: Accuracy,
 }
 
-/// The mean of per-item scores (1 agree, 0 disagree, a half for a tie);
+/// The mean of per-item scores (1 agree, 0 disagree, a share for a tie);
 /// `None` for no items.
 fn share(scores: impl Iterator<Item = f64>) -> Option<f64> {
     let (sum, n) = scores.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     (n > 0).then(|| sum / n as f64)
 }
 
-/// 1 if `a` and `b` order the same way, 0 if opposite, a half if either ties.
-fn same_order(a: f64, b: f64) -> f64 {
-    if a == 0.0 || b == 0.0 {
-        0.5
-    } else if (a > 0.0) == (b > 0.0) {
-        1.0
-    } else {
-        0.0
+/// The orders of three items.
+const ORDERS: [[usize; 3]; 6] = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+
+/// How far two keyings of `items` (lower first) rank them alike: of the
+/// orders `a` allows (more than one where it ties), the share that `b`
+/// allows too. 1 or 0 where neither ties.
+fn rank_agreement<const N: usize>(items: [u64; N], a: &dyn Fn(u64) -> f64, b: &dyn Fn(u64) -> f64) -> f64 {
+    let sorted =
+        |key: &dyn Fn(u64) -> f64, order: &[usize]| order.windows(2).all(|w| key(items[w[0]]) <= key(items[w[1]]));
+    let orders: &[[usize; 3]] = if N == 2 { &[[0, 1, 0], [1, 0, 0]] } else { &ORDERS };
+    let allowed: Vec<&[usize]> = orders.iter().map(|o| &o[..N]).filter(|o| sorted(a, o)).collect();
+    allowed.iter().filter(|o| sorted(b, o)).count() as f64 / allowed.len() as f64
+}
+
+/// The pairs and triplets of offsets of one station's labels.
+fn combinations(labels: &StationLabels) -> (Vec<[u64; 2]>, Vec<[u64; 3]>) {
+    let keys: Vec<u64> = labels.keys().copied().collect();
+    let (mut pairs, mut triplets) = (Vec::new(), Vec::new());
+    for i in 0..keys.len() {
+        for j in i + 1..keys.len() {
+            pairs.push([keys[i], keys[j]]);
+            triplets.extend((j + 1..keys.len()).map(|k| [keys[i], keys[j], keys[k]]));
+        }
     }
+    (pairs, triplets)
+}
+
+/// How the keys of the offsets per station (lower: predicted to drift
+/// less) rank them against the labels, over the offsets both know.
+fn accuracy(stations: &[(&StationLabels, &StationLabels)]) -> Accuracy {
+    let (mut pairs, mut triplets) = (Vec::new(), Vec::new());
+    for &(predicted, labels) in stations {
+        let (a, b) = (|o: u64| predicted[&o], |o: u64| labels[&o]);
+        let known = |o: &u64| labels.contains_key(o);
+        let (p, t) = combinations(predicted);
+        pairs.extend(p.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &a, &b)));
+        triplets.extend(t.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &a, &b)));
+    }
+    Accuracy { pairs: share(pairs.into_iter()), triplets: share(triplets.into_iter()) }
 }
 
 /// The ceiling and the baselines of `samples`.
@@ -70,46 +106,12 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
     let in_a = |s: &Sample| seeds.iter().position(|&x| x == s.seed).is_some_and(|i| i % 2 == 0);
     // With one seed the second half is empty: nothing to agree on.
     let (a, b) = (station_labels(samples, &|s| in_a(s)), station_labels(samples, &|s| !in_a(s)));
-    let pairs_of = |m: &StationLabels| {
-        let keys: Vec<u64> = m.keys().copied().collect();
-        let mut out = Vec::new();
-        for i in 0..keys.len() {
-            for j in i + 1..keys.len() {
-                out.push((keys[i], keys[j]));
-            }
-        }
-        out
-    };
-    let halves: Vec<(&StationLabels, &StationLabels)> = a.iter().filter_map(|(k, la)| Some((la, b.get(k)?))).collect();
-    let split_half_pairs = share(halves.iter().flat_map(|(la, lb)| {
-        pairs_of(la).into_iter().filter_map(|(o1, o2)| Some(same_order(la[&o1] - la[&o2], lb.get(&o1)? - lb.get(&o2)?)))
-    }));
-    let split_half_triplets = share(halves.iter().flat_map(|(la, lb)| {
-        let keys: Vec<u64> = la.keys().copied().filter(|o| lb.contains_key(o)).collect();
-        let mut out = Vec::new();
-        for i in 0..keys.len() {
-            for j in i + 1..keys.len() {
-                for k in j + 1..keys.len() {
-                    let rank = |l: &StationLabels| {
-                        let mut t = [keys[i], keys[j], keys[k]];
-                        t.sort_by(|x, y| l[x].total_cmp(&l[y]));
-                        t
-                    };
-                    out.push(if rank(la) == rank(lb) { 1.0 } else { 0.0 });
-                }
-            }
-        }
-        out
-    }));
-    // A baseline scores each offset; the higher score is predicted to drift less.
-    let baseline = |score: fn(f64) -> f64| {
-        share(all.values().flat_map(|l| {
-            pairs_of(l).into_iter().map(move |(o1, o2)| {
-                let (x1, x2) = (f64::from_bits(o1), f64::from_bits(o2));
-                // Less drift is better: label(o2) - label(o1) > 0 when o1 is better.
-                same_order(score(x1) - score(x2), l[&o2] - l[&o1])
-            })
-        }))
+    let halves: Vec<_> = a.iter().filter_map(|(k, la)| Some((la, b.get(k)?))).collect();
+    // A baseline keys each offset by a function of it, lower drifting less.
+    let baseline = |key: fn(f64) -> f64| {
+        let keys: Vec<StationLabels> =
+            all.values().map(|l| l.keys().map(|&o| (o, key(f64::from_bits(o)))).collect()).collect();
+        accuracy(&keys.iter().zip(all.values()).collect::<Vec<_>>())
     };
     Ceiling {
         samples: samples.len(),
@@ -117,12 +119,11 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
         seeds: seeds.len(),
         stations: all.len(),
         offsets,
-        split_half_pairs,
-        split_half_triplets,
-        baseline_left: baseline(|o| o),
-        baseline_right: baseline(|o| -o),
-        baseline_centre: baseline(|o| -o.abs()),
-        baseline_outer: baseline(|o| o.abs()),
+        split_half: accuracy(&halves),
+        baseline_left: baseline(|o| -o),
+        baseline_right: baseline(|o| o),
+        baseline_centre: baseline(|o| o.abs()),
+        baseline_outer: baseline(|o| -o.abs()),
     }
 }
 
@@ -152,13 +153,29 @@ mod tests {
         }
         let c = ceiling(&signal);
         assert_eq!((c.samples, c.scenes, c.seeds, c.stations, c.offsets.len()), (4000, 1, 4, 200, 5));
-        assert!(c.split_half_pairs.unwrap() > 0.99 && c.split_half_triplets.unwrap() > 0.97, "{c:?}");
-        assert!(c.baseline_left.unwrap() > 0.99 && c.baseline_right.unwrap() < 0.01, "{c:?}");
+        assert!(c.split_half.pairs.unwrap() > 0.99 && c.split_half.triplets.unwrap() > 0.97, "{c:?}");
+        assert!(c.baseline_left.pairs.unwrap() > 0.99 && c.baseline_right.pairs.unwrap() < 0.01, "{c:?}");
+        assert!(c.baseline_left.triplets.unwrap() > 0.99 && c.baseline_right.triplets.unwrap() < 0.01, "{c:?}");
         let n = ceiling(&noise);
-        assert!((n.split_half_pairs.unwrap() - 0.5).abs() < 0.05, "{n:?}");
-        assert!((n.split_half_triplets.unwrap() - 1.0 / 6.0).abs() < 0.05, "{n:?}");
-        assert!((n.baseline_centre.unwrap() - 0.5).abs() < 0.05, "{n:?}");
+        assert!((n.split_half.pairs.unwrap() - 0.5).abs() < 0.05, "{n:?}");
+        assert!((n.split_half.triplets.unwrap() - 1.0 / 6.0).abs() < 0.05, "{n:?}");
+        assert!((n.baseline_centre.pairs.unwrap() - 0.5).abs() < 0.05, "{n:?}");
+        assert!((n.baseline_centre.triplets.unwrap() - 1.0 / 6.0).abs() < 0.05, "{n:?}");
         // One seed cannot be split.
-        assert_eq!(ceiling(&signal[..5]).split_half_pairs, None);
+        assert_eq!(ceiling(&signal[..5]).split_half.pairs, None);
+    }
+
+    /// Ties in a baseline's key count as each order they allow: with the
+    /// labels 1 < 2 < 3 on the offsets -2.5, 0, 2.5, "nearer the centre"
+    /// ranks 0 first and leaves the other two tied: neither order it allows
+    /// is the labels', and the tied pair (-2.5, 2.5) scores a half.
+    #[test]
+    fn a_tie_counts_as_each_order_it_allows() {
+        let c = ceiling(&[sample(0, -2.5, 0, 1.0), sample(0, 0.0, 0, 2.0), sample(0, 2.5, 0, 3.0)]);
+        // Pairs: (-2.5, 0) wrong, (-2.5, 2.5) tied, (0, 2.5) right.
+        assert_eq!(c.baseline_centre, Accuracy { pairs: Some(0.5), triplets: Some(0.0) });
+        // Offsets are positive to the left: "right drifts less" is right.
+        assert_eq!(c.baseline_right, Accuracy { pairs: Some(1.0), triplets: Some(1.0) });
+        assert_eq!(c.baseline_left, Accuracy { pairs: Some(0.0), triplets: Some(0.0) });
     }
 }
