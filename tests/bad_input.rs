@@ -46,8 +46,15 @@ fn good_scene() -> Vec<u8> {
 }
 
 fn manifest(samples: usize, drift: f64) -> Vec<u8> {
-    let sample =
-        |i: usize| Sample { scene: "s".into(), offset_m: i as f64, seed: 0, station: 0, s_m: 10.0, drift_m: drift };
+    let sample = |i: usize| Sample {
+        scene: "s".into(),
+        offset_m: i as f64,
+        seed: 0,
+        station: 0,
+        s_m: 10.0,
+        drift_m: drift,
+        edges: None,
+    };
     let m = Manifest {
         format: FORMAT.into(),
         rows: 16,

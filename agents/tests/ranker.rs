@@ -176,6 +176,7 @@ fn synthetic(scenes: &[&str], stations: u32) -> Dataset {
                     station,
                     s_m: 2.0 * station as f64,
                     drift_m: 0.05 * (5 - k) as f64,
+                    edges: None,
                 };
                 data.push(sample, &image, &classes);
             }

@@ -233,6 +233,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
                 station,
                 s_m: 0.0,
                 drift_m: k as f64 * 0.01,
+                edges: None,
             };
             data.push(sample, &input, &image.1);
         }

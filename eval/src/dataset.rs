@@ -100,6 +100,7 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
                 station,
                 s_m: round(s, 3),
                 drift_m: round(rpe[k], 5),
+                edges: out.diagnostics.get(k).map(|d| d.less_sharp as u32),
             };
             (sample, image, class)
         })

@@ -137,6 +137,7 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
         ("right drifts less", &c.baseline_right),
         ("the centre drifts less", &c.baseline_centre),
         ("further out drifts less", &c.baseline_outer),
+        ("more LOAM edges drift less", &c.baseline_edges),
     ] {
         println!("baseline \"{name}\": {}", both(a));
     }

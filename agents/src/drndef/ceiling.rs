@@ -8,7 +8,7 @@
 
 use serde::Serialize;
 
-use super::dataset::{station_labels, Sample, StationLabels};
+use super::dataset::{station_labels, station_means, Sample, StationLabels};
 
 /// How often a predictor orders the offsets of a station as the labels do:
 /// shares of pairs (chance 0.5) and of triplets (chance 1/6); `None` when
@@ -45,6 +45,9 @@ pub struct Ceiling {
     pub baseline_centre: Accuracy,
     /// Further out (larger |offset|) drifts less.
     pub baseline_outer: Accuracy,
+    /// More LOAM edges in the station's sweep (mean over seeds) drifts
+    /// less: `ladfn`'s cue. `None`s for a dataset without edge counts.
+    pub baseline_edges: Accuracy,
 }
 
 /// The mean of per-item scores (1 agree, 0 disagree, a share for a tie);
@@ -113,6 +116,9 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
             all.values().map(|l| l.keys().map(|&o| (o, key(f64::from_bits(o)))).collect()).collect();
         accuracy(&keys.iter().zip(all.values()).collect::<Vec<_>>())
     };
+    // Fewer edges key higher: predicted to drift more.
+    let edges = station_means(samples, &|s| s.edges.map(|e| -f64::from(e)));
+    let with_labels: Vec<_> = edges.iter().filter_map(|(k, e)| Some((e, all.get(k)?))).collect();
     Ceiling {
         samples: samples.len(),
         scenes: samples.iter().map(|s| &s.scene).collect::<std::collections::BTreeSet<_>>().len(),
@@ -124,6 +130,7 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
         baseline_right: baseline(|o| o),
         baseline_centre: baseline(|o| o.abs()),
         baseline_outer: baseline(|o| -o.abs()),
+        baseline_edges: accuracy(&with_labels),
     }
 }
 
@@ -132,7 +139,9 @@ mod tests {
     use super::*;
 
     fn sample(station: u32, offset_m: f64, seed: u64, drift_m: f64) -> Sample {
-        Sample { scene: "s".into(), offset_m, seed, station, s_m: station as f64 * 2.0, drift_m }
+        // More edges where the drift is less: a cue that is right.
+        let edges = Some((1000.0 / (1.0 + drift_m)) as u32);
+        Sample { scene: "s".into(), offset_m, seed, station, s_m: station as f64 * 2.0, drift_m, edges }
     }
 
     /// Labels that are the place's (drift falls to the left, the same on
@@ -177,5 +186,10 @@ mod tests {
         // Offsets are positive to the left: "right drifts less" is right.
         assert_eq!(c.baseline_right, Accuracy { pairs: Some(1.0), triplets: Some(1.0) });
         assert_eq!(c.baseline_left, Accuracy { pairs: Some(0.0), triplets: Some(0.0) });
+        assert_eq!(c.baseline_edges, Accuracy { pairs: Some(1.0), triplets: Some(1.0) });
+        // Without edge counts there is nothing to score.
+        let unknown: Vec<Sample> =
+            [(-2.5, 1.0), (0.0, 2.0), (2.5, 3.0)].map(|(o, d)| Sample { edges: None, ..sample(0, o, 0, d) }).into();
+        assert_eq!(ceiling(&unknown).baseline_edges, Accuracy { pairs: None, triplets: None });
     }
 }

@@ -40,6 +40,11 @@ pub struct Sample {
     pub s_m: f64,
     /// Drift the odometry accumulated over the next `horizon_m` of road (m).
     pub drift_m: f64,
+    /// LOAM edge features (less sharp) the odometry found in the station's
+    /// sweep: `ladfn`'s cue, for the ceiling's baseline. Absent in
+    /// datasets made before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edges: Option<u32>,
 }
 
 /// A dataset's `manifest.json`: how it was made and every sample.
@@ -84,10 +89,16 @@ pub type Labels<'a> = BTreeMap<(&'a str, u32), StationLabels>;
 /// The mean drift over the seeds of each (scene, station, offset), of the
 /// samples `keep` accepts.
 pub fn station_labels<'a>(samples: &'a [Sample], keep: &dyn Fn(&Sample) -> bool) -> Labels<'a> {
+    station_means(samples, &|s| keep(s).then_some(s.drift_m))
+}
+
+/// The mean over the seeds of each (scene, station, offset) of `value`,
+/// over the samples it has one for.
+pub fn station_means<'a>(samples: &'a [Sample], value: &dyn Fn(&Sample) -> Option<f64>) -> Labels<'a> {
     let mut sums: BTreeMap<_, BTreeMap<u64, (f64, usize)>> = BTreeMap::new();
-    for s in samples.iter().filter(|s| keep(s)) {
+    for (s, v) in samples.iter().filter_map(|s| Some((s, value(s)?))) {
         let e = sums.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default();
-        e.0 += s.drift_m;
+        e.0 += v;
         e.1 += 1;
     }
     sums.into_iter().map(|(k, m)| (k, m.into_iter().map(|(o, (sum, n))| (o, sum / n as f64)).collect())).collect()
