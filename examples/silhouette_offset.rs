@@ -4,8 +4,9 @@
 //! phase the last return on the slab is found; its angular distance inside
 //! the edge, in column steps, is 0.5 on average for a ray sampler (the edge
 //! is uniform in the gap to the next column) and less for a beam whose
-//! footprint reaches past its centre. Against the sky and against a wall 3 m
-//! behind; the slab's face square to the view or at 20 degrees to the beam.
+//! footprint reaches past its centre. Against the sky and against a wall
+//! 7.5 m behind the edge; the slab's face square to the view or at 20
+//! degrees to the beam.
 //!
 //! cargo run --release --example silhouette_offset
 
@@ -18,8 +19,8 @@ use sim::{Lidar, LidarConfig, Pose3};
 const RING: usize = 8;
 const PHASES: usize = 400;
 
-/// A thin slab from its edge at `edge` (the sensor frame's azimuth 0 at
-/// range `range`) along `along` (unit, horizontal) for 5 m, 6 m high.
+/// A thin slab from its edge (at azimuth 0 and `range` m in the sensor's
+/// frame) along `along` (unit, horizontal) for 5 m, 6 m high.
 fn slab(range: f32, along: Vec3) -> Primitive {
     let edge = Vec3::new(range, 0.0, 0.0);
     let center = edge + along * 2.5 + Vec3::new(0.0, 0.0, 3.0);
@@ -29,8 +30,9 @@ fn slab(range: f32, along: Vec3) -> Primitive {
     }
 }
 
-/// Mean and standard deviation of the last return's angle inside the edge,
-/// in column steps, and the share of phases with no return on the slab.
+/// Mean and standard deviation over the phases of the last return's angle
+/// inside the edge, in column steps (phases with no return on the slab are
+/// left out).
 fn offsets(cfg: LidarConfig, range: f32, grazing_deg: f32, wall_behind: bool) -> (f64, f64) {
     let lidar = Lidar::new(cfg);
     // The face runs from the edge away from the sensor's left, at `grazing_deg` to the beam.
@@ -38,6 +40,7 @@ fn offsets(cfg: LidarConfig, range: f32, grazing_deg: f32, wall_behind: bool) ->
     let along = Vec3::new(g.cos(), -g.sin(), 0.0);
     let mut statics = vec![slab(range, along)];
     if wall_behind {
+        // Its face 7.5 m beyond the edge, square to the view.
         statics.push(Primitive {
             shape: Shape::Cuboid {
                 center: Vec3::new(range + 8.0, 0.0, 5.0),
@@ -92,7 +95,7 @@ fn main() {
             for grazing in [90.0, 20.0] {
                 for range in [5.0, 10.0, 20.0, 40.0] {
                     let (mean, sd) = offsets(cfg, range, grazing, wall);
-                    let background = if wall { "wall 8 m behind" } else { "sky" };
+                    let background = if wall { "wall 7.5 m behind" } else { "sky" };
                     println!("| {name} | {background} | {grazing} | {range} | {mean:.3} ± {sd:.3} |");
                 }
             }

@@ -109,6 +109,9 @@ fn the_height_does_not_drift_past_walls_and_poles() {
 /// m in the turn) and fail. Round poles are left out: their visible face
 /// moves with the sensor, a bias any LOAM's point-to-line edges share and
 /// that the benchmark keeps (docs/odometry-study.md, experiments 7 and 8).
+/// The posts replaced the poles after the fix, when the pole scenes still
+/// ended 0.23-0.26% behind; the band is the one set before it. The turn
+/// passes with room to spare of 14% (-0.082 against 0.095 m).
 #[test]
 fn the_along_road_error_is_noise_not_bias() {
     for (name, distance) in [("bias_posts_straight.yaml", 80.0), ("bias_posts_turn.yaml", 95.0)] {

@@ -40,12 +40,13 @@ pub struct FeatureConfig {
     pub max_gap: usize,
     /// Where an edge at a silhouette is put, in face steps beyond the last
     /// return on the object (0: at the return, as LOAM). The VLP-16 model
-    /// puts its last return 0.30 column steps inside an edge square to the
-    /// view, on average (0.24-0.31 at 5-40 m, 0.5 for a ray sampler; the
-    /// example `silhouette_offset`, docs/odometry-study.md experiment 8):
-    /// half the 0.2 deg step less the quarter of the 3 mrad footprint by
-    /// which its outer half-beam reaches past the centre, (0.5 - 0.75 /
-    /// 3.49) = 0.29.
+    /// puts its last return 0.30 column steps inside an edge on average
+    /// (0.30-0.31 square to the view at 5-40 m, 0.24-0.29 with the face at
+    /// 20 deg to the beam, 0.7 at that angle before a wall 20-40 m out; a
+    /// ray sampler 0.5: the example `silhouette_offset`,
+    /// docs/odometry-study.md experiment 8): half the 0.2 deg step less the
+    /// quarter of the 3 mrad footprint by which its outer half-beam reaches
+    /// past the centre, (0.5 - 0.75 / 3.49) = 0.29.
     pub silhouette_shift: f64,
 }
 
@@ -175,14 +176,16 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
     let mut picked = vec![false; n];
     for i in NEIGHBOURS..n - NEIGHBOURS - 1 {
         let (a, b) = (p(i), p(i + 1));
+        let gap2 = (b - a).norm_squared();
         // Occlusion boundary: the farther side is hidden behind the nearer.
-        if silhouette::hides(&b, &a) && b.norm() < a.norm() {
-            picked[i - NEIGHBOURS..=i].fill(true);
-        } else if silhouette::hides(&a, &b) {
-            picked[i + 1..=i + 1 + NEIGHBOURS].fill(true);
+        if gap2 > silhouette::OCCLUSION_GAP2 {
+            if silhouette::hides(&b, &a) && b.norm() < a.norm() {
+                picked[i - NEIGHBOURS..=i].fill(true);
+            } else if silhouette::hides(&a, &b) {
+                picked[i + 1..=i + 1 + NEIGHBOURS].fill(true);
+            }
         }
         // Beam nearly parallel to the surface: both gaps large for the range.
-        let gap2 = (b - a).norm_squared();
         let prev2 = (a - p(i - 1)).norm_squared();
         if prev2 > 0.0002 * a.norm_squared() && gap2 > 0.0002 * a.norm_squared() {
             picked[i] = true;
@@ -294,7 +297,9 @@ struct FirstPerVoxel {
 }
 
 impl FirstPerVoxel {
-    /// For voxels of side `voxel` (m), sized for about `points` points.
+    /// For voxels of side `voxel` (m), with room for a quarter of `points`
+    /// voxels (a guess at how many neighbours share one: only the set's
+    /// first allocation depends on it, never which points are kept).
     fn new(voxel: f64, points: usize) -> Self {
         Self {
             voxel,

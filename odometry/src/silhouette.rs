@@ -12,7 +12,7 @@ use crate::sweep::SweepPoint;
 
 /// The smallest squared gap (m^2) between neighbouring returns at which one
 /// may hide the other: A-LOAM's 0.1.
-const OCCLUSION_GAP2: f64 = 0.1;
+pub const OCCLUSION_GAP2: f64 = 0.1;
 /// Largest angle (rad) between the nearer return's ray and the farther
 /// return for the farther to lie behind it: A-LOAM's 0.1.
 const OCCLUSION_ANGLE: f64 = 0.1;

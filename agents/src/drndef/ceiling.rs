@@ -57,17 +57,22 @@ fn share(scores: impl Iterator<Item = f64>) -> Option<f64> {
     (n > 0).then(|| sum / n as f64)
 }
 
-/// The orders of three items.
-const ORDERS: [[usize; 3]; 6] = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+/// The orders of two items, and of three.
+const PAIR_ORDERS: [[usize; 2]; 2] = [[0, 1], [1, 0]];
+const TRIPLET_ORDERS: [[usize; 3]; 6] = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
 
 /// How far two keyings of `items` (lower first) rank them alike: of the
-/// orders `a` allows (more than one where it ties), the share that `b`
-/// allows too. 1 or 0 where neither ties.
-fn rank_agreement<const N: usize>(items: [u64; N], a: &dyn Fn(u64) -> f64, b: &dyn Fn(u64) -> f64) -> f64 {
+/// `orders` of the items that `a` allows (more than one where it ties), the
+/// share that `b` allows too. 1 or 0 where neither ties.
+fn rank_agreement<const N: usize>(
+    items: [u64; N],
+    orders: &[[usize; N]],
+    a: &dyn Fn(u64) -> f64,
+    b: &dyn Fn(u64) -> f64,
+) -> f64 {
     let sorted =
-        |key: &dyn Fn(u64) -> f64, order: &[usize]| order.windows(2).all(|w| key(items[w[0]]) <= key(items[w[1]]));
-    let orders: &[[usize; 3]] = if N == 2 { &[[0, 1, 0], [1, 0, 0]] } else { &ORDERS };
-    let allowed: Vec<&[usize]> = orders.iter().map(|o| &o[..N]).filter(|o| sorted(a, o)).collect();
+        |key: &dyn Fn(u64) -> f64, order: &[usize; N]| order.windows(2).all(|w| key(items[w[0]]) <= key(items[w[1]]));
+    let allowed: Vec<&[usize; N]> = orders.iter().filter(|o| sorted(a, o)).collect();
     allowed.iter().filter(|o| sorted(b, o)).count() as f64 / allowed.len() as f64
 }
 
@@ -92,8 +97,9 @@ fn accuracy(stations: &[(&StationLabels, &StationLabels)]) -> Accuracy {
         let (a, b) = (|o: u64| predicted[&o], |o: u64| labels[&o]);
         let known = |o: &u64| labels.contains_key(o);
         let (p, t) = combinations(predicted);
-        pairs.extend(p.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &a, &b)));
-        triplets.extend(t.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &a, &b)));
+        pairs.extend(p.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &PAIR_ORDERS, &a, &b)));
+        triplets
+            .extend(t.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &TRIPLET_ORDERS, &a, &b)));
     }
     Accuracy { pairs: share(pairs.into_iter()), triplets: share(triplets.into_iter()) }
 }
