@@ -53,6 +53,7 @@ fn manifest(samples: usize, drift: f64) -> Vec<u8> {
         station: 0,
         s_m: 10.0,
         drift_m: drift,
+        drift_rate: None,
         edges: None,
     };
     let m = Manifest {
@@ -64,6 +65,7 @@ fn manifest(samples: usize, drift: f64) -> Vec<u8> {
         station_spacing_m: 10.0,
         offsets_m: vec![0.0],
         command: "test".into(),
+        near_traffic_dropped: None,
         samples: (0..samples).map(sample).collect(),
     };
     serde_json::to_vec(&m).unwrap()
@@ -219,6 +221,13 @@ fn cases() -> Vec<Case> {
             vec![good(), ("out", b"x".to_vec())],
             &["run", "good.yaml", "--agents", "vc", "--out", "out"],
             &["out"],
+        ),
+        case("scenes generate --n 0", vec![], &["scenes", "generate", "--n", "0", "--seed", "1", "--out", "gen"], &["--n"]),
+        case(
+            "scenes generate into a file",
+            vec![("gen", b"x".to_vec())],
+            &["scenes", "generate", "--n", "2", "--seed", "1", "--out", "gen"],
+            &["gen", "cannot create"],
         ),
         case("report of a directory without runs", vec![("empty/.keep", vec![])], &["report", "empty"], &["empty"]),
     ]

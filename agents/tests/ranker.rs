@@ -156,6 +156,7 @@ fn synthetic(scenes: &[&str], stations: u32) -> Dataset {
         station_spacing_m: 2.0,
         offsets_m: vec![-2.0, -1.0, 0.0, 1.0, 2.0],
         command: "test".into(),
+        near_traffic_dropped: None,
         samples: Vec::new(),
     });
     let classes = vec![Class::Ground; ROWS * COLUMNS];
@@ -176,6 +177,7 @@ fn synthetic(scenes: &[&str], stations: u32) -> Dataset {
                     station,
                     s_m: 2.0 * station as f64,
                     drift_m: 0.05 * (5 - k) as f64,
+                    drift_rate: None,
                     edges: None,
                 };
                 data.push(sample, &image, &classes);

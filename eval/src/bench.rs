@@ -222,6 +222,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
         station_spacing_m: crate::dataset::STATION_SPACING_M,
         offsets_m: vec![0.0; 5],
         command: "bench".into(),
+        near_traffic_dropped: None,
         samples: Vec::new(),
     });
     for station in 0..8u32 {
@@ -233,6 +234,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
                 station,
                 s_m: 0.0,
                 drift_m: k as f64 * 0.01,
+                drift_rate: None,
                 edges: None,
             };
             data.push(sample, &input, &image.1);

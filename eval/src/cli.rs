@@ -51,6 +51,12 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Scene files: `drbench scenes generate` writes procedural ones.
+    Scenes {
+        /// What to do.
+        #[command(subcommand)]
+        what: ScenesCommand,
+    },
     /// Check scene files without running them.
     Validate {
         /// Scene files.
@@ -82,6 +88,26 @@ pub enum Command {
         /// Which benchmark.
         #[command(subcommand)]
         what: BenchCommand,
+    },
+}
+
+/// The subcommands of `drbench scenes`.
+#[derive(Subcommand)]
+pub enum ScenesCommand {
+    /// Write procedural scenes (for the ranker's training set: the
+    /// benchmark's and the ablation's scenes are its test set): random
+    /// per-side mixes of poles, trees, walls, buildings, platforms, signs,
+    /// hedges, bends, grades and traffic, each valid under `drbench validate`.
+    Generate {
+        /// How many scenes.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+        n: u64,
+        /// The generator's seed: the same seed writes the same files.
+        #[arg(long)]
+        seed: u64,
+        /// Directory of the scene files (created if missing).
+        #[arg(long)]
+        out: PathBuf,
     },
 }
 

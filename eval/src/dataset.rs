@@ -3,7 +3,11 @@
 //! every `station_spacing_m` along the road the range image is kept, with
 //! the drift the odometry accumulates over the next `horizon_m` of road:
 //! the RPE over that segment, |trans((T_i^-1 T_j)^-1 (E_i^-1 E_j))| with j
-//! the first frame `horizon_m` of path after i.
+//! the first frame `horizon_m` of path after i, and the drift rate over the
+//! same stretch (`drift::drift_rates`). The drive is kinematic (Stanley does
+//! not yield to traffic), so a station whose stretch passes nearer than
+//! `NEAR_TRAFFIC_M` to a vehicle is left out and counted: no car would
+//! drive there, and the odometry's loss on it is not the place's.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -19,7 +23,7 @@ use sim::{Class, Scene};
 
 use crate::drift::round;
 use crate::drift::{self, Pose};
-use crate::episode::{run_observed, OnScan};
+use crate::episode::{run_observed, EpisodeObserver, Frame};
 use crate::run::{check_lateral_offset, load_scenes};
 
 /// What `drbench dataset` generates (also its command-line arguments).
@@ -59,52 +63,92 @@ pub const DEFAULT_OFFSETS: &str = "-5,-2.5,0,2.5,5";
 /// Road length over which the drift label is measured by default (m).
 pub const HORIZON_M: f64 = 20.0;
 /// Seeds per (scene, offset) by default.
-pub const SEEDS: u64 = 3;
+pub const SEEDS: u64 = 8;
 /// Distance between stations by default (m).
 pub const STATION_SPACING_M: f64 = 2.0;
+
+/// The closest a station's stretch may pass to a vehicle (m, body to
+/// body). Nearer than this the kinematic drive scrapes or passes through
+/// the vehicle, which no driver would.
+pub const NEAR_TRAFFIC_M: f64 = 0.5;
 
 /// One kept image: its sample, the network input and each pixel's class.
 type Kept = (Sample, Vec<f32>, Vec<Class>);
 
-/// One drive's samples, in station order.
-fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result<Vec<Kept>> {
+/// What a drive keeps as it runs: the first sweep at each station, and the
+/// ego's clearance to traffic at each frame.
+struct Capture<'a> {
+    scene: &'a Scene,
+    spacing_m: f64,
+    /// (station, frame, s, (input, classes)) of the first frame at each station.
+    stations: Vec<(u32, usize, f64, (Vec<f32>, Vec<Class>))>,
+    sweeps: usize,
+    /// Per frame, the smallest distance to a vehicle (m); infinite without traffic.
+    clearance_m: Vec<f64>,
+}
+
+impl EpisodeObserver for Capture<'_> {
+    fn on_scan(&mut self, scan: &sim::Scan) -> Result<()> {
+        let end = scan.column_pose[scan.columns - 1];
+        let s = self.scene.road.to_frenet(end.x, end.y).0;
+        let station = ((s - self.scene.spec.ego.start_s) / self.spacing_m).floor();
+        if station >= 0.0 && self.stations.last().is_none_or(|k| (k.0 as f64) < station) {
+            let (image, class) = range_image_of(scan);
+            self.stations.push((station as u32, self.sweeps, s, (image.normalized(R_MAX), class)));
+        }
+        self.sweeps += 1;
+        Ok(())
+    }
+
+    fn on_frame(&mut self, frame: &Frame) -> Result<()> {
+        let k = frame.world.frame as usize;
+        self.clearance_m.resize(k + 1, f64::INFINITY);
+        self.clearance_m[k] = frame.world.events().traffic_clearance.unwrap_or(f64::INFINITY);
+        Ok(())
+    }
+}
+
+/// One drive's samples, in station order, and how many stations were left
+/// out near traffic.
+fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result<(Vec<Kept>, usize)> {
     let mut scene = scene.clone();
     scene.spec.ego.d = Some(offset);
-    let s_start = scene.spec.ego.start_s;
-    // (station, frame, s, (input, classes)) of the first frame at each station.
-    type AtStation = (u32, usize, f64, (Vec<f32>, Vec<Class>));
-    let mut kept: Vec<AtStation> = Vec::new();
-    let mut frame = 0usize;
-    let mut capture = OnScan(|scan: &sim::Scan| {
-        let end = scan.column_pose[scan.columns - 1];
-        let s = scene.road.to_frenet(end.x, end.y).0;
-        let station = ((s - s_start) / opts.station_spacing_m).floor();
-        if station >= 0.0 && kept.last().is_none_or(|k| (k.0 as f64) < station) {
-            let (image, class) = range_image_of(scan);
-            kept.push((station as u32, frame, s, (image.normalized(R_MAX), class)));
-        }
-        frame += 1;
-    });
+    let mut capture = Capture {
+        scene: &scene,
+        spacing_m: opts.station_spacing_m,
+        stations: Vec::new(),
+        sweeps: 0,
+        clearance_m: Vec::new(),
+    };
     let out = run_observed(&scene, &mut Stanley::default(), seed, &mut [&mut capture])?;
     let truth: Vec<Pose> = out.groundtruth.iter().map(|p| p.pose).collect();
     let est: Vec<Pose> = out.odometry.iter().map(|p| p.pose).collect();
+    // One stretch, RPE and rate per start frame.
+    let stretches = drift::segments(&truth, opts.horizon_m);
     let rpe = drift::rpe_errors(&truth, &est, opts.horizon_m);
-    Ok(kept
-        .into_iter()
-        .filter(|k| k.1 < rpe.len())
-        .map(|(station, k, s, (image, class))| {
-            let sample = Sample {
-                scene: scene.name.clone(),
-                offset_m: offset,
-                seed,
-                station,
-                s_m: round(s, 3),
-                drift_m: round(rpe[k], 5),
-                edges: out.diagnostics.get(k).map(|d| d.less_sharp as u32),
-            };
-            (sample, image, class)
-        })
-        .collect())
+    let rate = drift::drift_rates(&truth, &est, opts.horizon_m);
+    // One clearance per true pose, as the observer sees every frame.
+    let clear = |i: usize, j: usize| capture.clearance_m[i..=j].iter().all(|&c| c >= NEAR_TRAFFIC_M);
+    let (mut kept, mut dropped) = (Vec::new(), 0);
+    for (station, k, s, (image, class)) in std::mem::take(&mut capture.stations) {
+        let Some(&(_, j, _)) = stretches.get(k) else { continue };
+        if !clear(k, j) {
+            dropped += 1;
+            continue;
+        }
+        let sample = Sample {
+            scene: scene.name.clone(),
+            offset_m: offset,
+            seed,
+            station,
+            s_m: round(s, 3),
+            drift_m: round(rpe[k], 5),
+            drift_rate: Some(round(rate[k], 7)),
+            edges: out.diagnostics.get(k).map(|d| d.less_sharp as u32),
+        };
+        kept.push((sample, image, class));
+    }
+    Ok((kept, dropped))
 }
 
 /// Drives every (scene, offset, seed), keeps the images and labels, and saves the dataset.
@@ -140,7 +184,7 @@ pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
     }
     bar.set_style(ProgressStyle::with_template("drives {bar:30} {pos}/{len} {elapsed_precise} eta {eta}").unwrap());
     let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.unwrap_or(0)).build()?;
-    let results: Vec<Vec<Kept>> = pool.install(|| {
+    let results: Vec<(Vec<Kept>, usize)> = pool.install(|| {
         drives
             .par_iter()
             .map(|(scene, o, seed)| {
@@ -159,10 +203,11 @@ pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
         horizon_m: opts.horizon_m,
         station_spacing_m: opts.station_spacing_m,
         offsets_m: opts.offsets_m.clone(),
+        near_traffic_dropped: Some(results.iter().map(|r| r.1).sum()),
         command: opts.command.clone(),
         samples: Vec::new(),
     });
-    for (sample, image, class) in results.into_iter().flatten() {
+    for (sample, image, class) in results.into_iter().flat_map(|r| r.0) {
         data.push(sample, &image, &class);
     }
     data.save(&opts.out)?;

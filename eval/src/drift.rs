@@ -124,11 +124,12 @@ pub fn align(reference: &[Pose], estimate: &[Pose]) -> Vec<Pose> {
     estimate.iter().map(|p| t * p).collect()
 }
 
-/// Relative pose errors (translation, m) over segments of `segment` metres
-/// of reference path: for every start pose i, the first j whose path length
-/// from i reaches `segment`; error = |trans((R_i^-1 R_j)^-1 (E_i^-1 E_j))|.
-pub fn rpe_errors(reference: &[Pose], estimate: &[Pose], segment: f64) -> Vec<f64> {
-    let n = reference.len().min(estimate.len());
+/// The segments of `segment` metres of reference path: for every start
+/// pose i, the first j whose path length from i reaches `segment`, with
+/// that length (m). Start poses too near the end for a whole segment have
+/// none.
+pub fn segments(reference: &[Pose], segment: f64) -> Vec<(usize, usize, f64)> {
+    let n = reference.len();
     let mut along = vec![0.0; n];
     for i in 1..n {
         along[i] = along[i - 1] + (reference[i].translation.vector - reference[i - 1].translation.vector).norm();
@@ -143,11 +144,40 @@ pub fn rpe_errors(reference: &[Pose], estimate: &[Pose], segment: f64) -> Vec<f6
         if j >= n {
             break;
         }
-        let dr = reference[i].inverse() * reference[j];
-        let de = estimate[i].inverse() * estimate[j];
-        out.push((dr.inverse() * de).translation.vector.norm());
+        out.push((i, j, along[j] - along[i]));
     }
     out
+}
+
+/// The error of the estimate's motion from pose i to pose j, in the frame of i.
+fn relative_error(reference: &[Pose], estimate: &[Pose], i: usize, j: usize) -> Pose {
+    (reference[i].inverse() * reference[j]).inverse() * (estimate[i].inverse() * estimate[j])
+}
+
+/// Relative pose errors (translation, m) over segments of `segment` metres
+/// of reference path (see `segments`): |trans((R_i^-1 R_j)^-1 (E_i^-1 E_j))|.
+pub fn rpe_errors(reference: &[Pose], estimate: &[Pose], segment: f64) -> Vec<f64> {
+    let n = reference.len().min(estimate.len());
+    segments(&reference[..n], segment)
+        .into_iter()
+        .map(|(i, j, _)| relative_error(reference, estimate, i, j).translation.vector.norm())
+        .collect()
+}
+
+/// Drift rates over segments of `segment` metres of reference path (see
+/// `segments`): the sum over the frames k of a segment of the ground-plane
+/// (xy) error of each frame's motion, |xy(trans((R_k^-1 R_k+1)^-1 (E_k^-1
+/// E_k+1)))|, divided by the segment's length (m of error per m of road).
+/// Unlike the norm of one segment's error, errors that cancel still count,
+/// and one frame's error is not carried through the rest of the segment.
+pub fn drift_rates(reference: &[Pose], estimate: &[Pose], segment: f64) -> Vec<f64> {
+    let n = reference.len().min(estimate.len());
+    // Prefix sums of the per-frame errors.
+    let mut summed = vec![0.0; n];
+    for k in 1..n {
+        summed[k] = summed[k - 1] + relative_error(reference, estimate, k - 1, k).translation.vector.xy().norm();
+    }
+    segments(&reference[..n], segment).into_iter().map(|(i, j, length)| (summed[j] - summed[i]) / length).collect()
 }
 
 /// Length of a trajectory's path (m).
@@ -207,5 +237,23 @@ mod tests {
         // A constant heading offset at the start shows in APE but not RPE.
         let turned: Vec<Pose> = reference.iter().map(|p| at(0.0, 0.0, 0.0) * p).collect();
         assert!(rpe_errors(&reference, &turned, 10.0).iter().all(|&x| x < 1e-12));
+    }
+
+    #[test]
+    fn drift_rate_sums_each_frames_error_in_the_ground_plane() {
+        let reference: Vec<Pose> = (0..25).map(|i| at(i as f64, 0.0, 0.0)).collect();
+        // Each step 10% too long: 0.1 m of error per metre, as a rate 0.1.
+        let long: Vec<Pose> = (0..25).map(|i| at(1.1 * i as f64, 0.0, 0.0)).collect();
+        let r = drift_rates(&reference, &long, 10.0);
+        assert_eq!(r.len(), 15);
+        assert!(r.iter().all(|&x| (x - 0.1).abs() < 1e-9), "{r:?}");
+        // Steps alternately 0.05 m left and right: the segment ends where it
+        // should (RPE 0), but each frame's motion was 0.05 m off sideways.
+        let zigzag: Vec<Pose> = (0..25).map(|i| at(i as f64, 0.05 * (i % 2) as f64, 0.0)).collect();
+        let (r, e) = (drift_rates(&reference, &zigzag, 10.0), rpe_errors(&reference, &zigzag, 10.0));
+        assert!(e[0] < 1e-12 && r.iter().all(|&x| (x - 0.05).abs() < 1e-9), "{e:?} {r:?}");
+        // Height errors are not in the ground plane.
+        let climbing: Vec<Pose> = reference.iter().enumerate().map(|(i, p)| Translation3::new(0.0, 0.0, 0.1 * i as f64) * p).collect();
+        assert!(drift_rates(&reference, &climbing, 10.0).iter().all(|&x| x < 1e-12));
     }
 }

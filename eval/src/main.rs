@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use agents::drndef::TrainConfig;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::Parser;
-use drbench::cli::{BenchCommand, Cli, Command, TrainArgs};
+use drbench::cli::{BenchCommand, Cli, Command, ScenesCommand, TrainArgs};
 use drbench::{bench, dataset, ranker, run, study};
 
 fn main() -> ExitCode {
@@ -17,6 +17,7 @@ fn main() -> ExitCode {
         Command::Train(args) => train_command(args),
         Command::Explain { dataset, model, out } => explain_command(&dataset, model, &out),
         Command::DatasetStats { dataset, json } => dataset_stats_command(&dataset, json),
+        Command::Scenes { what: ScenesCommand::Generate { n, seed, out } } => generate_scenes_command(n, seed, &out),
         Command::Validate { scenes } => validate_command(&scenes),
         Command::Report { dirs, out } => report_command(&dirs, out),
         Command::Study { options, json } => study_command(&options, json),
@@ -53,11 +54,12 @@ fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
     let data = dataset::generate(&opts)?;
     let stations = data.triplets(&data.scenes(), TrainConfig::default().min_gap_m);
     println!(
-        "{} images from {} scenes, {} triplets at {} stations; written to {}",
+        "{} images from {} scenes, {} triplets at {} stations ({} stations left out near traffic); written to {}",
         data.len(),
         data.scenes().len(),
         stations.iter().map(Vec::len).sum::<usize>(),
         stations.len(),
+        data.manifest.near_traffic_dropped.unwrap_or(0),
         opts.out.display()
     );
     Ok(ExitCode::SUCCESS)
@@ -117,8 +119,9 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let show = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3}"));
+    let dropped = manifest.near_traffic_dropped.map_or("not recorded".into(), |n| n.to_string());
     println!(
-        "{}: {} samples, {} scenes, {} seeds, {} stations, offsets {:?} m",
+        "{}: {} samples, {} scenes, {} seeds, {} stations ({dropped} left out near traffic), offsets {:?} m",
         dataset.display(),
         c.samples,
         c.scenes,
@@ -128,19 +131,46 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
     );
     let both =
         |a: &agents::drndef::ceiling::Accuracy| format!("pairs {}, triplets {}", show(a.pairs), show(a.triplets));
-    println!(
-        "split-half agreement (a perfect predictor's ceiling; chance: pairs 0.5, triplets 0.167): {}",
-        both(&c.split_half)
-    );
-    for (name, a) in [
-        ("left drifts less", &c.baseline_left),
-        ("right drifts less", &c.baseline_right),
-        ("the centre drifts less", &c.baseline_centre),
-        ("further out drifts less", &c.baseline_outer),
-        ("more LOAM edges drift less", &c.baseline_edges),
-    ] {
-        println!("baseline \"{name}\": {}", both(a));
+    let labels = [("drift over the stretch (m)", Some(&c.drift)), ("drift rate (m/m)", c.rate.as_ref())];
+    for (name, l) in labels {
+        let Some(l) = l else {
+            println!("\nlabel: {name}: not recorded in this dataset");
+            continue;
+        };
+        let small = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3e}"));
+        println!(
+            "\nlabel: {name}; median standard error of a mean {}, median range across a station's offsets {}",
+            small(l.standard_error),
+            small(l.offset_range)
+        );
+        println!(
+            "split-half agreement (a perfect predictor's ceiling; chance: pairs 0.5, triplets 0.167): {}",
+            both(&l.split_half)
+        );
+        for (name, a) in [
+            ("left drifts less", &l.baseline_left),
+            ("right drifts less", &l.baseline_right),
+            ("the centre drifts less", &l.baseline_centre),
+            ("further out drifts less", &l.baseline_outer),
+            ("more LOAM edges drift less", &l.baseline_edges),
+        ] {
+            println!("baseline \"{name}\": {}", both(a));
+        }
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn generate_scenes_command(n: u64, seed: u64, out: &Path) -> Result<ExitCode> {
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the directory", out.display()))?;
+    for g in sim::scene::generate::generate(n as usize, seed) {
+        let path = out.join(format!("{}.yaml", g.name));
+        // Checked before it is written: a generated scene is always valid.
+        sim::Scene::from_yaml(&g.yaml, &path)?;
+        let partial = path.with_extension("yaml.partial");
+        std::fs::write(&partial, &g.yaml).with_context(|| format!("{}: cannot write", partial.display()))?;
+        std::fs::rename(&partial, &path).with_context(|| format!("{}: cannot write", path.display()))?;
+    }
+    println!("{n} scenes of seed {seed} written to {}", out.display());
     Ok(ExitCode::SUCCESS)
 }
 

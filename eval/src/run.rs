@@ -266,7 +266,10 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     frames.set_style(ProgressStyle::with_template("frames   {bar:30} {pos}/~{len} {per_sec}").unwrap());
 
     let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.unwrap_or(0)).build()?;
-    let timings: Vec<(EpisodeKey, EpisodeTiming)> = pool.install(|| {
+    // Every episode runs even when one fails (each finished one is kept),
+    // and the first failure in episode order is reported, whichever thread
+    // met it first.
+    let outcomes: Vec<Result<(EpisodeKey, EpisodeTiming)>> = pool.install(|| {
         todo.par_iter()
             .map(|e| {
                 let t = run_one(e, opts, ranker.as_ref(), &frames)
@@ -274,8 +277,17 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
                 episodes.inc(1);
                 Ok((e.key.clone(), t))
             })
-            .collect::<Result<Vec<_>>>()
-    })?;
+            .collect()
+    });
+    let failed = outcomes.iter().filter(|o| o.is_err()).count();
+    let mut timings = Vec::with_capacity(outcomes.len());
+    for outcome in outcomes {
+        match outcome {
+            Ok(t) => timings.push(t),
+            Err(e) if failed > 1 => return Err(e.context(format!("{failed} episodes failed; the first"))),
+            Err(e) => return Err(e),
+        }
+    }
     episodes.finish_and_clear();
     frames.finish_and_clear();
 

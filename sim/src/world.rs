@@ -278,7 +278,8 @@ impl World {
         );
     }
 
-    fn events(&self) -> StepEvents {
+    /// What the ego's body overlaps now, and how near the traffic is.
+    pub fn events(&self) -> StepEvents {
         let ph = &self.physics;
         let ego = &ph.colliders[ph.ego_collider];
         // Curbs are crossed, not hit; canopies hang above the car.

@@ -4,11 +4,12 @@
 //! offset) is computed. Pairs and triplets of offsets at one station are
 //! then counted by how often the two halves order them the same way. That
 //! agreement is what a perfect predictor of one half scores on the other.
-//! Trivial baselines are scored against the full labels.
+//! Trivial baselines are scored against the full labels. Each kind of
+//! label a dataset has (`Label`) gets its own ceiling and baselines.
 
 use serde::Serialize;
 
-use super::dataset::{station_labels, station_means, Sample, StationLabels};
+use super::dataset::{station_means, station_values, Label, Sample, StationLabels};
 
 /// How often a predictor orders the offsets of a station as the labels do:
 /// shares of pairs (chance 0.5) and of triplets (chance 1/6); `None` when
@@ -21,7 +22,7 @@ pub struct Accuracy {
     pub triplets: Option<f64>,
 }
 
-/// A dataset's ceiling and baselines.
+/// A dataset's ceiling and baselines, for each label it has.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Ceiling {
     /// Samples.
@@ -34,9 +35,24 @@ pub struct Ceiling {
     pub stations: usize,
     /// Distinct offsets (m).
     pub offsets: Vec<f64>,
+    /// The paper's label: the drift over the next stretch of road.
+    pub drift: LabelCeiling,
+    /// The drift rate over it; `None` for a dataset made before it was recorded.
+    pub rate: Option<LabelCeiling>,
+}
+
+/// What one kind of label can teach.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LabelCeiling {
     /// How often the two halves of the seeds agree: the accuracy a perfect
     /// predictor of one half gets on the other.
     pub split_half: Accuracy,
+    /// The median over (scene, station, offset) of the standard error of
+    /// the mean over the seeds (the label's unit); `None` with one seed.
+    pub standard_error: Option<f64>,
+    /// The median over stations of the range of the mean labels across
+    /// the offsets: what the standard error is to be set against.
+    pub offset_range: Option<f64>,
     /// Against the full labels: the offset further left drifts less.
     pub baseline_left: Accuracy,
     /// Further right drifts less.
@@ -55,6 +71,13 @@ pub struct Ceiling {
 fn share(scores: impl Iterator<Item = f64>) -> Option<f64> {
     let (sum, n) = scores.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     (n > 0).then(|| sum / n as f64)
+}
+
+/// The median, `None` of none.
+fn median(values: &mut [f64]) -> Option<f64> {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    (n > 0).then(|| if n % 2 == 1 { values[n / 2] } else { (values[n / 2 - 1] + values[n / 2]) / 2.0 })
 }
 
 /// The orders of two items, and of three.
@@ -104,17 +127,33 @@ fn accuracy(stations: &[(&StationLabels, &StationLabels)]) -> Accuracy {
     Accuracy { pairs: share(pairs.into_iter()), triplets: share(triplets.into_iter()) }
 }
 
-/// The ceiling and the baselines of `samples`.
+/// The ceiling and the baselines of `samples`, for each label they have.
 pub fn ceiling(samples: &[Sample]) -> Ceiling {
     let distinct = |f: &dyn Fn(&Sample) -> u64| samples.iter().map(f).collect::<std::collections::BTreeSet<_>>();
     let seeds: Vec<u64> = distinct(&|s| s.seed).into_iter().collect();
     let mut offsets: Vec<f64> = distinct(&|s| s.offset_m.to_bits()).into_iter().map(f64::from_bits).collect();
     offsets.sort_by(f64::total_cmp);
-    let all = station_labels(samples, &|_| true);
+    let has_rates = samples.iter().all(|s| s.drift_rate.is_some());
+    Ceiling {
+        samples: samples.len(),
+        scenes: samples.iter().map(|s| &s.scene).collect::<std::collections::BTreeSet<_>>().len(),
+        seeds: seeds.len(),
+        stations: distinct(&|s| util::fnv1a_continue(util::fnv1a(s.scene.as_bytes()), &s.station.to_le_bytes()))
+            .len(),
+        offsets,
+        drift: label_ceiling(samples, &seeds, Label::Drift),
+        rate: (has_rates && !samples.is_empty()).then(|| label_ceiling(samples, &seeds, Label::Rate)),
+    }
+}
+
+/// The ceiling and baselines of one label; `seeds` sorted.
+fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeiling {
+    let labels = |keep: &dyn Fn(&Sample) -> bool| station_means(samples, &|s| keep(s).then(|| label.of(s)).flatten());
+    let all = labels(&|_| true);
     // Seeds alternate between the halves in sorted order.
     let in_a = |s: &Sample| seeds.iter().position(|&x| x == s.seed).is_some_and(|i| i % 2 == 0);
     // With one seed the second half is empty: nothing to agree on.
-    let (a, b) = (station_labels(samples, &|s| in_a(s)), station_labels(samples, &|s| !in_a(s)));
+    let (a, b) = (labels(&|s| in_a(s)), labels(&|s| !in_a(s)));
     let halves: Vec<_> = a.iter().filter_map(|(k, la)| Some((la, b.get(k)?))).collect();
     // A baseline keys each offset by a function of it, lower drifting less.
     let baseline = |key: fn(f64) -> f64| {
@@ -125,13 +164,25 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
     // Fewer edges key higher: predicted to drift more.
     let edges = station_means(samples, &|s| s.edges.map(|e| -f64::from(e)));
     let with_labels: Vec<_> = edges.iter().filter_map(|(k, e)| Some((e, all.get(k)?))).collect();
-    Ceiling {
-        samples: samples.len(),
-        scenes: samples.iter().map(|s| &s.scene).collect::<std::collections::BTreeSet<_>>().len(),
-        seeds: seeds.len(),
-        stations: all.len(),
-        offsets,
+    // The standard error of each mean, sqrt(sample variance / n), and each
+    // station's range of means across its offsets.
+    let mut errors: Vec<f64> = Vec::new();
+    for values in station_values(samples, &|s| label.of(s)).values().flat_map(|m| m.values()) {
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        if values.len() > 1 {
+            errors.push((values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt());
+        }
+    }
+    let mut ranges: Vec<f64> = all
+        .values()
+        .filter(|m| m.len() > 1)
+        .map(|m| m.values().fold(f64::NEG_INFINITY, |a, &b| a.max(b)) - m.values().fold(f64::INFINITY, |a, &b| a.min(b)))
+        .collect();
+    LabelCeiling {
         split_half: accuracy(&halves),
+        standard_error: median(&mut errors),
+        offset_range: median(&mut ranges),
         baseline_left: baseline(|o| -o),
         baseline_right: baseline(|o| o),
         baseline_centre: baseline(|o| o.abs()),
@@ -147,7 +198,9 @@ mod tests {
     fn sample(station: u32, offset_m: f64, seed: u64, drift_m: f64) -> Sample {
         // More edges where the drift is less: a cue that is right.
         let edges = Some((1000.0 / (1.0 + drift_m)) as u32);
-        Sample { scene: "s".into(), offset_m, seed, station, s_m: station as f64 * 2.0, drift_m, edges }
+        // A rate that is the drift's, over 20 m.
+        let drift_rate = Some(drift_m / 20.0);
+        Sample { scene: "s".into(), offset_m, seed, station, s_m: station as f64 * 2.0, drift_m, drift_rate, edges }
     }
 
     /// Labels that are the place's (drift falls to the left, the same on
@@ -166,18 +219,29 @@ mod tests {
                 }
             }
         }
-        let c = ceiling(&signal);
-        assert_eq!((c.samples, c.scenes, c.seeds, c.stations, c.offsets.len()), (4000, 1, 4, 200, 5));
+        let all = ceiling(&signal);
+        assert_eq!((all.samples, all.scenes, all.seeds, all.stations, all.offsets.len()), (4000, 1, 4, 200, 5));
+        // The rate orders as the drift does.
+        let c = all.drift;
+        assert_eq!(all.rate.as_ref().map(|r| r.split_half), Some(c.split_half));
+        // Four seeds of noise 0.001: standard error 0.0005 (the median a little
+        // less); the offsets' labels 0.1 apart.
+        let se = c.standard_error.unwrap();
+        assert!((se - 0.0005).abs() < 0.00015 && (c.offset_range.unwrap() - 0.1).abs() < 0.001, "{c:?}");
         assert!(c.split_half.pairs.unwrap() > 0.99 && c.split_half.triplets.unwrap() > 0.97, "{c:?}");
         assert!(c.baseline_left.pairs.unwrap() > 0.99 && c.baseline_right.pairs.unwrap() < 0.01, "{c:?}");
         assert!(c.baseline_left.triplets.unwrap() > 0.99 && c.baseline_right.triplets.unwrap() < 0.01, "{c:?}");
-        let n = ceiling(&noise);
+        let n = ceiling(&noise).drift;
         assert!((n.split_half.pairs.unwrap() - 0.5).abs() < 0.05, "{n:?}");
         assert!((n.split_half.triplets.unwrap() - 1.0 / 6.0).abs() < 0.05, "{n:?}");
         assert!((n.baseline_centre.pairs.unwrap() - 0.5).abs() < 0.05, "{n:?}");
         assert!((n.baseline_centre.triplets.unwrap() - 1.0 / 6.0).abs() < 0.05, "{n:?}");
         // One seed cannot be split.
-        assert_eq!(ceiling(&signal[..5]).split_half.pairs, None);
+        let one = ceiling(&signal[..5]).drift;
+        assert_eq!((one.split_half.pairs, one.standard_error), (None, None));
+        // A dataset made before rates were recorded has no rate ceiling.
+        let old: Vec<Sample> = signal.iter().map(|s| Sample { drift_rate: None, ..s.clone() }).collect();
+        assert_eq!(ceiling(&old).rate, None);
     }
 
     /// Ties in a baseline's key count as each order they allow: with the
@@ -186,7 +250,7 @@ mod tests {
     /// is the labels', and the tied pair (-2.5, 2.5) scores a half.
     #[test]
     fn a_tie_counts_as_each_order_it_allows() {
-        let c = ceiling(&[sample(0, -2.5, 0, 1.0), sample(0, 0.0, 0, 2.0), sample(0, 2.5, 0, 3.0)]);
+        let c = ceiling(&[sample(0, -2.5, 0, 1.0), sample(0, 0.0, 0, 2.0), sample(0, 2.5, 0, 3.0)]).drift;
         // Pairs: (-2.5, 0) wrong, (-2.5, 2.5) tied, (0, 2.5) right.
         assert_eq!(c.baseline_centre, Accuracy { pairs: Some(0.5), triplets: Some(0.0) });
         // Offsets are positive to the left: "right drifts less" is right.
@@ -196,6 +260,6 @@ mod tests {
         // Without edge counts there is nothing to score.
         let unknown: Vec<Sample> =
             [(-2.5, 1.0), (0.0, 2.0), (2.5, 3.0)].map(|(o, d)| Sample { edges: None, ..sample(0, o, 0, d) }).into();
-        assert_eq!(ceiling(&unknown).baseline_edges, Accuracy { pairs: None, triplets: None });
+        assert_eq!(ceiling(&unknown).drift.baseline_edges, Accuracy { pairs: None, triplets: None });
     }
 }

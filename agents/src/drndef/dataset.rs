@@ -40,6 +40,11 @@ pub struct Sample {
     pub s_m: f64,
     /// Drift the odometry accumulated over the next `horizon_m` of road (m).
     pub drift_m: f64,
+    /// The drift rate over that stretch: the ground-plane error of each
+    /// frame's motion, summed, per metre of road. Absent in datasets made
+    /// before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drift_rate: Option<f64>,
     /// LOAM edge features (less sharp) the odometry found in the station's
     /// sweep: `ladfn`'s cue, for the ceiling's baseline. Absent in
     /// datasets made before it was recorded.
@@ -64,6 +69,10 @@ pub struct Manifest {
     pub station_spacing_m: f64,
     /// The lateral offsets driven (m).
     pub offsets_m: Vec<f64>,
+    /// Stations left out because the drive came near traffic within their
+    /// stretch. Absent in datasets made before they were.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub near_traffic_dropped: Option<usize>,
     /// The command that made it.
     pub command: String,
     /// Every image's sample, in file order.
@@ -81,27 +90,50 @@ pub struct Triplet {
     pub negative: usize,
 }
 
+/// What a station's offsets are ordered by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Label {
+    /// The drift over the next `horizon_m` of road (m): the paper's.
+    Drift,
+    /// The drift rate over it (m of error per m of road).
+    Rate,
+}
+
+impl Label {
+    /// The label of `sample`, if it has one of this kind.
+    pub fn of(self, sample: &Sample) -> Option<f64> {
+        match self {
+            Label::Drift => Some(sample.drift_m),
+            Label::Rate => sample.drift_rate,
+        }
+    }
+}
+
 /// A station's mean label per offset (keyed by the offset's bits).
 pub type StationLabels = BTreeMap<u64, f64>;
 /// Mean label per (scene, station) and offset.
 pub type Labels<'a> = BTreeMap<(&'a str, u32), StationLabels>;
+/// The values per (scene, station) and offset, one per seed, in sample order.
+pub type StationValues<'a> = BTreeMap<(&'a str, u32), BTreeMap<u64, Vec<f64>>>;
 
-/// The mean drift over the seeds of each (scene, station, offset), of the
-/// samples `keep` accepts.
-pub fn station_labels<'a>(samples: &'a [Sample], keep: &dyn Fn(&Sample) -> bool) -> Labels<'a> {
-    station_means(samples, &|s| keep(s).then_some(s.drift_m))
+/// The values of `value` per (scene, station, offset), of the samples it
+/// has one for.
+pub fn station_values<'a>(samples: &'a [Sample], value: &dyn Fn(&Sample) -> Option<f64>) -> StationValues<'a> {
+    let mut out: StationValues = BTreeMap::new();
+    for (s, v) in samples.iter().filter_map(|s| Some((s, value(s)?))) {
+        out.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default().push(v);
+    }
+    out
 }
 
 /// The mean over the seeds of each (scene, station, offset) of `value`,
 /// over the samples it has one for.
 pub fn station_means<'a>(samples: &'a [Sample], value: &dyn Fn(&Sample) -> Option<f64>) -> Labels<'a> {
-    let mut sums: BTreeMap<_, BTreeMap<u64, (f64, usize)>> = BTreeMap::new();
-    for (s, v) in samples.iter().filter_map(|s| Some((s, value(s)?))) {
-        let e = sums.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default();
-        e.0 += v;
-        e.1 += 1;
-    }
-    sums.into_iter().map(|(k, m)| (k, m.into_iter().map(|(o, (sum, n))| (o, sum / n as f64)).collect())).collect()
+    let mean = |v: Vec<f64>| v.iter().sum::<f64>() / v.len() as f64;
+    station_values(samples, value)
+        .into_iter()
+        .map(|(k, m)| (k, m.into_iter().map(|(o, v)| (o, mean(v))).collect()))
+        .collect()
 }
 
 /// Why a dataset cannot be read or written; each names the path.
@@ -152,6 +184,10 @@ impl Manifest {
         }
         if let Some((i, s)) = manifest.samples.iter().enumerate().find(|(_, s)| !s.drift_m.is_finite()) {
             return Err(invalid(format!("samples[{i}].drift_m is {} (scene {})", s.drift_m, s.scene)));
+        }
+        let bad_rate = |s: &Sample| s.drift_rate.is_some_and(|r| !r.is_finite());
+        if let Some((i, s)) = manifest.samples.iter().enumerate().find(|(_, s)| bad_rate(s)) {
+            return Err(invalid(format!("samples[{i}].drift_rate is {:?} (scene {})", s.drift_rate, s.scene)));
         }
         Ok(manifest)
     }
@@ -260,7 +296,7 @@ impl Dataset {
     /// over a stretch is mostly sensor noise; the mean keeps what the place
     /// and the offset cause.
     pub fn labels(&self) -> Vec<f64> {
-        let means = station_labels(&self.manifest.samples, &|_| true);
+        let means = station_means(&self.manifest.samples, &|s| Label::Drift.of(s));
         self.manifest.samples.iter().map(|s| means[&(s.scene.as_str(), s.station)][&s.offset_m.to_bits()]).collect()
     }
 

@@ -3,6 +3,7 @@
 //! impossible is refused with the file, the field (and the line and column
 //! where YAML gives one) and the problem.
 
+pub mod generate;
 mod schema;
 mod validate;
 
