@@ -222,7 +222,12 @@ fn cases() -> Vec<Case> {
             &["run", "good.yaml", "--agents", "vc", "--out", "out"],
             &["out"],
         ),
-        case("scenes generate --n 0", vec![], &["scenes", "generate", "--n", "0", "--seed", "1", "--out", "gen"], &["--n"]),
+        case(
+            "scenes generate --n 0",
+            vec![],
+            &["scenes", "generate", "--n", "0", "--seed", "1", "--out", "gen"],
+            &["--n"],
+        ),
         case(
             "scenes generate into a file",
             vec![("gen", b"x".to_vec())],

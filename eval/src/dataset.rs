@@ -75,13 +75,15 @@ pub const NEAR_TRAFFIC_M: f64 = 0.5;
 /// One kept image: its sample, the network input and each pixel's class.
 type Kept = (Sample, Vec<f32>, Vec<Class>);
 
+/// The first sweep at a station: (station, frame, s, (input, classes)).
+type AtStation = (u32, usize, f64, (Vec<f32>, Vec<Class>));
+
 /// What a drive keeps as it runs: the first sweep at each station, and the
 /// ego's clearance to traffic at each frame.
 struct Capture<'a> {
     scene: &'a Scene,
     spacing_m: f64,
-    /// (station, frame, s, (input, classes)) of the first frame at each station.
-    stations: Vec<(u32, usize, f64, (Vec<f32>, Vec<Class>))>,
+    stations: Vec<AtStation>,
     sweeps: usize,
     /// Per frame, the smallest distance to a vehicle (m); infinite without traffic.
     clearance_m: Vec<f64>,

@@ -253,7 +253,8 @@ mod tests {
         let (r, e) = (drift_rates(&reference, &zigzag, 10.0), rpe_errors(&reference, &zigzag, 10.0));
         assert!(e[0] < 1e-12 && r.iter().all(|&x| (x - 0.05).abs() < 1e-9), "{e:?} {r:?}");
         // Height errors are not in the ground plane.
-        let climbing: Vec<Pose> = reference.iter().enumerate().map(|(i, p)| Translation3::new(0.0, 0.0, 0.1 * i as f64) * p).collect();
+        let climbing: Vec<Pose> =
+            reference.iter().enumerate().map(|(i, p)| Translation3::new(0.0, 0.0, 0.1 * i as f64) * p).collect();
         assert!(drift_rates(&reference, &climbing, 10.0).iter().all(|&x| x < 1e-12));
     }
 }

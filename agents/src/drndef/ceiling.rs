@@ -138,8 +138,7 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
         samples: samples.len(),
         scenes: samples.iter().map(|s| &s.scene).collect::<std::collections::BTreeSet<_>>().len(),
         seeds: seeds.len(),
-        stations: distinct(&|s| util::fnv1a_continue(util::fnv1a(s.scene.as_bytes()), &s.station.to_le_bytes()))
-            .len(),
+        stations: distinct(&|s| util::fnv1a_continue(util::fnv1a(s.scene.as_bytes()), &s.station.to_le_bytes())).len(),
         offsets,
         drift: label_ceiling(samples, &seeds, Label::Drift),
         rate: (has_rates && !samples.is_empty()).then(|| label_ceiling(samples, &seeds, Label::Rate)),
@@ -177,7 +176,9 @@ fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeilin
     let mut ranges: Vec<f64> = all
         .values()
         .filter(|m| m.len() > 1)
-        .map(|m| m.values().fold(f64::NEG_INFINITY, |a, &b| a.max(b)) - m.values().fold(f64::INFINITY, |a, &b| a.min(b)))
+        .map(|m| {
+            m.values().fold(f64::NEG_INFINITY, |a, &b| a.max(b)) - m.values().fold(f64::INFINITY, |a, &b| a.min(b))
+        })
         .collect();
     LabelCeiling {
         split_half: accuracy(&halves),
