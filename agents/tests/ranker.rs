@@ -2,9 +2,9 @@
 //! data whose order is known, and the model file.
 
 use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
-use agents::drndef::loss::{triplet_loss, triplet_loss_value};
+use agents::drndef::loss::{pair_loss, pair_loss_value, triplet_loss, triplet_loss_value};
 use agents::drndef::network::{circular_pad_width, Ranker, COLUMNS, ROWS};
-use agents::drndef::train::{evaluate, split_by_scene};
+use agents::drndef::train::{evaluate, split_by_scene, LossKind};
 use agents::drndef::{
     grad_cam, select, train, DriftRanker, ModelError, RangeImage, SelectionConfig, TrainConfig, Trained,
 };
@@ -40,6 +40,31 @@ fn loss_and_its_gradient_on_hand_picked_ranks() {
     let close = |a: f32, b: f32| (a - b).abs() < 1e-5;
     assert!(close(ga[0], 0.2 - 0.4) && close(gp[0], -1.0 + 0.4) && close(gn[0], 1.0 - 0.2), "{ga:?} {gp:?} {gn:?}");
     assert!(close(ga[1], 0.0) && close(gp[1], 0.0) && close(gn[1], 0.0), "no gradient at the minimum");
+}
+
+#[test]
+fn pair_loss_is_least_where_the_predicted_probability_is_the_target() {
+    let device = Device::flex().autodiff();
+    // d = z_less - z_more = 0.4 and -1; targets 0.9 and 0.5.
+    let zl = vector(&[0.5, -0.5], &device).require_grad();
+    let zm = vector(&[0.1, 0.5], &device).require_grad();
+    let target = vector(&[0.9, 0.5], &device);
+    let loss = pair_loss(zl.clone(), zm.clone(), target);
+    let l = values(loss.clone().without_autodiff());
+    let softplus = |d: f64| (1.0 + d.exp()).ln();
+    assert!((l[0] as f64 - (softplus(0.4) - 0.9 * 0.4)).abs() < 1e-6, "{l:?}");
+    assert!((pair_loss_value(0.5, 0.1, 0.9) - (softplus(0.4) - 0.36)).abs() < 1e-12);
+    assert!((pair_loss_value(-0.5, 0.5, 0.5) - l[1] as f64).abs() < 1e-6);
+    // dL/dz_less = sigmoid(d) - p, zero where sigmoid(d) = p.
+    let grads = loss.sum().backward();
+    let (gl, gm) = (values(zl.grad(&grads).unwrap()), values(zm.grad(&grads).unwrap()));
+    let sigmoid = |d: f64| 1.0 / (1.0 + (-d).exp());
+    assert!((gl[0] as f64 - (sigmoid(0.4) - 0.9)).abs() < 1e-6 && (gl[0] + gm[0]).abs() < 1e-6, "{gl:?} {gm:?}");
+    let at_target = (0.9f64 / 0.1).ln();
+    let near = |d: f64| pair_loss_value(d, 0.0, 0.9);
+    assert!(near(at_target) < near(at_target - 0.01) && near(at_target) < near(at_target + 0.01));
+    // Far out it stays finite (no overflow of exp).
+    assert!(pair_loss_value(-800.0, 0.0, 1.0).is_finite() && (pair_loss_value(800.0, 0.0, 1.0)).abs() < 1e-9);
 }
 
 #[test]
@@ -192,17 +217,21 @@ fn training_learns_an_order_that_is_there() {
     let data = synthetic(&["a", "b"], 6);
     let (train_scenes, val_scenes) = split_by_scene(&data.scenes(), 0, 0.5);
     assert_eq!((train_scenes.len(), val_scenes.len()), (1, 1));
-    let config = TrainConfig { epochs: 12, ..TrainConfig::default() };
-    let train_st = data.triplets(&train_scenes, config.min_gap_m);
-    let val_st = data.triplets(&val_scenes, config.min_gap_m);
-    assert_eq!(train_st.iter().map(Vec::len).sum::<usize>(), 60, "6 stations x C(5,3)");
-    let untrained = evaluate(&DriftRanker::new(&Ranker::new(&Device::flex())), &data, &val_st, 1.0);
-    let Trained { model, epochs: reports, .. } = train(&data, &train_st, &val_st, &config, &mut |_| {});
-    assert_eq!(reports.len(), 12);
-    let trained = evaluate(&DriftRanker::new(&model), &data, &val_st, 1.0);
-    // Chance for the order z_p > z_a > z_n of three ranks is 1/6.
-    assert!(trained.accuracy >= 0.8, "held-out accuracy {} (untrained {})", trained.accuracy, untrained.accuracy);
-    assert!(trained.loss < untrained.loss);
+    for loss in [LossKind::Ranking, LossKind::Paper] {
+        let config = TrainConfig { epochs: 12, loss, ..TrainConfig::default() };
+        let train_st = data.stations(&train_scenes, &config.stations()).unwrap();
+        let val_st = data.stations(&val_scenes, &config.stations()).unwrap();
+        assert_eq!(train_st.iter().map(|s| s.triplets.len()).sum::<usize>(), 60, "6 stations x C(5,3)");
+        assert_eq!(train_st.iter().map(|s| s.pairs.len()).sum::<usize>(), 60, "6 stations x C(5,2)");
+        let untrained = evaluate(&DriftRanker::new(&Ranker::new(&Device::flex())), &data, &val_st, &config);
+        let Trained { model, epochs: reports, .. } = train(&data, &train_st, &val_st, &config, &mut |_| {});
+        assert_eq!(reports.len(), 12);
+        let trained = evaluate(&DriftRanker::new(&model), &data, &val_st, &config);
+        // Chance for the order z_p > z_a > z_n of three ranks is 1/6, for a pair 1/2.
+        let (a, u) = (trained, untrained);
+        assert!(a.accuracy >= 0.8 && a.pair_accuracy >= 0.9, "{loss:?}: held-out {a:?} (untrained {u:?})");
+        assert!(a.loss < u.loss, "{loss:?}: {a:?} {u:?}");
+    }
 }
 
 #[test]

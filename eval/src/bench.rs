@@ -167,10 +167,12 @@ pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Ve
 
 /// One scan through `ours`'s perception (range image, ranker, GradCAM,
 /// feature selection), on all cores and on one; and training throughput
-/// (triplets per second of Adam steps on batches of 32 triplets).
+/// (items per second of Adam steps on batches of about 32: pairs for the
+/// ranking loss, triplets for the paper's).
 pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Vec<serde_json::Value>> {
     use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
     use agents::drndef::network::{COLUMNS, ROWS, R_MAX};
+    use agents::drndef::train::LossKind;
     use agents::drndef::{train, DriftRanker, SelectionConfig, TrainConfig};
     use agents::ours::{perceive, range_image_of};
 
@@ -240,24 +242,28 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
             data.push(sample, &input, &image.1);
         }
     }
-    let stations = data.triplets(&["bench".to_string()], 0.005);
-    let triplets: usize = stations.iter().map(Vec::len).sum();
-    let config = TrainConfig { epochs: 1, ..TrainConfig::default() };
-    for threads in [threads_all, 1] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-        let ms = pool.install(|| {
-            median_ms(1, 3, || {
-                std::hint::black_box(train(&data, &stations, &[], &config, &mut |_| {}));
-            })
-        });
-        rows.push(json!({
-            "bench": "ranker_training",
-            "threads": threads,
-            "median_ms": (ms * 1000.0).round() / 1000.0,
-            "triplets": triplets,
-            "triplets_per_s": ((triplets as f64) / (ms / 1e3)).round(),
-            "note": "one epoch incl. validation pass",
-        }));
+    let stations = data.stations(&["bench".to_string()], &TrainConfig::default().stations())?;
+    for loss in [LossKind::Ranking, LossKind::Paper] {
+        let config = TrainConfig { epochs: 1, loss, ..TrainConfig::default() };
+        let items: usize =
+            stations.iter().map(|s| if loss == LossKind::Paper { s.triplets.len() } else { s.pairs.len() }).sum();
+        for threads in [threads_all, 1] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+            let ms = pool.install(|| {
+                median_ms(1, 3, || {
+                    std::hint::black_box(train(&data, &stations, &[], &config, &mut |_| {}));
+                })
+            });
+            rows.push(json!({
+                "bench": "ranker_training",
+                "threads": threads,
+                "median_ms": (ms * 1000.0).round() / 1000.0,
+                "loss": format!("{loss:?}").to_lowercase(),
+                "items": items,
+                "items_per_s": ((items as f64) / (ms / 1e3)).round(),
+                "note": "one epoch incl. validation pass; items are pairs (ranking) or triplets (paper)",
+            }));
+        }
     }
     Ok(rows)
 }

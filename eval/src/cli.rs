@@ -125,6 +125,12 @@ pub struct TrainArgs {
     /// Seed of the split, the initialisation and the batch order.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// The loss: `ranking` (pairs with soft targets) or `paper` (eq. 1, triplets).
+    #[arg(long, default_value = "ranking")]
+    pub loss: agents::drndef::train::LossKind,
+    /// The label the offsets are ordered by: `drift` (over the stretch ahead) or `rate`.
+    #[arg(long, default_value = "drift")]
+    pub label: agents::drndef::Label,
     /// A dataset of scenes never trained on, to report the model's accuracy on.
     #[arg(long)]
     pub test: Option<PathBuf>,

@@ -52,12 +52,13 @@ fn run_command(opts: run::RunOptions) -> Result<ExitCode> {
 fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
     let opts = dataset::DatasetOptions { command: command_line(), ..opts };
     let data = dataset::generate(&opts)?;
-    let stations = data.triplets(&data.scenes(), TrainConfig::default().min_gap_m);
+    let stations = data.stations(&data.scenes(), &TrainConfig::default().stations())?;
     println!(
-        "{} images from {} scenes, {} triplets at {} stations ({} stations left out near traffic); written to {}",
+        "{} images from {} scenes, {} triplets and {} pairs at {} stations ({} stations left out near traffic); written to {}",
         data.len(),
         data.scenes().len(),
-        stations.iter().map(Vec::len).sum::<usize>(),
+        stations.iter().map(|s| s.triplets.len()).sum::<usize>(),
+        stations.iter().map(|s| s.pairs.len()).sum::<usize>(),
         stations.len(),
         data.manifest.near_traffic_dropped.unwrap_or(0),
         opts.out.display()
@@ -67,7 +68,13 @@ fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
 
 fn train_command(args: TrainArgs) -> Result<ExitCode> {
     let opts = ranker::TrainOptions {
-        config: TrainConfig { epochs: args.epochs, seed: args.seed, ..TrainConfig::default() },
+        config: TrainConfig {
+            epochs: args.epochs,
+            seed: args.seed,
+            loss: args.loss,
+            label: args.label,
+            ..TrainConfig::default()
+        },
         dataset: args.dataset,
         out: args.out,
         test: args.test,
@@ -75,8 +82,8 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
     };
     let p = ranker::run_training(&opts, &mut |e| {
         println!(
-            "epoch {:>3}: train loss {:.4}  validation loss {:.4}  triplet accuracy {:.3} ({} triplets)  {:.0} triplets/s  {:.1} s",
-            e.epoch, e.train_loss, e.validation.loss, e.validation.accuracy, e.validation.triplets, e.triplets_per_s, e.seconds
+            "epoch {:>3}: train loss {:.4}  validation loss {:.4}  triplet accuracy {:.3} ({} triplets)  pair accuracy {:.3} ({} pairs)  {:.0} items/s  {:.1} s",
+            e.epoch, e.train_loss, e.validation.loss, e.validation.accuracy, e.validation.triplets, e.validation.pair_accuracy, e.validation.pairs, e.items_per_s, e.seconds
         );
     })?;
     println!(
@@ -87,9 +94,16 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
     );
     for (what, r) in [("validation", Some(&p.validation)), ("test", p.test.as_ref())] {
         if let Some(r) = r {
-            println!("{what}: triplet accuracy {:.3} on {} triplets", r.overall.accuracy, r.overall.triplets);
+            let o = &r.overall;
+            println!(
+                "{what}: triplet accuracy {:.3} on {} triplets, pair accuracy {:.3} on {} pairs",
+                o.accuracy, o.triplets, o.pair_accuracy, o.pairs
+            );
             for s in &r.scenes {
-                println!("  {:<36} {:.3} ({} triplets)", s.scene, s.accuracy, s.triplets);
+                println!(
+                    "  {:<36} triplets {:.3} ({}), pairs {:.3} ({})",
+                    s.scene, s.accuracy, s.triplets, s.pair_accuracy, s.pairs
+                );
             }
             let shares: Vec<String> = r
                 .classes

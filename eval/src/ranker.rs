@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use agents::drndef::dataset::{Dataset, Triplet};
+use agents::drndef::dataset::Dataset;
 use agents::drndef::train::{ranks, score, split_by_scene, EpochReport, Evaluation, TrainConfig};
-use agents::drndef::{select, train, DriftRanker, SelectionConfig, Trained};
+use agents::drndef::{select, train, DriftRanker, SelectionConfig, Station, Trained};
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use sim::Class;
@@ -19,8 +19,12 @@ pub struct SceneAccuracy {
     pub scene: String,
     /// Triplets evaluated.
     pub triplets: usize,
-    /// Share ordered right.
+    /// Share of triplets ordered right.
     pub accuracy: f64,
+    /// Pairs evaluated.
+    pub pairs: usize,
+    /// Share of pairs (whose labels differ) ordered right.
+    pub pair_accuracy: f64,
 }
 
 /// Where the top-K GradCAM pixels fall, by class, against how often each
@@ -42,7 +46,7 @@ pub struct RankerReport {
     pub dataset: String,
     /// The dataset's FNV-1a hash.
     pub dataset_hash: String,
-    /// Loss and accuracy over all triplets.
+    /// Loss and accuracies over all stations.
     pub overall: Evaluation,
     /// Accuracy per scene.
     pub scenes: Vec<SceneAccuracy>,
@@ -59,19 +63,23 @@ pub fn judge(
     hash: &str,
     scenes: &[String],
     config: &TrainConfig,
-) -> RankerReport {
+) -> Result<RankerReport> {
     let scenes = if scenes.is_empty() { data.scenes() } else { scenes.to_vec() };
-    let stations = data.triplets(&scenes, config.min_gap_m);
+    let stations = data.stations(&scenes, &config.stations()).with_context(|| dir.display().to_string())?;
     // Every image ranked once; each scene scored from the same ranks.
     let z = ranks(ranker, data, &stations);
-    let overall = score(&z, &stations, config.beta);
-    let per_scene = scenes
-        .iter()
-        .map(|s| {
-            let e = score(&z, &data.triplets(std::slice::from_ref(s), config.min_gap_m), config.beta);
-            SceneAccuracy { scene: s.clone(), triplets: e.triplets, accuracy: e.accuracy }
-        })
-        .collect();
+    let overall = score(&z, &stations, config);
+    let mut per_scene = Vec::new();
+    for s in &scenes {
+        let e = score(&z, &data.stations(std::slice::from_ref(s), &config.stations())?, config);
+        per_scene.push(SceneAccuracy {
+            scene: s.clone(),
+            triplets: e.triplets,
+            accuracy: e.accuracy,
+            pairs: e.pairs,
+            pair_accuracy: e.pair_accuracy,
+        });
+    }
     let (mut features, mut returns) = ([0usize; Class::ALL.len()], [0usize; Class::ALL.len()]);
     let (rows, columns) = (data.manifest.rows, data.manifest.columns);
     for i in (0..data.len()).filter(|&i| scenes.contains(&data.manifest.samples[i].scene)) {
@@ -94,13 +102,13 @@ pub fn judge(
             returns: returns[*c as usize] as f64 / rsum,
         })
         .collect();
-    RankerReport {
+    Ok(RankerReport {
         dataset: dir.display().to_string(),
         dataset_hash: hash.to_string(),
         overall,
         scenes: per_scene,
         classes,
-    }
+    })
 }
 
 /// The model's provenance, written beside it as `<model>.json`.
@@ -124,6 +132,10 @@ pub struct Provenance {
     pub train_triplets: usize,
     /// Validation triplets.
     pub validation_triplets: usize,
+    /// Training pairs.
+    pub train_pairs: usize,
+    /// Validation pairs.
+    pub validation_pairs: usize,
     /// Every epoch's figures.
     pub epochs: Vec<EpochReport>,
     /// The epoch whose model was kept.
@@ -158,15 +170,26 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
     let data = Dataset::load(&opts.dataset)?;
     let test = opts.test.as_ref().map(|d| Dataset::load(d).map(|t| (d, t))).transpose()?;
     let c = &opts.config;
-    if c.epochs == 0 || c.batch_triplets == 0 || !(c.learning_rate.is_finite() && c.learning_rate > 0.0) {
+    if c.epochs == 0 || c.batch_items == 0 || !(c.learning_rate.is_finite() && c.learning_rate > 0.0) {
         bail!("--epochs and the batch must be at least 1 and the learning rate positive");
     }
     let (train_scenes, validation_scenes) = split_by_scene(&data.scenes(), c.seed, c.validation_share);
-    let train_st = data.triplets(&train_scenes, c.min_gap_m);
-    let val_st = data.triplets(&validation_scenes, c.min_gap_m);
-    let count = |s: &[Vec<Triplet>]| s.iter().map(Vec::len).sum::<usize>();
-    if train_st.is_empty() {
-        bail!("{}: no triplet in the training scenes {:?}", opts.dataset.display(), train_scenes);
+    let of =
+        |scenes: &[String]| data.stations(scenes, &c.stations()).with_context(|| opts.dataset.display().to_string());
+    let (train_st, val_st) = (of(&train_scenes)?, of(&validation_scenes)?);
+    let triplets = |s: &[Station]| s.iter().map(|s| s.triplets.len()).sum::<usize>();
+    let pairs = |s: &[Station]| s.iter().map(|s| s.pairs.len()).sum::<usize>();
+    let usable = match c.loss {
+        agents::drndef::train::LossKind::Paper => triplets(&train_st),
+        agents::drndef::train::LossKind::Ranking => pairs(&train_st),
+    };
+    if usable == 0 {
+        bail!(
+            "{}: nothing to train on (no {:?} item) in the training scenes {:?}",
+            opts.dataset.display(),
+            c.loss,
+            train_scenes
+        );
     }
     let Trained { model, best_epoch, epochs } = train(&data, &train_st, &val_st, c, on_epoch);
     if let Some(dir) = opts.out.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -175,16 +198,18 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
     DriftRanker::save(&model, &opts.out)?;
     let ranker = DriftRanker::load(&opts.out)?;
     let dataset_hash = data.hash();
-    let validation = judge(&ranker, &data, &opts.dataset, &dataset_hash, &validation_scenes, c);
-    let test = test.map(|(dir, t)| judge(&ranker, &t, dir, &t.hash(), &[], c));
+    let validation = judge(&ranker, &data, &opts.dataset, &dataset_hash, &validation_scenes, c)?;
+    let test = test.map(|(dir, t)| judge(&ranker, &t, dir, &t.hash(), &[], c)).transpose()?;
     let provenance = Provenance {
         drbench_version: env!("CARGO_PKG_VERSION").to_string(),
         command: opts.command.clone(),
         dataset: opts.dataset.display().to_string(),
         dataset_hash,
         config: c.clone(),
-        train_triplets: count(&train_st),
-        validation_triplets: count(&val_st),
+        train_triplets: triplets(&train_st),
+        validation_triplets: triplets(&val_st),
+        train_pairs: pairs(&train_st),
+        validation_pairs: pairs(&val_st),
         train_scenes,
         validation_scenes,
         epochs,

@@ -79,20 +79,11 @@ pub struct Manifest {
     pub samples: Vec<Sample>,
 }
 
-/// Image indices of a triplet: drift(positive) < drift(anchor) < drift(negative).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Triplet {
-    /// Index of the anchor image.
-    pub anchor: usize,
-    /// Index of the image with less drift than the anchor.
-    pub positive: usize,
-    /// Index of the image with more drift than the anchor.
-    pub negative: usize,
-}
-
 /// What a station's offsets are ordered by.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Label {
+    #[default]
     /// The drift over the next `horizon_m` of road (m): the paper's.
     Drift,
     /// The drift rate over it (m of error per m of road).
@@ -105,6 +96,17 @@ impl Label {
         match self {
             Label::Drift => Some(sample.drift_m),
             Label::Rate => sample.drift_rate,
+        }
+    }
+}
+
+impl std::str::FromStr for Label {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "drift" => Ok(Label::Drift),
+            "rate" => Ok(Label::Rate),
+            _ => Err(format!("`{s}`: the labels are `drift` and `rate`")),
         }
     }
 }
@@ -289,53 +291,6 @@ impl Dataset {
             }
         }
         out
-    }
-
-    /// The label each image is ordered by: the mean drift over the
-    /// dataset's seeds of its (scene, offset, station). One seed's drift
-    /// over a stretch is mostly sensor noise; the mean keeps what the place
-    /// and the offset cause.
-    pub fn labels(&self) -> Vec<f64> {
-        let means = station_means(&self.manifest.samples, &|s| Label::Drift.of(s));
-        self.manifest.samples.iter().map(|s| means[&(s.scene.as_str(), s.station)][&s.offset_m.to_bits()]).collect()
-    }
-
-    /// Every triplet of one station (same scene, seed and s, three offsets),
-    /// ordered by `labels`, with neighbouring labels at least `min_gap_m`
-    /// apart so the order is more than noise. Grouped by station, in
-    /// manifest order.
-    pub fn triplets(&self, scenes: &[String], min_gap_m: f64) -> Vec<Vec<Triplet>> {
-        // The images of each (scene, seed, station), stations in first-seen order.
-        let mut index: std::collections::HashMap<(&str, u64, u32), usize> = Default::default();
-        let mut stations: Vec<Vec<usize>> = Vec::new();
-        for (i, s) in self.manifest.samples.iter().enumerate().filter(|(_, s)| scenes.contains(&s.scene)) {
-            let k = *index.entry((s.scene.as_str(), s.seed, s.station)).or_insert_with(|| {
-                stations.push(Vec::new());
-                stations.len() - 1
-            });
-            stations[k].push(i);
-        }
-        let labels = self.labels();
-        let drift = |i: usize| labels[i];
-        stations
-            .into_iter()
-            .map(|mut idx| {
-                idx.sort_by(|&a, &b| drift(a).total_cmp(&drift(b)).then(a.cmp(&b)));
-                let mut out = Vec::new();
-                for p in 0..idx.len() {
-                    for a in p + 1..idx.len() {
-                        for n in a + 1..idx.len() {
-                            let (dp, da, dn) = (drift(idx[p]), drift(idx[a]), drift(idx[n]));
-                            if da - dp >= min_gap_m && dn - da >= min_gap_m {
-                                out.push(Triplet { anchor: idx[a], positive: idx[p], negative: idx[n] });
-                            }
-                        }
-                    }
-                }
-                out
-            })
-            .filter(|t: &Vec<Triplet>| !t.is_empty())
-            .collect()
     }
 }
 

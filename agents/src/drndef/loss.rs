@@ -1,6 +1,8 @@
-//! The directional triplet loss of paper eq. 1. Higher rank z means lower
-//! drift: the positive (least drift) must rank above the negative by the
-//! margin beta, with the anchor between them.
+//! The ranker's losses; higher rank z means lower drift. The paper's
+//! directional triplet loss (eq. 1): the positive (least drift) must rank
+//! above the negative by the margin beta, with the anchor between them. And
+//! the default, a pairwise ranking loss with soft targets over every pair
+//! of a station's offsets, with a small centring term.
 
 use burn::prelude::*;
 
@@ -21,4 +23,24 @@ pub fn triplet_loss_value(za: f64, zp: f64, zn: f64, beta: f64) -> f64 {
 /// The ordering the ranker must learn: z_p > z_a > z_n.
 pub fn ordered(za: f64, zp: f64, zn: f64) -> bool {
     zp > za && za > zn
+}
+
+/// The weight of the ranking loss's centring term.
+pub const CENTRING: f64 = 0.01;
+
+/// The ranking loss of one pair: the logistic (cross-entropy) loss of
+/// P(less drifts less) = sigmoid(z_less - z_more) against the soft target
+/// p, softplus(d) - p d with d = z_less - z_more. Unlike eq. 1 it reaches
+/// its minimum, -p ln p - (1 - p) ln(1 - p), where sigmoid(d) = p; and a
+/// pair whose order the seeds leave uncertain (p near 1/2) asks for little.
+pub fn pair_loss(z_less: Tensor<1>, z_more: Tensor<1>, target: Tensor<1>) -> Tensor<1> {
+    let d = z_less - z_more;
+    burn::tensor::activation::softplus(d.clone(), 1.0) - d * target
+}
+
+/// The same on plain numbers, for reports and tests.
+pub fn pair_loss_value(z_less: f64, z_more: f64, target: f64) -> f64 {
+    let d = z_less - z_more;
+    // softplus(d) = max(d, 0) + ln(1 + e^-|d|), exact at any |d|.
+    d.max(0.0) + (-d.abs()).exp().ln_1p() - target * d
 }

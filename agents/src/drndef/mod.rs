@@ -10,12 +10,14 @@ pub mod loss;
 pub mod model_file;
 pub mod network;
 pub mod range_image;
+pub mod stations;
 pub mod train;
 
-pub use dataset::{Dataset, DatasetError, Manifest, Sample, Triplet};
+pub use dataset::{Dataset, DatasetError, Label, Manifest, Sample};
 pub use features::{select, Selection, SelectionConfig};
 pub use gradcam::{explain, grad_cam, Explained};
 pub use model_file::{DriftRanker, ModelError};
 pub use network::Ranker;
 pub use range_image::RangeImage;
+pub use stations::{Pair, Station, StationConfig, Triplet};
 pub use train::{train, EpochReport, TrainConfig, Trained};

@@ -1,9 +1,10 @@
-//! Training the ranker on triplets (paper eq. 1): Adam, lr 1e-3, batches of
-//! about 32 triplets, validation on scenes held out of training.
+//! Training the ranker: Adam, lr 1e-3, batches of about 32 items (triplets
+//! for the paper's loss, pairs for the ranking loss), validation on scenes
+//! held out of training.
 //!
-//! A batch is made of whole stations (all the triplets one longitudinal
+//! A batch is made of whole stations (all the items one longitudinal
 //! position gives), so each image goes through the network once per batch
-//! however many triplets it is in: about 20 images for 32 triplets instead
+//! however many items it is in: about 20 images for 32 triplets instead
 //! of 96.
 
 use std::time::Instant;
@@ -13,10 +14,34 @@ use burn::prelude::*;
 use serde::{Deserialize, Serialize};
 use util::KeyedRng;
 
-use super::dataset::{Dataset, Triplet};
-use super::loss::{ordered, triplet_loss, triplet_loss_value, BETA};
+use super::dataset::{Dataset, Label};
+use super::loss::{ordered, pair_loss, pair_loss_value, triplet_loss, triplet_loss_value, BETA, CENTRING};
 use super::model_file::DriftRanker;
 use super::network::{Ranker, COLUMNS, ROWS};
+use super::stations::{Station, StationConfig};
+
+/// Which loss training minimises.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LossKind {
+    /// The paper's eq. 1 over triplets.
+    Paper,
+    /// The pairwise ranking loss with soft targets over every pair of a
+    /// station, and the centring term.
+    #[default]
+    Ranking,
+}
+
+impl std::str::FromStr for LossKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "paper" => Ok(LossKind::Paper),
+            "ranking" => Ok(LossKind::Ranking),
+            _ => Err(format!("`{s}`: the losses are `ranking` and `paper`")),
+        }
+    }
+}
 
 /// Training settings.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -25,12 +50,22 @@ pub struct TrainConfig {
     pub epochs: usize,
     /// Adam's learning rate.
     pub learning_rate: f64,
-    /// Triplets per batch (whole stations are kept together).
-    pub batch_triplets: usize,
+    /// Items (triplets or pairs, as the loss takes) per batch; whole
+    /// stations are kept together.
+    pub batch_items: usize,
     /// Seed of the split, the initialisation and the batch order.
     pub seed: u64,
-    /// The margin beta of the loss (eq. 1).
+    /// The loss.
+    pub loss: LossKind,
+    /// The label the offsets are ordered by.
+    pub label: Label,
+    /// The margin beta of the paper's loss (eq. 1).
     pub beta: f64,
+    /// The weight of the ranking loss's centring term, on the mean of z^2
+    /// over a batch's images: the ranking is unchanged by a shift of every
+    /// z, and a logistic loss on pairs it orders right would push the
+    /// scores apart without bound; this keeps them near 0.
+    pub centring: f64,
     /// Smallest drift difference between neighbours of a triplet (m).
     pub min_gap_m: f64,
     /// Share of the scenes held out for validation.
@@ -42,24 +77,40 @@ impl Default for TrainConfig {
         Self {
             epochs: 8,
             learning_rate: 1e-3,
-            batch_triplets: 32,
+            batch_items: 32,
             seed: 0,
+            loss: LossKind::default(),
+            label: Label::default(),
             beta: BETA,
+            centring: CENTRING,
             min_gap_m: 0.005,
             validation_share: 0.2,
         }
     }
 }
 
-/// Loss and triplet ordering accuracy (share with z_p > z_a > z_n).
+impl TrainConfig {
+    /// How the stations' items are made.
+    pub fn stations(&self) -> StationConfig {
+        StationConfig { label: self.label, min_gap_m: self.min_gap_m }
+    }
+}
+
+/// Loss and ordering accuracy on a set of stations.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
-    /// Mean loss over the triplets.
+    /// Mean of the trained loss's term per item: eq. 1 per triplet, or the
+    /// pair loss per pair (without the centring term).
     pub loss: f64,
-    /// Share of triplets ordered right (z_p > z_a > z_n).
+    /// Share of triplets ordered right (z_p > z_a > z_n; chance 1/6).
     pub accuracy: f64,
     /// Triplets evaluated.
     pub triplets: usize,
+    /// Share of pairs whose labels differ that are ordered right (a tie of
+    /// z counts a half; chance 1/2).
+    pub pair_accuracy: f64,
+    /// Pairs evaluated.
+    pub pairs: usize,
 }
 
 /// One epoch's figures.
@@ -71,8 +122,8 @@ pub struct EpochReport {
     pub train_loss: f64,
     /// Loss and accuracy on the validation scenes.
     pub validation: Evaluation,
-    /// Training throughput (triplets/s).
-    pub triplets_per_s: f64,
+    /// Training throughput (items/s).
+    pub items_per_s: f64,
     /// Wall time of the epoch (s).
     pub seconds: f64,
 }
@@ -90,19 +141,34 @@ pub fn split_by_scene(scenes: &[String], seed: u64, validation_share: f64) -> (V
     (order, validation)
 }
 
-/// The images the triplets use, each once, in index order.
-fn images_of<'a>(triplets: impl IntoIterator<Item = &'a Triplet>) -> Vec<usize> {
-    let mut images: Vec<usize> = triplets.into_iter().flat_map(|t| [t.anchor, t.positive, t.negative]).collect();
+/// The images the stations' items use under `loss`, each once, in index order.
+fn images_of<'a>(stations: impl IntoIterator<Item = &'a Station>, loss: LossKind) -> Vec<usize> {
+    let mut images: Vec<usize> = Vec::new();
+    for st in stations {
+        match loss {
+            LossKind::Paper => images.extend(st.triplets.iter().flat_map(|t| [t.anchor, t.positive, t.negative])),
+            LossKind::Ranking => images.extend(st.pairs.iter().flat_map(|p| [p.less, p.more])),
+        }
+    }
     images.sort_unstable();
     images.dedup();
     images
 }
 
-/// The rank z of each image of `data` the stations' triplets use (0 for the
+/// The items a station gives `loss`.
+fn items(station: &Station, loss: LossKind) -> usize {
+    match loss {
+        LossKind::Paper => station.triplets.len(),
+        LossKind::Ranking => station.pairs.len(),
+    }
+}
+
+/// The rank z of each image of `data` the stations use (0 for the
 /// others), in batches of 32.
-pub fn ranks(ranker: &DriftRanker, data: &Dataset, stations: &[Vec<Triplet>]) -> Vec<f64> {
+pub fn ranks(ranker: &DriftRanker, data: &Dataset, stations: &[Station]) -> Vec<f64> {
     let mut z = vec![0.0f64; data.len()];
-    for chunk in images_of(stations.iter().flatten()).chunks(32) {
+    // Pairs cover every image of a station, triplets a subset.
+    for chunk in images_of(stations, LossKind::Ranking).chunks(32) {
         let pixels: Vec<Vec<f32>> = chunk.iter().map(|&i| data.image(i)).collect();
         let refs: Vec<&[f32]> = pixels.iter().map(|p| p.as_slice()).collect();
         for (&i, r) in chunk.iter().zip(ranker.rank(&refs)) {
@@ -112,28 +178,47 @@ pub fn ranks(ranker: &DriftRanker, data: &Dataset, stations: &[Vec<Triplet>]) ->
     z
 }
 
-/// The ranker's loss and accuracy on the triplets of `stations`.
-pub fn evaluate(ranker: &DriftRanker, data: &Dataset, stations: &[Vec<Triplet>], beta: f64) -> Evaluation {
-    score(&ranks(ranker, data, stations), stations, beta)
+/// The ranker's loss and accuracy on `stations`.
+pub fn evaluate(ranker: &DriftRanker, data: &Dataset, stations: &[Station], config: &TrainConfig) -> Evaluation {
+    score(&ranks(ranker, data, stations), stations, config)
 }
 
-/// Loss and accuracy of the triplets of `stations` under the ranks `z`
-/// (indexed by image).
-pub fn score(z: &[f64], stations: &[Vec<Triplet>], beta: f64) -> Evaluation {
-    let triplets: Vec<Triplet> = stations.iter().flatten().copied().collect();
-    if triplets.is_empty() {
-        return Evaluation::default();
-    }
-    let (mut loss, mut right) = (0.0, 0usize);
-    for t in &triplets {
+/// Loss (of `config`'s kind) and accuracies of `stations` under the ranks
+/// `z` (indexed by image).
+pub fn score(z: &[f64], stations: &[Station], config: &TrainConfig) -> Evaluation {
+    let mean = |sum: f64, n: usize| if n == 0 { 0.0 } else { sum / n as f64 };
+    let (mut triplet_loss, mut right, mut triplets) = (0.0, 0usize, 0usize);
+    for t in stations.iter().flat_map(|s| &s.triplets) {
         let (za, zp, zn) = (z[t.anchor], z[t.positive], z[t.negative]);
-        loss += triplet_loss_value(za, zp, zn, beta);
+        triplet_loss += triplet_loss_value(za, zp, zn, config.beta);
         right += ordered(za, zp, zn) as usize;
+        triplets += 1;
+    }
+    let (mut pair_loss, mut pairs_right, mut ordered_pairs, mut pairs) = (0.0, 0.0, 0usize, 0usize);
+    for p in stations.iter().flat_map(|s| &s.pairs) {
+        let (zl, zm) = (z[p.less], z[p.more]);
+        pair_loss += pair_loss_value(zl, zm, p.target);
+        pairs += 1;
+        if p.target > 0.5 {
+            ordered_pairs += 1;
+            pairs_right += if zl > zm {
+                1.0
+            } else if zl == zm {
+                0.5
+            } else {
+                0.0
+            };
+        }
     }
     Evaluation {
-        loss: loss / triplets.len() as f64,
-        accuracy: right as f64 / triplets.len() as f64,
-        triplets: triplets.len(),
+        loss: match config.loss {
+            LossKind::Paper => mean(triplet_loss, triplets),
+            LossKind::Ranking => mean(pair_loss, pairs),
+        },
+        accuracy: mean(right as f64, triplets),
+        triplets,
+        pair_accuracy: mean(pairs_right, ordered_pairs),
+        pairs,
     }
 }
 
@@ -149,12 +234,11 @@ pub struct Trained {
     pub epochs: Vec<EpochReport>,
 }
 
-/// Trains a ranker. Without validation triplets, the training triplets
-/// stand in.
+/// Trains a ranker. Without validation stations, the training ones stand in.
 pub fn train(
     data: &Dataset,
-    train_stations: &[Vec<Triplet>],
-    validation_stations: &[Vec<Triplet>],
+    train_stations: &[Station],
+    validation_stations: &[Station],
     config: &TrainConfig,
     on_epoch: &mut dyn FnMut(&EpochReport),
 ) -> Trained {
@@ -162,7 +246,7 @@ pub fn train(
     device.seed(config.seed);
     let mut model = Ranker::new(&device);
     let mut optimizer: ModuleOptimizer = AdamConfig::new().init();
-    let checked = if validation_stations.iter().all(|s| s.is_empty()) { train_stations } else { validation_stations };
+    let checked = if validation_stations.is_empty() { train_stations } else { validation_stations };
     let mut best: Option<(Ranker, Evaluation, usize)> = None;
     let mut reports = Vec::new();
     for epoch in 1..=config.epochs {
@@ -170,25 +254,31 @@ pub fn train(
         let mut order: Vec<usize> = (0..train_stations.len()).collect();
         KeyedRng::new(&[config.seed, epoch as u64]).shuffle(&mut order);
         let (mut loss_sum, mut seen) = (0.0, 0usize);
-        let mut batch: Vec<Triplet> = Vec::new();
+        let mut batch: Vec<&Station> = Vec::new();
+        let mut batch_items = 0;
         for (k, &st) in order.iter().enumerate() {
-            batch.extend_from_slice(&train_stations[st]);
-            if batch.len() < config.batch_triplets && k + 1 < order.len() {
+            let station = &train_stations[st];
+            if items(station, config.loss) > 0 {
+                batch.push(station);
+                batch_items += items(station, config.loss);
+            }
+            if batch_items == 0 || (batch_items < config.batch_items && k + 1 < order.len()) {
                 continue;
             }
             let (next, loss) = step(model, &mut optimizer, data, &batch, config, &device);
             model = next;
-            loss_sum += loss * batch.len() as f64;
-            seen += batch.len();
+            loss_sum += loss * batch_items as f64;
+            seen += batch_items;
             batch.clear();
+            batch_items = 0;
         }
         let seconds = start.elapsed().as_secs_f64();
-        let validation = evaluate(&DriftRanker::new(&model), data, checked, config.beta);
+        let validation = evaluate(&DriftRanker::new(&model), data, checked, config);
         let report = EpochReport {
             epoch,
             train_loss: loss_sum / seen.max(1) as f64,
             validation,
-            triplets_per_s: seen as f64 / seconds.max(1e-9),
+            items_per_s: seen as f64 / seconds.max(1e-9),
             seconds,
         };
         on_epoch(&report);
@@ -207,16 +297,17 @@ pub fn train(
     Trained { model, best_epoch, epochs: reports }
 }
 
-/// One Adam step on a batch; returns the model and the batch's mean loss.
+/// One Adam step on a batch of stations; returns the model and the batch's
+/// mean loss.
 fn step(
     model: Ranker,
     optimizer: &mut ModuleOptimizer,
     data: &Dataset,
-    batch: &[Triplet],
+    batch: &[&Station],
     config: &TrainConfig,
     device: &Device,
 ) -> (Ranker, f64) {
-    let images = images_of(batch);
+    let images = images_of(batch.iter().copied(), config.loss);
     let slot = |i: usize| images.binary_search(&i).expect("image in batch") as i64;
     let mut pixels = Vec::with_capacity(images.len() * ROWS * COLUMNS);
     for &i in &images {
@@ -224,12 +315,30 @@ fn step(
     }
     let x = Tensor::<4>::from_data(TensorData::new(pixels, [images.len(), 1, ROWS, COLUMNS]), device);
     let z = model.forward(x);
-    let pick = |f: &dyn Fn(&Triplet) -> usize| {
-        let idx: Vec<i64> = batch.iter().map(|t| slot(f(t))).collect();
-        z.clone().select(0, Tensor::<1, Int>::from_data(TensorData::new(idx, [batch.len()]), device))
+    let pick = |idx: Vec<i64>| {
+        let n = idx.len();
+        z.clone().select(0, Tensor::<1, Int>::from_data(TensorData::new(idx, [n]), device))
     };
-    let (za, zp, zn) = (pick(&|t| t.anchor), pick(&|t| t.positive), pick(&|t| t.negative));
-    let loss = triplet_loss(za, zp, zn, config.beta).mean();
+    let loss = match config.loss {
+        LossKind::Paper => {
+            let triplets: Vec<_> = batch.iter().flat_map(|s| &s.triplets).collect();
+            let of =
+                |f: &dyn Fn(&super::stations::Triplet) -> usize| pick(triplets.iter().map(|t| slot(f(t))).collect());
+            let (za, zp, zn) = (of(&|t| t.anchor), of(&|t| t.positive), of(&|t| t.negative));
+            triplet_loss(za, zp, zn, config.beta).mean()
+        }
+        LossKind::Ranking => {
+            let pairs: Vec<_> = batch.iter().flat_map(|s| &s.pairs).collect();
+            let target: Vec<f32> = pairs.iter().map(|p| p.target as f32).collect();
+            let target = Tensor::<1>::from_data(TensorData::new(target, [pairs.len()]), device);
+            let (zl, zm) = (
+                pick(pairs.iter().map(|p| slot(p.less)).collect()),
+                pick(pairs.iter().map(|p| slot(p.more)).collect()),
+            );
+            let centring = z.clone().powi_scalar(2).mean().mul_scalar(config.centring);
+            pair_loss(zl, zm, target).mean() + centring
+        }
+    };
     let value: f32 = loss.clone().into_scalar::<f32>();
     let grads = GradientsParams::from_grads(loss.backward(), &model);
     (optimizer.step(config.learning_rate, model, grads), value as f64)
