@@ -169,6 +169,24 @@ fn a_pixel_reprojects_to_where_its_point_was() {
     }
 }
 
+/// Mirroring the image is mirroring the world about the sensor's forward
+/// axis: a point at (x, y, z) lands where (x, -y, z) did.
+#[test]
+fn the_mirrored_image_sees_the_mirrored_world() {
+    let image = RangeImage::vlp16();
+    let (rows, columns) = (image.rows, image.columns);
+    for p in [[10.0f64, 3.0, -1.0], [-4.0, -7.0, 0.5], [0.5, 12.0, -2.0], [8.0, 0.01, 0.0]] {
+        let mut pixels = vec![0.0f32; rows * columns];
+        let (row, col) = image.pixel_of(p);
+        pixels[row * columns + col] = 1.0;
+        let mirrored = RangeImage::mirrored(&pixels, columns);
+        assert_eq!(
+            mirrored.iter().position(|&v| v == 1.0),
+            Some(row * columns + image.pixel_of([p[0], -p[1], p[2]]).1)
+        );
+    }
+}
+
 /// Images whose order is known: a band whose brightness rises with the
 /// offset index, and drift that falls with it.
 fn synthetic(scenes: &[&str], stations: u32) -> Dataset {

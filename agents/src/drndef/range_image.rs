@@ -42,6 +42,12 @@ impl RangeImage {
         (self.fov_up_deg - self.fov_down_deg) / (self.rows - 1) as f64
     }
 
+    /// The image mirrored left to right (column c -> columns - 1 - c): what
+    /// the sensor sees of the world mirrored about its forward axis.
+    pub fn mirrored(pixels: &[f32], columns: usize) -> Vec<f32> {
+        pixels.chunks(columns).flat_map(|row| row.iter().rev().copied()).collect()
+    }
+
     /// (row, column) of a point in the sensor frame, clamped to the image.
     pub fn pixel_of(&self, p: [f64; 3]) -> (usize, usize) {
         let [x, y, z] = p;

@@ -18,7 +18,8 @@ use super::dataset::{Dataset, Label};
 use super::loss::{ordered, pair_loss, pair_loss_value, triplet_loss, triplet_loss_value, BETA, CENTRING};
 use super::model_file::DriftRanker;
 use super::network::{Ranker, COLUMNS, ROWS};
-use super::stations::{Station, StationConfig};
+use super::range_image::RangeImage;
+use super::stations::{Station, StationConfig, Triplet};
 
 /// Which loss training minimises.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -70,6 +71,11 @@ pub struct TrainConfig {
     pub min_gap_m: f64,
     /// Share of the scenes held out for validation.
     pub validation_share: f64,
+    /// Mirror augmentation: each epoch, each training station is seen
+    /// mirrored (columns c -> 1799 - c) with probability 1/2. The mirror
+    /// is what the ego would see in the mirrored scene at the negated
+    /// offset, whose drift is the same: the labels and their order hold.
+    pub mirror: bool,
 }
 
 impl Default for TrainConfig {
@@ -85,6 +91,7 @@ impl Default for TrainConfig {
             centring: CENTRING,
             min_gap_m: 0.005,
             validation_share: 0.2,
+            mirror: true,
         }
     }
 }
@@ -254,12 +261,14 @@ pub fn train(
         let mut order: Vec<usize> = (0..train_stations.len()).collect();
         KeyedRng::new(&[config.seed, epoch as u64]).shuffle(&mut order);
         let (mut loss_sum, mut seen) = (0.0, 0usize);
-        let mut batch: Vec<&Station> = Vec::new();
+        let mut batch: Vec<(&Station, bool)> = Vec::new();
         let mut batch_items = 0;
+        let mut coin = KeyedRng::new(&[config.seed, epoch as u64, 0x3122]);
         for (k, &st) in order.iter().enumerate() {
             let station = &train_stations[st];
+            let mirrored = config.mirror && coin.uniform() < 0.5;
             if items(station, config.loss) > 0 {
-                batch.push(station);
+                batch.push((station, mirrored));
                 batch_items += items(station, config.loss);
             }
             if batch_items == 0 || (batch_items < config.batch_items && k + 1 < order.len()) {
@@ -297,44 +306,49 @@ pub fn train(
     Trained { model, best_epoch, epochs: reports }
 }
 
-/// One Adam step on a batch of stations; returns the model and the batch's
-/// mean loss.
+/// One Adam step on a batch of stations, each mirrored or not; returns the
+/// model and the batch's mean loss.
 fn step(
     model: Ranker,
     optimizer: &mut ModuleOptimizer,
     data: &Dataset,
-    batch: &[&Station],
+    batch: &[(&Station, bool)],
     config: &TrainConfig,
     device: &Device,
 ) -> (Ranker, f64) {
-    let images = images_of(batch.iter().copied(), config.loss);
-    let slot = |i: usize| images.binary_search(&i).expect("image in batch") as i64;
-    let mut pixels = Vec::with_capacity(images.len() * ROWS * COLUMNS);
-    for &i in &images {
-        pixels.extend(data.image(i));
+    // Each image once per orientation: key 2 i + mirrored.
+    let mut keys: Vec<usize> = Vec::new();
+    for &(station, mirrored) in batch {
+        keys.extend(images_of([station], config.loss).into_iter().map(|i| 2 * i + mirrored as usize));
     }
-    let x = Tensor::<4>::from_data(TensorData::new(pixels, [images.len(), 1, ROWS, COLUMNS]), device);
+    keys.sort_unstable();
+    keys.dedup();
+    let mut pixels = Vec::with_capacity(keys.len() * ROWS * COLUMNS);
+    for &key in &keys {
+        let image = data.image(key / 2);
+        pixels.extend(if key % 2 == 1 { RangeImage::mirrored(&image, COLUMNS) } else { image });
+    }
+    let x = Tensor::<4>::from_data(TensorData::new(pixels, [keys.len(), 1, ROWS, COLUMNS]), device);
     let z = model.forward(x);
+    // Each item with the orientation of its station.
+    let slot = |i: usize, m: bool| keys.binary_search(&(2 * i + m as usize)).expect("image in batch") as i64;
     let pick = |idx: Vec<i64>| {
         let n = idx.len();
         z.clone().select(0, Tensor::<1, Int>::from_data(TensorData::new(idx, [n]), device))
     };
     let loss = match config.loss {
         LossKind::Paper => {
-            let triplets: Vec<_> = batch.iter().flat_map(|s| &s.triplets).collect();
-            let of =
-                |f: &dyn Fn(&super::stations::Triplet) -> usize| pick(triplets.iter().map(|t| slot(f(t))).collect());
+            let triplets: Vec<_> = batch.iter().flat_map(|&(s, m)| s.triplets.iter().map(move |t| (t, m))).collect();
+            let of = |f: &dyn Fn(&Triplet) -> usize| pick(triplets.iter().map(|&(t, m)| slot(f(t), m)).collect());
             let (za, zp, zn) = (of(&|t| t.anchor), of(&|t| t.positive), of(&|t| t.negative));
             triplet_loss(za, zp, zn, config.beta).mean()
         }
         LossKind::Ranking => {
-            let pairs: Vec<_> = batch.iter().flat_map(|s| &s.pairs).collect();
-            let target: Vec<f32> = pairs.iter().map(|p| p.target as f32).collect();
+            let pairs: Vec<_> = batch.iter().flat_map(|&(s, m)| s.pairs.iter().map(move |p| (p, m))).collect();
+            let target: Vec<f32> = pairs.iter().map(|(p, _)| p.target as f32).collect();
             let target = Tensor::<1>::from_data(TensorData::new(target, [pairs.len()]), device);
-            let (zl, zm) = (
-                pick(pairs.iter().map(|p| slot(p.less)).collect()),
-                pick(pairs.iter().map(|p| slot(p.more)).collect()),
-            );
+            let zl = pick(pairs.iter().map(|&(p, m)| slot(p.less, m)).collect());
+            let zm = pick(pairs.iter().map(|&(p, m)| slot(p.more, m)).collect());
             let centring = z.clone().powi_scalar(2).mean().mul_scalar(config.centring);
             pair_loss(zl, zm, target).mean() + centring
         }
