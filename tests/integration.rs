@@ -463,15 +463,35 @@ fn dataset_train_and_run_with_the_trained_model() {
     let scenes = [test_scene("short_poles.yaml"), test_scene("poles_left.yaml")];
     let mut args: Vec<&str> = vec!["dataset"];
     args.extend(scenes.iter().map(|s| s.to_str().unwrap()));
-    args.extend(["--offsets", "-3,0,3", "--seeds", "2", "--out", data.to_str().unwrap()]);
+    // short_poles's car drives in lane 2 (d = 1.75 m): these offsets keep clear of it.
+    args.extend(["--offsets", "-5,-3,-1", "--seeds", "2", "--out", data.to_str().unwrap()]);
     let stdout = ok(&drbench(&args));
-    assert!(stdout.contains("images from 2 scenes"), "{stdout}");
+    assert!(stdout.contains("images from 2 scenes") && stdout.contains("(0 stations left out"), "{stdout}");
     let manifest: serde_json::Value = serde_json::from_slice(&fs::read(data.join("manifest.json")).unwrap()).unwrap();
     let samples = manifest["samples"].as_array().unwrap();
     assert!(samples.len() > 20, "{} samples", samples.len());
     assert_eq!(fs::metadata(data.join("images.bin")).unwrap().len(), samples.len() as u64 * 16 * 1800 * 2);
-    assert!(samples.iter().all(|s| s["drift_m"].as_f64().unwrap() >= 0.0));
+    assert!(samples.iter().all(|s| s["drift_m"].as_f64().unwrap() >= 0.0 && s["drift_rate"].as_f64().unwrap() >= 0.0));
+    // Held at d = 0 or 3 m the kinematic drive passes through the car: those
+    // stations are left out and counted, those at -3 m kept.
+    let near = dir.join("near");
+    let s = test_scene("short_poles.yaml");
+    ok(&drbench(&[
+        "dataset",
+        s.to_str().unwrap(),
+        "--offsets=-3,0,3",
+        "--seeds",
+        "1",
+        "--out",
+        near.to_str().unwrap(),
+    ]));
+    let m: serde_json::Value = serde_json::from_slice(&fs::read(near.join("manifest.json")).unwrap()).unwrap();
+    let at = |o: f64| m["samples"].as_array().unwrap().iter().filter(|s| s["offset_m"].as_f64() == Some(o)).count();
+    assert!(m["near_traffic_dropped"].as_u64().unwrap() > 0 && at(0.0) < at(-3.0) && at(3.0) < at(-3.0), "{m:#}");
 
+    let stats = ok(&drbench(&["dataset-stats", data.to_str().unwrap()]));
+    assert!(stats.contains("label: drift over the stretch") && stats.contains("label: drift rate"), "{stats}");
+    assert!(stats.contains("(0 left out near traffic)") && stats.contains("split-half agreement"), "{stats}");
     let stdout = ok(&drbench(&["train", data.to_str().unwrap(), "--out", model.to_str().unwrap(), "--epochs", "2"]));
     assert!(stdout.contains("epoch   2") && stdout.contains("triplet accuracy"), "{stdout}");
     let prov: serde_json::Value = serde_json::from_slice(&fs::read(dir.join("model/ranker.json")).unwrap()).unwrap();
