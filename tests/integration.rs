@@ -466,7 +466,7 @@ fn dataset_train_and_run_with_the_trained_model() {
     // short_poles's car drives in lane 2 (d = 1.75 m): these offsets keep clear of it.
     args.extend(["--offsets", "-5,-3,-1", "--seeds", "2", "--out", data.to_str().unwrap()]);
     let stdout = ok(&drbench(&args));
-    assert!(stdout.contains("images from 2 scenes") && stdout.contains("(0 stations left out"), "{stdout}");
+    assert!(stdout.contains("images from 2 scenes") && stdout.contains("(0 images left out"), "{stdout}");
     let manifest: serde_json::Value = serde_json::from_slice(&fs::read(data.join("manifest.json")).unwrap()).unwrap();
     let samples = manifest["samples"].as_array().unwrap();
     assert!(samples.len() > 20, "{} samples", samples.len());
@@ -491,7 +491,7 @@ fn dataset_train_and_run_with_the_trained_model() {
 
     let stats = ok(&drbench(&["dataset-stats", data.to_str().unwrap()]));
     assert!(stats.contains("label: drift over the stretch") && stats.contains("label: drift rate"), "{stats}");
-    assert!(stats.contains("(0 left out near traffic)") && stats.contains("split-half agreement"), "{stats}");
+    assert!(stats.contains("; 0 images left out near traffic") && stats.contains("split-half agreement"), "{stats}");
     let stdout = ok(&drbench(&["train", data.to_str().unwrap(), "--out", model.to_str().unwrap(), "--epochs", "2"]));
     assert!(stdout.contains("epoch   2") && stdout.contains("triplet accuracy"), "{stdout}");
     let prov: serde_json::Value = serde_json::from_slice(&fs::read(dir.join("model/ranker.json")).unwrap()).unwrap();

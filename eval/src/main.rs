@@ -54,7 +54,7 @@ fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
     let data = dataset::generate(&opts)?;
     let stations = data.stations(&data.scenes(), &TrainConfig::default().stations())?;
     println!(
-        "{} images from {} scenes, {} triplets and {} pairs at {} stations ({} stations left out near traffic); written to {}",
+        "{} images from {} scenes, {} triplets and {} pairs at {} stations ({} images left out near traffic); written to {}",
         data.len(),
         data.scenes().len(),
         stations.iter().map(|s| s.triplets.len()).sum::<usize>(),
@@ -133,9 +133,11 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let show = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3}"));
-    let dropped = manifest.near_traffic_dropped.map_or("not recorded".into(), |n| n.to_string());
+    let dropped = manifest
+        .near_traffic_dropped
+        .map_or("images left out near traffic not recorded".into(), |n| format!("{n} images left out near traffic"));
     println!(
-        "{}: {} samples, {} scenes, {} seeds, {} stations ({dropped} left out near traffic), offsets {:?} m",
+        "{}: {} samples, {} scenes, {} seeds, {} stations, offsets {:?} m; {dropped}",
         dataset.display(),
         c.samples,
         c.scenes,

@@ -69,8 +69,9 @@ pub struct Manifest {
     pub station_spacing_m: f64,
     /// The lateral offsets driven (m).
     pub offsets_m: Vec<f64>,
-    /// Stations left out because the drive came near traffic within their
-    /// stretch. Absent in datasets made before they were.
+    /// Images left out (one drive's station each) because the drive came
+    /// near traffic within their stretch. Absent in datasets made before
+    /// they were.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub near_traffic_dropped: Option<usize>,
     /// The command that made it.
