@@ -18,11 +18,7 @@ pub struct StampedPose {
     pub pose: Pose,
 }
 
-/// Rounds to `digits` decimals, so printed metrics do not carry float noise.
-pub fn round(v: f64, digits: i32) -> f64 {
-    let k = 10f64.powi(digits);
-    (v * k).round() / k
-}
+pub use util::round;
 
 /// evo's statistics of a set of errors (population std); all 0 when empty.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

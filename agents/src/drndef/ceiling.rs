@@ -9,7 +9,7 @@
 
 use serde::Serialize;
 
-use super::dataset::{station_means, station_values, Label, Sample, StationLabels};
+use super::dataset::{mean_and_standard_error, station_means, station_values, Label, Sample, StationLabels};
 
 /// How often a predictor orders the offsets of a station as the labels do:
 /// shares of pairs (chance 0.5) and of triplets (chance 1/6); `None` when
@@ -138,7 +138,11 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
         samples: samples.len(),
         scenes: samples.iter().map(|s| &s.scene).collect::<std::collections::BTreeSet<_>>().len(),
         seeds: seeds.len(),
-        stations: distinct(&|s| util::fnv1a_continue(util::fnv1a(s.scene.as_bytes()), &s.station.to_le_bytes())).len(),
+        stations: samples
+            .iter()
+            .map(|s| (s.scene.as_str(), s.station))
+            .collect::<std::collections::BTreeSet<_>>()
+            .len(),
         offsets,
         drift: label_ceiling(samples, &seeds, Label::Drift),
         rate: (has_rates && !samples.is_empty()).then(|| label_ceiling(samples, &seeds, Label::Rate)),
@@ -163,16 +167,11 @@ fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeilin
     // Fewer edges key higher: predicted to drift more.
     let edges = station_means(samples, &|s| s.edges.map(|e| -f64::from(e)));
     let with_labels: Vec<_> = edges.iter().filter_map(|(k, e)| Some((e, all.get(k)?))).collect();
-    // The standard error of each mean, sqrt(sample variance / n), and each
-    // station's range of means across its offsets.
-    let mut errors: Vec<f64> = Vec::new();
-    for values in station_values(samples, &|s| label.of(s)).values().flat_map(|m| m.values()) {
-        let n = values.len() as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        if values.len() > 1 {
-            errors.push((values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0) / n).sqrt());
-        }
-    }
+    // The standard error of each mean, and each station's range of means
+    // across its offsets.
+    let values = station_values(samples, &|s| label.of(s));
+    let mut errors: Vec<f64> =
+        values.values().flat_map(|m| m.values()).filter_map(|v| mean_and_standard_error(v).1).collect();
     let mut ranges: Vec<f64> = all
         .values()
         .filter(|m| m.len() > 1)

@@ -129,13 +129,21 @@ pub fn station_values<'a>(samples: &'a [Sample], value: &dyn Fn(&Sample) -> Opti
     out
 }
 
+/// The mean of one (scene, station, offset)'s values over the seeds, and
+/// its standard error, sqrt(sample variance / n) (`None` of one value).
+pub fn mean_and_standard_error(values: &[f64]) -> (f64, Option<f64>) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let variance = || values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (values.len() > 1).then(|| (variance() / n).sqrt()))
+}
+
 /// The mean over the seeds of each (scene, station, offset) of `value`,
 /// over the samples it has one for.
 pub fn station_means<'a>(samples: &'a [Sample], value: &dyn Fn(&Sample) -> Option<f64>) -> Labels<'a> {
-    let mean = |v: Vec<f64>| v.iter().sum::<f64>() / v.len() as f64;
     station_values(samples, value)
         .into_iter()
-        .map(|(k, m)| (k, m.into_iter().map(|(o, v)| (o, mean(v))).collect()))
+        .map(|(k, m)| (k, m.into_iter().map(|(o, v)| (o, mean_and_standard_error(&v).0)).collect()))
         .collect()
 }
 

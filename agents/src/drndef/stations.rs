@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::dataset::{station_values, Dataset, DatasetError, Label};
+use super::dataset::{mean_and_standard_error, station_values, Dataset, DatasetError, Label};
 
 /// Image indices of a triplet: label(positive) < label(anchor) < label(negative).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -66,10 +66,8 @@ fn labels(data: &Dataset, label: Label) -> Result<Vec<(f64, f64)>, DatasetError>
     }
     let values = station_values(samples, &|s| label.of(s));
     let stats = |v: &[f64]| {
-        let n = v.len() as f64;
-        let mean = v.iter().sum::<f64>() / n;
-        let var = if v.len() > 1 { v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
-        (mean, (var / n).sqrt())
+        let (mean, se) = mean_and_standard_error(v);
+        (mean, se.unwrap_or(0.0))
     };
     Ok(samples.iter().map(|s| stats(&values[&(s.scene.as_str(), s.station)][&s.offset_m.to_bits()])).collect())
 }

@@ -14,7 +14,7 @@
 
 use std::fmt::Write;
 
-use util::KeyedRng;
+use util::{round, KeyedRng};
 
 /// The carriageway (m) and lanes, as the benchmark's scenes: the ranker's
 /// offsets of +-5 m need a 14 m road.
@@ -272,12 +272,6 @@ impl Block<'_> {
         let at = self.at(rng.range(self.s0 + 1.0, (self.s1 - 7.0).max(self.s0 + 1.0)), self.h + 1.0);
         let _ = write!(out, "  - platform: {{}}\n    {at}\n");
     }
-}
-
-/// Rounds to `digits` decimals, so the files read as written by hand.
-fn round(v: f64, digits: i32) -> f64 {
-    let k = 10f64.powi(digits);
-    (v * k).round() / k
 }
 
 #[cfg(test)]
