@@ -7,162 +7,20 @@
 //! one matrix product. The convex groups (speed and acceleration bounds,
 //! road edges) carry scaled-ADMM duals per step, so that a batch converges
 //! to the QP's optimum when its bounds are active (tests/qp_optimum.rs); the
-//! obstacles keep the reference's multipliers per coefficient, which make
-//! samples collision-free in fewer iterations.
+//! obstacles keep the reference's multipliers, which make samples
+//! collision-free in fewer iterations (`projection`).
+//!
+//! An iteration is two products per axis: the trajectories from the
+//! coefficients, and the coefficients from the targets through the KKT
+//! inverse and the basis' transpose, premultiplied. Between them the
+//! trajectories lie in lanes (a row per quantity and step, the samples
+//! along it), so that the projections vectorise over samples.
 
 use nalgebra::{DMatrix, DVector};
 
 use crate::bernstein::Basis;
-
-/// The projection of a velocity (vx, vy) onto the plans' set: no faster
-/// than `v_max` and never backwards along s (the half-disc vx >= 0,
-/// |v| <= v_max).
-fn project_velocity(vx: f64, vy: f64, v_max: f64) -> (f64, f64) {
-    let v2 = vx * vx + vy * vy;
-    if vx < 0.0 {
-        // Behind the half-disc's straight edge the nearest point is on it.
-        (0.0, vy.clamp(-v_max, v_max))
-    } else if v2 > v_max * v_max {
-        let scale = v_max / v2.sqrt();
-        (vx * scale, vy * scale)
-    } else {
-        (vx, vy)
-    }
-}
-
-/// The unit direction of a velocity (vx, vy), along s when it is zero: the
-/// direction of the speed term's target.
-fn direction(vx: f64, vy: f64) -> (f64, f64) {
-    let v2 = vx * vx + vy * vy;
-    if v2 > 1e-12 {
-        let inv = 1.0 / v2.sqrt();
-        (vx * inv, vy * inv)
-    } else {
-        (1.0, 0.0)
-    }
-}
-
-/// The closed-form projections of one iteration, for one sample at a time.
-struct Projection<'a> {
-    pr: &'a Problem,
-    weights: Weights,
-    /// The problem's obstacles: centre per step (s, d) and semi-axes (a, b).
-    tracks: Vec<(Vec<f64>, Vec<f64>, f64, f64)>,
-    /// Obstacle slots the problem leaves empty.
-    empty_slots: f64,
-    /// Steps.
-    n: usize,
-}
-
-impl Projection<'_> {
-    /// Dual values per sample: velocity and acceleration (x, y) and the
-    /// lane, each per step.
-    fn duals(&self) -> usize {
-        5 * self.n
-    }
-
-    /// One sample's targets from its trajectories `traj` ([x; x'; x''] along
-    /// s and d), each constraint group's times its penalty, in `target`
-    /// (same layout); the speed term's targets in `speed`.
-    ///
-    /// The convex groups (speed and acceleration bounds, road edges) as
-    /// scaled ADMM has them: for a group's value a (A c) and dual u, p = a + u
-    /// is projected onto the group's set, z = proj(p); the dual becomes
-    /// u = p - z and the target is z - u = 2 z - p. At a fixed point the duals
-    /// are the constraints' scaled multipliers, so an active bound is held
-    /// where the optimum holds it, not wherever the sample first met it. The
-    /// obstacles (non-convex) keep the reference's form: the target is the
-    /// projection of the point itself, and their residual, penalty times
-    /// (projection - point) summed over slots, goes in `obstacle_residual`
-    /// for the multipliers kept per coefficient.
-    fn sample(
-        &self,
-        traj: (&[f64], &[f64]),
-        dual: &mut [f64],
-        target: (&mut [f64], &mut [f64]),
-        speed: (&mut [f64], &mut [f64]),
-        obstacle_residual: (&mut [f64], &mut [f64]),
-    ) {
-        let (n, w, pr) = (self.n, &self.weights, self.pr);
-        let (dual_v, rest) = dual.split_at_mut(2 * n);
-        let (dual_a, dual_lane) = rest.split_at_mut(2 * n);
-        let (x, y) = (&traj.0[..n], &traj.1[..n]);
-        let (ox, oy) = (&mut target.0[..n], &mut target.1[..n]);
-        // Obstacles: the nearest point outside each ellipse, summed over
-        // slots (an empty slot's projection is the point itself).
-        for t in 0..n {
-            ox[t] = self.empty_slots * x[t];
-            oy[t] = self.empty_slots * y[t];
-        }
-        for (cs, cd, a, b) in &self.tracks {
-            let (cs, cd, ia2, ib2) = (&cs[..n], &cd[..n], 1.0 / (a * a), 1.0 / (b * b));
-            let r2 = |t: usize| {
-                let (dx, dy) = (x[t] - cs[t], y[t] - cd[t]);
-                dx * dx * ia2 + dy * dy * ib2
-            };
-            // Most samples pass most obstacles by: one cheap pass finds
-            // those, whose projection is the point itself.
-            if (0..n).map(r2).fold(f64::INFINITY, f64::min) >= 1.0 {
-                for t in 0..n {
-                    ox[t] += x[t];
-                    oy[t] += y[t];
-                }
-                continue;
-            }
-            for t in 0..n {
-                let r2 = r2(t);
-                let (px, py) = if r2 >= 1.0 {
-                    (x[t], y[t])
-                } else if r2 > 1e-18 {
-                    // Onto the boundary along the ray from the centre.
-                    let r = r2.sqrt();
-                    (cs[t] + (x[t] - cs[t]) / r, cd[t] + (y[t] - cd[t]) / r)
-                } else {
-                    // A point at the centre is pushed sideways.
-                    (cs[t], cd[t] + b)
-                };
-                ox[t] += px;
-                oy[t] += py;
-            }
-        }
-        let slots = self.empty_slots + self.tracks.len() as f64;
-        let (rx, ry) = (&mut obstacle_residual.0[..n], &mut obstacle_residual.1[..n]);
-        for t in 0..n {
-            rx[t] = w.rho_obstacle * (ox[t] - slots * x[t]);
-            ry[t] = w.rho_obstacle * (oy[t] - slots * y[t]);
-        }
-        for t in 0..n {
-            let p = y[t] + dual_lane[t];
-            let z = p.clamp(pr.d_min, pr.d_max);
-            dual_lane[t] = p - z;
-            ox[t] *= w.rho_obstacle;
-            oy[t] = w.rho_obstacle * oy[t] + w.rho_lane * (2.0 * z - p);
-        }
-        let (xd, yd) = (&traj.0[n..2 * n], &traj.1[n..2 * n]);
-        let (vx, vy) = (&mut target.0[n..2 * n], &mut target.1[n..2 * n]);
-        let (sx, sy) = (&mut speed.0[..n], &mut speed.1[..n]);
-        let (dvx, dvy) = dual_v.split_at_mut(n);
-        for t in 0..n {
-            let (px, py) = (xd[t] + dvx[t], yd[t] + dvy[t]);
-            let z = project_velocity(px, py, pr.v_max);
-            (dvx[t], dvy[t]) = (px - z.0, py - z.1);
-            (vx[t], vy[t]) = (w.rho_velocity * (2.0 * z.0 - px), w.rho_velocity * (2.0 * z.1 - py));
-            let u = direction(xd[t], yd[t]);
-            (sx[t], sy[t]) = (u.0 * pr.v_des, u.1 * pr.v_des);
-        }
-        let (xdd, ydd) = (&traj.0[2 * n..], &traj.1[2 * n..]);
-        let (ax, ay) = (&mut target.0[2 * n..], &mut target.1[2 * n..]);
-        let (dax, day) = dual_a.split_at_mut(n);
-        for t in 0..n {
-            let (px, py) = (xdd[t] + dax[t], ydd[t] + day[t]);
-            let a2 = px * px + py * py;
-            let scale = if a2 > pr.a_max * pr.a_max { pr.a_max / a2.sqrt() } else { 1.0 };
-            let (zx, zy) = (px * scale, py * scale);
-            (dax[t], day[t]) = (px - zx, py - zy);
-            (ax[t], ay[t]) = (w.rho_acceleration * (2.0 * zx - px), w.rho_acceleration * (2.0 * zy - py));
-        }
-    }
-}
+use crate::gemm::{gemm, Layout};
+use crate::projection::{any_inside, row, Projection, Track};
 
 /// A traffic vehicle, predicted at constant velocity, in the ego-centred
 /// Frenet frame (s relative to the ego's, d as the road's), with the
@@ -271,13 +129,12 @@ pub struct BatchOptimizer {
     qp_s: AxisQp,
     qp_d: AxisQp,
     /// Position, velocity and acceleration at every step from the
-    /// coefficients: [P; P'; P''] (3 steps x coefficients), and its transpose.
+    /// coefficients: [P; P'; P''] (3 steps x coefficients).
     forward: DMatrix<f64>,
-    backward: DMatrix<f64>,
-    /// The velocity block's transpose, for the speed term's targets.
-    pdot_t: DMatrix<f64>,
-    /// The position block's transpose, for the obstacles' multipliers.
-    p_t: DMatrix<f64>,
+    /// Per axis, the coefficients from the targets: M1 [P; P'; P'']^T
+    /// (coefficients x 3 steps), M1 the KKT inverse's cost block.
+    solve_s: DMatrix<f64>,
+    solve_d: DMatrix<f64>,
     obstacles: usize,
 }
 
@@ -345,13 +202,13 @@ impl BatchOptimizer {
         let forward = DMatrix::from_rows(
             &p.row_iter().chain(pd.row_iter()).chain(pdd.row_iter()).map(|r| r.into_owned()).collect::<Vec<_>>(),
         );
+        let backward = forward.transpose();
         BatchOptimizer {
+            solve_s: &qp_s.m1 * &backward,
+            solve_d: &qp_d.m1 * &backward,
             qp_s,
             qp_d,
-            backward: forward.transpose(),
             forward,
-            pdot_t: pd.transpose(),
-            p_t: p.transpose(),
             obstacles,
             basis,
             weights,
@@ -365,14 +222,31 @@ impl BatchOptimizer {
         (s, d)
     }
 
-    /// The problem's obstacles' centres per step: (s, d, semi-axis a, semi-axis b).
-    fn obstacle_tracks(&self, pr: &Problem) -> Vec<(Vec<f64>, Vec<f64>, f64, f64)> {
+    /// The problem's obstacles' centres at every step, and semi-axes.
+    fn obstacle_tracks(&self, pr: &Problem) -> Vec<Track> {
         let t = &self.basis.times;
         pr.obstacles
             .iter()
             .take(self.obstacles)
-            .map(|o| (t.iter().map(|t| o.s + o.vs * t).collect(), t.iter().map(|t| o.d + o.vd * t).collect(), o.a, o.b))
+            .map(|o| Track {
+                s: t.iter().map(|t| o.s + o.vs * t).collect(),
+                d: t.iter().map(|t| o.d + o.vd * t).collect(),
+                a: o.a,
+                b: o.b,
+            })
             .collect()
+    }
+
+    /// The trajectories [x; x'; x''] of every sample along s and d, in lanes
+    /// (column-major samples x 3 steps: row j of the trajectories is
+    /// contiguous over the samples), into `traj`.
+    fn trajectories(&self, batch: &Batch, traj: (&mut [f64], &mut [f64])) {
+        let (nc, m) = (self.basis.coefficients(), batch.cs.ncols());
+        let rows = 3 * self.basis.steps();
+        let coefficients = Layout::col_major(nc, m).t();
+        let forward = (self.forward.as_slice(), Layout::col_major(rows, nc).t());
+        gemm(1.0, (batch.cs.as_slice(), coefficients), forward, 0.0, (traj.0, Layout::col_major(m, rows)));
+        gemm(1.0, (batch.cd.as_slice(), coefficients), forward, 0.0, (traj.1, Layout::col_major(m, rows)));
     }
 
     /// Runs `iterations` of alternating minimisation on every sample.
@@ -383,11 +257,10 @@ impl BatchOptimizer {
     /// `optimize`, showing `observe` the batch after each iteration (1-based).
     ///
     /// Each iteration: the trajectories from the coefficients; their
-    /// closed-form projections onto the constraint sets, the bounds' duals
-    /// and the targets (`Projection::sample`); the obstacles' multipliers;
-    /// the QP for every sample at once. Obstacle slots the problem leaves
-    /// empty project every point onto itself (as an obstacle far away would),
-    /// so they add rho x to the targets without a projection.
+    /// closed-form projections onto the constraint sets, the bounds' duals,
+    /// the obstacles' multipliers and the QP's targets (`Projection`); the
+    /// QP for every sample at once. Obstacle slots the problem leaves empty
+    /// project every point onto itself (as an obstacle far away would).
     pub fn optimize_observed(
         &self,
         pr: &Problem,
@@ -404,51 +277,23 @@ impl BatchOptimizer {
         let lateral = DVector::from_fn(nc, |i, _| b.p.column(i).sum() * w.lateral * pr.y_feat);
         let offset_s = &self.qp_s.m2 * &bs;
         let offset_d = &self.qp_d.m2 * &bd + &self.qp_d.m1 * &lateral;
-        let tracks = self.obstacle_tracks(pr);
-        let projection = Projection { pr, weights: w, empty_slots: (self.obstacles - tracks.len()) as f64, tracks, n };
-        // Per axis: trajectories [x; x'; x''] and targets (3 steps x samples),
-        // A^T targets and the QP's right-hand side (coefficients x
-        // samples); the speed term's targets (steps x samples); the duals.
-        let buffer = |rows| (DMatrix::<f64>::zeros(rows, m), DMatrix::<f64>::zeros(rows, m));
-        let ((mut traj_s, mut traj_d), (mut target_s, mut target_d)) = (buffer(3 * n), buffer(3 * n));
-        let ((mut back_s, mut back_d), (mut speed_s, mut speed_d)) = (buffer(nc), buffer(n));
-        let ((mut residual_s, mut residual_d), (mut lam_s, mut lam_d)) = (buffer(n), buffer(nc));
-        let mut duals = vec![0.0; projection.duals() * m];
+        let mut projection = Projection::new(pr, w, self.obstacle_tracks(pr), self.obstacles, n, m);
+        let lanes = Layout::col_major(m, 3 * n);
+        let zeros = || vec![0.0; 3 * n * m];
+        let ((mut traj_s, mut traj_d), (mut target_s, mut target_d)) = ((zeros(), zeros()), (zeros(), zeros()));
         for iteration in 0..iterations {
-            traj_s.gemm(1.0, &self.forward, &batch.cs, 0.0);
-            traj_d.gemm(1.0, &self.forward, &batch.cd, 0.0);
-            // Column-major: sample k's trajectory is column k, contiguous.
-            let columns = traj_s.as_slice().chunks_exact(3 * n).zip(traj_d.as_slice().chunks_exact(3 * n));
-            let targets =
-                target_s.as_mut_slice().chunks_exact_mut(3 * n).zip(target_d.as_mut_slice().chunks_exact_mut(3 * n));
-            let speeds = speed_s.as_mut_slice().chunks_exact_mut(n).zip(speed_d.as_mut_slice().chunks_exact_mut(n));
-            let per_sample = duals.chunks_exact_mut(projection.duals());
-            let residuals =
-                residual_s.as_mut_slice().chunks_exact_mut(n).zip(residual_d.as_mut_slice().chunks_exact_mut(n));
-            for ((((traj, target), speed), dual), residual) in
-                columns.zip(targets).zip(speeds).zip(per_sample).zip(residuals)
-            {
-                projection.sample(traj, dual, target, speed, residual);
-            }
-            // The obstacles' multipliers: A^T rho (projection - A c) for the
-            // current coefficients (a satisfied constraint leaves them be).
-            if iteration > 0 {
-                lam_s.gemm(1.0, &self.p_t, &residual_s, 1.0);
-                lam_d.gemm(1.0, &self.p_t, &residual_d, 1.0);
-            }
-            // The QP for all samples at once: A^T (rho target), the speed
-            // term and the obstacles' multipliers.
-            back_s.gemm(1.0, &self.backward, &target_s, 0.0);
-            back_d.gemm(1.0, &self.backward, &target_d, 0.0);
-            back_s.gemm(w.speed, &self.pdot_t, &speed_s, 1.0);
-            back_d.gemm(w.speed, &self.pdot_t, &speed_d, 1.0);
-            back_s += &lam_s;
-            back_d += &lam_d;
-            batch.cs.gemm(1.0, &self.qp_s.m1, &back_s, 0.0);
-            batch.cd.gemm(1.0, &self.qp_d.m1, &back_d, 0.0);
-            for k in 0..m {
-                batch.cs.column_mut(k).axpy(1.0, &offset_s, 1.0);
-                batch.cd.column_mut(k).axpy(1.0, &offset_d, 1.0);
+            self.trajectories(batch, (&mut traj_s, &mut traj_d));
+            projection.targets((&traj_s, &traj_d), (&mut target_s, &mut target_d), iteration > 0);
+            // c = M1 [P; P'; P'']^T target + the constant part, every sample at once.
+            for (c, solve, target, offset) in [
+                (&mut batch.cs, &self.solve_s, &target_s, &offset_s),
+                (&mut batch.cd, &self.solve_d, &target_d, &offset_d),
+            ] {
+                let solve = (solve.as_slice(), Layout::col_major(nc, 3 * n));
+                gemm(1.0, solve, (target, lanes.t()), 0.0, (c.as_mut_slice(), Layout::col_major(nc, m)));
+                for mut column in c.column_iter_mut() {
+                    column += offset;
+                }
             }
             observe(iteration + 1, batch);
         }
@@ -456,39 +301,53 @@ impl BatchOptimizer {
 
     /// Cost and residuals of every sample.
     pub fn score(&self, pr: &Problem, batch: &Batch, kappa_max: f64) -> Scores {
-        let w = self.weights;
         let n = self.basis.steps();
         let m = batch.cs.ncols();
-        let (traj_s, traj_d) = (&self.forward * &batch.cs, &self.forward * &batch.cd);
+        let (mut traj_s, mut traj_d) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
+        self.trajectories(batch, (&mut traj_s, &mut traj_d));
         let tracks = self.obstacle_tracks(pr);
-        let mut s = Scores {
-            cost: vec![0.0; m],
-            obstacle: vec![0.0; m],
-            road: vec![0.0; m],
-            dynamics: vec![0.0; m],
-            curvature: vec![0.0; m],
-        };
-        let columns = traj_s.as_slice().chunks_exact(3 * n).zip(traj_d.as_slice().chunks_exact(3 * n));
-        for (k, (ts, td)) in columns.enumerate() {
-            let (x, xd, xdd) = (&ts[..n], &ts[n..2 * n], &ts[2 * n..]);
-            let (y, yd, ydd) = (&td[..n], &td[n..2 * n], &td[2 * n..]);
-            for t in 0..n {
-                let speed = (xd[t] * xd[t] + yd[t] * yd[t]).sqrt();
-                let accel = (xdd[t] * xdd[t] + ydd[t] * ydd[t]).sqrt();
-                s.cost[k] += w.acceleration * accel * accel
-                    + w.lateral * (y[t] - pr.y_feat).powi(2)
-                    + w.speed * (speed - pr.v_des).powi(2);
-                for (cs, cd, a, b) in &tracks {
-                    let r = (((x[t] - cs[t]) / a).powi(2) + ((y[t] - cd[t]) / b).powi(2)).sqrt();
-                    s.obstacle[k] += (1.0 - r).max(0.0);
+        crate::simd::widest(
+            #[inline(always)]
+            || self.score_lanes(pr, (&traj_s, &traj_d), &tracks, kappa_max),
+        )
+    }
+
+    /// `score` of trajectories in lanes.
+    #[inline(always)]
+    fn score_lanes(&self, pr: &Problem, traj: (&[f64], &[f64]), tracks: &[Track], kappa_max: f64) -> Scores {
+        let (w, n) = (self.weights, self.basis.steps());
+        let m = traj.0.len() / (3 * n);
+        let (traj_s, traj_d) = traj;
+        let (mut cost, mut obstacle, mut road) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+        let (mut dynamics, mut curvature, mut r2) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+        for t in 0..n {
+            let (x, xd, xdd) = (row(traj_s, t, m), row(traj_s, n + t, m), row(traj_s, 2 * n + t, m));
+            let (y, yd, ydd) = (row(traj_d, t, m), row(traj_d, n + t, m), row(traj_d, 2 * n + t, m));
+            for k in 0..m {
+                let speed = (xd[k] * xd[k] + yd[k] * yd[k]).sqrt();
+                let accel2 = xdd[k] * xdd[k] + ydd[k] * ydd[k];
+                let (lateral, slow) = (y[k] - pr.y_feat, speed - pr.v_des);
+                cost[k] += w.acceleration * accel2 + w.lateral * lateral * lateral + w.speed * slow * slow;
+                road[k] += (y[k] - pr.d_max).max(0.0) + (pr.d_min - y[k]).max(0.0);
+                dynamics[k] += (speed - pr.v_max).max(0.0) + (-xd[k]).max(0.0) + (accel2.sqrt() - pr.a_max).max(0.0);
+                let kappa = (xd[k] * ydd[k] - yd[k] * xdd[k]) / (speed * speed * speed + 1e-3);
+                curvature[k] += (kappa.abs() - kappa_max).max(0.0);
+            }
+            for tr in tracks {
+                let (cs, cd, ia2, ib2) = (tr.s[t], tr.d[t], 1.0 / (tr.a * tr.a), 1.0 / (tr.b * tr.b));
+                for k in 0..m {
+                    let (ex, ey) = (x[k] - cs, y[k] - cd);
+                    r2[k] = ex * ex * ia2 + ey * ey * ib2;
                 }
-                s.road[k] += (y[t] - pr.d_max).max(0.0) + (pr.d_min - y[t]).max(0.0);
-                s.dynamics[k] += (speed - pr.v_max).max(0.0) + (-xd[t]).max(0.0) + (accel - pr.a_max).max(0.0);
-                let kappa = (xd[t] * ydd[t] - yd[t] * xdd[t]) / (speed.powi(3) + 1e-3);
-                s.curvature[k] += (kappa.abs() - kappa_max).max(0.0);
+                if !any_inside(&r2) {
+                    continue;
+                }
+                for k in 0..m {
+                    obstacle[k] += (1.0 - r2[k].sqrt()).max(0.0);
+                }
             }
         }
-        s
+        Scores { cost, obstacle, road, dynamics, curvature }
     }
 }
 

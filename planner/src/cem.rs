@@ -292,25 +292,31 @@ impl CemPlanner {
         let nc = self.basis().coefficients();
         let lateral_from = samples - (samples as f64 * self.config.lateral_share) as usize;
         let d_end = (self.basis().p.row(self.basis().steps() - 1) * mean.rows(nc, nc))[0];
-        let cols: Vec<DVector<f64>> = self.map_indices(samples, |k| {
-            if k == 0 {
-                return mean.clone(); // the mean itself is always tried
-            }
+        // Per sample: 2 nc normals for the Gaussian, nc each for the smooth
+        // noise along s and d, and the lateral shift (0 for most).
+        let draws: Vec<(Vec<f64>, f64)> = self.map_indices(samples, |k| {
             let mut rng = KeyedRng::new(&[self.config.seed, self.cycle, iteration as u64, k as u64]);
-            let z = DVector::from_fn(2 * nc, |_, _| rng.normal());
-            let zs = DVector::from_fn(nc, |_, _| rng.normal());
-            let zd = DVector::from_fn(nc, |_, _| rng.normal());
-            let mut c = mean + cov_l * z;
-            c.rows_mut(0, nc).axpy(1.0, &(&self.stomp_s * zs), 1.0);
-            c.rows_mut(nc, nc).axpy(1.0, &(&self.stomp_d * zd), 1.0);
-            if k >= lateral_from {
-                let shift = pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end;
-                c.rows_mut(nc, nc).axpy(shift, &self.ramp, 1.0);
-            }
-            c
+            let z: Vec<f64> = (0..2 * nc).flat_map(|_| <[f64; 2]>::from(rng.normal_pair())).collect();
+            let shift = if k >= lateral_from { pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end } else { 0.0 };
+            (z, shift)
         });
-        let cs = DMatrix::from_fn(nc, samples, |i, k| cols[k][i]);
-        let cd = DMatrix::from_fn(nc, samples, |i, k| cols[k][nc + i]);
+        let z = |from: usize, rows: usize| DMatrix::from_fn(rows, samples, |i, k| draws[k].0[from + i]);
+        let c = cov_l * z(0, 2 * nc);
+        let mut cs = c.rows(0, nc) + &self.stomp_s * z(2 * nc, nc);
+        let mut cd = c.rows(nc, nc) + &self.stomp_d * z(3 * nc, nc);
+        for (k, (_, shift)) in draws.iter().enumerate() {
+            if k == 0 {
+                // The mean itself is always tried.
+                cs.column_mut(0).copy_from(&mean.rows(0, nc));
+                cd.column_mut(0).copy_from(&mean.rows(nc, nc));
+                continue;
+            }
+            cs.column_mut(k).axpy(1.0, &mean.rows(0, nc), 1.0);
+            cd.column_mut(k).axpy(1.0, &mean.rows(nc, nc), 1.0);
+            if *shift != 0.0 {
+                cd.column_mut(k).axpy(*shift, &self.ramp, 1.0);
+            }
+        }
         Batch { cs, cd }
     }
 

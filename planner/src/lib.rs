@@ -8,6 +8,9 @@
 pub mod batch;
 pub mod bernstein;
 pub mod cem;
+mod gemm;
+mod projection;
+mod simd;
 
 pub use batch::{Obstacle, Problem, Weights};
 pub use cem::{CemPlanner, Plan, PlannerConfig, TracePoint, Trajectory};

@@ -67,6 +67,16 @@ impl KeyedRng {
         let u2 = self.uniform();
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
+
+    /// Two independent standard normals from one Box-Muller draw: `normal`'s
+    /// value and the sine branch it leaves unused, for half the cost a value.
+    pub fn normal_pair(&mut self) -> (f64, f64) {
+        let u1 = 1.0 - self.uniform(); // (0, 1]
+        let u2 = self.uniform();
+        let r = (-2.0 * u1.ln()).sqrt();
+        let (sin, cos) = (std::f64::consts::TAU * u2).sin_cos();
+        (r * cos, r * sin)
+    }
 }
 
 #[cfg(test)]
@@ -92,5 +102,20 @@ mod tests {
         let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
         assert!(mean.abs() < 0.03, "mean {mean}");
         assert!((var - 1.0).abs() < 0.05, "var {var}");
+    }
+
+    #[test]
+    fn normal_pairs_are_normal_and_uncorrelated() {
+        let mut r = KeyedRng::new(&[7]);
+        assert_eq!(r.clone().normal_pair().0, r.clone().normal());
+        let n = 20_000;
+        let pairs: Vec<(f64, f64)> = (0..n).map(|_| r.normal_pair()).collect();
+        for xs in [pairs.iter().map(|p| p.0).collect::<Vec<_>>(), pairs.iter().map(|p| p.1).collect()] {
+            let mean = xs.iter().sum::<f64>() / n as f64;
+            let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+            assert!(mean.abs() < 0.03 && (var - 1.0).abs() < 0.05, "mean {mean}, var {var}");
+        }
+        let covariance = pairs.iter().map(|p| p.0 * p.1).sum::<f64>() / n as f64;
+        assert!(covariance.abs() < 0.03, "covariance {covariance}");
     }
 }

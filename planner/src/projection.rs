@@ -1,0 +1,285 @@
+//! One optimizer iteration's closed-form projections for a block of
+//! samples, in the optimizer's lane layout: a row per quantity and step
+//! (x, x', x'' at every step, one block per axis), the samples along it.
+//! Every loop runs over the samples at one step (and one obstacle) and has
+//! no branches, so it vectorises.
+//!
+//! The convex groups (speed and acceleration bounds, road edges) are
+//! treated as scaled ADMM has them: for a group's value a (A c) and dual u,
+//! p = a + u is projected onto the group's set, z = proj(p); the dual
+//! becomes u = p - z and the QP's target is z - u = 2 z - p. At a fixed
+//! point the duals are the constraints' scaled multipliers, so an active
+//! bound is held where the optimum holds it, not wherever the sample first
+//! met it. The obstacles (non-convex) keep the reference's form: the target
+//! is the projection of the point itself, and rho (projection - point) adds
+//! up into their multipliers.
+
+use crate::batch::{Problem, Weights};
+
+/// An obstacle's centre at every step (m) and its ellipse's semi-axes (m).
+pub(crate) struct Track {
+    pub s: Vec<f64>,
+    pub d: Vec<f64>,
+    pub a: f64,
+    pub b: f64,
+}
+
+/// The projection of a velocity (vx, vy) onto the plans' set: no faster
+/// than `v_max` and never backwards along s (the half-disc vx >= 0,
+/// |v| <= v_max).
+#[inline(always)]
+fn project_velocity(vx: f64, vy: f64, v_max: f64) -> (f64, f64) {
+    let v2 = vx * vx + vy * vy;
+    let shrink = v_max / v2.max(1e-300).sqrt();
+    let scale = if v2 > v_max * v_max { shrink } else { 1.0 };
+    // Behind the half-disc's straight edge the nearest point is on it.
+    let behind = vx < 0.0;
+    (if behind { 0.0 } else { vx * scale }, if behind { vy.max(-v_max).min(v_max) } else { vy * scale })
+}
+
+/// The unit direction of a velocity (vx, vy), along s when it is zero: the
+/// direction of the speed term's target.
+#[inline(always)]
+fn direction(vx: f64, vy: f64) -> (f64, f64) {
+    let v2 = vx * vx + vy * vy;
+    let inv = 1.0 / v2.max(1e-300).sqrt();
+    let moving = v2 > 1e-12;
+    (if moving { vx * inv } else { 1.0 }, if moving { vy * inv } else { 0.0 })
+}
+
+/// The projection of an acceleration onto the disc |a| <= a_max.
+#[inline(always)]
+fn project_acceleration(ax: f64, ay: f64, a_max: f64) -> (f64, f64) {
+    let a2 = ax * ax + ay * ay;
+    let shrink = a_max / a2.max(1e-300).sqrt();
+    let scale = if a2 > a_max * a_max { shrink } else { 1.0 };
+    (ax * scale, ay * scale)
+}
+
+/// Whether any radius^2 is below 1 (an OR over all, so that it vectorises).
+#[inline(always)]
+pub(crate) fn any_inside(r2: &[f64]) -> bool {
+    r2.iter().fold(false, |any, &r| any | (r < 1.0))
+}
+
+/// Row `r` (of `m` samples) of a lane-layout buffer.
+pub(crate) fn row(v: &[f64], r: usize, m: usize) -> &[f64] {
+    &v[r * m..(r + 1) * m]
+}
+
+fn row_mut(v: &mut [f64], r: usize, m: usize) -> &mut [f64] {
+    &mut v[r * m..(r + 1) * m]
+}
+
+/// The projections of one block of `m` samples over `n` steps, with the
+/// state they keep across iterations.
+pub(crate) struct Projection<'a> {
+    pr: &'a Problem,
+    w: Weights,
+    tracks: Vec<Track>,
+    /// Obstacle slots of the factorisation: an empty one projects every
+    /// point onto itself.
+    slots: f64,
+    n: usize,
+    m: usize,
+    /// Scaled ADMM duals, steps x samples: velocity and acceleration (x, y), lane.
+    dual_vx: Vec<f64>,
+    dual_vy: Vec<f64>,
+    dual_ax: Vec<f64>,
+    dual_ay: Vec<f64>,
+    dual_lane: Vec<f64>,
+    /// The obstacles' multipliers in step space (steps x samples): the sum
+    /// over iterations of rho (projection - point). The reference keeps P^T
+    /// of this per coefficient; P^T is applied with the targets.
+    multiplier_s: Vec<f64>,
+    multiplier_d: Vec<f64>,
+    /// One row's scratch: radius^2 to an obstacle, and the displacement to
+    /// the obstacles' projections summed over them.
+    r2: Vec<f64>,
+    dx: Vec<f64>,
+    dy: Vec<f64>,
+}
+
+impl<'a> Projection<'a> {
+    pub fn new(pr: &'a Problem, w: Weights, tracks: Vec<Track>, slots: usize, n: usize, m: usize) -> Projection<'a> {
+        let z = || vec![0.0; n * m];
+        Projection {
+            pr,
+            w,
+            tracks,
+            slots: slots as f64,
+            n,
+            m,
+            dual_vx: z(),
+            dual_vy: z(),
+            dual_ax: z(),
+            dual_ay: z(),
+            dual_lane: z(),
+            multiplier_s: z(),
+            multiplier_d: z(),
+            r2: vec![0.0; m],
+            dx: vec![0.0; m],
+            dy: vec![0.0; m],
+        }
+    }
+
+    /// The QP's targets for the trajectories `traj` ([x; x'; x''] per axis,
+    /// lane layout), in `target` (same layout): each group's target times
+    /// its penalty, the speed term's and the obstacles' multipliers folded
+    /// in, so that the QP's right-hand side is [P; P'; P'']^T target. With
+    /// `update_multipliers`, this iteration's obstacle residual joins the
+    /// multipliers first (the reference skips it on the first iteration).
+    pub fn targets(&mut self, traj: (&[f64], &[f64]), target: (&mut [f64], &mut [f64]), update_multipliers: bool) {
+        crate::simd::widest(
+            #[inline(always)]
+            || self.targets_lanes(traj, target, update_multipliers),
+        )
+    }
+
+    #[inline(always)]
+    fn targets_lanes(&mut self, traj: (&[f64], &[f64]), target: (&mut [f64], &mut [f64]), update_multipliers: bool) {
+        let (n, m, w, pr) = (self.n, self.m, self.w, self.pr);
+        let (ts, td) = traj;
+        let (gs, gd) = target;
+        for t in 0..n {
+            // Positions: the obstacles, their multipliers, the lane.
+            let (x, y) = (row(ts, t, m), row(td, t, m));
+            self.obstacle_displacement(t, x, y);
+            let (dx, dy) = (&self.dx[..m], &self.dy[..m]);
+            let (ms, md) = (row_mut(&mut self.multiplier_s, t, m), row_mut(&mut self.multiplier_d, t, m));
+            if update_multipliers {
+                for k in 0..m {
+                    ms[k] += w.rho_obstacle * dx[k];
+                    md[k] += w.rho_obstacle * dy[k];
+                }
+            }
+            let lane = row_mut(&mut self.dual_lane, t, m);
+            let (gx, gy) = (row_mut(gs, t, m), row_mut(gd, t, m));
+            for k in 0..m {
+                let p = y[k] + lane[k];
+                let z = p.max(pr.d_min).min(pr.d_max);
+                lane[k] = p - z;
+                gx[k] = w.rho_obstacle * (self.slots * x[k] + dx[k]) + ms[k];
+                gy[k] = w.rho_obstacle * (self.slots * y[k] + dy[k]) + w.rho_lane * (2.0 * z - p) + md[k];
+            }
+            // Velocities: the speed bound and the speed term, (|v| - v_des)^2
+            // by alternation: v_des along the current velocity's direction.
+            let (xd, yd) = (row(ts, n + t, m), row(td, n + t, m));
+            let (ux, uy) = (row_mut(&mut self.dual_vx, t, m), row_mut(&mut self.dual_vy, t, m));
+            let (gx, gy) = (row_mut(gs, n + t, m), row_mut(gd, n + t, m));
+            for k in 0..m {
+                let (px, py) = (xd[k] + ux[k], yd[k] + uy[k]);
+                let (zx, zy) = project_velocity(px, py, pr.v_max);
+                (ux[k], uy[k]) = (px - zx, py - zy);
+                let (ex, ey) = direction(xd[k], yd[k]);
+                gx[k] = w.rho_velocity * (2.0 * zx - px) + w.speed * pr.v_des * ex;
+                gy[k] = w.rho_velocity * (2.0 * zy - py) + w.speed * pr.v_des * ey;
+            }
+            // Accelerations: the bound.
+            let (xdd, ydd) = (row(ts, 2 * n + t, m), row(td, 2 * n + t, m));
+            let (ux, uy) = (row_mut(&mut self.dual_ax, t, m), row_mut(&mut self.dual_ay, t, m));
+            let (gx, gy) = (row_mut(gs, 2 * n + t, m), row_mut(gd, 2 * n + t, m));
+            for k in 0..m {
+                let (px, py) = (xdd[k] + ux[k], ydd[k] + uy[k]);
+                let (zx, zy) = project_acceleration(px, py, pr.a_max);
+                (ux[k], uy[k]) = (px - zx, py - zy);
+                gx[k] = w.rho_acceleration * (2.0 * zx - px);
+                gy[k] = w.rho_acceleration * (2.0 * zy - py);
+            }
+        }
+    }
+
+    /// Into `dx`, `dy`: the displacement from each point (x, y) at step `t`
+    /// to its nearest point outside every obstacle's ellipse, summed over
+    /// the obstacles (zero outside all of them).
+    #[inline(always)]
+    fn obstacle_displacement(&mut self, t: usize, x: &[f64], y: &[f64]) {
+        let m = self.m;
+        let (x, y) = (&x[..m], &y[..m]);
+        let (r2, dx, dy) = (&mut self.r2[..m], &mut self.dx[..m], &mut self.dy[..m]);
+        dx.fill(0.0);
+        dy.fill(0.0);
+        for tr in &self.tracks {
+            let (cs, cd, ia2, ib2) = (tr.s[t], tr.d[t], 1.0 / (tr.a * tr.a), 1.0 / (tr.b * tr.b));
+            for k in 0..m {
+                let (ex, ey) = (x[k] - cs, y[k] - cd);
+                r2[k] = ex * ex * ia2 + ey * ey * ib2;
+            }
+            // Most obstacles are clear of every sample at a step.
+            if !any_inside(r2) {
+                continue;
+            }
+            for k in 0..m {
+                let (ex, ey) = (x[k] - cs, y[k] - cd);
+                let inv = 1.0 / r2[k].max(1e-300).sqrt();
+                // Onto the boundary along the ray from the centre; a point
+                // at the centre is pushed sideways.
+                let centred = r2[k] <= 1e-18;
+                let (px, py) =
+                    (if centred { cs } else { cs + ex * inv }, if centred { cd + tr.b } else { cd + ey * inv });
+                let inside = r2[k] < 1.0;
+                dx[k] += if inside { px - x[k] } else { 0.0 };
+                dy[k] += if inside { py - y[k] } else { 0.0 };
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::batch::Obstacle;
+    use crate::simd::{run, Width};
+    use util::KeyedRng;
+
+    /// Every instruction set gives the same bits: targets and duals after a
+    /// few iterations on random trajectories that cross obstacles and bounds.
+    #[test]
+    fn every_vector_width_computes_the_same_bits() {
+        let (n, m) = (30, 37);
+        let car = |s, d| Obstacle { s, d, vs: 1.0, vd: 0.0, a: 4.0, b: 2.1 };
+        let pr = Problem {
+            s0: [0.0, 3.0, 0.0],
+            d0: [-1.75, 0.0, 0.0],
+            v_des: 3.0,
+            y_feat: 4.0,
+            d_min: -6.0,
+            d_max: 6.0,
+            v_max: 6.0,
+            a_max: 2.0,
+            obstacles: vec![car(9.0, -1.75), car(20.0, 1.75)],
+        };
+        let tracks = || {
+            pr.obstacles
+                .iter()
+                .map(|o| Track {
+                    s: (0..n).map(|t| o.s + o.vs * t as f64 * 0.17).collect(),
+                    d: vec![o.d; n],
+                    a: o.a,
+                    b: o.b,
+                })
+                .collect::<Vec<_>>()
+        };
+        let mut rng = KeyedRng::new(&[3]);
+        let mut draw = |scale: f64| (0..3 * n * m).map(|_| scale * rng.normal()).collect::<Vec<f64>>();
+        let (mut ts, td) = (draw(6.0), draw(3.0));
+        ts[0] = 9.0; // exactly at an obstacle's centre
+        let outputs = |width: Width| {
+            let mut p = Projection::new(&pr, Weights::default(), tracks(), 5, n, m);
+            let (mut gs, mut gd) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
+            for iteration in 0..3 {
+                run(
+                    width,
+                    #[inline(always)]
+                    || p.targets_lanes((&ts, &td), (&mut gs, &mut gd), iteration > 0),
+                );
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+            [bits(&gs), bits(&gd), bits(&p.dual_vx), bits(&p.dual_ay), bits(&p.dual_lane), bits(&p.multiplier_s)]
+        };
+        let baseline = outputs(Width::Baseline);
+        for width in [Width::Avx2, Width::Avx512] {
+            assert!(outputs(width) == baseline, "{width:?} differs from the baseline");
+        }
+    }
+}
