@@ -19,8 +19,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::bernstein::Basis;
-use crate::gemm::{gemm, Layout};
-use crate::projection::{any_inside, row, Projection, Track};
+use crate::gemm::{gemm, Element, Layout};
+use crate::projection::{any_inside, row, Lane, Projection, Track};
 
 /// A traffic vehicle, predicted at constant velocity, in the ego-centred
 /// Frenet frame (s relative to the ego's, d as the road's), with the
@@ -120,6 +120,9 @@ impl AxisQp {
     }
 }
 
+/// What `optimize_observed` shows the batch to after each iteration.
+pub type Observer<'a> = dyn FnMut(usize, &Batch) + 'a;
+
 /// The factorised problem structure shared by every sample and cycle.
 pub struct BatchOptimizer {
     /// The trajectories' Bernstein basis.
@@ -131,10 +134,13 @@ pub struct BatchOptimizer {
     /// Position, velocity and acceleration at every step from the
     /// coefficients: [P; P'; P''] (3 steps x coefficients).
     forward: DMatrix<f64>,
+    /// `forward` in the lanes' type.
+    forward_lanes: Vec<Lane>,
     /// Per axis, the coefficients from the targets: M1 [P; P'; P'']^T
-    /// (coefficients x 3 steps), M1 the KKT inverse's cost block.
-    solve_s: DMatrix<f64>,
-    solve_d: DMatrix<f64>,
+    /// (coefficients x 3 steps, column-major), M1 the KKT inverse's cost
+    /// block, in the lanes' type.
+    solve_s: Vec<Lane>,
+    solve_d: Vec<Lane>,
     obstacles: usize,
 }
 
@@ -173,6 +179,17 @@ pub struct Scores {
     pub curvature: Vec<f64>,
 }
 
+impl Scores {
+    /// Appends another batch's scores (the next samples).
+    pub fn append(&mut self, mut other: Scores) {
+        self.cost.append(&mut other.cost);
+        self.obstacle.append(&mut other.obstacle);
+        self.road.append(&mut other.road);
+        self.dynamics.append(&mut other.dynamics);
+        self.curvature.append(&mut other.curvature);
+    }
+}
+
 impl BatchOptimizer {
     /// `obstacles`: how many obstacle slots the factorisation is for (a
     /// slot the problem leaves empty projects every point onto itself).
@@ -203,9 +220,11 @@ impl BatchOptimizer {
             &p.row_iter().chain(pd.row_iter()).chain(pdd.row_iter()).map(|r| r.into_owned()).collect::<Vec<_>>(),
         );
         let backward = forward.transpose();
+        let lanes = |m: DMatrix<f64>| m.iter().map(|&x| x as Lane).collect();
         BatchOptimizer {
-            solve_s: &qp_s.m1 * &backward,
-            solve_d: &qp_d.m1 * &backward,
+            solve_s: lanes(&qp_s.m1 * &backward),
+            solve_d: lanes(&qp_d.m1 * &backward),
+            forward_lanes: lanes(forward.clone()),
             qp_s,
             qp_d,
             forward,
@@ -223,7 +242,7 @@ impl BatchOptimizer {
     }
 
     /// The problem's obstacles' centres at every step, and semi-axes.
-    fn obstacle_tracks(&self, pr: &Problem) -> Vec<Track> {
+    fn obstacle_tracks(&self, pr: &Problem) -> Vec<Track<f64>> {
         let t = &self.basis.times;
         pr.obstacles
             .iter()
@@ -239,28 +258,24 @@ impl BatchOptimizer {
 
     /// The trajectories [x; x'; x''] of every sample along s and d, in lanes
     /// (column-major samples x 3 steps: row j of the trajectories is
-    /// contiguous over the samples), into `traj`.
-    fn trajectories(&self, batch: &Batch, traj: (&mut [f64], &mut [f64])) {
-        let (nc, m) = (self.basis.coefficients(), batch.cs.ncols());
-        let rows = 3 * self.basis.steps();
-        let coefficients = Layout::col_major(nc, m).t();
-        let forward = (self.forward.as_slice(), Layout::col_major(rows, nc).t());
-        gemm(1.0, (batch.cs.as_slice(), coefficients), forward, 0.0, (traj.0, Layout::col_major(m, rows)));
-        gemm(1.0, (batch.cd.as_slice(), coefficients), forward, 0.0, (traj.1, Layout::col_major(m, rows)));
+    /// contiguous over the samples), into `traj`, from coefficients `c`
+    /// (column-major, one column per sample) and `forward` ([P; P'; P'']).
+    fn trajectories<T: Element + From<u8>>(&self, forward: &[T], c: (&[T], &[T]), traj: (&mut [T], &mut [T])) {
+        let nc = self.basis.coefficients();
+        let (rows, m) = (3 * self.basis.steps(), c.0.len() / nc);
+        let (coefficients, lanes) = (Layout::col_major(nc, m).t(), Layout::col_major(m, rows));
+        let forward = (forward, Layout::col_major(rows, nc).t());
+        let (one, zero) = (T::from(1), T::from(0));
+        gemm(one, (c.0, coefficients), forward, zero, (traj.0, lanes));
+        gemm(one, (c.1, coefficients), forward, zero, (traj.1, lanes));
     }
 
     /// Runs `iterations` of alternating minimisation on every sample.
     pub fn optimize(&self, pr: &Problem, batch: &mut Batch, iterations: usize) {
-        self.optimize_observed(pr, batch, iterations, &mut |_, _| {});
+        self.iterate(pr, batch, iterations, None);
     }
 
     /// `optimize`, showing `observe` the batch after each iteration (1-based).
-    ///
-    /// Each iteration: the trajectories from the coefficients; their
-    /// closed-form projections onto the constraint sets, the bounds' duals,
-    /// the obstacles' multipliers and the QP's targets (`Projection`); the
-    /// QP for every sample at once. Obstacle slots the problem leaves empty
-    /// project every point onto itself (as an obstacle far away would).
     pub fn optimize_observed(
         &self,
         pr: &Problem,
@@ -268,35 +283,62 @@ impl BatchOptimizer {
         iterations: usize,
         observe: &mut dyn FnMut(usize, &Batch),
     ) {
+        self.iterate(pr, batch, iterations, Some(observe));
+    }
+
+    /// Each iteration: the trajectories from the coefficients; their
+    /// closed-form projections onto the constraint sets, the bounds' duals,
+    /// the obstacles' multipliers and the QP's targets (`Projection`); the
+    /// QP for every sample at once. Obstacle slots the problem leaves empty
+    /// project every point onto itself (as an obstacle far away would).
+    fn iterate(
+        &self,
+        pr: &Problem,
+        batch: &mut Batch,
+        iterations: usize,
+        mut observe: Option<&mut Observer>,
+    ) {
         let w = self.weights;
         let b = &self.basis;
         let (n, nc, m) = (b.steps(), b.coefficients(), batch.cs.ncols());
         let (bs, bd) = self.b_eq(pr);
         // The objective's linear term toward y_feat, constant like the
-        // equality constraints, joins their part of the QP's solution.
+        // equality constraints, joins their part of the QP's solution: a
+        // last column of the solve, applied to a last target row of ones.
         let lateral = DVector::from_fn(nc, |i, _| b.p.column(i).sum() * w.lateral * pr.y_feat);
         let offset_s = &self.qp_s.m2 * &bs;
         let offset_d = &self.qp_d.m2 * &bd + &self.qp_d.m1 * &lateral;
-        let mut projection = Projection::new(pr, w, self.obstacle_tracks(pr), self.obstacles, n, m);
-        let lanes = Layout::col_major(m, 3 * n);
-        let zeros = || vec![0.0; 3 * n * m];
-        let ((mut traj_s, mut traj_d), (mut target_s, mut target_d)) = ((zeros(), zeros()), (zeros(), zeros()));
-        for iteration in 0..iterations {
-            self.trajectories(batch, (&mut traj_s, &mut traj_d));
-            projection.targets((&traj_s, &traj_d), (&mut target_s, &mut target_d), iteration > 0);
-            // c = M1 [P; P'; P'']^T target + the constant part, every sample at once.
-            for (c, solve, target, offset) in [
-                (&mut batch.cs, &self.solve_s, &target_s, &offset_s),
-                (&mut batch.cd, &self.solve_d, &target_d, &offset_d),
-            ] {
-                let solve = (solve.as_slice(), Layout::col_major(nc, 3 * n));
-                gemm(1.0, solve, (target, lanes.t()), 0.0, (c.as_mut_slice(), Layout::col_major(nc, m)));
-                for mut column in c.column_iter_mut() {
-                    column += offset;
-                }
+        let with_offset = |solve: &[Lane], offset: &DVector<f64>| {
+            solve.iter().copied().chain(offset.iter().map(|&x| x as Lane)).collect::<Vec<Lane>>()
+        };
+        let (solve_s, solve_d) = (with_offset(&self.solve_s, &offset_s), with_offset(&self.solve_d, &offset_d));
+        let mut projection = Projection::new(pr, w, &self.obstacle_tracks(pr), self.obstacles, n, m);
+        let to_lanes = |v: &[f64]| v.iter().map(|&x| x as Lane).collect::<Vec<Lane>>();
+        let (mut cs, mut cd) = (to_lanes(batch.cs.as_slice()), to_lanes(batch.cd.as_slice()));
+        let (mut traj_s, mut traj_d) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
+        let targets = || [vec![0.0; 3 * n * m], vec![1.0; m]].concat();
+        let (mut target_s, mut target_d) = (targets(), targets());
+        let rows = Layout::col_major(m, 3 * n + 1).t();
+        let to_batch = |batch: &mut Batch, cs: &[Lane], cd: &[Lane]| {
+            for (to, from) in [(&mut batch.cs, cs), (&mut batch.cd, cd)] {
+                to.iter_mut().zip(from).for_each(|(to, &from)| *to = from as f64);
             }
-            observe(iteration + 1, batch);
+        };
+        for iteration in 0..iterations {
+            self.trajectories(&self.forward_lanes, (&cs, &cd), (&mut traj_s, &mut traj_d));
+            let steps = 3 * n * m;
+            projection.targets((&traj_s, &traj_d), (&mut target_s[..steps], &mut target_d[..steps]), iteration > 0);
+            // c = M1 [P; P'; P'']^T target + the constant part, every sample at once.
+            for (c, solve, target) in [(&mut cs, &solve_s, &target_s), (&mut cd, &solve_d, &target_d)] {
+                let solve = (solve.as_slice(), Layout::col_major(nc, 3 * n + 1));
+                gemm(1.0, solve, (target, rows), 0.0, (c.as_mut_slice(), Layout::col_major(nc, m)));
+            }
+            if let Some(observe) = observe.as_mut() {
+                to_batch(batch, &cs, &cd);
+                observe(iteration + 1, batch);
+            }
         }
+        to_batch(batch, &cs, &cd);
     }
 
     /// Cost and residuals of every sample.
@@ -304,7 +346,11 @@ impl BatchOptimizer {
         let n = self.basis.steps();
         let m = batch.cs.ncols();
         let (mut traj_s, mut traj_d) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
-        self.trajectories(batch, (&mut traj_s, &mut traj_d));
+        self.trajectories(
+            self.forward.as_slice(),
+            (batch.cs.as_slice(), batch.cd.as_slice()),
+            (&mut traj_s, &mut traj_d),
+        );
         let tracks = self.obstacle_tracks(pr);
         crate::simd::widest(
             #[inline(always)]
@@ -314,7 +360,7 @@ impl BatchOptimizer {
 
     /// `score` of trajectories in lanes.
     #[inline(always)]
-    fn score_lanes(&self, pr: &Problem, traj: (&[f64], &[f64]), tracks: &[Track], kappa_max: f64) -> Scores {
+    fn score_lanes(&self, pr: &Problem, traj: (&[f64], &[f64]), tracks: &[Track<f64>], kappa_max: f64) -> Scores {
         let (w, n) = (self.weights, self.basis.steps());
         let m = traj.0.len() / (3 * n);
         let (traj_s, traj_d) = traj;

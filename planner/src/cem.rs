@@ -296,7 +296,7 @@ impl CemPlanner {
         // noise along s and d, and the lateral shift (0 for most).
         let draws: Vec<(Vec<f64>, f64)> = self.map_indices(samples, |k| {
             let mut rng = KeyedRng::new(&[self.config.seed, self.cycle, iteration as u64, k as u64]);
-            let z: Vec<f64> = (0..2 * nc).flat_map(|_| <[f64; 2]>::from(rng.normal_pair())).collect();
+            let z: Vec<f64> = (0..4 * nc).map(|_| rng.normal_ziggurat()).collect();
             let shift = if k >= lateral_from { pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end } else { 0.0 };
             (z, shift)
         });
@@ -329,26 +329,31 @@ impl CemPlanner {
         }
     }
 
-    /// Optimises a batch in fixed-size chunks, in parallel if the planner
-    /// is: the same result whatever the thread count.
-    fn optimize(&self, pr: &Problem, batch: &mut Batch, iterations: usize) {
-        const CHUNK: usize = 125;
+    /// Optimises and scores a batch in fixed-size chunks, in parallel if the
+    /// planner is: the same result whatever the thread count. A chunk's
+    /// buffers stay in cache, and 128 is a whole number of vector lanes.
+    fn optimize_and_score(&self, pr: &Problem, batch: &mut Batch, iterations: usize) -> Scores {
+        const CHUNK: usize = 128;
         let m = batch.cs.ncols();
         let nc = batch.cs.nrows();
-        let chunks: Vec<Batch> = self.map_indices(m.div_ceil(CHUNK), |c| {
+        let chunks: Vec<(Batch, Scores)> = self.map_indices(m.div_ceil(CHUNK), |c| {
             let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(m));
             let mut part = Batch {
                 cs: batch.cs.columns(lo, hi - lo).into_owned(),
                 cd: batch.cd.columns(lo, hi - lo).into_owned(),
             };
             self.optimizer.optimize(pr, &mut part, iterations);
-            part
+            let scores = self.optimizer.score(pr, &part, self.config.kappa_max);
+            (part, scores)
         });
-        for (c, part) in chunks.into_iter().enumerate() {
+        let mut scores = Scores::default();
+        for (c, (part, s)) in chunks.into_iter().enumerate() {
             let lo = c * CHUNK;
             batch.cs.view_mut((0, lo), (nc, part.cs.ncols())).copy_from(&part.cs);
             batch.cd.view_mut((0, lo), (nc, part.cd.ncols())).copy_from(&part.cd);
+            scores.append(s);
         }
+        scores
     }
 
     fn trajectory(&self, batch: &Batch, k: usize) -> Trajectory {
@@ -470,8 +475,7 @@ impl CemPlanner {
                 }
             };
             let mut batch = self.sample(pr, &mean, &cov_l, it, cfg.samples);
-            self.optimize(pr, &mut batch, cfg.inner_iterations);
-            let scores = self.optimizer.score(pr, &batch, cfg.kappa_max);
+            let scores = self.optimize_and_score(pr, &mut batch, cfg.inner_iterations);
             let meta = meta_costs(&scores);
             let order = ranking(&scores, &meta);
             // Refit to the elites, weighted by exp(-(J - J_min) / T), smoothed.

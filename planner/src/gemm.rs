@@ -35,11 +35,63 @@ impl Layout {
     }
 }
 
+/// The element types with a kernel.
+pub(crate) trait Element: Copy {
+    /// c = alpha a b + beta c on raw parts (matrixmultiply's signature).
+    ///
+    /// # Safety
+    /// As `matrixmultiply::dgemm`: every element addressed lies in its
+    /// allocation and c aliases neither a nor b.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn kernel(
+        m: usize,
+        k: usize,
+        n: usize,
+        alpha: Self,
+        a: (*const Self, isize, isize),
+        b: (*const Self, isize, isize),
+        beta: Self,
+        c: (*mut Self, isize, isize),
+    );
+}
+
+impl Element for f64 {
+    unsafe fn kernel(
+        m: usize,
+        k: usize,
+        n: usize,
+        alpha: f64,
+        a: (*const f64, isize, isize),
+        b: (*const f64, isize, isize),
+        beta: f64,
+        c: (*mut f64, isize, isize),
+    ) {
+        // SAFETY: the caller's contract is dgemm's.
+        unsafe { matrixmultiply::dgemm(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
+    }
+}
+
+impl Element for f32 {
+    unsafe fn kernel(
+        m: usize,
+        k: usize,
+        n: usize,
+        alpha: f32,
+        a: (*const f32, isize, isize),
+        b: (*const f32, isize, isize),
+        beta: f32,
+        c: (*mut f32, isize, isize),
+    ) {
+        // SAFETY: the caller's contract is sgemm's.
+        unsafe { matrixmultiply::sgemm(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
+    }
+}
+
 /// c = alpha a b + beta c.
 ///
 /// Panics if the shapes disagree or a layout does not fit its slice: the
 /// callers' buffers are sized by the optimizer itself, so either is a bug.
-pub(crate) fn gemm(alpha: f64, a: (&[f64], Layout), b: (&[f64], Layout), beta: f64, c: (&mut [f64], Layout)) {
+pub(crate) fn gemm<T: Element>(alpha: T, a: (&[T], Layout), b: (&[T], Layout), beta: T, c: (&mut [T], Layout)) {
     let ((a, la), (b, lb), (c, lc)) = (a, b, c);
     assert!(la.cols == lb.rows && lc.rows == la.rows && lc.cols == lb.cols, "gemm shapes {la:?} {lb:?} {lc:?}");
     assert!(la.fits(a.len()) && lb.fits(b.len()) && lc.fits(c.len()) && lc.distinct(), "gemm layouts");
@@ -48,21 +100,15 @@ pub(crate) fn gemm(alpha: f64, a: (&[f64], Layout), b: (&[f64], Layout), beta: f
     // slice (both asserted above), c's elements are distinct, and c, a
     // mutable borrow, cannot alias a or b.
     unsafe {
-        matrixmultiply::dgemm(
+        T::kernel(
             la.rows,
             la.cols,
             lb.cols,
             alpha,
-            a.as_ptr(),
-            s(la.row_stride),
-            s(la.col_stride),
-            b.as_ptr(),
-            s(lb.row_stride),
-            s(lb.col_stride),
+            (a.as_ptr(), s(la.row_stride), s(la.col_stride)),
+            (b.as_ptr(), s(lb.row_stride), s(lb.col_stride)),
             beta,
-            c.as_mut_ptr(),
-            s(lc.row_stride),
-            s(lc.col_stride),
+            (c.as_mut_ptr(), s(lc.row_stride), s(lc.col_stride)),
         )
     }
 }

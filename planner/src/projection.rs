@@ -13,24 +13,54 @@
 //! met it. The obstacles (non-convex) keep the reference's form: the target
 //! is the projection of the point itself, and rho (projection - point) adds
 //! up into their multipliers.
+//!
+//! The lanes hold f32: twice the samples per instruction of f64, and
+//! far more precision than the plans need (positions within 30 m to a few
+//! micrometres); the problem is built in f64, the scores in f64.
 
 use crate::batch::{Problem, Weights};
 
+/// The lanes' number type.
+pub(crate) type Lane = f32;
+
 /// An obstacle's centre at every step (m) and its ellipse's semi-axes (m).
-pub(crate) struct Track {
-    pub s: Vec<f64>,
-    pub d: Vec<f64>,
-    pub a: f64,
-    pub b: f64,
+pub(crate) struct Track<T> {
+    pub s: Vec<T>,
+    pub d: Vec<T>,
+    pub a: T,
+    pub b: T,
+}
+
+impl Track<f64> {
+    /// The same in the lanes' type.
+    pub fn lanes(&self) -> Track<Lane> {
+        let to = |v: &[f64]| v.iter().map(|&x| x as Lane).collect();
+        Track { s: to(&self.s), d: to(&self.d), a: self.a as Lane, b: self.b as Lane }
+    }
+}
+
+/// The problem's bounds and the weights the projections use, in the lanes' type.
+#[derive(Clone, Copy)]
+struct Constants {
+    d_min: Lane,
+    d_max: Lane,
+    v_max: Lane,
+    a_max: Lane,
+    v_des: Lane,
+    speed: Lane,
+    rho_obstacle: Lane,
+    rho_lane: Lane,
+    rho_velocity: Lane,
+    rho_acceleration: Lane,
 }
 
 /// The projection of a velocity (vx, vy) onto the plans' set: no faster
 /// than `v_max` and never backwards along s (the half-disc vx >= 0,
 /// |v| <= v_max).
 #[inline(always)]
-fn project_velocity(vx: f64, vy: f64, v_max: f64) -> (f64, f64) {
+fn project_velocity(vx: Lane, vy: Lane, v_max: Lane) -> (Lane, Lane) {
     let v2 = vx * vx + vy * vy;
-    let shrink = v_max / v2.max(1e-300).sqrt();
+    let shrink = v_max / v2.max(TINY).sqrt();
     let scale = if v2 > v_max * v_max { shrink } else { 1.0 };
     // Behind the half-disc's straight edge the nearest point is on it.
     let behind = vx < 0.0;
@@ -40,74 +70,89 @@ fn project_velocity(vx: f64, vy: f64, v_max: f64) -> (f64, f64) {
 /// The unit direction of a velocity (vx, vy), along s when it is zero: the
 /// direction of the speed term's target.
 #[inline(always)]
-fn direction(vx: f64, vy: f64) -> (f64, f64) {
+fn direction(vx: Lane, vy: Lane) -> (Lane, Lane) {
     let v2 = vx * vx + vy * vy;
-    let inv = 1.0 / v2.max(1e-300).sqrt();
+    let inv = 1.0 / v2.max(TINY).sqrt();
     let moving = v2 > 1e-12;
     (if moving { vx * inv } else { 1.0 }, if moving { vy * inv } else { 0.0 })
 }
 
 /// The projection of an acceleration onto the disc |a| <= a_max.
 #[inline(always)]
-fn project_acceleration(ax: f64, ay: f64, a_max: f64) -> (f64, f64) {
+fn project_acceleration(ax: Lane, ay: Lane, a_max: Lane) -> (Lane, Lane) {
     let a2 = ax * ax + ay * ay;
-    let shrink = a_max / a2.max(1e-300).sqrt();
+    let shrink = a_max / a2.max(TINY).sqrt();
     let scale = if a2 > a_max * a_max { shrink } else { 1.0 };
     (ax * scale, ay * scale)
 }
 
+/// A floor for squared norms before a square root is divided by: far
+/// below any that matters, and a normal f32.
+const TINY: Lane = 1e-30;
+
 /// Whether any radius^2 is below 1 (an OR over all, so that it vectorises).
 #[inline(always)]
-pub(crate) fn any_inside(r2: &[f64]) -> bool {
-    r2.iter().fold(false, |any, &r| any | (r < 1.0))
+pub(crate) fn any_inside<T: Copy + PartialOrd + From<u8>>(r2: &[T]) -> bool {
+    let one = T::from(1);
+    r2.iter().fold(false, |any, &r| any | (r < one))
 }
 
 /// Row `r` (of `m` samples) of a lane-layout buffer.
-pub(crate) fn row(v: &[f64], r: usize, m: usize) -> &[f64] {
+pub(crate) fn row<T>(v: &[T], r: usize, m: usize) -> &[T] {
     &v[r * m..(r + 1) * m]
 }
 
-fn row_mut(v: &mut [f64], r: usize, m: usize) -> &mut [f64] {
+fn row_mut<T>(v: &mut [T], r: usize, m: usize) -> &mut [T] {
     &mut v[r * m..(r + 1) * m]
 }
 
 /// The projections of one block of `m` samples over `n` steps, with the
 /// state they keep across iterations.
-pub(crate) struct Projection<'a> {
-    pr: &'a Problem,
-    w: Weights,
-    tracks: Vec<Track>,
+pub(crate) struct Projection {
+    c: Constants,
+    tracks: Vec<Track<Lane>>,
     /// Obstacle slots of the factorisation: an empty one projects every
     /// point onto itself.
-    slots: f64,
+    slots: Lane,
     n: usize,
     m: usize,
     /// Scaled ADMM duals, steps x samples: velocity and acceleration (x, y), lane.
-    dual_vx: Vec<f64>,
-    dual_vy: Vec<f64>,
-    dual_ax: Vec<f64>,
-    dual_ay: Vec<f64>,
-    dual_lane: Vec<f64>,
+    dual_vx: Vec<Lane>,
+    dual_vy: Vec<Lane>,
+    dual_ax: Vec<Lane>,
+    dual_ay: Vec<Lane>,
+    dual_lane: Vec<Lane>,
     /// The obstacles' multipliers in step space (steps x samples): the sum
     /// over iterations of rho (projection - point). The reference keeps P^T
     /// of this per coefficient; P^T is applied with the targets.
-    multiplier_s: Vec<f64>,
-    multiplier_d: Vec<f64>,
+    multiplier_s: Vec<Lane>,
+    multiplier_d: Vec<Lane>,
     /// One row's scratch: radius^2 to an obstacle, and the displacement to
     /// the obstacles' projections summed over them.
-    r2: Vec<f64>,
-    dx: Vec<f64>,
-    dy: Vec<f64>,
+    r2: Vec<Lane>,
+    dx: Vec<Lane>,
+    dy: Vec<Lane>,
 }
 
-impl<'a> Projection<'a> {
-    pub fn new(pr: &'a Problem, w: Weights, tracks: Vec<Track>, slots: usize, n: usize, m: usize) -> Projection<'a> {
+impl Projection {
+    pub fn new(pr: &Problem, w: Weights, tracks: &[Track<f64>], slots: usize, n: usize, m: usize) -> Projection {
         let z = || vec![0.0; n * m];
+        let c = Constants {
+            d_min: pr.d_min as Lane,
+            d_max: pr.d_max as Lane,
+            v_max: pr.v_max as Lane,
+            a_max: pr.a_max as Lane,
+            v_des: pr.v_des as Lane,
+            speed: w.speed as Lane,
+            rho_obstacle: w.rho_obstacle as Lane,
+            rho_lane: w.rho_lane as Lane,
+            rho_velocity: w.rho_velocity as Lane,
+            rho_acceleration: w.rho_acceleration as Lane,
+        };
         Projection {
-            pr,
-            w,
-            tracks,
-            slots: slots as f64,
+            c,
+            tracks: tracks.iter().map(Track::lanes).collect(),
+            slots: slots as Lane,
             n,
             m,
             dual_vx: z(),
@@ -129,7 +174,7 @@ impl<'a> Projection<'a> {
     /// in, so that the QP's right-hand side is [P; P'; P'']^T target. With
     /// `update_multipliers`, this iteration's obstacle residual joins the
     /// multipliers first (the reference skips it on the first iteration).
-    pub fn targets(&mut self, traj: (&[f64], &[f64]), target: (&mut [f64], &mut [f64]), update_multipliers: bool) {
+    pub fn targets(&mut self, traj: (&[Lane], &[Lane]), target: (&mut [Lane], &mut [Lane]), update_multipliers: bool) {
         crate::simd::widest(
             #[inline(always)]
             || self.targets_lanes(traj, target, update_multipliers),
@@ -137,8 +182,13 @@ impl<'a> Projection<'a> {
     }
 
     #[inline(always)]
-    fn targets_lanes(&mut self, traj: (&[f64], &[f64]), target: (&mut [f64], &mut [f64]), update_multipliers: bool) {
-        let (n, m, w, pr) = (self.n, self.m, self.w, self.pr);
+    fn targets_lanes(
+        &mut self,
+        traj: (&[Lane], &[Lane]),
+        target: (&mut [Lane], &mut [Lane]),
+        update_multipliers: bool,
+    ) {
+        let (n, m, c) = (self.n, self.m, self.c);
         let (ts, td) = traj;
         let (gs, gd) = target;
         for t in 0..n {
@@ -149,18 +199,18 @@ impl<'a> Projection<'a> {
             let (ms, md) = (row_mut(&mut self.multiplier_s, t, m), row_mut(&mut self.multiplier_d, t, m));
             if update_multipliers {
                 for k in 0..m {
-                    ms[k] += w.rho_obstacle * dx[k];
-                    md[k] += w.rho_obstacle * dy[k];
+                    ms[k] += c.rho_obstacle * dx[k];
+                    md[k] += c.rho_obstacle * dy[k];
                 }
             }
             let lane = row_mut(&mut self.dual_lane, t, m);
             let (gx, gy) = (row_mut(gs, t, m), row_mut(gd, t, m));
             for k in 0..m {
                 let p = y[k] + lane[k];
-                let z = p.max(pr.d_min).min(pr.d_max);
+                let z = p.max(c.d_min).min(c.d_max);
                 lane[k] = p - z;
-                gx[k] = w.rho_obstacle * (self.slots * x[k] + dx[k]) + ms[k];
-                gy[k] = w.rho_obstacle * (self.slots * y[k] + dy[k]) + w.rho_lane * (2.0 * z - p) + md[k];
+                gx[k] = c.rho_obstacle * (self.slots * x[k] + dx[k]) + ms[k];
+                gy[k] = c.rho_obstacle * (self.slots * y[k] + dy[k]) + c.rho_lane * (2.0 * z - p) + md[k];
             }
             // Velocities: the speed bound and the speed term, (|v| - v_des)^2
             // by alternation: v_des along the current velocity's direction.
@@ -169,11 +219,11 @@ impl<'a> Projection<'a> {
             let (gx, gy) = (row_mut(gs, n + t, m), row_mut(gd, n + t, m));
             for k in 0..m {
                 let (px, py) = (xd[k] + ux[k], yd[k] + uy[k]);
-                let (zx, zy) = project_velocity(px, py, pr.v_max);
+                let (zx, zy) = project_velocity(px, py, c.v_max);
                 (ux[k], uy[k]) = (px - zx, py - zy);
                 let (ex, ey) = direction(xd[k], yd[k]);
-                gx[k] = w.rho_velocity * (2.0 * zx - px) + w.speed * pr.v_des * ex;
-                gy[k] = w.rho_velocity * (2.0 * zy - py) + w.speed * pr.v_des * ey;
+                gx[k] = c.rho_velocity * (2.0 * zx - px) + c.speed * c.v_des * ex;
+                gy[k] = c.rho_velocity * (2.0 * zy - py) + c.speed * c.v_des * ey;
             }
             // Accelerations: the bound.
             let (xdd, ydd) = (row(ts, 2 * n + t, m), row(td, 2 * n + t, m));
@@ -181,10 +231,10 @@ impl<'a> Projection<'a> {
             let (gx, gy) = (row_mut(gs, 2 * n + t, m), row_mut(gd, 2 * n + t, m));
             for k in 0..m {
                 let (px, py) = (xdd[k] + ux[k], ydd[k] + uy[k]);
-                let (zx, zy) = project_acceleration(px, py, pr.a_max);
+                let (zx, zy) = project_acceleration(px, py, c.a_max);
                 (ux[k], uy[k]) = (px - zx, py - zy);
-                gx[k] = w.rho_acceleration * (2.0 * zx - px);
-                gy[k] = w.rho_acceleration * (2.0 * zy - py);
+                gx[k] = c.rho_acceleration * (2.0 * zx - px);
+                gy[k] = c.rho_acceleration * (2.0 * zy - py);
             }
         }
     }
@@ -193,7 +243,7 @@ impl<'a> Projection<'a> {
     /// to its nearest point outside every obstacle's ellipse, summed over
     /// the obstacles (zero outside all of them).
     #[inline(always)]
-    fn obstacle_displacement(&mut self, t: usize, x: &[f64], y: &[f64]) {
+    fn obstacle_displacement(&mut self, t: usize, x: &[Lane], y: &[Lane]) {
         let m = self.m;
         let (x, y) = (&x[..m], &y[..m]);
         let (r2, dx, dy) = (&mut self.r2[..m], &mut self.dx[..m], &mut self.dy[..m]);
@@ -211,7 +261,7 @@ impl<'a> Projection<'a> {
             }
             for k in 0..m {
                 let (ex, ey) = (x[k] - cs, y[k] - cd);
-                let inv = 1.0 / r2[k].max(1e-300).sqrt();
+                let inv = 1.0 / r2[k].max(TINY).sqrt();
                 // Onto the boundary along the ray from the centre; a point
                 // at the centre is pushed sideways.
                 let centred = r2[k] <= 1e-18;
@@ -249,23 +299,22 @@ mod tests {
             a_max: 2.0,
             obstacles: vec![car(9.0, -1.75), car(20.0, 1.75)],
         };
-        let tracks = || {
-            pr.obstacles
-                .iter()
-                .map(|o| Track {
-                    s: (0..n).map(|t| o.s + o.vs * t as f64 * 0.17).collect(),
-                    d: vec![o.d; n],
-                    a: o.a,
-                    b: o.b,
-                })
-                .collect::<Vec<_>>()
-        };
+        let tracks: Vec<Track<f64>> = pr
+            .obstacles
+            .iter()
+            .map(|o| Track {
+                s: (0..n).map(|t| o.s + o.vs * t as f64 * 0.17).collect(),
+                d: vec![o.d; n],
+                a: o.a,
+                b: o.b,
+            })
+            .collect();
         let mut rng = KeyedRng::new(&[3]);
-        let mut draw = |scale: f64| (0..3 * n * m).map(|_| scale * rng.normal()).collect::<Vec<f64>>();
+        let mut draw = |scale: f64| (0..3 * n * m).map(|_| (scale * rng.normal()) as Lane).collect::<Vec<Lane>>();
         let (mut ts, td) = (draw(6.0), draw(3.0));
         ts[0] = 9.0; // exactly at an obstacle's centre
         let outputs = |width: Width| {
-            let mut p = Projection::new(&pr, Weights::default(), tracks(), 5, n, m);
+            let mut p = Projection::new(&pr, Weights::default(), &tracks, 5, n, m);
             let (mut gs, mut gd) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
             for iteration in 0..3 {
                 run(
@@ -274,7 +323,7 @@ mod tests {
                     || p.targets_lanes((&ts, &td), (&mut gs, &mut gd), iteration > 0),
                 );
             }
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+            let bits = |v: &[Lane]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             [bits(&gs), bits(&gd), bits(&p.dual_vx), bits(&p.dual_ay), bits(&p.dual_lane), bits(&p.multiplier_s)]
         };
         let baseline = outputs(Width::Baseline);

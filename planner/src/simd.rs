@@ -1,8 +1,11 @@
 //! Runtime choice of the widest vector instructions for the optimizer's
 //! lane loops. The loops are plain Rust without fused multiply-adds or
 //! reassociated sums, so every width computes the same bits (IEEE add,
-//! multiply, divide, square root, min and max are exact per lane): a plan
-//! does not depend on the machine's instruction set (a test compares them).
+//! multiply, divide, square root, min and max are exact per lane; a test
+//! compares them). The matrix products are another matter: matrixmultiply
+//! picks its kernel by CPU as well, and its FMA kernels round differently
+//! from its SSE2 one, so plans are the same bits on CPUs of one kind (and
+//! whatever the thread count), as they were with nalgebra's products.
 
 /// An instruction set the lane loops can be compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -11,6 +11,34 @@ fn mix(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// The ziggurat's right edge R and the area V of each of its 128 blocks
+/// (Doornik 2005, for 128 blocks).
+const ZIGGURAT_R: f64 = 3.442619855899;
+const ZIGGURAT_V: f64 = 9.91256303526217e-3;
+
+/// The ziggurat's block edges x[i] (x[0] = V / f(R), x[1] = R, x[128] = 0)
+/// and the ratios x[i + 1] / x[i] below which a draw is inside a rectangle.
+struct Ziggurat {
+    x: [f64; 129],
+    ratio: [f64; 128],
+}
+
+fn ziggurat() -> &'static Ziggurat {
+    static TABLES: std::sync::OnceLock<Ziggurat> = std::sync::OnceLock::new();
+    TABLES.get_or_init(|| {
+        let mut x = [0.0; 129];
+        let mut f = (-0.5 * ZIGGURAT_R * ZIGGURAT_R).exp();
+        x[0] = ZIGGURAT_V / f;
+        x[1] = ZIGGURAT_R;
+        for i in 2..128 {
+            x[i] = (-2.0 * (ZIGGURAT_V / x[i - 1] + f).ln()).sqrt();
+            f = (-0.5 * x[i] * x[i]).exp();
+        }
+        let ratio = std::array::from_fn(|i| x[i + 1] / x[i]);
+        Ziggurat { x, ratio }
+    })
+}
+
 /// A tiny deterministic generator seeded from a key of several integers.
 #[derive(Clone, Debug)]
 pub struct KeyedRng {
@@ -68,14 +96,40 @@ impl KeyedRng {
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
 
-    /// Two independent standard normals from one Box-Muller draw: `normal`'s
-    /// value and the sine branch it leaves unused, for half the cost a value.
-    pub fn normal_pair(&mut self) -> (f64, f64) {
-        let u1 = 1.0 - self.uniform(); // (0, 1]
-        let u2 = self.uniform();
-        let r = (-2.0 * u1.ln()).sqrt();
-        let (sin, cos) = (std::f64::consts::TAU * u2).sin_cos();
-        (r * cos, r * sin)
+    /// A standard normal by the ziggurat method (Doornik's ZIGNOR, 128
+    /// blocks; J. A. Doornik, "An Improved Ziggurat Method to Generate
+    /// Normal Random Samples", 2005): one draw of 64 bits for most values,
+    /// no logarithm or cosine, so several times faster than `normal`, for
+    /// the planner's thousands a cycle. A different stream from `normal`.
+    pub fn normal_ziggurat(&mut self) -> f64 {
+        let zig = ziggurat();
+        loop {
+            let bits = self.next_u64();
+            // The block from the low 7 bits, the position from the top 53.
+            let i = (bits & 0x7F) as usize;
+            let u = 2.0 * ((bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64)) - 1.0;
+            // Inside the block's rectangle (most draws).
+            if u.abs() < zig.ratio[i] {
+                return u * zig.x[i];
+            }
+            // The bottom block: a draw from the tail beyond R (Marsaglia's method).
+            if i == 0 {
+                loop {
+                    let x = (1.0 - self.uniform()).ln() / ZIGGURAT_R;
+                    let y = (1.0 - self.uniform()).ln();
+                    if -2.0 * y >= x * x {
+                        return if u < 0.0 { x - ZIGGURAT_R } else { ZIGGURAT_R - x };
+                    }
+                }
+            }
+            // A wedge: accept under the density.
+            let x = u * zig.x[i];
+            let f0 = (-0.5 * (zig.x[i] * zig.x[i] - x * x)).exp();
+            let f1 = (-0.5 * (zig.x[i + 1] * zig.x[i + 1] - x * x)).exp();
+            if f1 + self.uniform() * (f0 - f1) < 1.0 {
+                return x;
+            }
+        }
     }
 }
 
@@ -105,17 +159,25 @@ mod tests {
     }
 
     #[test]
-    fn normal_pairs_are_normal_and_uncorrelated() {
+    fn ziggurat_normals_have_the_normal_distribution() {
         let mut r = KeyedRng::new(&[7]);
-        assert_eq!(r.clone().normal_pair().0, r.clone().normal());
-        let n = 20_000;
-        let pairs: Vec<(f64, f64)> = (0..n).map(|_| r.normal_pair()).collect();
-        for xs in [pairs.iter().map(|p| p.0).collect::<Vec<_>>(), pairs.iter().map(|p| p.1).collect()] {
-            let mean = xs.iter().sum::<f64>() / n as f64;
-            let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
-            assert!(mean.abs() < 0.03 && (var - 1.0).abs() < 0.05, "mean {mean}, var {var}");
+        let n = 200_000;
+        let xs: Vec<f64> = (0..n).map(|_| r.normal_ziggurat()).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+        assert!(mean.abs() < 0.01 && (var - 1.0).abs() < 0.02, "mean {mean}, var {var}");
+        // The CDF at a few points, the tail beyond R included (Phi(-1) =
+        // 0.1587, Phi(-2) = 0.0228, P(|x| > 3.5) = 4.65e-4), each within
+        // about four standard errors.
+        let share = |f: &dyn Fn(f64) -> bool| xs.iter().filter(|&&x| f(x)).count() as f64 / n as f64;
+        for (p, expected, tolerance) in [
+            (share(&|x| x < -1.0), 0.1587, 0.0035),
+            (share(&|x| x > 1.0), 0.1587, 0.0035),
+            (share(&|x| x < -2.0), 0.0228, 0.0014),
+            (share(&|x| x.abs() < 0.1), 0.0797, 0.0025),
+            (share(&|x| x.abs() > 3.5), 4.65e-4, 2.0e-4),
+        ] {
+            assert!((p - expected).abs() < tolerance, "share {p}, expected {expected}");
         }
-        let covariance = pairs.iter().map(|p| p.0 * p.1).sum::<f64>() / n as f64;
-        assert!(covariance.abs() < 0.03, "covariance {covariance}");
     }
 }
