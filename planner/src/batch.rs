@@ -291,13 +291,7 @@ impl BatchOptimizer {
     /// the obstacles' multipliers and the QP's targets (`Projection`); the
     /// QP for every sample at once. Obstacle slots the problem leaves empty
     /// project every point onto itself (as an obstacle far away would).
-    fn iterate(
-        &self,
-        pr: &Problem,
-        batch: &mut Batch,
-        iterations: usize,
-        mut observe: Option<&mut Observer>,
-    ) {
+    fn iterate(&self, pr: &Problem, batch: &mut Batch, iterations: usize, mut observe: Option<&mut Observer>) {
         let w = self.weights;
         let b = &self.basis;
         let (n, nc, m) = (b.steps(), b.coefficients(), batch.cs.ncols());
