@@ -111,23 +111,16 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
 pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Vec<serde_json::Value>> {
     use planner::{CemPlanner, Obstacle, PlannerConfig, Problem};
     let obstacle = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
-    let problem = Problem {
-        s0: [0.0, 3.0, 0.0],
-        d0: [-1.75, 0.0, 0.0],
-        v_des: 3.0,
-        y_feat: 4.0,
-        d_min: -6.0,
-        d_max: 6.0,
-        v_max: 6.0,
-        a_max: 2.0,
-        obstacles: vec![
+    let problem = Problem::reference(
+        4.0,
+        vec![
             obstacle(9.0, -1.75, 1.0),
             obstacle(-6.0, 1.75, 4.0),
             obstacle(20.0, 5.25, -3.0),
             obstacle(30.0, -5.25, 2.0),
             obstacle(4.0, 5.25, 3.0),
         ],
-    };
+    );
     if let Some(iterations) = trace {
         // The medians over a first cycle's samples after each iteration.
         let planner = CemPlanner::new(PlannerConfig { samples, ..PlannerConfig::default() });

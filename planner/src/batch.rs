@@ -64,6 +64,26 @@ pub struct Problem {
     pub obstacles: Vec<Obstacle>,
 }
 
+impl Problem {
+    /// The planner's reference problem, used by its tests and `drbench bench
+    /// planner`: the ego at 3 m/s in the right lane (d = -1.75 m) of a
+    /// four-lane road (centre bounds +-6 m), v_des 3 m/s, speed bound 6 m/s,
+    /// acceleration bound 2 m/s^2, going to `y_feat` among `obstacles`.
+    pub fn reference(y_feat: f64, obstacles: Vec<Obstacle>) -> Problem {
+        Problem {
+            s0: [0.0, 3.0, 0.0],
+            d0: [-1.75, 0.0, 0.0],
+            v_des: 3.0,
+            y_feat,
+            d_min: -6.0,
+            d_max: 6.0,
+            v_max: 6.0,
+            a_max: 2.0,
+            obstacles,
+        }
+    }
+}
+
 /// Weights of the cost terms and penalties of the constraint groups.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Weights {

@@ -55,37 +55,29 @@ pub(crate) trait Element: Copy {
     );
 }
 
-impl Element for f64 {
-    unsafe fn kernel(
-        m: usize,
-        k: usize,
-        n: usize,
-        alpha: f64,
-        a: (*const f64, isize, isize),
-        b: (*const f64, isize, isize),
-        beta: f64,
-        c: (*mut f64, isize, isize),
-    ) {
-        // SAFETY: the caller's contract is dgemm's.
-        unsafe { matrixmultiply::dgemm(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
-    }
+/// `Element` for a type whose matrixmultiply kernel is `$kernel`.
+macro_rules! element {
+    ($t:ty, $kernel:path) => {
+        impl Element for $t {
+            unsafe fn kernel(
+                m: usize,
+                k: usize,
+                n: usize,
+                alpha: $t,
+                a: (*const $t, isize, isize),
+                b: (*const $t, isize, isize),
+                beta: $t,
+                c: (*mut $t, isize, isize),
+            ) {
+                // SAFETY: the caller's contract is the kernel's.
+                unsafe { $kernel(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
+            }
+        }
+    };
 }
 
-impl Element for f32 {
-    unsafe fn kernel(
-        m: usize,
-        k: usize,
-        n: usize,
-        alpha: f32,
-        a: (*const f32, isize, isize),
-        b: (*const f32, isize, isize),
-        beta: f32,
-        c: (*mut f32, isize, isize),
-    ) {
-        // SAFETY: the caller's contract is sgemm's.
-        unsafe { matrixmultiply::sgemm(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
-    }
-}
+element!(f64, matrixmultiply::dgemm);
+element!(f32, matrixmultiply::sgemm);
 
 /// c = alpha a b + beta c.
 ///

@@ -288,17 +288,7 @@ mod tests {
     fn every_vector_width_computes_the_same_bits() {
         let (n, m) = (30, 37);
         let car = |s, d| Obstacle { s, d, vs: 1.0, vd: 0.0, a: 4.0, b: 2.1 };
-        let pr = Problem {
-            s0: [0.0, 3.0, 0.0],
-            d0: [-1.75, 0.0, 0.0],
-            v_des: 3.0,
-            y_feat: 4.0,
-            d_min: -6.0,
-            d_max: 6.0,
-            v_max: 6.0,
-            a_max: 2.0,
-            obstacles: vec![car(9.0, -1.75), car(20.0, 1.75)],
-        };
+        let pr = Problem::reference(4.0, vec![car(9.0, -1.75), car(20.0, 1.75)]);
         let tracks: Vec<Track<f64>> = pr
             .obstacles
             .iter()

@@ -3,17 +3,7 @@
 use planner::{CemPlanner, Obstacle, Plan, PlannerConfig, Problem, Trajectory};
 
 fn problem(y_feat: f64, obstacles: Vec<Obstacle>) -> Problem {
-    Problem {
-        s0: [0.0, 3.0, 0.0],
-        d0: [-1.75, 0.0, 0.0],
-        v_des: 3.0,
-        y_feat,
-        d_min: -6.0,
-        d_max: 6.0,
-        v_max: 6.0,
-        a_max: 2.0,
-        obstacles,
-    }
+    Problem::reference(y_feat, obstacles)
 }
 
 /// The planned state after `dt` seconds (linear between steps).

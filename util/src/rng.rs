@@ -147,13 +147,18 @@ mod tests {
         assert_eq!(KeyedRng::new(&[1, 2]).with(3).next_u64(), a[0]);
     }
 
+    /// Mean and variance of `n` draws of `draw`, and the draws.
+    fn moments(n: usize, mut draw: impl FnMut() -> f64) -> (f64, f64, Vec<f64>) {
+        let xs: Vec<f64> = (0..n).map(|_| draw()).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+        (mean, var, xs)
+    }
+
     #[test]
     fn normal_has_unit_variance() {
         let mut r = KeyedRng::new(&[7]);
-        let n = 20_000;
-        let xs: Vec<f64> = (0..n).map(|_| r.normal()).collect();
-        let mean = xs.iter().sum::<f64>() / n as f64;
-        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+        let (mean, var, _) = moments(20_000, || r.normal());
         assert!(mean.abs() < 0.03, "mean {mean}");
         assert!((var - 1.0).abs() < 0.05, "var {var}");
     }
@@ -162,9 +167,7 @@ mod tests {
     fn ziggurat_normals_have_the_normal_distribution() {
         let mut r = KeyedRng::new(&[7]);
         let n = 200_000;
-        let xs: Vec<f64> = (0..n).map(|_| r.normal_ziggurat()).collect();
-        let mean = xs.iter().sum::<f64>() / n as f64;
-        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+        let (mean, var, xs) = moments(n, || r.normal_ziggurat());
         assert!(mean.abs() < 0.01 && (var - 1.0).abs() < 0.02, "mean {mean}, var {var}");
         // The CDF at a few points, the tail beyond R included (Phi(-1) =
         // 0.1587, Phi(-2) = 0.0228, P(|x| > 3.5) = 4.65e-4), each within
