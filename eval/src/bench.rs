@@ -150,6 +150,9 @@ pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Ve
             "threads": threads,
             "samples": samples,
             "median_ms": (ms * 1000.0).round() / 1000.0,
+            // The products' FLOP over the whole cycle's time: a floor on
+            // the products' own rate.
+            "product_gflop_per_s": (config.product_flop_per_cycle() / (ms * 1e6) * 10.0).round() / 10.0,
             "cem_iterations": config.cem_iterations,
             "inner_iterations": config.inner_iterations,
             "feasible": plan.feasible,

@@ -73,6 +73,18 @@ impl Default for PlannerConfig {
     }
 }
 
+impl PlannerConfig {
+    /// Floating-point operations of the batch optimizer's matrix products
+    /// in one cycle: per sample and iteration, per axis, the trajectories
+    /// (3 steps x coefficients) and the coefficients from the targets
+    /// (coefficients x (3 steps + 1)), a multiply and an add each.
+    pub fn product_flop_per_cycle(&self) -> f64 {
+        let (rows, nc) = (3 * self.steps, self.degree + 1);
+        let per_sample = 2.0 * 2.0 * (rows * nc + nc * (rows + 1)) as f64;
+        per_sample * (self.samples * self.inner_iterations * self.cem_iterations) as f64
+    }
+}
+
 /// A planned trajectory in the ego-centred Frenet frame, sampled at the
 /// basis' steps.
 #[derive(Clone, Debug, Default, PartialEq)]
