@@ -80,6 +80,31 @@ fn an_obstacle_in_the_lane_is_passed_outside_its_ellipse() {
     assert!(s_end > car.s + car.a, "still behind: {s_end}");
 }
 
+/// Issue 13's obstacle cases: an oncoming car in the ego's lane, and a slower
+/// car ahead in it. Over receding cycles every plan keeps its residuals within
+/// the feasibility tolerance (no fallback) and the path driven stays outside
+/// the predicted ellipses.
+#[test]
+fn head_on_and_overtaking_plans_keep_every_constraint() {
+    let oncoming = Obstacle { s: 40.0, d: -1.75, vs: -3.0, vd: 0.0, a: 4.5, b: 2.1 };
+    let slower = Obstacle { s: 10.0, d: -1.75, vs: 1.0, vd: 0.0, a: 4.5, b: 2.1 };
+    for (name, car, y_feat) in [("head-on", oncoming, -1.75), ("overtaking", slower, 1.75)] {
+        let mut planner = CemPlanner::new(PlannerConfig::default());
+        let (plans, path) = receding(&mut planner, problem(y_feat, vec![car]), 100);
+        for (cycle, p) in plans.iter().enumerate() {
+            let tolerance = planner::cem::FEASIBILITY_TOLERANCE;
+            assert!(
+                p.feasible && !p.fallback && p.obstacle_residual <= tolerance && p.dynamics_residual <= tolerance,
+                "{name}, cycle {cycle}: {p:?}"
+            );
+        }
+        for (k, &(s, d)) in path.iter().enumerate() {
+            let r = ellipse_r(&car, (k + 1) as f64 * 0.1, s, d);
+            assert!(r > 0.98, "{name}, step {k}: inside the ellipse (r = {r}) at s {s} d {d}");
+        }
+    }
+}
+
 /// The paper's Fig. 4: a stopped car ahead, a little left of the ego's line,
 /// features on the left. Started from the straight line alone, the
 /// optimizer is pushed to the right of the car and stays in that poor local
