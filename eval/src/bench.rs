@@ -7,6 +7,8 @@ use anyhow::Result;
 use serde_json::json;
 use sim::{Control, Scene, World};
 
+use crate::drift::round;
+
 /// Median of the wall times (ms) of `runs` calls after `warmup` calls.
 pub fn median_ms(warmup: usize, runs: usize, mut f: impl FnMut()) -> f64 {
     for _ in 0..warmup {
@@ -61,7 +63,7 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> 
             rows.push(json!({
                 "bench": name,
                 "threads": threads,
-                "median_ms": (ms * 1000.0).round() / 1000.0,
+                "median_ms": round(ms, 3),
                 "rays_per_s": (rays / (ms / 1e3)).round(),
                 "scene": scene.name,
                 "primitives": world.statics.len(),
@@ -93,7 +95,7 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
     let median = |f: fn(&odometry::Diagnostics) -> f64| {
         let mut v: Vec<f64> = diags.iter().skip(1).map(f).collect();
         v.sort_by(f64::total_cmp);
-        (v[v.len() / 2] * 1000.0).round() / 1000.0
+        round(v[v.len() / 2], 3)
     };
     Ok(vec![json!({
         "bench": "odometry",
@@ -149,10 +151,10 @@ pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Ve
             "bench": "planner",
             "threads": threads,
             "samples": samples,
-            "median_ms": (ms * 1000.0).round() / 1000.0,
+            "median_ms": round(ms, 3),
             // The products' FLOP over the whole cycle's time: a floor on
             // the products' own rate.
-            "product_gflop_per_s": (config.product_flop_per_cycle() / (ms * 1e6) * 10.0).round() / 10.0,
+            "product_gflop_per_s": round(planner.product_flop_per_cycle() / (ms * 1e6), 1),
             "cem_iterations": config.cem_iterations,
             "inner_iterations": config.inner_iterations,
             "feasible": plan.feasible,
@@ -200,11 +202,11 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
         rows.push(json!({
             "bench": "ranker_gradcam",
             "threads": threads,
-            "median_ms": (total * 1000.0).round() / 1000.0,
-            "forward_only_ms": (forward * 1000.0).round() / 1000.0,
-            "last_range_image_ms": (stages[0] * 1000.0).round() / 1000.0,
-            "last_ranker_gradcam_ms": (stages[1] * 1000.0).round() / 1000.0,
-            "last_selection_ms": (stages[2] * 1000.0).round() / 1000.0,
+            "median_ms": round(total, 3),
+            "forward_only_ms": round(forward, 3),
+            "last_range_image_ms": round(stages[0], 3),
+            "last_ranker_gradcam_ms": round(stages[1], 3),
+            "last_selection_ms": round(stages[2], 3),
         }));
     }
     // Training throughput on copies of this scan: 8 stations x 5 images,
@@ -253,7 +255,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
             rows.push(json!({
                 "bench": "ranker_training",
                 "threads": threads,
-                "median_ms": (ms * 1000.0).round() / 1000.0,
+                "median_ms": round(ms, 3),
                 "loss": format!("{loss:?}").to_lowercase(),
                 "items": items,
                 "items_per_s": ((items as f64) / (ms / 1e3)).round(),
@@ -312,7 +314,7 @@ pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Res
         "bench": "default_benchmark",
         "threads": threads,
         "median_ms": (report.wall_s * 1e3).round(),
-        "wall_s": (report.wall_s * 10.0).round() / 10.0,
+        "wall_s": round(report.wall_s, 1),
         "episodes_run": report.ran,
         "episodes_skipped": report.skipped,
         "out": out.display().to_string(),
@@ -323,7 +325,7 @@ pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Res
             continue;
         }
         let m = crate::metrics::EpisodeTiming::mean(t);
-        let ms = |v: f64| (v * 1000.0).round() / 1000.0;
+        let ms = |v: f64| round(v, 3);
         rows.push(json!({
             "bench": format!("benchmark_frame_{agent}"),
             "threads": 1,
@@ -331,7 +333,7 @@ pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Res
             "simulator_ms": ms(m.sim_ms_mean),
             "odometry_ms": ms(m.odometry_ms_mean),
             "agent_ms": ms(m.agent_ms_mean),
-            "episode_wall_s": (m.wall_s * 10.0).round() / 10.0,
+            "episode_wall_s": round(m.wall_s, 1),
             "note": "per frame, means over episodes (episodes run in parallel)",
         }));
     }

@@ -20,7 +20,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::bernstein::Basis;
 use crate::gemm::{gemm, Element, Layout};
-use crate::projection::{any_inside, row, Lane, Projection, Track};
+use crate::projection::{ellipse_radii2, row, Lane, Projection, Track};
 
 /// A traffic vehicle, predicted at constant velocity, in the ego-centred
 /// Frenet frame (s relative to the ego's, d as the road's), with the
@@ -254,6 +254,15 @@ impl BatchOptimizer {
         }
     }
 
+    /// Floating-point operations of one iteration's matrix products for
+    /// `samples` samples: per axis the trajectories ([P; P'; P''], 3 steps x
+    /// coefficients) and the coefficients from the targets (the solve,
+    /// coefficients x (3 steps + 1)), a multiply and an add each.
+    pub fn product_flop_per_iteration(&self, samples: usize) -> f64 {
+        let (forward, solve) = (self.forward_lanes.len(), self.solve_s.len() + self.basis.coefficients());
+        (2 * 2 * (forward + solve) * samples) as f64
+    }
+
     /// The equality right-hand sides of a problem, per axis.
     fn b_eq(&self, pr: &Problem) -> (DVector<f64>, DVector<f64>) {
         let s = DVector::from_vec(vec![pr.s0[0], pr.s0[1], pr.s0[2], 0.0]);
@@ -338,9 +347,9 @@ impl BatchOptimizer {
                 to.iter_mut().zip(from).for_each(|(to, &from)| *to = from as f64);
             }
         };
+        let steps = 3 * n * m;
         for iteration in 0..iterations {
             self.trajectories(&self.forward_lanes, (&cs, &cd), (&mut traj_s, &mut traj_d));
-            let steps = 3 * n * m;
             projection.targets((&traj_s, &traj_d), (&mut target_s[..steps], &mut target_d[..steps]), iteration > 0);
             // c = M1 [P; P'; P'']^T target + the constant part, every sample at once.
             for (c, solve, target) in [(&mut cs, &solve_s, &target_s), (&mut cd, &solve_d, &target_d)] {
@@ -394,12 +403,7 @@ impl BatchOptimizer {
                 curvature[k] += (kappa.abs() - kappa_max).max(0.0);
             }
             for tr in tracks {
-                let (cs, cd, ia2, ib2) = (tr.s[t], tr.d[t], 1.0 / (tr.a * tr.a), 1.0 / (tr.b * tr.b));
-                for k in 0..m {
-                    let (ex, ey) = (x[k] - cs, y[k] - cd);
-                    r2[k] = ex * ex * ia2 + ey * ey * ib2;
-                }
-                if !any_inside(&r2) {
+                if !ellipse_radii2(tr, t, x, y, &mut r2) {
                     continue;
                 }
                 for k in 0..m {

@@ -73,18 +73,6 @@ impl Default for PlannerConfig {
     }
 }
 
-impl PlannerConfig {
-    /// Floating-point operations of the batch optimizer's matrix products
-    /// in one cycle: per sample and iteration, per axis, the trajectories
-    /// (3 steps x coefficients) and the coefficients from the targets
-    /// (coefficients x (3 steps + 1)), a multiply and an add each.
-    pub fn product_flop_per_cycle(&self) -> f64 {
-        let (rows, nc) = (3 * self.steps, self.degree + 1);
-        let per_sample = 2.0 * 2.0 * (rows * nc + nc * (rows + 1)) as f64;
-        per_sample * (self.samples * self.inner_iterations * self.cem_iterations) as f64
-    }
-}
-
 /// A planned trajectory in the ego-centred Frenet frame, sampled at the
 /// basis' steps.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -260,6 +248,13 @@ impl CemPlanner {
         }
     }
 
+    /// Floating-point operations of the batch optimizer's matrix products
+    /// in one cycle (every CEM and optimizer iteration).
+    pub fn product_flop_per_cycle(&self) -> f64 {
+        let c = &self.config;
+        self.optimizer.product_flop_per_iteration(c.samples) * (c.inner_iterations * c.cem_iterations) as f64
+    }
+
     /// The trajectories' basis.
     pub fn basis(&self) -> &Basis {
         &self.optimizer.basis
@@ -305,11 +300,11 @@ impl CemPlanner {
         let lateral_from = samples - (samples as f64 * self.config.lateral_share) as usize;
         let d_end = (self.basis().p.row(self.basis().steps() - 1) * mean.rows(nc, nc))[0];
         // Per sample: 2 nc normals for the Gaussian, nc each for the smooth
-        // noise along s and d, and the lateral shift (0 for most).
-        let draws: Vec<(Vec<f64>, f64)> = self.map_indices(samples, |k| {
+        // noise along s and d, and for some the lateral shift.
+        let draws: Vec<(Vec<f64>, Option<f64>)> = self.map_indices(samples, |k| {
             let mut rng = KeyedRng::new(&[self.config.seed, self.cycle, iteration as u64, k as u64]);
             let z: Vec<f64> = (0..4 * nc).map(|_| rng.normal_ziggurat()).collect();
-            let shift = if k >= lateral_from { pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end } else { 0.0 };
+            let shift = (k >= lateral_from).then(|| pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end);
             (z, shift)
         });
         let z = |from: usize, rows: usize| DMatrix::from_fn(rows, samples, |i, k| draws[k].0[from + i]);
@@ -317,18 +312,15 @@ impl CemPlanner {
         let mut cs = c.rows(0, nc) + &self.stomp_s * z(2 * nc, nc);
         let mut cd = c.rows(nc, nc) + &self.stomp_d * z(3 * nc, nc);
         for (k, (_, shift)) in draws.iter().enumerate() {
-            if k == 0 {
-                // The mean itself is always tried.
-                cs.column_mut(0).copy_from(&mean.rows(0, nc));
-                cd.column_mut(0).copy_from(&mean.rows(nc, nc));
-                continue;
-            }
             cs.column_mut(k).axpy(1.0, &mean.rows(0, nc), 1.0);
             cd.column_mut(k).axpy(1.0, &mean.rows(nc, nc), 1.0);
-            if *shift != 0.0 {
+            if let Some(shift) = shift {
                 cd.column_mut(k).axpy(*shift, &self.ramp, 1.0);
             }
         }
+        // The mean itself is always tried.
+        cs.column_mut(0).copy_from(&mean.rows(0, nc));
+        cd.column_mut(0).copy_from(&mean.rows(nc, nc));
         Batch { cs, cd }
     }
 

@@ -18,6 +18,8 @@
 //! far more precision than the plans need (positions within 30 m to a few
 //! micrometres); the problem is built in f64, the scores in f64.
 
+use std::ops::{Add, Div, Mul, Sub};
+
 use crate::batch::{Problem, Weights};
 
 /// The lanes' number type.
@@ -54,17 +56,24 @@ struct Constants {
     rho_acceleration: Lane,
 }
 
+/// The projection of (x, y) onto the disc of `radius` about the origin.
+#[inline(always)]
+fn project_disc(x: Lane, y: Lane, radius: Lane) -> (Lane, Lane) {
+    let r2 = x * x + y * y;
+    let shrink = radius / r2.max(TINY).sqrt();
+    let scale = if r2 > radius * radius { shrink } else { 1.0 };
+    (x * scale, y * scale)
+}
+
 /// The projection of a velocity (vx, vy) onto the plans' set: no faster
 /// than `v_max` and never backwards along s (the half-disc vx >= 0,
 /// |v| <= v_max).
 #[inline(always)]
 fn project_velocity(vx: Lane, vy: Lane, v_max: Lane) -> (Lane, Lane) {
-    let v2 = vx * vx + vy * vy;
-    let shrink = v_max / v2.max(TINY).sqrt();
-    let scale = if v2 > v_max * v_max { shrink } else { 1.0 };
+    let (zx, zy) = project_disc(vx, vy, v_max);
     // Behind the half-disc's straight edge the nearest point is on it.
     let behind = vx < 0.0;
-    (if behind { 0.0 } else { vx * scale }, if behind { vy.max(-v_max).min(v_max) } else { vy * scale })
+    (if behind { 0.0 } else { zx }, if behind { vy.max(-v_max).min(v_max) } else { zy })
 }
 
 /// The unit direction of a velocity (vx, vy), along s when it is zero: the
@@ -77,23 +86,26 @@ fn direction(vx: Lane, vy: Lane) -> (Lane, Lane) {
     (if moving { vx * inv } else { 1.0 }, if moving { vy * inv } else { 0.0 })
 }
 
-/// The projection of an acceleration onto the disc |a| <= a_max.
-#[inline(always)]
-fn project_acceleration(ax: Lane, ay: Lane, a_max: Lane) -> (Lane, Lane) {
-    let a2 = ax * ax + ay * ay;
-    let shrink = a_max / a2.max(TINY).sqrt();
-    let scale = if a2 > a_max * a_max { shrink } else { 1.0 };
-    (ax * scale, ay * scale)
-}
-
 /// A floor for squared norms before a square root is divided by: far
 /// below any that matters, and a normal f32.
 const TINY: Lane = 1e-30;
 
-/// Whether any radius^2 is below 1 (an OR over all, so that it vectorises).
+/// Into `r2`, each point (x, y)'s squared radius in `track`'s ellipse at
+/// step `t` (below 1 inside it); whether any point is inside (an OR over
+/// all, so that it vectorises).
 #[inline(always)]
-pub(crate) fn any_inside<T: Copy + PartialOrd + From<u8>>(r2: &[T]) -> bool {
+pub(crate) fn ellipse_radii2<T>(track: &Track<T>, t: usize, x: &[T], y: &[T], r2: &mut [T]) -> bool
+where
+    T: Copy + PartialOrd + From<u8> + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Div<Output = T>,
+{
     let one = T::from(1);
+    let (cs, cd, ia2, ib2) = (track.s[t], track.d[t], one / (track.a * track.a), one / (track.b * track.b));
+    let m = r2.len();
+    let (x, y) = (&x[..m], &y[..m]);
+    for k in 0..m {
+        let (ex, ey) = (x[k] - cs, y[k] - cd);
+        r2[k] = ex * ex * ia2 + ey * ey * ib2;
+    }
     r2.iter().fold(false, |any, &r| any | (r < one))
 }
 
@@ -231,7 +243,7 @@ impl Projection {
             let (gx, gy) = (row_mut(gs, 2 * n + t, m), row_mut(gd, 2 * n + t, m));
             for k in 0..m {
                 let (px, py) = (xdd[k] + ux[k], ydd[k] + uy[k]);
-                let (zx, zy) = project_acceleration(px, py, c.a_max);
+                let (zx, zy) = project_disc(px, py, c.a_max);
                 (ux[k], uy[k]) = (px - zx, py - zy);
                 gx[k] = c.rho_acceleration * (2.0 * zx - px);
                 gy[k] = c.rho_acceleration * (2.0 * zy - py);
@@ -250,15 +262,11 @@ impl Projection {
         dx.fill(0.0);
         dy.fill(0.0);
         for tr in &self.tracks {
-            let (cs, cd, ia2, ib2) = (tr.s[t], tr.d[t], 1.0 / (tr.a * tr.a), 1.0 / (tr.b * tr.b));
-            for k in 0..m {
-                let (ex, ey) = (x[k] - cs, y[k] - cd);
-                r2[k] = ex * ex * ia2 + ey * ey * ib2;
-            }
             // Most obstacles are clear of every sample at a step.
-            if !any_inside(r2) {
+            if !ellipse_radii2(tr, t, x, y, r2) {
                 continue;
             }
+            let (cs, cd) = (tr.s[t], tr.d[t]);
             for k in 0..m {
                 let (ex, ey) = (x[k] - cs, y[k] - cd);
                 let inv = 1.0 / r2[k].max(TINY).sqrt();
