@@ -422,7 +422,7 @@ fn ladfn_moves_toward_the_side_with_more_edges() {
 }
 
 #[test]
-fn ours_moves_toward_the_side_its_gradcam_prefers() {
+fn ours_moves_toward_the_side_its_features_are_on() {
     let left = fs::read_to_string(test_scene("poles_left.yaml")).unwrap();
     for (text, side) in [(left.clone(), "left"), (left.replace("side: left", "side: right"), "right")] {
         let scene = Scene::from_yaml(&text, Path::new("poles.yaml")).unwrap();
@@ -430,20 +430,21 @@ fn ours_moves_toward_the_side_its_gradcam_prefers() {
         let out = run_episode(&scene, ours.as_mut(), 0);
         assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0);
         let get = |f: &Vec<_>, k: &str| scalar(f, k);
-        // Whichever half the map prefers, y_feat lies on that side of the
-        // ego: the selection keeps that half, and its pixels re-project there.
+        // Whichever half the selection keeps (the stronger one, or the one
+        // kept before unless the other is clearly stronger), y_feat lies on
+        // that side of the ego: its pixels re-project there, and the
+        // smoothing averages targets on that side.
         let mut agree = 0;
         for (f, p) in out.telemetry[10..].iter().zip(&out.groundtruth[10..]) {
-            let (share, y) = (get(f, "cam_left_share"), get(f, "y_feat_m"));
+            let (left, y) = (get(f, "features_left") == 1.0, get(f, "y_feat_m"));
             let (_, d) = scene.road.to_frenet(p.pose.translation.x, p.pose.translation.y);
             // A car that has reached y_feat (at the road's edge, say) has it on neither side.
-            agree += ((share >= 0.5) == (y > d) || (y - d).abs() < 0.05) as usize;
+            agree += (left == (y > d) || (y - d).abs() < 0.05) as usize;
         }
         let frames = out.telemetry.len() - 10;
-        assert!(agree * 10 >= frames * 9, "{side}: y_feat on the preferred half in {agree} of {frames} frames");
-        // And the car follows: it ends on the side most frames preferred.
-        let preferred_left =
-            out.telemetry[10..].iter().filter(|f| get(f, "cam_left_share") >= 0.5).count() * 2 > frames;
+        assert!(agree * 10 >= frames * 9, "{side}: y_feat on the chosen half in {agree} of {frames} frames");
+        // And the car follows: it ends on the side most frames chose.
+        let preferred_left = out.telemetry[10..].iter().filter(|f| get(f, "features_left") == 1.0).count() * 2 > frames;
         let last = out.groundtruth.last().unwrap().pose.translation;
         let (_, d) = scene.road.to_frenet(last.x, last.y);
         let start_d = scene.road.lane_center(scene.spec.ego.lane);

@@ -1,13 +1,15 @@
-//! `ours` (DRNDEF): scan -> range image -> drift ranker -> GradCAM ->
-//! masked, stronger half, top-K pixels -> 3D points -> y_feat, their mean
-//! lateral offset in the Frenet frame, for the CEM-MPC planner.
+//! `ours` (DRNDEF): scan -> range image -> drift ranker and its explanation
+//! map -> masked, stronger half, top-K pixels (`features.rs`) -> 3D points
+//! -> their mean lateral offset in the Frenet frame, smoothed over time:
+//! y_feat, for the CEM-MPC planner.
 
 use std::time::Instant;
 
 use sim::{Class, Scan};
 
+use crate::drndef::ground::heights_above_ground;
 use crate::drndef::network::{COLUMNS, ROWS, R_MAX};
-use crate::drndef::{select, DriftRanker, Explained, RangeImage, Selection, SelectionConfig};
+use crate::drndef::{select, DriftRanker, Explained, PixelFacts, RangeImage, Selection, SelectionConfig};
 use crate::planned::FeatureSource;
 use crate::{GrayImage, Observation, Telemetry};
 
@@ -25,31 +27,52 @@ pub struct Perception {
     pub stage_ms: [f64; 3],
 }
 
-/// Scan -> range image -> ranker and GradCAM -> chosen pixels.
-pub fn perceive(ranker: &DriftRanker, selection: &SelectionConfig, scan: &Scan) -> Perception {
+/// Scan -> range image -> ranker and its map -> chosen pixels, on the side
+/// `previous_left` (last frame's, if any) unless the other is clearly better.
+pub fn perceive(
+    ranker: &DriftRanker,
+    selection: &SelectionConfig,
+    scan: &Scan,
+    previous_left: Option<bool>,
+) -> Perception {
     let t0 = Instant::now();
     let (image, classes) = range_image_of(scan);
     let input = image.normalized(R_MAX);
     let t1 = Instant::now();
     let explained = ranker.explain(&input);
     let t2 = Instant::now();
-    let chosen = select(&explained.map, &classes, ROWS, COLUMNS, selection);
+    let heights = heights_above_ground(&image);
+    let facts = PixelFacts { columns: COLUMNS, classes: &classes, heights: &heights };
+    let chosen = select(&explained.map, facts, selection, previous_left);
     let stage_ms = [t1 - t0, t2 - t1, t2.elapsed()].map(|d| d.as_secs_f64() * 1e3);
     Perception { image, input, explained, chosen, stage_ms }
 }
 
-/// `ours`'s perception: the ranker's GradCAM features of the better side.
+/// Time constant (s) of y_feat's smoothing: the top-K pixels change from
+/// frame to frame, and a 1 s exponential average (10 frames) steadies the
+/// target while following it well within the 20 m the label looks ahead
+/// (2 s at the fastest desired speed). A design choice, not fitted.
+pub const Y_FEAT_TIME_CONSTANT_S: f64 = 1.0;
+
+/// `ours`'s perception: the ranker's features of the better side.
 pub struct GradCamFeatures {
     ranker: DriftRanker,
     selection: SelectionConfig,
-    /// y_feat chosen last, kept when no pixel qualifies.
-    last: Option<f64>,
+    /// Time constant of y_feat's smoothing (s); 0 takes each frame's as it is.
+    time_constant_s: f64,
+    /// y_feat and the side chosen last; y_feat is kept when no pixel qualifies.
+    last: Option<(f64, bool)>,
 }
 
 impl GradCamFeatures {
-    /// The perception around `ranker`.
+    /// The perception around `ranker`, with drbench's selection and smoothing.
     pub fn new(ranker: DriftRanker) -> Self {
-        Self { ranker, selection: SelectionConfig::default(), last: None }
+        Self::with(ranker, SelectionConfig::default(), Y_FEAT_TIME_CONSTANT_S)
+    }
+
+    /// The perception with `selection` and a smoothing time constant (s).
+    pub fn with(ranker: DriftRanker, selection: SelectionConfig, time_constant_s: f64) -> Self {
+        Self { ranker, selection, time_constant_s, last: None }
     }
 }
 
@@ -72,7 +95,9 @@ impl FeatureSource for GradCamFeatures {
     fn y_feat(&mut self, obs: &Observation) -> (f64, Telemetry) {
         let t = Instant::now();
         let scan = obs.scan;
-        let Perception { image, input, explained, chosen, .. } = perceive(&self.ranker, &self.selection, scan);
+        let previous_left = self.last.map(|(_, left)| left);
+        let Perception { image, input, explained, chosen, .. } =
+            perceive(&self.ranker, &self.selection, scan, previous_left);
         let points: Vec<[f64; 3]> = chosen
             .pixels
             .iter()
@@ -84,17 +109,26 @@ impl FeatureSource for GradCamFeatures {
                 scan.column_pose[col].to_world(p)
             })
             .collect();
-        let y_feat = if points.is_empty() {
-            self.last.unwrap_or(obs.lane_d)
-        } else {
-            points.iter().map(|p| obs.road.to_frenet(p[0], p[1]).1).sum::<f64>() / points.len() as f64
+        let y_feat = match (self.last, points.is_empty()) {
+            (None, true) => obs.lane_d,
+            (Some((last, _)), true) => last,
+            (last, false) => {
+                let now = points.iter().map(|p| obs.road.to_frenet(p[0], p[1]).1).sum::<f64>() / points.len() as f64;
+                match last {
+                    Some((last, _)) if self.time_constant_s > 0.0 => {
+                        last + (1.0 - (-obs.dt / self.time_constant_s).exp()) * (now - last)
+                    }
+                    _ => now,
+                }
+            }
         };
-        self.last = Some(y_feat);
+        self.last = Some((y_feat, chosen.left));
         let perception_ms = t.elapsed().as_secs_f64() * 1e3;
         let telemetry = Telemetry {
             scalars: vec![
                 ("rank_z".into(), explained.rank as f64),
                 ("cam_left_share".into(), chosen.left_sum / (chosen.left_sum + chosen.right_sum).max(1e-12)),
+                ("features_left".into(), if chosen.left { 1.0 } else { 0.0 }),
             ],
             timings: vec![("perception_ms", perception_ms)],
             points: vec![("ours/features", points)],

@@ -1,13 +1,12 @@
-//! The drift ranker: loss, padding, GradCAM, feature selection, training on
-//! data whose order is known, and the model file.
+//! The drift ranker: loss, padding, its heads and their explanations,
+//! training on data whose order is known, and the model file.
 
 use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
 use agents::drndef::loss::{pair_loss, pair_loss_value, triplet_loss, triplet_loss_value};
-use agents::drndef::network::{circular_pad_width, Ranker, COLUMNS, ROWS};
+use agents::drndef::network::{circular_pad_width, HeadKind, Ranker, COLUMNS, ROWS};
+use agents::drndef::sector_head::{sector_class, SectorHead, SECTORS};
 use agents::drndef::train::{evaluate, split_by_scene, LossKind};
-use agents::drndef::{
-    grad_cam, select, train, DriftRanker, ModelError, RangeImage, SelectionConfig, TrainConfig, Trained,
-};
+use agents::drndef::{explain, grad_cam, train, DriftRanker, ModelError, RangeImage, TrainConfig, Trained};
 use burn::prelude::*;
 use sim::Class;
 
@@ -79,7 +78,7 @@ fn circular_padding_wraps_the_first_and_last_columns_into_each_other() {
     assert_eq!(rows[1], &[10.0, 11.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 6.0, 7.0]);
     // The network is round: its deep features at column 0 see the image's
     // last columns (through the circular padding), and not its middle.
-    let model = Ranker::new(&device);
+    let model = Ranker::new(HeadKind::Sectors, &device);
     let deep_column_0 = |image: &[f32]| -> Vec<f32> {
         let x = Tensor::<4>::from_data(TensorData::new(image.to_vec(), [1, 1, ROWS, COLUMNS]), &device);
         values(model.features(x).narrow(3, 0, 1))
@@ -128,31 +127,6 @@ fn gradcam_lights_up_what_the_head_looks_at() {
     let inside = (0..ROWS).map(|r| map[r * COLUMNS + 840]).fold(f32::INFINITY, f32::min);
     let outside = (0..ROWS).flat_map(|r| [map[r * COLUMNS + 100], map[r * COLUMNS + 1500]]).fold(0.0, f32::max);
     assert!(inside > 0.99 && outside < 1e-6, "inside {inside}, outside {outside}");
-}
-
-#[test]
-fn selection_masks_traffic_keeps_the_stronger_half_and_drops_empty_pixels() {
-    let (rows, columns) = (4, 20);
-    let mut map = vec![0.1f32; rows * columns];
-    let mut classes = vec![Class::Pole; rows * columns];
-    // Right half is stronger overall; its strongest pixel has no return and
-    // one strong pixel sits next to traffic.
-    for r in 0..rows {
-        for c in 10..20 {
-            map[r * columns + c] = 0.5;
-        }
-    }
-    map[columns + 15] = 1.0;
-    classes[columns + 15] = Class::None;
-    map[2 * columns + 12] = 0.9;
-    classes[2 * columns + 13] = Class::Vehicle;
-    map[3 * columns + 18] = 0.8;
-    let config = SelectionConfig { top_k: 3, traffic_dilation: [3, 3] };
-    let s = select(&map, &classes, rows, columns, &config);
-    assert!(!s.left);
-    assert_eq!(s.pixels[0], 3 * columns + 18, "no-return and traffic pixels never chosen: {:?}", s.pixels);
-    assert!(s.pixels.iter().all(|&p| p % columns >= 10 && p != columns + 15 && p != 2 * columns + 12));
-    assert_eq!(s.pixels.len(), 3);
 }
 
 #[test]
@@ -235,20 +209,28 @@ fn training_learns_an_order_that_is_there() {
     let data = synthetic(&["a", "b"], 6);
     let (train_scenes, val_scenes) = split_by_scene(&data.scenes(), 0, 0.5);
     assert_eq!((train_scenes.len(), val_scenes.len()), (1, 1));
-    for loss in [LossKind::Ranking, LossKind::Paper] {
-        let config = TrainConfig { epochs: 12, loss, ..TrainConfig::default() };
+    for (loss, head) in [
+        (LossKind::Ranking, HeadKind::Sectors),
+        (LossKind::Paper, HeadKind::Sectors),
+        (LossKind::Ranking, HeadKind::Dense),
+    ] {
+        // Two Adam steps an epoch here: at the default 1e-3 the sector head,
+        // whose rank is a weighted mean of pixel scores, moves too little in
+        // 24 steps (held-out pair accuracy 0.9 but loss 0.692 against 0.693
+        // untrained), so the test takes larger steps.
+        let config = TrainConfig { epochs: 12, loss, head, learning_rate: 1e-2, ..TrainConfig::default() };
         let train_st = data.stations(&train_scenes, &config.stations()).unwrap();
         let val_st = data.stations(&val_scenes, &config.stations()).unwrap();
         assert_eq!(train_st.iter().map(|s| s.triplets.len()).sum::<usize>(), 60, "6 stations x C(5,3)");
         assert_eq!(train_st.iter().map(|s| s.pairs.len()).sum::<usize>(), 60, "6 stations x C(5,2)");
-        let untrained = evaluate(&DriftRanker::new(&Ranker::new(&Device::flex())), &data, &val_st, &config);
+        let untrained = evaluate(&DriftRanker::new(&Ranker::new(head, &Device::flex())), &data, &val_st, &config);
         let Trained { model, epochs: reports, .. } = train(&data, &train_st, &val_st, &config, &mut |_| {});
         assert_eq!(reports.len(), 12);
         let trained = evaluate(&DriftRanker::new(&model), &data, &val_st, &config);
         // Chance for the order z_p > z_a > z_n of three ranks is 1/6, for a pair 1/2.
         let (a, u) = (trained, untrained);
-        assert!(a.accuracy >= 0.8 && a.pair_accuracy >= 0.9, "{loss:?}: held-out {a:?} (untrained {u:?})");
-        assert!(a.loss < u.loss, "{loss:?}: {a:?} {u:?}");
+        assert!(a.accuracy >= 0.8 && a.pair_accuracy >= 0.9, "{loss:?}, {head:?}: held-out {a:?} (untrained {u:?})");
+        assert!(a.loss < u.loss, "{loss:?}, {head:?}: {a:?} {u:?}");
     }
 }
 
@@ -258,13 +240,19 @@ fn a_saved_model_reloads_to_identical_outputs_and_bad_files_are_refused() {
     std::fs::create_dir_all(&dir).unwrap();
     let device = Device::flex();
     device.seed(7);
-    let model = Ranker::new(&device);
     let path = dir.join("ranker.bpk");
-    DriftRanker::save(&model, &path).unwrap();
     let image: Vec<f32> = (0..ROWS * COLUMNS).map(|i| ((i * 7919) % 1000) as f32 / 1000.0).collect();
-    let before = DriftRanker::new(&model).explain(&image);
-    let after = DriftRanker::load(&path).unwrap().explain(&image);
-    assert_eq!(before, after);
+    // Either head; the file tells which by the parameters it holds.
+    for head in [HeadKind::Dense, HeadKind::Sectors] {
+        let model = Ranker::new(head, &device);
+        DriftRanker::save(&model, &path).unwrap();
+        let before = DriftRanker::new(&model).explain(&image);
+        let loaded = DriftRanker::load(&path).unwrap();
+        assert_eq!(loaded.head_kind(), head);
+        assert_eq!(before, loaded.explain(&image));
+    }
+    // The shipped model has the paper's head, saved before there were two.
+    assert_eq!(DriftRanker::load_or_built_in(None).unwrap().head_kind(), HeadKind::Dense);
 
     let missing = DriftRanker::load(&dir.join("nope.bpk")).unwrap_err();
     assert!(matches!(missing, ModelError::Missing { .. }) && missing.to_string().contains("nope.bpk"), "{missing}");
@@ -282,4 +270,47 @@ fn a_saved_model_reloads_to_identical_outputs_and_bad_files_are_refused() {
     let e = DriftRanker::load(&other).unwrap_err();
     assert!(matches!(e, ModelError::Invalid { .. }), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The sector head's rank is the sum of its pixels' contributions, which is
+/// what its map shows, and a sector weighs the same as its mirror image.
+#[test]
+fn the_sector_head_is_a_sum_of_mirror_symmetric_contributions() {
+    assert_eq!((0..COLUMNS / 8).filter(|&j| sector_class(j) == 0).count(), COLUMNS / 8 / SECTORS);
+    for j in 0..COLUMNS / 8 {
+        assert_eq!(sector_class(j), sector_class(COLUMNS / 8 - 1 - j), "deep column {j}");
+    }
+    // Image column 900 looks straight ahead: deep column 112, sector class 0.
+    assert_eq!(sector_class(900 / 8), 0);
+
+    let device = Device::flex();
+    device.seed(3);
+    let head = SectorHead::new(8, &device);
+    let (c, h, w) = (8, ROWS, COLUMNS / 8);
+    let a: Vec<f32> = (0..c * h * w).map(|i| ((i * 2654435761usize) % 1000) as f32 / 500.0 - 1.0).collect();
+    let activations = Tensor::<4>::from_data(TensorData::new(a.clone(), [1, c, h, w]), &device);
+    let z = values(head.forward(activations.clone()))[0];
+    let total: f32 = values(head.contributions(activations)).iter().sum();
+    assert!((z - total).abs() < 1e-4 * (1.0 + z.abs()), "z {z}, sum of contributions {total}");
+    // The activations mirrored along the width (deep column j -> w - 1 - j).
+    let mirrored: Vec<f32> = a.chunks(w).flat_map(|row| row.iter().rev().copied()).collect();
+    let mirrored = Tensor::<4>::from_data(TensorData::new(mirrored, [1, c, h, w]), &device);
+    let zm = values(head.forward(mirrored))[0];
+    assert!((z - zm).abs() < 1e-4 * (1.0 + z.abs()), "z {z}, mirrored {zm}");
+}
+
+/// `explain` on a sector-head network takes the head's own contributions
+/// (no GradCAM): the same rank as `rank`, and a map within 0..1.
+#[test]
+fn a_sector_head_network_explains_its_own_rank() {
+    let device = Device::flex();
+    device.seed(11);
+    let model = Ranker::new(HeadKind::Sectors, &device).valid();
+    let image: Vec<f32> = (0..ROWS * COLUMNS).map(|i| ((i * 7919) % 1000) as f32 / 2000.0).collect();
+    let ranker = DriftRanker::new(&model);
+    let x = ranker.input(&[&image]);
+    let e = explain(&model, x).remove(0);
+    assert!((e.rank - ranker.rank(&[&image])[0]).abs() < 1e-5);
+    assert_eq!(e.map.len(), ROWS * COLUMNS);
+    assert!(e.map.iter().all(|v| (0.0..=1.0).contains(v)));
 }

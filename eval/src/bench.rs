@@ -163,15 +163,16 @@ pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Ve
     Ok(rows)
 }
 
-/// One scan through `ours`'s perception (range image, ranker, GradCAM,
-/// feature selection), on all cores and on one; and training throughput
+/// One scan through `ours`'s perception (range image, ranker and its
+/// explanation, feature selection), on all cores and on one, for the given
+/// model and a fresh network of the other head; and training throughput
 /// (items per second of Adam steps on batches of about 32: pairs for the
 /// ranking loss, triplets for the paper's).
 pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Vec<serde_json::Value>> {
     use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
     use agents::drndef::network::{COLUMNS, ROWS, R_MAX};
     use agents::drndef::train::LossKind;
-    use agents::drndef::{train, DriftRanker, SelectionConfig, TrainConfig};
+    use agents::drndef::{train, DriftRanker, HeadKind, SelectionConfig, TrainConfig};
     use agents::ours::{perceive, range_image_of};
 
     let scene = Scene::load(scene_path)?;
@@ -181,33 +182,43 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
         let v = world.ego.state.speed;
         scan = world.step(Control { accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0), steer: 0.0 }).0;
     }
-    let ranker = DriftRanker::load_or_built_in(model)?;
+    let given = DriftRanker::load_or_built_in(model)?;
+    // The other head, fresh: the same arithmetic as a trained one.
+    let other = match given.head_kind() {
+        HeadKind::Dense => HeadKind::Sectors,
+        HeadKind::Sectors => HeadKind::Dense,
+    };
+    let fresh = DriftRanker::untrained(other);
     let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut rows = Vec::new();
-    for threads in [threads_all, 1] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-        let mut stages = [0.0; 3];
-        let selection = SelectionConfig::default();
-        let total = pool.install(|| {
-            median_ms(3, runs, || {
-                stages = std::hint::black_box(perceive(&ranker, &selection, &scan)).stage_ms;
-            })
-        });
-        let input = range_image_of(&scan).0.normalized(R_MAX);
-        let forward = pool.install(|| {
-            median_ms(3, runs, || {
-                std::hint::black_box(ranker.rank(&[&input]));
-            })
-        });
-        rows.push(json!({
-            "bench": "ranker_gradcam",
-            "threads": threads,
-            "median_ms": round(total, 3),
-            "forward_only_ms": round(forward, 3),
-            "last_range_image_ms": round(stages[0], 3),
-            "last_ranker_gradcam_ms": round(stages[1], 3),
-            "last_selection_ms": round(stages[2], 3),
-        }));
+    for (ranker, model_name) in [(&given, "given"), (&fresh, "fresh")] {
+        for threads in [threads_all, 1] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+            let mut stages = [0.0; 3];
+            let selection = SelectionConfig::default();
+            let total = pool.install(|| {
+                median_ms(3, runs, || {
+                    stages = std::hint::black_box(perceive(ranker, &selection, &scan, None)).stage_ms;
+                })
+            });
+            let input = range_image_of(&scan).0.normalized(R_MAX);
+            let forward = pool.install(|| {
+                median_ms(3, runs, || {
+                    std::hint::black_box(ranker.rank(&[&input]));
+                })
+            });
+            rows.push(json!({
+                "bench": "ranker_perception",
+                "model": model_name,
+                "head": format!("{:?}", ranker.head_kind()).to_lowercase(),
+                "threads": threads,
+                "median_ms": round(total, 3),
+                "forward_only_ms": round(forward, 3),
+                "last_range_image_ms": round(stages[0], 3),
+                "last_ranker_explained_ms": round(stages[1], 3),
+                "last_selection_ms": round(stages[2], 3),
+            }));
+        }
     }
     // Training throughput on copies of this scan: 8 stations x 5 images,
     // drifts ordered so that every station gives its 10 triplets.
@@ -241,8 +252,12 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
         }
     }
     let stations = data.stations(&["bench".to_string()], &TrainConfig::default().stations())?;
-    for loss in [LossKind::Ranking, LossKind::Paper] {
-        let config = TrainConfig { epochs: 1, loss, ..TrainConfig::default() };
+    for (loss, head) in [
+        (LossKind::Ranking, HeadKind::Sectors),
+        (LossKind::Paper, HeadKind::Sectors),
+        (LossKind::Ranking, HeadKind::Dense),
+    ] {
+        let config = TrainConfig { epochs: 1, loss, head, ..TrainConfig::default() };
         let items: usize =
             stations.iter().map(|s| if loss == LossKind::Paper { s.triplets.len() } else { s.pairs.len() }).sum();
         for threads in [threads_all, 1] {
@@ -257,6 +272,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
                 "threads": threads,
                 "median_ms": round(ms, 3),
                 "loss": format!("{loss:?}").to_lowercase(),
+                "head": format!("{head:?}").to_lowercase(),
                 "items": items,
                 "items_per_s": ((items as f64) / (ms / 1e3)).round(),
                 "note": "one epoch incl. validation pass; items are pairs (ranking) or triplets (paper)",

@@ -40,7 +40,8 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Pictures of the ranker's GradCAM on a dataset: one PNG per scene.
+    /// Pictures of the ranker's explanation map on a dataset (one PNG per
+    /// scene), and the model's accuracy, feature classes and deletion test there.
     Explain {
         /// The dataset's directory.
         dataset: PathBuf,
@@ -128,6 +129,10 @@ pub struct TrainArgs {
     /// The loss: `ranking` (pairs with soft targets) or `paper` (eq. 1, triplets).
     #[arg(long, default_value = "ranking")]
     pub loss: agents::drndef::train::LossKind,
+    /// The network's head: `sectors` (pooled over azimuth sectors, exactly
+    /// explained) or `dense` (the paper's fully connected layers, GradCAM).
+    #[arg(long, default_value = "sectors")]
+    pub head: agents::drndef::HeadKind,
     /// The label the offsets are ordered by: `drift` (over the stretch ahead) or `rate`.
     #[arg(long, default_value = "drift")]
     pub label: agents::drndef::Label,

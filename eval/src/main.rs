@@ -72,6 +72,7 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
             epochs: args.epochs,
             seed: args.seed,
             loss: args.loss,
+            head: args.head,
             label: args.label,
             ..TrainConfig::default()
         },
@@ -94,26 +95,41 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
     );
     for (what, r) in [("validation", Some(&p.validation)), ("test", p.test.as_ref())] {
         if let Some(r) = r {
-            let o = &r.overall;
-            println!(
-                "{what}: triplet accuracy {:.3} on {} triplets, pair accuracy {:.3} on {} pairs",
-                o.accuracy, o.triplets, o.pair_accuracy, o.pairs
-            );
-            for s in &r.scenes {
-                println!(
-                    "  {:<36} triplets {:.3} ({}), pairs {:.3} ({})",
-                    s.scene, s.accuracy, s.triplets, s.pair_accuracy, s.pairs
-                );
-            }
-            let shares: Vec<String> = r
-                .classes
-                .iter()
-                .map(|c| format!("{} {:.0}% (of returns {:.0}%)", c.class, 100.0 * c.features, 100.0 * c.returns))
-                .collect();
-            println!("  GradCAM features by class: {}", shares.join(", "));
+            print_report(what, r);
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A model's report on a dataset, as `train` and `explain` print it.
+fn print_report(what: &str, r: &ranker::RankerReport) {
+    let o = &r.overall;
+    println!(
+        "{what}: triplet accuracy {:.3} on {} triplets, pair accuracy {:.3} on {} pairs",
+        o.accuracy, o.triplets, o.pair_accuracy, o.pairs
+    );
+    for s in &r.scenes {
+        println!(
+            "  {:<36} triplets {:.3} ({}), pairs {:.3} ({})",
+            s.scene, s.accuracy, s.triplets, s.pair_accuracy, s.pairs
+        );
+    }
+    let shares: Vec<String> = r
+        .classes
+        .iter()
+        .map(|c| format!("{} {:.0}% (of returns {:.0}%)", c.class, 100.0 * c.features, 100.0 * c.returns))
+        .collect();
+    println!("  features by class: {}", shares.join(", "));
+    let d = &r.deletion;
+    println!(
+        "  deletion test on {} images, mean change of z: chosen pixels {:+.4}, as many random {:+.4} (chosen lower in {:.0}%), chosen half {:+.4}, other half {:+.4}",
+        d.images,
+        d.chosen,
+        d.random,
+        100.0 * d.chosen_below_random,
+        d.chosen_half,
+        d.other_half
+    );
 }
 
 fn explain_command(dataset: &Path, model: Option<PathBuf>, out: &Path) -> Result<ExitCode> {
@@ -122,6 +138,8 @@ fn explain_command(dataset: &Path, model: Option<PathBuf>, out: &Path) -> Result
     for p in ranker::explain_pictures(&ranker, &data, out)? {
         println!("{}", p.display());
     }
+    let report = ranker::judge(&ranker, &data, dataset, &data.hash(), &[], &TrainConfig::default())?;
+    print_report(&format!("{} ({:?} head)", dataset.display(), ranker.head_kind()), &report);
     Ok(ExitCode::SUCCESS)
 }
 

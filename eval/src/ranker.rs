@@ -1,11 +1,17 @@
 //! `drbench train` and what the ranker is judged by: triplet accuracy per
-//! scene on held-out data, and which classes its GradCAM features land on.
+//! scene on held-out data, which classes its features land on, and the
+//! deletion test of those features.
 
 use std::path::{Path, PathBuf};
 
 use agents::drndef::dataset::Dataset;
+use agents::drndef::deletion::{deletion, Deletion};
+use agents::drndef::ground::heights_above_ground;
+use agents::drndef::network::R_MAX;
 use agents::drndef::train::{ranks, score, split_by_scene, EpochReport, Evaluation, TrainConfig};
-use agents::drndef::{select, train, DriftRanker, SelectionConfig, Station, Trained};
+use agents::drndef::{
+    select, train, DriftRanker, Explained, PixelFacts, RangeImage, Selection, SelectionConfig, Station, Trained,
+};
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use sim::Class;
@@ -50,8 +56,10 @@ pub struct RankerReport {
     pub overall: Evaluation,
     /// Accuracy per scene.
     pub scenes: Vec<SceneAccuracy>,
-    /// Where the GradCAM features fall, by class.
+    /// Where the features fall, by class.
     pub classes: Vec<ClassShare>,
+    /// The deletion test of the features.
+    pub deletion: DeletionSummary,
 }
 
 /// Judges `ranker` on the scenes of `data` given (all if empty); `hash`
@@ -81,15 +89,19 @@ pub fn judge(
         });
     }
     let (mut features, mut returns) = ([0usize; Class::ALL.len()], [0usize; Class::ALL.len()]);
-    let (rows, columns) = (data.manifest.rows, data.manifest.columns);
+    let mut deletions = Vec::new();
     for i in (0..data.len()).filter(|&i| scenes.contains(&data.manifest.samples[i].scene)) {
         let classes = data.classes(i);
-        let explained = ranker.explain(&data.image(i));
-        for p in select(&explained.map, classes, rows, columns, &SelectionConfig::default()).pixels {
+        let (image, _, chosen) = features_of(ranker, data, i);
+        for &p in &chosen.pixels {
             features[classes[p] as usize] += 1;
         }
         for &c in classes.iter().filter(|&&c| c != Class::None) {
             returns[c as usize] += 1;
+        }
+        // One deletion test per station and offset: the seeds' images differ only by noise.
+        if data.manifest.samples[i].seed == 0 && !chosen.pixels.is_empty() {
+            deletions.push(deletion(ranker, &image, data.manifest.columns, &chosen, &[i as u64, 0xde1]));
         }
     }
     let (fsum, rsum) = (features.iter().sum::<usize>().max(1) as f64, returns.iter().sum::<usize>().max(1) as f64);
@@ -108,7 +120,53 @@ pub fn judge(
         overall,
         scenes: per_scene,
         classes,
+        deletion: DeletionSummary::of(&deletions),
     })
+}
+
+/// Image `i` of `data` (the network's input), its explanation, and the
+/// feature pixels drbench's selection takes from it (with no side before).
+pub fn features_of(ranker: &DriftRanker, data: &Dataset, i: usize) -> (Vec<f32>, Explained, Selection) {
+    let image = data.image(i);
+    let explained = ranker.explain(&image);
+    let heights = heights_above_ground(&RangeImage::vlp16_from_normalized(&image, R_MAX));
+    let facts = PixelFacts { columns: data.manifest.columns, classes: data.classes(i), heights: &heights };
+    let chosen = select(&explained.map, facts, &SelectionConfig::default(), None);
+    (image, explained, chosen)
+}
+
+/// The deletion test (`agents::drndef::deletion`) over a dataset's images:
+/// mean changes of the rank z.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct DeletionSummary {
+    /// Images tested (seed 0 of each station and offset, with features).
+    pub images: usize,
+    /// Mean change of z with the chosen pixels removed.
+    pub chosen: f64,
+    /// Mean change with as many random candidates of the same side removed.
+    pub random: f64,
+    /// Share of images whose z falls more without the chosen pixels than
+    /// without the random ones.
+    pub chosen_below_random: f64,
+    /// Mean change with the chosen half removed.
+    pub chosen_half: f64,
+    /// Mean change with the other half removed.
+    pub other_half: f64,
+}
+
+impl DeletionSummary {
+    fn of(tests: &[Deletion]) -> Self {
+        let n = tests.len().max(1) as f64;
+        let mean = |f: fn(&Deletion) -> f32| tests.iter().map(|d| f(d) as f64).sum::<f64>() / n;
+        DeletionSummary {
+            images: tests.len(),
+            chosen: mean(|d| d.chosen),
+            random: mean(|d| d.random),
+            chosen_below_random: tests.iter().filter(|d| d.chosen < d.random).count() as f64 / n,
+            chosen_half: mean(|d| d.chosen_half),
+            other_half: mean(|d| d.other_half),
+        }
+    }
 }
 
 /// The model's provenance, written beside it as `<model>.json`.
@@ -241,10 +299,8 @@ pub fn explain_pictures(ranker: &DriftRanker, data: &Dataset, out: &Path) -> Res
         }) else {
             continue;
         };
-        let image = data.image(i);
         let classes = data.classes(i);
-        let explained = ranker.explain(&image);
-        let chosen = select(&explained.map, classes, rows, columns, &SelectionConfig::default());
+        let (image, explained, chosen) = features_of(ranker, data, i);
         let s = &data.manifest.samples[i];
         let title = format!(
             "{scene}: s = {:.0} m, offset {:+.1} m, rank z = {:.3}, drift over the next {} m {:.3} m; features on the {}",

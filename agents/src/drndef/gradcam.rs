@@ -1,7 +1,9 @@
-//! GradCAM (Selvaraju et al. 2017) on the ranker's last convolution with
+//! Where a rank comes from, as a map over the image. For the paper's dense
+//! head, GradCAM (Selvaraju et al. 2017) on the last convolution with
 //! respect to the rank z: channel weights are the spatial means of dz/dA,
-//! the map is ReLU(sum_c w_c A_c), brought to the image's 16 x 1800 and
-//! min-max normalised to 0..1.
+//! the map is ReLU(sum_c w_c A_c). For the sector head, the pixels' exact
+//! contributions to z, ReLU'd: what raises the rank. Either map is brought
+//! to the image's 16 x 1800 and min-max normalised to 0..1.
 
 use burn::prelude::*;
 
@@ -16,24 +18,38 @@ pub struct Explained {
     pub map: Vec<f32>,
 }
 
-/// Rank and GradCAM map of each image in `input` ([B, 1, 16, 1800]). The
-/// model is in evaluation mode on a plain device.
+/// Rank and map of each image in `input` ([B, 1, 16, 1800]), by the
+/// explanation that fits the model's head. The model is in evaluation mode
+/// on a plain device.
 pub fn explain(model: &Ranker, input: Tensor<4>) -> Vec<Explained> {
-    grad_cam(model.features(input), |a| model.head(a))
+    let activations = model.features(input);
+    match model.sector_head() {
+        Some(head) => {
+            let contributions = head.contributions(activations);
+            let z = contributions.clone().flatten::<2>(1, 3).sum_dim(1).flatten::<1>(0, 1);
+            maps(contributions.clamp_min(0.0), z)
+        }
+        None => grad_cam(activations, |a| model.head(a)),
+    }
 }
 
 /// GradCAM of `head` at `activations` ([B, C, 16, W]): only the head runs
 /// under autodiff, from the activations as a leaf.
 pub fn grad_cam(activations: Tensor<4>, head: impl Fn(Tensor<4>) -> Tensor<1>) -> Vec<Explained> {
-    let [batch, _, rows, columns] = activations.dims();
     let leaf = activations.clone().autodiff().require_grad();
     let z = head(leaf.clone());
     let grads = z.clone().sum().backward();
     let gradient = leaf.grad(&grads).expect("the activations are a leaf that requires its gradient");
     let weights = gradient.mean_dim(3).mean_dim(2); // [B, C, 1, 1]
     let cam = (activations * weights).sum_dim(1).clamp_min(0.0); // [B, 1, H, W]
+    maps(cam, z.without_autodiff())
+}
+
+/// Each image's rank and its deep map `cam` ([B, 1, 16, W]), upsampled and normalised.
+fn maps(cam: Tensor<4>, z: Tensor<1>) -> Vec<Explained> {
+    let [batch, _, rows, columns] = cam.dims();
     let cam: Vec<f32> = cam.into_data().try_to_vec::<f32>().expect("f32 map");
-    let ranks: Vec<f32> = z.without_autodiff().into_data().try_to_vec::<f32>().expect("f32 ranks");
+    let ranks: Vec<f32> = z.into_data().try_to_vec::<f32>().expect("f32 ranks");
     (0..batch)
         .map(|b| {
             let deep = &cam[b * rows * columns..(b + 1) * rows * columns];

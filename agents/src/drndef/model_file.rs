@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use burn::prelude::*;
 
 use super::gradcam::{explain, Explained};
-use super::network::{Ranker, COLUMNS, ROWS};
+use super::network::{HeadKind, Ranker, COLUMNS, ROWS};
 
 /// The ranker model shipped in the repository (`models/ranker.bpk`, trained
 /// by `drbench train` on `scenes/train/`, its provenance beside it), built
@@ -62,6 +62,12 @@ impl DriftRanker {
         Self { model: model.valid().to_device(&device), device, file_hash: "in-memory".into() }
     }
 
+    /// A freshly initialised network with `head`: what a trained one
+    /// computes, with none of its knowledge (for benchmarks and tests).
+    pub fn untrained(head: HeadKind) -> Self {
+        Self::new(&Ranker::new(head, &Device::flex()))
+    }
+
     /// Loads and checks the model at `path`.
     pub fn load(path: &Path) -> Result<Self, ModelError> {
         let bytes = std::fs::read(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;
@@ -81,12 +87,23 @@ impl DriftRanker {
         let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
         let device = Device::flex();
         // The loader must not take the process down on a corrupt file.
-        let loaded = std::panic::catch_unwind(|| {
-            let record = burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes.to_vec()))?;
-            Ranker::new(&device).try_load_record(record)
-        })
-        .map_err(|_| invalid("the file does not parse".into()))?
-        .map_err(|e| invalid(e.to_string()))?;
+        let load = |head: HeadKind| {
+            std::panic::catch_unwind(|| {
+                let record =
+                    burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes.to_vec()))?;
+                Ranker::new(head, &device).try_load_record(record)
+            })
+            .map_err(|_| "the file does not parse".to_string())?
+            .map_err(|e| e.to_string())
+        };
+        // The file does not say its head: the one whose parameters it holds
+        // exactly is it (a load refuses missing and unused tensors).
+        let loaded = match load(HeadKind::Sectors) {
+            Ok(model) => model,
+            Err(sectors) => load(HeadKind::Dense).map_err(|dense| {
+                invalid(format!("as a sector-head ranker: {sectors}; as a dense-head ranker: {dense}"))
+            })?,
+        };
         let ranker = Self { file_hash: format!("{:016x}", util::fnv1a(bytes)), ..Self::new(&loaded) };
         let z = ranker.rank(&[&vec![0.5; ROWS * COLUMNS]]);
         if !z[0].is_finite() {
@@ -119,8 +136,13 @@ impl DriftRanker {
         self.model.forward(self.input(images)).into_data().try_to_vec::<f32>().expect("f32 ranks")
     }
 
-    /// Rank and GradCAM map of one image.
+    /// Rank and explanation map of one image.
     pub fn explain(&self, image: &[f32]) -> Explained {
         explain(&self.model, self.input(&[image])).remove(0)
+    }
+
+    /// Which head the network has.
+    pub fn head_kind(&self) -> HeadKind {
+        self.model.head_kind()
     }
 }

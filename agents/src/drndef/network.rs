@@ -1,8 +1,9 @@
 //! The drift ranker (paper section III-C): five blocks of convolution ->
 //! BatchNorm -> LeakyReLU(0.1) with circular padding along the width (the
 //! image is a full turn) and zero padding along the height, then max-pooling,
-//! flatten and fully connected layers to one scalar rank z (higher z, lower
-//! drift).
+//! one of two heads to one scalar rank z (higher z, lower drift): the
+//! paper's max-pool, flatten and fully connected layers, or a head pooled
+//! over azimuth sectors.
 //!
 //! Sized for a 2-core CPU (README, "The ranker"): the first block strides
 //! the full 16 x 1800 image by 4 along the width, the second by 2, so the
@@ -12,6 +13,8 @@ use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::pool::{MaxPool2d, MaxPool2dConfig};
 use burn::nn::{BatchNorm, BatchNormConfig, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::prelude::*;
+
+pub use super::sector_head::SectorHead;
 
 /// Image size the ranker takes: the VLP-16 range image.
 pub use super::range_image::{COLUMNS, ROWS};
@@ -62,27 +65,58 @@ impl ConvBlock {
     }
 }
 
-/// The drift ranker (paper Fig. 2): five conv blocks, max-pool and three fully connected layers to one rank.
+/// Which head turns the deep maps into the rank.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeadKind {
+    /// The paper's: max-pool, flatten and three fully connected layers. Its
+    /// first layer has a weight per deep pixel, so what it learns is tied to
+    /// azimuth; GradCAM explains it.
+    Dense,
+    /// The sector head (`sector_head.rs`): a score per deep pixel from its
+    /// channels, summed with a weight per (row, azimuth sector) that a
+    /// sector shares with its mirror image. The rank is a sum of pixel
+    /// contributions, which are its exact explanation.
+    #[default]
+    Sectors,
+}
+
+impl std::str::FromStr for HeadKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "dense" => Ok(HeadKind::Dense),
+            "sectors" => Ok(HeadKind::Sectors),
+            _ => Err(format!("`{s}`: the heads are `sectors` and `dense`")),
+        }
+    }
+}
+
+/// The drift ranker (paper Fig. 2): five conv blocks, then one of two heads
+/// to one rank. The dense head's layers sit at the top level (`fc1`..`fc3`),
+/// where the first shipped models have them, so those still load; exactly
+/// one head is present.
 #[derive(Module, Debug)]
 pub struct Ranker {
     blocks: Vec<ConvBlock>,
     pool: MaxPool2d,
-    fc1: Linear,
-    fc2: Linear,
-    fc3: Linear,
+    fc1: Option<Linear>,
+    fc2: Option<Linear>,
+    fc3: Option<Linear>,
+    sectors: Option<SectorHead>,
     act: LeakyRelu,
 }
 
-/// Channels of the five blocks' outputs; the fifth is the GradCAM layer.
-const CHANNELS: [usize; 5] = [8, 16, 16, 16, 8];
+/// Channels of the five blocks' outputs; the fifth is the explained layer.
+pub const CHANNELS: [usize; 5] = [8, 16, 16, 16, 8];
 const POOL: [usize; 2] = [2, 5];
 /// Width of the deep maps: 1800 / 4 / 2.
 pub const DEEP_COLUMNS: usize = COLUMNS / 8;
 const FLAT: usize = CHANNELS[4] * (ROWS / POOL[0]) * (DEEP_COLUMNS / POOL[1]);
 
 impl Ranker {
-    /// A network with freshly initialised weights on `device`.
-    pub fn new(device: &Device) -> Self {
+    /// A network with freshly initialised weights and the `head` on `device`.
+    pub fn new(head: HeadKind, device: &Device) -> Self {
         let c = CHANNELS;
         let blocks = vec![
             // 3 x 4 kernel at stride 4: each output column sees its own 4
@@ -93,17 +127,33 @@ impl Ranker {
             ConvBlock::new([c[2], c[3]], [3, 3], [1, 1], 1, device),
             ConvBlock::new([c[3], c[4]], [3, 3], [1, 1], 1, device),
         ];
+        let dense = head == HeadKind::Dense;
         Self {
             blocks,
             pool: MaxPool2dConfig::new(POOL).init(),
-            fc1: LinearConfig::new(FLAT, 64).init(device),
-            fc2: LinearConfig::new(64, 16).init(device),
-            fc3: LinearConfig::new(16, 1).init(device),
+            fc1: dense.then(|| LinearConfig::new(FLAT, 64).init(device)),
+            fc2: dense.then(|| LinearConfig::new(64, 16).init(device)),
+            fc3: dense.then(|| LinearConfig::new(16, 1).init(device)),
+            sectors: (!dense).then(|| SectorHead::new(c[4], device)),
             act: LeakyReluConfig::new().with_negative_slope(0.1).init(),
         }
     }
 
-    /// The convolutional stack: [B, 1, 16, 1800] -> the GradCAM layer's
+    /// Which head this network has.
+    pub fn head_kind(&self) -> HeadKind {
+        if self.sectors.is_some() {
+            HeadKind::Sectors
+        } else {
+            HeadKind::Dense
+        }
+    }
+
+    /// The sector head, if this network has it.
+    pub fn sector_head(&self) -> Option<&SectorHead> {
+        self.sectors.as_ref()
+    }
+
+    /// The convolutional stack: [B, 1, 16, 1800] -> the explained layer's
     /// activations [B, 8, 16, 225].
     pub fn features(&self, x: Tensor<4>) -> Tensor<4> {
         self.blocks.iter().fold(x, |x, b| b.forward(x))
@@ -111,10 +161,14 @@ impl Ranker {
 
     /// The head: activations -> rank z, shape \[B\].
     pub fn head(&self, a: Tensor<4>) -> Tensor<1> {
+        if let Some(sectors) = &self.sectors {
+            return sectors.forward(a);
+        }
+        let layers = [&self.fc1, &self.fc2, &self.fc3].map(|l| l.as_ref().expect("a ranker has one head"));
         let x = self.pool.forward(a).flatten::<2>(1, 3);
-        let x = self.act.forward(self.fc1.forward(x));
-        let x = self.act.forward(self.fc2.forward(x));
-        self.fc3.forward(x).flatten::<1>(0, 1)
+        let x = self.act.forward(layers[0].forward(x));
+        let x = self.act.forward(layers[1].forward(x));
+        layers[2].forward(x).flatten::<1>(0, 1)
     }
 
     /// The rank of each image of `x` (batch x 1 x rows x columns).

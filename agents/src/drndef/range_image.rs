@@ -95,6 +95,13 @@ impl RangeImage {
         (self, labels)
     }
 
+    /// The VLP-16 image whose `normalized(r_max)` is `input`: ranges to
+    /// r_max (beyond it the input is 0, as where there is no return).
+    pub fn vlp16_from_normalized(input: &[f32], r_max: f32) -> RangeImage {
+        let range = input.iter().map(|&v| if v > 0.0 { (1.0 - v) * r_max } else { 0.0 }).collect();
+        RangeImage { range, ..Self::vlp16() }
+    }
+
     /// The network's input (paper eq. 3): 1 - r / r_max where there is a
     /// return (clamped at 0 beyond r_max), 0 where there is none.
     pub fn normalized(&self, r_max: f32) -> Vec<f32> {

@@ -17,7 +17,7 @@ use util::KeyedRng;
 use super::dataset::{Dataset, Label};
 use super::loss::{ordered, pair_loss, pair_loss_value, triplet_loss, triplet_loss_value, BETA, CENTRING};
 use super::model_file::DriftRanker;
-use super::network::{Ranker, COLUMNS, ROWS};
+use super::network::{HeadKind, Ranker, COLUMNS, ROWS};
 use super::range_image::RangeImage;
 use super::stations::{Station, StationConfig, Triplet};
 
@@ -58,6 +58,8 @@ pub struct TrainConfig {
     pub seed: u64,
     /// The loss.
     pub loss: LossKind,
+    /// The network's head.
+    pub head: HeadKind,
     /// The label the offsets are ordered by.
     pub label: Label,
     /// The margin beta of the paper's loss (eq. 1).
@@ -86,6 +88,7 @@ impl Default for TrainConfig {
             batch_items: 32,
             seed: 0,
             loss: LossKind::default(),
+            head: HeadKind::default(),
             label: Label::default(),
             beta: BETA,
             centring: CENTRING,
@@ -251,7 +254,7 @@ pub fn train(
 ) -> Trained {
     let device = Device::flex().autodiff();
     device.seed(config.seed);
-    let mut model = Ranker::new(&device);
+    let mut model = Ranker::new(config.head, &device);
     let mut optimizer: ModuleOptimizer = AdamConfig::new().init();
     let checked = if validation_stations.is_empty() { train_stations } else { validation_stations };
     let mut best: Option<(Ranker, Evaluation, usize)> = None;
