@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use agents::{Action, Agent, AgentFault, Observation};
 use drbench::episode::run_episode;
-use sim::{Control, Scene};
+use sim::{Class, Control, Scene};
 
 mod common;
 use common::*;
@@ -525,4 +525,25 @@ fn dataset_train_and_run_with_the_trained_model() {
     fs::remove_file(data.join("images.bin")).unwrap();
     let out = drbench(&["train", data.to_str().unwrap(), "--out", model.to_str().unwrap()]);
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("images.bin"));
+}
+
+/// The lidar-only traffic mask (`ours-lidar`) takes most of a passing car
+/// and little of the poles and trees around it, or of a porous tree row
+/// where nothing moves (its returns come from random depths).
+#[test]
+fn the_lidar_traffic_mask_finds_the_moving_car_and_spares_the_roadside() {
+    use agents::moving_traffic::agreement_with_classes;
+    let share = |t: &[(usize, usize)], pick: &dyn Fn(Class) -> bool| {
+        let (seen, masked) = Class::ALL
+            .iter()
+            .filter(|c| pick(**c))
+            .fold((0, 0), |(s, m), c| (s + t[*c as usize].0, m + t[*c as usize].1));
+        masked as f64 / seen.max(1) as f64
+    };
+    let t = agreement_with_classes(&Scene::load(&test_scene("short_poles.yaml")).unwrap(), 0, 400);
+    let (car, rest) = (share(&t, &|c| c == Class::Vehicle), share(&t, &|c| c != Class::Vehicle));
+    assert!(car > 0.6 && rest < 0.03, "car pixels masked {car}, others {rest}");
+    let t = agreement_with_classes(&Scene::load(&test_scene("trees_porous.yaml")).unwrap(), 0, 400);
+    let rest = share(&t, &|_| true);
+    assert!(rest < 0.05, "porous trees masked {rest}");
 }

@@ -8,6 +8,7 @@ pub mod drndef;
 pub mod edge;
 pub mod external;
 pub mod lidar_input;
+pub mod moving_traffic;
 pub mod ours;
 pub mod planned;
 pub mod stanley;
@@ -157,13 +158,19 @@ pub enum AgentKind {
     Vc,
     /// The planner toward the side with more lidar edges (LADFN-like).
     Ladfn,
-    /// The planner toward the ranker's GradCAM features (DRNDEF).
+    /// The planner toward the ranker's features (DRNDEF), traffic masked by
+    /// the simulator's class as in the paper's code.
     Ours,
+    /// `ours` with the traffic mask from the lidar alone (moving objects):
+    /// run when named, not in the default roster.
+    OursLidar,
 }
 
 impl AgentKind {
-    /// Every agent, in the order reports list them.
+    /// The default roster, in the order reports list them.
     pub const ALL: [AgentKind; 3] = [AgentKind::Vc, AgentKind::Ladfn, AgentKind::Ours];
+    /// Agents run only when named: variants of the roster's.
+    pub const VARIANTS: [AgentKind; 1] = [AgentKind::OursLidar];
 
     /// The command-line name, also the `agent` of its metrics.
     pub fn name(self) -> &'static str {
@@ -171,17 +178,18 @@ impl AgentKind {
             AgentKind::Vc => "vc",
             AgentKind::Ladfn => "ladfn",
             AgentKind::Ours => "ours",
+            AgentKind::OursLidar => "ours-lidar",
         }
     }
 
-    /// Every agent's command-line name.
+    /// Every agent's command-line name, the roster's first.
     pub fn names() -> Vec<&'static str> {
-        Self::ALL.iter().map(|k| k.name()).collect()
+        Self::ALL.iter().chain(&Self::VARIANTS).map(|k| k.name()).collect()
     }
 
     /// Whether the agent runs the drift ranker (and its model file).
     pub fn uses_ranker(self) -> bool {
-        self == AgentKind::Ours
+        matches!(self, AgentKind::Ours | AgentKind::OursLidar)
     }
 
     /// A fresh agent; `ours` runs `ranker`, or the built-in model if none.
@@ -194,12 +202,16 @@ impl AgentKind {
         Ok(match self {
             AgentKind::Vc => Box::new(Stanley::default()),
             AgentKind::Ladfn => Box::new(planned::PlannerAgent::new(edge::EdgeCount::default(), planner())),
-            AgentKind::Ours => {
+            AgentKind::Ours | AgentKind::OursLidar => {
                 let ranker = match ranker {
                     Some(r) => r.clone(),
                     None => drndef::DriftRanker::load_or_built_in(None)?,
                 };
-                Box::new(planned::PlannerAgent::new(ours::GradCamFeatures::new(ranker), planner()))
+                let traffic = match self {
+                    AgentKind::OursLidar => ours::TrafficMask::Lidar(Default::default()),
+                    _ => ours::TrafficMask::Class,
+                };
+                Box::new(planned::PlannerAgent::new(ours::GradCamFeatures::new(ranker, traffic), planner()))
             }
         })
     }
@@ -208,7 +220,11 @@ impl AgentKind {
 impl std::str::FromStr for AgentKind {
     type Err = AgentError;
     fn from_str(s: &str) -> Result<Self, AgentError> {
-        Self::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| AgentError::Unknown(s.to_string()))
+        Self::ALL
+            .into_iter()
+            .chain(Self::VARIANTS)
+            .find(|k| k.name() == s)
+            .ok_or_else(|| AgentError::Unknown(s.to_string()))
     }
 }
 
@@ -229,12 +245,16 @@ mod tests {
 
     #[test]
     fn agent_kinds_parse_by_name_and_unknown_names_list_the_known() {
-        for kind in AgentKind::ALL {
+        for kind in AgentKind::ALL.into_iter().chain(AgentKind::VARIANTS) {
             assert_eq!(kind.name().parse::<AgentKind>().unwrap(), kind);
             assert_eq!(kind.to_string(), kind.name());
         }
         let err = "nope".parse::<AgentKind>().unwrap_err().to_string();
-        assert_eq!(err, "unknown agent `nope` (known: vc, ladfn, ours)");
-        assert!(AgentKind::ALL.iter().filter(|k| k.uses_ranker()).eq([&AgentKind::Ours]));
+        assert_eq!(err, "unknown agent `nope` (known: vc, ladfn, ours, ours-lidar)");
+        assert!(AgentKind::ALL
+            .iter()
+            .chain(&AgentKind::VARIANTS)
+            .filter(|k| k.uses_ranker())
+            .eq([&AgentKind::Ours, &AgentKind::OursLidar]));
     }
 }

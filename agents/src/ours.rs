@@ -10,6 +10,7 @@ use sim::{Class, Scan};
 use crate::drndef::ground::heights_above_ground;
 use crate::drndef::network::{COLUMNS, ROWS, R_MAX};
 use crate::drndef::{select, DriftRanker, Explained, PixelFacts, RangeImage, Selection, SelectionConfig};
+use crate::moving_traffic::MovingTraffic;
 use crate::planned::FeatureSource;
 use crate::{GrayImage, Observation, Telemetry};
 
@@ -27,11 +28,34 @@ pub struct Perception {
     pub stage_ms: [f64; 3],
 }
 
-/// Scan -> range image -> ranker and its map -> chosen pixels, on the side
-/// `previous_left` (last frame's, if any) unless the other is clearly better.
+/// Where `ours` learns which pixels are moving traffic, to mask them.
+#[derive(Clone, Debug)]
+pub enum TrafficMask {
+    /// The simulator's semantic class `Vehicle`, as the paper's code: what
+    /// `ours` uses in the benchmark.
+    Class,
+    /// The lidar alone: objects that moved over the last half second
+    /// (`moving_traffic.rs`); the agent `ours-lidar`.
+    Lidar(MovingTraffic),
+}
+
+impl TrafficMask {
+    /// The pixels of `image` (of `scan`) on traffic.
+    fn mask(&mut self, scan: &Scan, image: &RangeImage, classes: &[Class], heights: &[f32]) -> Vec<bool> {
+        match self {
+            TrafficMask::Class => classes.iter().map(|c| *c == Class::Vehicle).collect(),
+            TrafficMask::Lidar(detector) => detector.mask(scan, image, heights),
+        }
+    }
+}
+
+/// Scan -> range image -> ranker and its map -> chosen pixels, with
+/// `traffic` masked, on the side `previous_left` (last frame's, if any)
+/// unless the other is clearly better.
 pub fn perceive(
     ranker: &DriftRanker,
     selection: &SelectionConfig,
+    traffic: &mut TrafficMask,
     scan: &Scan,
     previous_left: Option<bool>,
 ) -> Perception {
@@ -42,7 +66,8 @@ pub fn perceive(
     let explained = ranker.explain(&input);
     let t2 = Instant::now();
     let heights = heights_above_ground(&image);
-    let facts = PixelFacts { columns: COLUMNS, classes: &classes, heights: &heights };
+    let traffic = traffic.mask(scan, &image, &classes, &heights);
+    let facts = PixelFacts { columns: COLUMNS, classes: &classes, heights: &heights, traffic: &traffic };
     let chosen = select(&explained.map, facts, selection, previous_left);
     let stage_ms = [t1 - t0, t2 - t1, t2.elapsed()].map(|d| d.as_secs_f64() * 1e3);
     Perception { image, input, explained, chosen, stage_ms }
@@ -58,6 +83,7 @@ pub const Y_FEAT_TIME_CONSTANT_S: f64 = 1.0;
 pub struct GradCamFeatures {
     ranker: DriftRanker,
     selection: SelectionConfig,
+    traffic: TrafficMask,
     /// Time constant of y_feat's smoothing (s); 0 takes each frame's as it is.
     time_constant_s: f64,
     /// y_feat and the side chosen last; y_feat is kept when no pixel qualifies.
@@ -65,14 +91,15 @@ pub struct GradCamFeatures {
 }
 
 impl GradCamFeatures {
-    /// The perception around `ranker`, with drbench's selection and smoothing.
-    pub fn new(ranker: DriftRanker) -> Self {
-        Self::with(ranker, SelectionConfig::default(), Y_FEAT_TIME_CONSTANT_S)
+    /// The perception around `ranker`, with drbench's selection and
+    /// smoothing, masking `traffic`.
+    pub fn new(ranker: DriftRanker, traffic: TrafficMask) -> Self {
+        Self::with(ranker, SelectionConfig::default(), traffic, Y_FEAT_TIME_CONSTANT_S)
     }
 
-    /// The perception with `selection` and a smoothing time constant (s).
-    pub fn with(ranker: DriftRanker, selection: SelectionConfig, time_constant_s: f64) -> Self {
-        Self { ranker, selection, time_constant_s, last: None }
+    /// The perception with `selection`, `traffic` and a smoothing time constant (s).
+    pub fn with(ranker: DriftRanker, selection: SelectionConfig, traffic: TrafficMask, time_constant_s: f64) -> Self {
+        Self { ranker, selection, traffic, time_constant_s, last: None }
     }
 }
 
@@ -85,11 +112,17 @@ pub fn range_image_of(scan: &Scan) -> (RangeImage, Vec<Class>) {
 
 impl FeatureSource for GradCamFeatures {
     fn name(&self) -> &'static str {
-        crate::AgentKind::Ours.name()
+        match self.traffic {
+            TrafficMask::Class => crate::AgentKind::Ours.name(),
+            TrafficMask::Lidar(_) => crate::AgentKind::OursLidar.name(),
+        }
     }
 
     fn reset(&mut self) {
         self.last = None;
+        if let TrafficMask::Lidar(detector) = &mut self.traffic {
+            detector.reset();
+        }
     }
 
     fn y_feat(&mut self, obs: &Observation) -> (f64, Telemetry) {
@@ -97,7 +130,7 @@ impl FeatureSource for GradCamFeatures {
         let scan = obs.scan;
         let previous_left = self.last.map(|(_, left)| left);
         let Perception { image, input, explained, chosen, .. } =
-            perceive(&self.ranker, &self.selection, scan, previous_left);
+            perceive(&self.ranker, &self.selection, &mut self.traffic, scan, previous_left);
         let points: Vec<[f64; 3]> = chosen
             .pixels
             .iter()

@@ -27,7 +27,8 @@ fn selection_masks_traffic_keeps_the_stronger_half_and_drops_empty_pixels() {
     classes[2 * columns + 13] = Class::Vehicle;
     map[3 * columns + 18] = 0.8;
     let heights = vec![1.0f32; rows * columns];
-    let facts = PixelFacts { columns, classes: &classes, heights: &heights };
+    let traffic: Vec<bool> = classes.iter().map(|c| *c == Class::Vehicle).collect();
+    let facts = PixelFacts { columns, classes: &classes, heights: &heights, traffic: &traffic };
     let config = SelectionConfig { top_k: 3, traffic_dilation: [3, 3], ..SelectionConfig::reference() };
     let s = select(&map, facts, &config, None);
     assert!(!s.left);
@@ -54,7 +55,8 @@ fn selection_drops_low_and_rear_pixels_and_holds_its_side() {
     map[columns + 14] = 0.7; // forward left, high
     heights[columns + 3] = f32::NAN; // no height known: never a feature
     let config = SelectionConfig { top_k: 1, traffic_dilation: [1, 1], ..SelectionConfig::default() };
-    let facts = PixelFacts { columns, classes: &classes, heights: &heights };
+    let traffic = vec![false; rows * columns];
+    let facts = PixelFacts { columns, classes: &classes, heights: &heights, traffic: &traffic };
     let s = select(&map, facts, &config, None);
     assert!(s.left);
     assert_eq!(s.pixels, vec![columns + 14]);
@@ -78,7 +80,7 @@ fn selection_drops_low_and_rear_pixels_and_holds_its_side() {
         map
     };
     let heights = vec![1.0f32; rows * columns];
-    let facts = PixelFacts { columns, classes: &classes, heights: &heights };
+    let facts = PixelFacts { columns, classes: &classes, heights: &heights, traffic: &traffic };
     let chosen_ok = |map: &[f32], previous: Option<bool>| select(map, facts, &config, previous).left;
     let slightly = side_sums(1.1);
     assert!(!chosen_ok(&slightly, None), "without a side before, the stronger wins");

@@ -173,7 +173,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
     use agents::drndef::network::{COLUMNS, ROWS, R_MAX};
     use agents::drndef::train::LossKind;
     use agents::drndef::{train, DriftRanker, HeadKind, SelectionConfig, TrainConfig};
-    use agents::ours::{perceive, range_image_of};
+    use agents::ours::{perceive, range_image_of, TrafficMask};
 
     let scene = Scene::load(scene_path)?;
     let mut world = World::new(&scene, 0);
@@ -198,7 +198,8 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
             let selection = SelectionConfig::default();
             let total = pool.install(|| {
                 median_ms(3, runs, || {
-                    stages = std::hint::black_box(perceive(ranker, &selection, &scan, None)).stage_ms;
+                    stages = std::hint::black_box(perceive(ranker, &selection, &mut TrafficMask::Class, &scan, None))
+                        .stage_ms;
                 })
             });
             let input = range_image_of(&scan).0.normalized(R_MAX);

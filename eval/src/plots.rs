@@ -29,6 +29,7 @@ fn agent_color(agent: &str) -> RGBColor {
         Ok(agents::AgentKind::Vc) => RGBColor(31, 119, 180),
         Ok(agents::AgentKind::Ladfn) => RGBColor(255, 127, 14),
         Ok(agents::AgentKind::Ours) => RGBColor(44, 160, 44),
+        Ok(agents::AgentKind::OursLidar) => RGBColor(148, 103, 189),
         // Other agents (external ones): the rest of the tab10 palette, by name.
         Err(_) => {
             const OTHERS: [RGBColor; 6] = [

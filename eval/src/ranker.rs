@@ -130,7 +130,10 @@ pub fn features_of(ranker: &DriftRanker, data: &Dataset, i: usize) -> (Vec<f32>,
     let image = data.image(i);
     let explained = ranker.explain(&image);
     let heights = heights_above_ground(&RangeImage::vlp16_from_normalized(&image, R_MAX));
-    let facts = PixelFacts { columns: data.manifest.columns, classes: data.classes(i), heights: &heights };
+    let classes = data.classes(i);
+    // The dataset keeps no poses, so the traffic mask is the class's, as `ours`'s.
+    let traffic: Vec<bool> = classes.iter().map(|c| *c == Class::Vehicle).collect();
+    let facts = PixelFacts { columns: data.manifest.columns, classes, heights: &heights, traffic: &traffic };
     let chosen = select(&explained.map, facts, &SelectionConfig::default(), None);
     (image, explained, chosen)
 }

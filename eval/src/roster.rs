@@ -87,7 +87,7 @@ pub fn resolve(names: &[String], commands: &[String], timeout_s: f64) -> Result<
                 Some(e) => e.clone(),
                 None => {
                     let known: Vec<&str> =
-                        AgentKind::ALL.iter().map(|k| k.name()).chain(external.iter().map(|e| e.name())).collect();
+                        AgentKind::names().into_iter().chain(external.iter().map(|e| e.name())).collect();
                     bail!(
                         "--agents: unknown agent `{name}` (known: {}; add others with --agent-cmd NAME=COMMAND)",
                         known.join(", ")

@@ -104,9 +104,11 @@ pub fn dilate(mask: &[bool], rows: usize, columns: usize, size: [usize; 2]) -> V
 pub struct PixelFacts<'a> {
     /// Columns of the image.
     pub columns: usize,
-    /// The class each pixel sees: `Class::None` where there is no return,
-    /// `Class::Vehicle` on moving traffic.
+    /// The class each pixel sees (`Class::None` where there is no return;
+    /// only that is used).
     pub classes: &'a [Class],
+    /// The pixels on moving traffic, to be masked (`TrafficMask`).
+    pub traffic: &'a [bool],
     /// Height above the local ground (m; `ground::heights_above_ground`).
     pub heights: &'a [f32],
 }
@@ -114,10 +116,9 @@ pub struct PixelFacts<'a> {
 /// Chooses the feature pixels of a map; `previous_left` is the side chosen
 /// last frame, if any (for the hysteresis).
 pub fn select(map: &[f32], facts: PixelFacts, config: &SelectionConfig, previous_left: Option<bool>) -> Selection {
-    let PixelFacts { columns, classes, heights } = facts;
+    let PixelFacts { columns, classes, heights, traffic } = facts;
     let rows = map.len() / columns;
-    let traffic: Vec<bool> = classes.iter().map(|c| *c == Class::Vehicle).collect();
-    let blocked = dilate(&traffic, rows, columns, config.traffic_dilation);
+    let blocked = dilate(traffic, rows, columns, config.traffic_dilation);
     // An unknown (NaN) height is low: no point to judge.
     let low = |i: usize| config.min_height_m.is_some_and(|h| heights[i].is_nan() || (heights[i] as f64) < h);
     let masked: Vec<f32> = (0..map.len())
