@@ -87,6 +87,13 @@ impl DriftRanker {
         let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
         let device = Device::flex();
         // The loader must not take the process down on a corrupt file.
+        let parses = || {
+            std::panic::catch_unwind(|| {
+                burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes.to_vec())).map(|_| ())
+            })
+            .map_err(|_| "the file does not parse".to_string())?
+            .map_err(|e| e.to_string())
+        };
         let load = |head: HeadKind| {
             std::panic::catch_unwind(|| {
                 let record =
@@ -96,8 +103,10 @@ impl DriftRanker {
             .map_err(|_| "the file does not parse".to_string())?
             .map_err(|e| e.to_string())
         };
-        // The file does not say its head: the one whose parameters it holds
-        // exactly is it (a load refuses missing and unused tensors).
+        // Not a model file at all: one reason. Otherwise the file does not
+        // say its head: the one whose parameters it holds exactly is it (a
+        // load refuses missing and unused tensors).
+        parses().map_err(invalid)?;
         let loaded = match load(HeadKind::Sectors) {
             Ok(model) => model,
             Err(sectors) => load(HeadKind::Dense).map_err(|dense| {
