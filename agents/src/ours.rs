@@ -76,7 +76,8 @@ pub fn perceive(
 /// Time constant (s) of y_feat's smoothing: the top-K pixels change from
 /// frame to frame, and a 1 s exponential average (10 frames) steadies the
 /// target while following it well within the 20 m the label looks ahead
-/// (2 s at the fastest desired speed). A design choice, not fitted.
+/// (about 7 s at the default desired speed of 3 m/s). A design choice, not
+/// fitted.
 pub const Y_FEAT_TIME_CONSTANT_S: f64 = 1.0;
 
 /// `ours`'s perception: the ranker's features of the better side.
