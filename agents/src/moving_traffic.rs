@@ -49,9 +49,9 @@ pub const MIN_PIXELS: usize = 10;
 /// a bus is 12 m.
 pub const MAX_LENGTH_M: f64 = 13.0;
 
-/// The last sweep's world points, hashed by `MOVED_M` cells.
+/// A sweep's world points, hashed by `MOVED_M` cells.
 #[derive(Clone, Debug, Default)]
-pub struct LastSweep {
+struct LastSweep {
     cells: HashMap<[i32; 3], Vec<[f64; 3]>>,
 }
 
@@ -116,10 +116,11 @@ impl MovingTraffic {
             let old = self.last.len().saturating_sub(LOOKBACK_SWEEPS - 1).max(1);
             let near = |p: [f64; 3]| self.last.iter().take(old).any(|s| s.near(p));
             let above = |i: usize| world[i].is_some() && heights[i] >= MIN_HEIGHT_M;
-            for object in objects(image, &above) {
+            // Small objects are never traffic: no neighbour search for them.
+            for object in objects(image, &above).into_iter().filter(|o| o.len() >= MIN_PIXELS) {
                 let moved = object.iter().filter(|&&i| !near(world[i].expect("a return"))).count();
                 let long = horizontal_extent(object.iter().map(|&i| world[i].expect("a return"))) > MAX_LENGTH_M;
-                if object.len() >= MIN_PIXELS && moved as f64 >= MOVED_SHARE * object.len() as f64 && !long {
+                if moved as f64 >= MOVED_SHARE * object.len() as f64 && !long {
                     object.iter().for_each(|&i| moving[i] = true);
                 }
             }
@@ -159,15 +160,14 @@ fn objects(image: &RangeImage, member: &dyn Fn(usize) -> bool) -> Vec<Vec<usize>
             let i = object[k];
             k += 1;
             let (r, c) = (i / columns, i % columns);
-            let mut neighbours = vec![(r * columns + (c + 1) % columns, column_step)];
-            neighbours.push((r * columns + (c + columns - 1) % columns, column_step));
-            if r > 0 {
-                neighbours.push(((r - 1) * columns + c, row_step));
-            }
-            if r + 1 < rows {
-                neighbours.push(((r + 1) * columns + c, row_step));
-            }
-            for (j, alpha) in neighbours {
+            // Right, left (the width wraps), up, down; None off the image.
+            let neighbours = [
+                Some((r * columns + (c + 1) % columns, column_step)),
+                Some((r * columns + (c + columns - 1) % columns, column_step)),
+                (r > 0).then(|| ((r - 1) * columns + c, row_step)),
+                (r + 1 < rows).then(|| ((r + 1) * columns + c, row_step)),
+            ];
+            for (j, alpha) in neighbours.into_iter().flatten() {
                 if !seen[j] && member(j) && joined(i, j, alpha) {
                     seen[j] = true;
                     object.push(j);

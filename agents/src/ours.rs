@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use sim::{Class, Scan};
 
+use crate::drndef::features::vehicle_pixels;
 use crate::drndef::ground::heights_above_ground;
 use crate::drndef::network::{COLUMNS, ROWS, R_MAX};
 use crate::drndef::{select, DriftRanker, Explained, PixelFacts, RangeImage, Selection, SelectionConfig};
@@ -43,7 +44,7 @@ impl TrafficMask {
     /// The pixels of `image` (of `scan`) on traffic.
     fn mask(&mut self, scan: &Scan, image: &RangeImage, classes: &[Class], heights: &[f32]) -> Vec<bool> {
         match self {
-            TrafficMask::Class => classes.iter().map(|c| *c == Class::Vehicle).collect(),
+            TrafficMask::Class => vehicle_pixels(classes),
             TrafficMask::Lidar(detector) => detector.mask(scan, image, heights),
         }
     }

@@ -3,6 +3,7 @@
 //! deletion test of what it chose.
 
 use agents::drndef::deletion::deletion;
+use agents::drndef::features::vehicle_pixels;
 use agents::drndef::ground::heights_above_ground;
 use agents::drndef::network::{HeadKind, Ranker, COLUMNS, ROWS};
 use agents::drndef::{select, DriftRanker, PixelFacts, RangeImage, Selection, SelectionConfig};
@@ -27,7 +28,7 @@ fn selection_masks_traffic_keeps_the_stronger_half_and_drops_empty_pixels() {
     classes[2 * columns + 13] = Class::Vehicle;
     map[3 * columns + 18] = 0.8;
     let heights = vec![1.0f32; rows * columns];
-    let traffic: Vec<bool> = classes.iter().map(|c| *c == Class::Vehicle).collect();
+    let traffic = vehicle_pixels(&classes);
     let facts = PixelFacts { columns, classes: &classes, heights: &heights, traffic: &traffic };
     let config = SelectionConfig { top_k: 3, traffic_dilation: [3, 3], ..SelectionConfig::reference() };
     let s = select(&map, facts, &config, None);

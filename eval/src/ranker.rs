@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use agents::drndef::dataset::Dataset;
 use agents::drndef::deletion::{deletion, Deletion};
+use agents::drndef::features::vehicle_pixels;
 use agents::drndef::ground::heights_above_ground;
 use agents::drndef::network::R_MAX;
 use agents::drndef::train::{ranks, score, split_by_scene, EpochReport, Evaluation, TrainConfig};
@@ -132,7 +133,7 @@ pub fn features_of(ranker: &DriftRanker, data: &Dataset, i: usize) -> (Vec<f32>,
     let heights = heights_above_ground(&RangeImage::vlp16_from_normalized(&image, R_MAX));
     let classes = data.classes(i);
     // The dataset keeps no poses, so the traffic mask is the class's, as `ours`'s.
-    let traffic: Vec<bool> = classes.iter().map(|c| *c == Class::Vehicle).collect();
+    let traffic = vehicle_pixels(classes);
     let facts = PixelFacts { columns: data.manifest.columns, classes, heights: &heights, traffic: &traffic };
     let chosen = select(&explained.map, facts, &SelectionConfig::default(), None);
     (image, explained, chosen)

@@ -99,6 +99,12 @@ pub fn dilate(mask: &[bool], rows: usize, columns: usize, size: [usize; 2]) -> V
     out
 }
 
+/// The traffic mask of the simulator's classes: the pixels that see a
+/// `Class::Vehicle` (what `ours` masks, as the paper's code).
+pub fn vehicle_pixels(classes: &[Class]) -> Vec<bool> {
+    classes.iter().map(|c| *c == Class::Vehicle).collect()
+}
+
 /// What is known of each pixel of an image besides its map value.
 #[derive(Clone, Copy, Debug)]
 pub struct PixelFacts<'a> {
@@ -121,18 +127,12 @@ pub fn select(map: &[f32], facts: PixelFacts, config: &SelectionConfig, previous
     let blocked = dilate(traffic, rows, columns, config.traffic_dilation);
     // An unknown (NaN) height is low: no point to judge.
     let low = |i: usize| config.min_height_m.is_some_and(|h| heights[i].is_nan() || (heights[i] as f64) < h);
-    let masked: Vec<f32> = (0..map.len())
-        .map(|i| {
-            // Pixels with no return count in the side sums, as in the
-            // reference code (unless the height filter drops them), but are
-            // never chosen: they have no point.
-            if !blocked[i] && !low(i) && config.forward(i % columns, columns) {
-                map[i]
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let forward: Vec<bool> = (0..columns).map(|c| config.forward(c, columns)).collect();
+    // Pixels with no return count in the side sums, as in the reference
+    // code (unless the height filter drops them), but are never chosen:
+    // they have no point.
+    let counted = |i: usize| !blocked[i] && !low(i) && forward[i % columns];
+    let masked: Vec<f32> = (0..map.len()).map(|i| if counted(i) { map[i] } else { 0.0 }).collect();
     let half = columns / 2;
     let (mut left_sum, mut right_sum) = (0.0, 0.0);
     for (i, v) in masked.iter().enumerate() {
@@ -148,8 +148,7 @@ pub fn select(map: &[f32], facts: PixelFacts, config: &SelectionConfig, previous
         None => left_sum >= right_sum,
     };
     let candidates: Vec<usize> = (0..masked.len())
-        .filter(|&i| ((i % columns < half) == left) && classes[i] != Class::None && !blocked[i] && !low(i))
-        .filter(|&i| config.forward(i % columns, columns))
+        .filter(|&i| ((i % columns < half) == left) && classes[i] != Class::None && counted(i))
         .collect();
     let mut pixels: Vec<usize> = candidates.iter().copied().filter(|&i| masked[i] > 0.0).collect();
     // Strongest first; ties by index, so the choice never depends on sorting.
