@@ -212,10 +212,13 @@ impl Ground {
     /// within it.
     #[inline]
     fn cell(&self, u: f32, v: f32) -> ([f32; 4], f32, f32) {
-        let (i, j) = (u as usize, v as usize);
-        let k = j * self.nx + i;
-        let h = &self.heights;
-        ([h[k], h[k + 1], h[k + self.nx], h[k + self.nx + 1]], u - i as f32, v - j as f32)
+        // Through i32: f32 to usize is a long conversion on x86, and the
+        // grid is far smaller than 2^31 cells a side.
+        let (i, j) = (u as i32, v as i32);
+        let k = j as usize * self.nx + i as usize;
+        // One bounds check for the cell's two rows.
+        let h = &self.heights[k..k + self.nx + 2];
+        ([h[0], h[1], h[self.nx], h[self.nx + 1]], u - i as f32, v - j as f32)
     }
 
     /// The first intersection of the ray `o + t dir` (`dir` unit) with the

@@ -127,14 +127,16 @@ impl Lidar {
         Self { config, elev, elev_tan, azim, halves }
     }
 
-    /// Sensor pose at sweep fraction `u` in [0, 1]: `mount_height` above
-    /// the body frame's origin, along the body's z.
-    fn sensor_pose(&self, path: &[Pose3], u: f64) -> SensorPose {
+    /// Sensor pose at sweep fraction `u` in [0, 1], `mount_height` above
+    /// the body frame's origin along the body's z, and its rotation matrix.
+    fn sensor_pose(&self, path: &[Pose3], u: f64) -> (SensorPose, [[f64; 3]; 3]) {
         let n = path.len() - 1;
         let x = (u * n as f64).clamp(0.0, n as f64);
         let i = (x.floor() as usize).min(n.saturating_sub(1));
         let body = if n == 0 { path[0] } else { path[i].lerp(&path[i + 1], x - i as f64) };
-        body.offset([0.0, 0.0, self.config.mount_height])
+        let rot = body.rotation();
+        let [x, y, z] = body.to_world_with(&rot, [0.0, 0.0, self.config.mount_height]);
+        (Pose3 { x, y, z, ..body }, rot)
     }
 
     /// Per ring, the band of slopes tan(elevation) its rays may take in the
@@ -239,7 +241,7 @@ impl Lidar {
             .into_par_iter()
             .map_init(Vec::new, |local: &mut Vec<Candidate>, c| {
                 let dt = cfg.column_time(c);
-                let pose = self.sensor_pose(input.ego_path, dt / cfg.period);
+                let (pose, rot) = self.sensor_pose(input.ego_path, dt / cfg.period);
                 let t = input.t0 + dt;
                 let cands = &bins.items[bins.starts[c] as usize..bins.starts[c + 1] as usize];
                 // Traffic where it is when this column fires.
@@ -259,12 +261,12 @@ impl Lidar {
                     Candidate { shape, seen, class, rings: ring_mask(&shape, origin, &rings) }
                 }));
                 let local = &local[..];
-                let rot = pose.rotation().map(|row| Vec3::new(row[0] as f32, row[1] as f32, row[2] as f32));
+                let rot = rot.map(|row| Vec3::new(row[0] as f32, row[1] as f32, row[2] as f32));
                 let to_world = |v: Vec3| Vec3::new(rot[0].dot(v), rot[1].dot(v), rot[2].dot(v));
                 let (ac, as_) = self.azim[c];
                 let t_max = cfg.max_range as f32 * 1.2;
                 let mut rays = [Ray::default(); 16];
-                let mut porous = [(0.0, 0.0, 0.0, Class::None); 8];
+                let (mut halves, mut whole) = ([Crossings::EMPTY; 2], [Crossings::EMPTY; 1]);
                 for (r, ray) in rays.iter_mut().enumerate().take(cfg.rings) {
                     let (ec, es) = self.elev[r];
                     let dir_s = Vec3::new(ec * ac, ec * as_, es);
@@ -276,18 +278,21 @@ impl Lidar {
                         let [(c0, s0), (c1, s1)] = self.halves[c];
                         let (d0, d1) =
                             (to_world(Vec3::new(ec * c0, ec * s0, es)), to_world(Vec3::new(ec * c1, ec * s1, es)));
-                        let first = cast_ray(input.ground, local, bit, origin, d0, t_max, None, &mut porous, &mut rng);
+                        cross(local, bit, [d0, d1], t_max, &mut halves);
+                        let [met0, met1] = &mut halves;
+                        let first = end_of_ray(input.ground, met0, origin, d0, None, &mut rng);
                         let hint = first.as_ref().filter(|h| h.class == Class::Ground).map(|h| GroundHint {
                             t: h.t,
                             normal: h.normal,
                             dir: d0,
                         });
-                        let second = cast_ray(input.ground, local, bit, origin, d1, t_max, hint, &mut porous, &mut rng);
+                        let second = end_of_ray(input.ground, met1, origin, d1, hint, &mut rng);
                         let echo = |h: Hit, dir: Vec3| Echo::new(h.t, h.class, h.normal.dot(dir), 0.5);
                         beam::report(first.map(|h| echo(h, d0)), second.map(|h| echo(h, d1)))
                     } else {
                         let dir = to_world(dir_s);
-                        cast_ray(input.ground, local, bit, origin, dir, t_max, None, &mut porous, &mut rng)
+                        cross(local, bit, [dir], t_max, &mut whole);
+                        end_of_ray(input.ground, &mut whole[0], origin, dir, None, &mut rng)
                             .map(|h| Echo::new(h.t, h.class, h.normal.dot(dir), 1.0))
                     };
                     let Some(echo) = echo else { continue };
@@ -296,7 +301,7 @@ impl Lidar {
                     {
                         continue;
                     }
-                    let range = echo.range as f64 + cfg.range_noise_sigma * rng.normal();
+                    let range = echo.range as f64 + cfg.range_noise_sigma * rng.normal_ziggurat();
                     if range < cfg.min_range || range > cfg.max_range {
                         continue;
                     }
@@ -308,23 +313,26 @@ impl Lidar {
             .collect();
 
         let n = cfg.rays();
+        let none = Ray::default();
         let mut scan = Scan {
             frame: input.frame,
             stamp: input.t0,
             rings: cfg.rings,
             columns: cfg.columns,
             period: cfg.period,
-            range: Vec::with_capacity(n),
-            points: Vec::with_capacity(n),
-            class: Vec::with_capacity(n),
+            range: vec![none.range; n],
+            points: vec![none.point; n],
+            class: vec![none.class; n],
             column_time: (0..cfg.columns).map(|c| cfg.column_time(c) as f32).collect(),
             column_pose: columns.iter().map(|(pose, _)| *pose).collect(),
         };
-        // Row-major (ring by ring), written in order.
-        for r in 0..cfg.rings {
-            scan.range.extend(columns.iter().map(|(_, rays)| rays[r].range));
-            scan.points.extend(columns.iter().map(|(_, rays)| rays[r].point));
-            scan.class.extend(columns.iter().map(|(_, rays)| rays[r].class));
+        // Row-major (ring by ring): each column read once, its rays written
+        // to their rows (a pass per row over the columns was 0.2 ms a sweep).
+        for (c, (_, rays)) in columns.iter().enumerate() {
+            for (r, ray) in rays.iter().enumerate().take(cfg.rings) {
+                let i = r * cfg.columns + c;
+                (scan.range[i], scan.points[i], scan.class[i]) = (ray.range, ray.point, ray.class);
+            }
         }
         scan
     }
@@ -343,50 +351,87 @@ fn ring_mask(shape: &Shape, o: Vec3, slopes: &[(f32, f32); 16]) -> u16 {
     let (dz0, dz1) = (z0 - o.z, z1 - o.z);
     let lowest = dz0 / if dz0 < 0.0 { near } else { far };
     let highest = dz1 / if dz1 > 0.0 { near } else { far };
-    slopes
-        .iter()
-        .enumerate()
-        .filter(|(_, &(lo, hi))| hi >= lowest && lo <= highest)
-        .fold(0, |mask, (ring, _)| mask | 1 << ring)
+    let mut mask = 0;
+    for (ring, &(lo, hi)) in slopes.iter().enumerate() {
+        mask |= ((hi >= lowest && lo <= highest) as u16) << ring;
+    }
+    mask
 }
 
-/// Where one ray ends: the nearest solid surface (the ground included),
-/// unless a canopy in front of it stops the beam first. Only the
-/// candidates whose ring mask has `ring_bit` are tested. Canopies are tried
-/// nearest first, each with its own draw; of more than eight along one ray
-/// the nearest eight are kept, in `porous` (scratch space, so that it is
-/// not cleared for every ray). `ground_hint`: where the other half of the
-/// beam crossed the ground.
-#[inline]
-#[allow(clippy::too_many_arguments)]
-fn cast_ray(
-    ground: &Ground,
-    cands: &[Candidate],
-    ring_bit: u16,
-    o: Vec3,
-    dir: Vec3,
-    t_max: f32,
-    ground_hint: Option<GroundHint>,
-    porous: &mut [Porous; 8],
-    rng: &mut KeyedRng,
-) -> Option<Hit> {
-    let (mut best, mut best_shape) = ((t_max, Class::None), None);
-    let mut n_porous = 0;
-    for cand in cands.iter().filter(|c| c.rings & ring_bit != 0) {
-        match cand.seen.cast(dir, best.0) {
-            Some(RayHit::Solid(t)) => (best, best_shape) = ((t, cand.class), Some(&cand.shape)),
+/// What one ray met among a column's candidates: the nearest solid
+/// surface in front of `t_max` and the canopies in front of that.
+#[derive(Clone, Copy)]
+struct Crossings<'a> {
+    /// Range (m) and class of the nearest solid surface (`Class::None`: none).
+    solid: (f32, Class),
+    shape: Option<&'a Shape>,
+    /// The nearest eight canopies on the ray, the first `n_porous` in use.
+    porous: [Porous; 8],
+    n_porous: usize,
+}
+
+impl<'a> Crossings<'a> {
+    const EMPTY: Self =
+        Crossings { solid: (0.0, Class::None), shape: None, porous: [(0.0, 0.0, 0.0, Class::None); 8], n_porous: 0 };
+
+    #[inline]
+    fn add(&mut self, hit: Option<RayHit>, cand: &'a Candidate) {
+        match hit {
+            Some(RayHit::Solid(t)) => (self.solid, self.shape) = ((t, cand.class), Some(&cand.shape)),
             Some(RayHit::Porous { enter, exit, density }) => {
+                let canopy = (enter, exit, density, cand.class);
                 // Keep the nearest canopies: when full, the farthest gives way.
-                if n_porous < porous.len() {
-                    porous[n_porous] = (enter, exit, density, cand.class);
-                    n_porous += 1;
-                } else if let Some(far) = porous.iter_mut().max_by(|a, b| a.0.total_cmp(&b.0)).filter(|f| f.0 > enter) {
-                    *far = (enter, exit, density, cand.class);
+                if self.n_porous < self.porous.len() {
+                    self.porous[self.n_porous] = canopy;
+                    self.n_porous += 1;
+                } else if let Some(far) =
+                    self.porous.iter_mut().max_by(|a, b| a.0.total_cmp(&b.0)).filter(|f| f.0 > enter)
+                {
+                    *far = canopy;
                 }
             }
-            _ => {}
+            None => {}
         }
     }
+}
+
+/// What `N` rays from one origin (a beam's halves) meet among the
+/// candidates, in one pass over them, into `out` (reused from ray to ray,
+/// so that its canopies are not cleared each time): only the candidates
+/// whose ring mask has `ring_bit` are tested.
+#[inline]
+fn cross<'a, const N: usize>(
+    cands: &'a [Candidate],
+    ring_bit: u16,
+    dirs: [Vec3; N],
+    t_max: f32,
+    out: &mut [Crossings<'a>; N],
+) {
+    for ray in out.iter_mut() {
+        (ray.solid, ray.shape, ray.n_porous) = ((t_max, Class::None), None, 0);
+    }
+    for cand in cands.iter().filter(|c| c.rings & ring_bit != 0) {
+        for (ray, &dir) in out.iter_mut().zip(&dirs) {
+            ray.add(cand.seen.cast(dir, ray.solid.0), cand);
+        }
+    }
+}
+
+/// Where one ray ends, given what it met among the candidates: the nearest
+/// solid surface (the ground included), unless a canopy in front of it
+/// stops the beam first. Canopies are tried nearest first, each with its
+/// own draw. `ground_hint`: where the other half of the beam crossed the
+/// ground.
+#[inline]
+fn end_of_ray(
+    ground: &Ground,
+    met: &mut Crossings,
+    o: Vec3,
+    dir: Vec3,
+    ground_hint: Option<GroundHint>,
+    rng: &mut KeyedRng,
+) -> Option<Hit> {
+    let (mut best, mut best_shape) = (met.solid, met.shape);
     // The ground last: only up to the nearest solid surface.
     let (on_ground, mut ground_normal) = match ground_hint {
         // Nothing in front of where the other half met the ground: the
@@ -400,7 +445,7 @@ fn cast_ray(
         Some(t) => (best, best_shape) = ((t, Class::Ground), None),
         None => ground_normal = None,
     }
-    let porous = &mut porous[..n_porous];
+    let porous = &mut met.porous[..met.n_porous];
     porous.sort_by(|a, b| a.0.total_cmp(&b.0));
     for &(enter, exit, density, class) in porous.iter() {
         if enter >= best.0 {

@@ -60,7 +60,11 @@ impl Pose3 {
 
     /// A point of this frame (m) in the parent's coordinates.
     pub fn to_world(&self, p: [f64; 3]) -> [f64; 3] {
-        let r = self.rotation();
+        self.to_world_with(&self.rotation(), p)
+    }
+
+    /// `to_world` with this pose's `rotation()` already at hand.
+    pub fn to_world_with(&self, r: &[[f64; 3]; 3], p: [f64; 3]) -> [f64; 3] {
         let row = |i: usize| r[i][0] * p[0] + r[i][1] * p[1] + r[i][2] * p[2];
         [self.x + row(0), self.y + row(1), self.z + row(2)]
     }
