@@ -104,10 +104,11 @@ impl MovingTraffic {
     /// until `LOOKBACK_SWEEPS` have been seen, the oldest is looked in.
     pub fn mask(&mut self, scan: &Scan, image: &RangeImage, heights: &[f32]) -> Vec<bool> {
         let (rows, columns) = (image.rows, image.columns);
+        let directions = image.directions();
         let world: Vec<Option<[f64; 3]>> = (0..rows * columns)
             .map(|i| {
                 let r = image.range[i] as f64;
-                (r > 0.0).then(|| scan.column_pose[i % columns].to_world(image.point_of(i / columns, i % columns, r)))
+                (r > 0.0).then(|| scan.column_pose[i % columns].to_world(directions.point_of_pixel(i, r)))
             })
             .collect();
         let mut moving = vec![false; rows * columns];

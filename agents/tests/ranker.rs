@@ -140,6 +140,9 @@ fn a_pixel_reprojects_to_where_its_point_was() {
         // Within half a pixel: 0.1 deg across, 1 deg up.
         assert!(gap < r * 0.01, "{p:?} -> ({row}, {col}) -> {q:?}");
         assert_eq!(image.pixel_of(q), (row, col));
+        // The tables of `directions` give the same point, to the bit.
+        assert_eq!(image.directions().point(row, col, r), q);
+        assert_eq!(image.directions().point_of_pixel(row * COLUMNS + col, r), q);
     }
 }
 

@@ -194,14 +194,22 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
     for (ranker, model_name) in [(&given, "given"), (&fresh, "fresh")] {
         for threads in [threads_all, 1] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-            let mut stages = [0.0; 3];
+            let mut stages: Vec<[f64; 3]> = Vec::new();
             let selection = SelectionConfig::default();
             let total = pool.install(|| {
                 median_ms(3, runs, || {
-                    stages = std::hint::black_box(perceive(ranker, &selection, &mut TrafficMask::Class, &scan, None))
-                        .stage_ms;
+                    stages.push(
+                        std::hint::black_box(perceive(ranker, &selection, &mut TrafficMask::Class, &scan, None))
+                            .stage_ms,
+                    );
                 })
             });
+            // Each stage's median over the timed runs (the warm-up's left out).
+            let stage = |k: usize| {
+                let mut v: Vec<f64> = stages[3..].iter().map(|s| s[k]).collect();
+                v.sort_by(f64::total_cmp);
+                round(v[v.len() / 2], 3)
+            };
             let input = range_image_of(&scan).0.normalized(R_MAX);
             let forward = pool.install(|| {
                 median_ms(3, runs, || {
@@ -215,9 +223,9 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
                 "threads": threads,
                 "median_ms": round(total, 3),
                 "forward_only_ms": round(forward, 3),
-                "last_range_image_ms": round(stages[0], 3),
-                "last_ranker_explained_ms": round(stages[1], 3),
-                "last_selection_ms": round(stages[2], 3),
+                "range_image_ms": stage(0),
+                "ranker_explained_ms": stage(1),
+                "selection_ms": stage(2),
             }));
         }
     }

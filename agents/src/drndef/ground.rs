@@ -16,7 +16,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::range_image::RangeImage;
+use super::range_image::{PixelDirections, RangeImage};
 
 /// Steepest slope between neighbouring ground returns: 10 deg, as
 /// Bogoslavskyi and Stachniss's default. Roads are graded by at most
@@ -37,7 +37,9 @@ pub const PLANE_BAND_M: f64 = 0.15;
 pub fn heights_above_ground(image: &RangeImage) -> Vec<f32> {
     let max_slope = MAX_GROUND_SLOPE_DEG.to_radians().tan();
     let mut height = vec![f32::NAN; image.range.len()];
-    let Some(plane) = lowest_ground_plane(image) else {
+    let directions = image.directions();
+    let point = |r: usize, c: usize| point(image, &directions, r, c);
+    let Some(plane) = lowest_ground_plane(image, &point) else {
         return height;
     };
     for c in 0..image.columns {
@@ -47,7 +49,7 @@ pub fn heights_above_ground(image: &RangeImage) -> Vec<f32> {
         // Rows run top to bottom, so up the column is from the last row.
         for r in (0..image.rows).rev() {
             let i = r * image.columns + c;
-            let Some([x, y, z]) = point(image, r, c) else {
+            let Some([x, y, z]) = point(r, c) else {
                 continue;
             };
             let rho = x.hypot(y);
@@ -97,11 +99,11 @@ impl Plane {
 /// on those. Most of a lowest beam's returns are road, and the rest (a
 /// wall's or a car's foot) lie off any plane through road. None if the
 /// image has no return, or its lowest row's returns span no plane.
-fn lowest_ground_plane(image: &RangeImage) -> Option<Plane> {
+fn lowest_ground_plane(image: &RangeImage, point: &impl Fn(usize, usize) -> Option<[f64; 3]>) -> Option<Plane> {
     const CANDIDATES: usize = 60;
     let points: Vec<[f64; 3]> = (0..image.rows)
         .rev()
-        .map(|r| (0..image.columns).filter_map(|c| point(image, r, c)).collect::<Vec<_>>())
+        .map(|r| (0..image.columns).filter_map(|c| point(r, c)).collect::<Vec<_>>())
         .find(|p| !p.is_empty())?;
     let n = points.len();
     let inliers = |plane: Plane| points.iter().filter(move |p| (p[2] - plane.at(p[0], p[1])).abs() <= PLANE_BAND_M);
@@ -125,7 +127,7 @@ fn fit_plane<'a>(points: impl Iterator<Item = &'a [f64; 3]>) -> Option<Plane> {
 }
 
 /// The point (sensor frame, m) of pixel (`r`, `c`)'s return, if it has one.
-fn point(image: &RangeImage, r: usize, c: usize) -> Option<[f64; 3]> {
+fn point(image: &RangeImage, directions: &PixelDirections, r: usize, c: usize) -> Option<[f64; 3]> {
     let range = image.range[r * image.columns + c] as f64;
-    (range > 0.0).then(|| image.point_of(r, c, range))
+    (range > 0.0).then(|| directions.point(r, c, range))
 }

@@ -61,10 +61,27 @@ impl RangeImage {
     /// The point (sensor frame) a pixel's centre sees at range `r`: the
     /// inverse of `pixel_of`, to the pixel's resolution.
     pub fn point_of(&self, row: usize, column: usize, r: f64) -> [f64; 3] {
-        let elevation = (self.fov_up_deg - row as f64 * self.row_step()).to_radians();
-        let phi = ((column as f64 + 0.5) / self.columns as f64 * 2.0 - 1.0) * PI;
-        let (sin_e, cos_e) = elevation.sin_cos();
-        [r * cos_e * phi.cos(), -r * cos_e * phi.sin(), r * sin_e]
+        point_at(self.elevation(row).sin_cos(), self.azimuth(column).sin_cos(), r)
+    }
+
+    /// `point_of` for many pixels: the sines and cosines of every row's
+    /// elevation and every column's azimuth, computed once.
+    pub fn directions(&self) -> PixelDirections {
+        PixelDirections {
+            columns: self.columns,
+            rows: (0..self.rows).map(|r| self.elevation(r).sin_cos()).collect(),
+            azimuths: (0..self.columns).map(|c| self.azimuth(c).sin_cos()).collect(),
+        }
+    }
+
+    /// Elevation of a row's centre (rad).
+    fn elevation(&self, row: usize) -> f64 {
+        (self.fov_up_deg - row as f64 * self.row_step()).to_radians()
+    }
+
+    /// phi = -atan2(y, x) of a column's centre (rad).
+    fn azimuth(&self, column: usize) -> f64 {
+        ((column as f64 + 0.5) / self.columns as f64 * 2.0 - 1.0) * PI
     }
 
     /// Projects points (sensor frame); where several land on one pixel the
@@ -107,4 +124,32 @@ impl RangeImage {
     pub fn normalized(&self, r_max: f32) -> Vec<f32> {
         self.range.iter().map(|&r| if r > 0.0 { (1.0 - r / r_max).max(0.0) } else { 0.0 }).collect()
     }
+}
+
+/// The sines and cosines behind `RangeImage::point_of`, per row and column.
+#[derive(Clone, Debug)]
+pub struct PixelDirections {
+    columns: usize,
+    /// Per row: sin and cos of its elevation.
+    rows: Vec<(f64, f64)>,
+    /// Per column: sin and cos of phi.
+    azimuths: Vec<(f64, f64)>,
+}
+
+impl PixelDirections {
+    /// `RangeImage::point_of(row, column, r)`, to the bit.
+    pub fn point(&self, row: usize, column: usize, r: f64) -> [f64; 3] {
+        point_at(self.rows[row], self.azimuths[column], r)
+    }
+
+    /// The point of pixel `i` (row-major) at range `r`.
+    pub fn point_of_pixel(&self, i: usize, r: f64) -> [f64; 3] {
+        self.point(i / self.columns, i % self.columns, r)
+    }
+}
+
+/// The point at range `r` along elevation e and azimuth phi, from their
+/// (sin, cos).
+fn point_at((sin_e, cos_e): (f64, f64), (sin_phi, cos_phi): (f64, f64), r: f64) -> [f64; 3] {
+    [r * cos_e * cos_phi, -r * cos_e * sin_phi, r * sin_e]
 }
