@@ -54,6 +54,7 @@ fn manifest(samples: usize, drift: f64) -> Vec<u8> {
         s_m: 10.0,
         drift_m: drift,
         drift_rate: None,
+        error_xy_m: None,
         edges: None,
     };
     let m = Manifest {

@@ -198,6 +198,7 @@ fn synthetic(scenes: &[&str], stations: u32) -> Dataset {
                     s_m: 2.0 * station as f64,
                     drift_m: 0.05 * (5 - k) as f64,
                     drift_rate: None,
+                    error_xy_m: None,
                     edges: None,
                 };
                 data.push(sample, &image, &classes);

@@ -255,6 +255,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
                 s_m: 0.0,
                 drift_m: k as f64 * 0.01,
                 drift_rate: None,
+                error_xy_m: None,
                 edges: None,
             };
             data.push(sample, &input, &image.1);

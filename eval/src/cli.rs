@@ -133,7 +133,8 @@ pub struct TrainArgs {
     /// explained) or `dense` (the paper's fully connected layers, GradCAM).
     #[arg(long, default_value = "sectors")]
     pub head: agents::drndef::HeadKind,
-    /// The label the offsets are ordered by: `drift` (over the stretch ahead) or `rate`.
+    /// The label the offsets are ordered by: `drift` (over the stretch
+    /// ahead), `rate`, or `spread` (of the error over the seeds).
     #[arg(long, default_value = "drift")]
     pub label: agents::drndef::Label,
     /// A dataset of scenes never trained on, to report the model's accuracy on.

@@ -3,8 +3,9 @@
 //! every `station_spacing_m` along the road the range image is kept, with
 //! the drift the odometry accumulates over the next `horizon_m` of road:
 //! the RPE over that segment, |trans((T_i^-1 T_j)^-1 (E_i^-1 E_j))| with j
-//! the first frame `horizon_m` of path after i, and the drift rate over the
-//! same stretch (`drift::drift_rates`). The drive is kinematic (Stanley does
+//! the first frame `horizon_m` of path after i, its ground-plane vector
+//! (for the spread over the seeds, `Label::Spread`), and the drift rate over
+//! the same stretch (`drift::drift_rates`). The drive is kinematic (Stanley does
 //! not yield to traffic), so a station whose stretch passes nearer than
 //! `NEAR_TRAFFIC_M` to a vehicle is left out and counted: no car would
 //! drive there, and the odometry's loss on it is not the place's.
@@ -127,7 +128,7 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
     let est: Vec<Pose> = out.odometry.iter().map(|p| p.pose).collect();
     // One stretch, RPE and rate per start frame.
     let stretches = drift::segments(&truth, opts.horizon_m);
-    let rpe = drift::rpe_errors(&truth, &est, opts.horizon_m);
+    let rpe = drift::rpe_vectors(&truth, &est, opts.horizon_m);
     let rate = drift::drift_rates(&truth, &est, opts.horizon_m);
     // One clearance per true pose, as the observer sees every frame.
     let clear = |i: usize, j: usize| capture.clearance_m[i..=j].iter().all(|&c| c >= NEAR_TRAFFIC_M);
@@ -144,7 +145,8 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
             seed,
             station,
             s_m: round(s, 3),
-            drift_m: round(rpe[k], 5),
+            drift_m: round(rpe[k].norm(), 5),
+            error_xy_m: Some([round(rpe[k].x, 5), round(rpe[k].y, 5)]),
             drift_rate: Some(round(rate[k], 7)),
             edges: out.diagnostics.get(k).map(|d| d.less_sharp as u32),
         };

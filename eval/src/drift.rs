@@ -153,10 +153,16 @@ fn relative_error(reference: &[Pose], estimate: &[Pose], i: usize, j: usize) -> 
 /// Relative pose errors (translation, m) over segments of `segment` metres
 /// of reference path (see `segments`): |trans((R_i^-1 R_j)^-1 (E_i^-1 E_j))|.
 pub fn rpe_errors(reference: &[Pose], estimate: &[Pose], segment: f64) -> Vec<f64> {
+    rpe_vectors(reference, estimate, segment).iter().map(|e| e.norm()).collect()
+}
+
+/// The translations of those relative pose errors (m), in the frame of the
+/// segment's reference end: x along the heading, y left, z up.
+pub fn rpe_vectors(reference: &[Pose], estimate: &[Pose], segment: f64) -> Vec<nalgebra::Vector3<f64>> {
     let n = reference.len().min(estimate.len());
     segments(&reference[..n], segment)
         .into_iter()
-        .map(|(i, j, _)| relative_error(reference, estimate, i, j).translation.vector.norm())
+        .map(|(i, j, _)| relative_error(reference, estimate, i, j).translation.vector)
         .collect()
 }
 

@@ -165,7 +165,11 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
     );
     let both =
         |a: &agents::drndef::ceiling::Accuracy| format!("pairs {}, triplets {}", show(a.pairs), show(a.triplets));
-    let labels = [("drift over the stretch (m)", Some(&c.drift)), ("drift rate (m/m)", c.rate.as_ref())];
+    let labels = [
+        ("drift over the stretch (m)", Some(&c.drift)),
+        ("drift rate (m/m)", c.rate.as_ref()),
+        ("spread of the error over the seeds (m)", c.spread.as_ref()),
+    ];
     for (name, l) in labels {
         let Some(l) = l else {
             println!("\nlabel: {name}: not recorded in this dataset");
@@ -173,7 +177,7 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
         };
         let small = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3e}"));
         println!(
-            "\nlabel: {name}; median standard error of a mean {}, median range across a station's offsets {}",
+            "\nlabel: {name}; median standard error {}, median range across a station's offsets {}",
             small(l.standard_error),
             small(l.offset_range)
         );

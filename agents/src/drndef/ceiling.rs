@@ -9,7 +9,7 @@
 
 use serde::Serialize;
 
-use super::dataset::{mean_and_standard_error, station_means, station_values, Label, Sample, StationLabels};
+use super::dataset::{station_labels, station_means, Label, LabelStats, Labels, Sample, StationLabels};
 
 /// How often a predictor orders the offsets of a station as the labels do:
 /// shares of pairs (chance 0.5) and of triplets (chance 1/6); `None` when
@@ -39,6 +39,9 @@ pub struct Ceiling {
     pub drift: LabelCeiling,
     /// The drift rate over it; `None` for a dataset made before it was recorded.
     pub rate: Option<LabelCeiling>,
+    /// The spread of the error over the seeds (`Label::Spread`); `None` for
+    /// a dataset made before the error vectors were recorded.
+    pub spread: Option<LabelCeiling>,
 }
 
 /// What one kind of label can teach.
@@ -47,8 +50,8 @@ pub struct LabelCeiling {
     /// How often the two halves of the seeds agree: the accuracy a perfect
     /// predictor of one half gets on the other.
     pub split_half: Accuracy,
-    /// The median over (scene, station, offset) of the standard error of
-    /// the mean over the seeds (the label's unit); `None` with one seed.
+    /// The median over (scene, station, offset) of the label's standard
+    /// error over the seeds (the label's unit); `None` with one seed.
     pub standard_error: Option<f64>,
     /// The median over stations of the range of the mean labels across
     /// the offsets: what the standard error is to be set against.
@@ -133,7 +136,7 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
     let seeds: Vec<u64> = distinct(&|s| s.seed).into_iter().collect();
     let mut offsets: Vec<f64> = distinct(&|s| s.offset_m.to_bits()).into_iter().map(f64::from_bits).collect();
     offsets.sort_by(f64::total_cmp);
-    let has_rates = samples.iter().all(|s| s.drift_rate.is_some());
+    let has = |f: fn(&Sample) -> bool| !samples.is_empty() && samples.iter().all(f);
     Ceiling {
         samples: samples.len(),
         scenes: samples.iter().map(|s| &s.scene).collect::<std::collections::BTreeSet<_>>().len(),
@@ -145,14 +148,23 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
             .len(),
         offsets,
         drift: label_ceiling(samples, &seeds, Label::Drift),
-        rate: (has_rates && !samples.is_empty()).then(|| label_ceiling(samples, &seeds, Label::Rate)),
+        rate: has(|s| s.drift_rate.is_some()).then(|| label_ceiling(samples, &seeds, Label::Rate)),
+        spread: has(|s| s.error_xy_m.is_some()).then(|| label_ceiling(samples, &seeds, Label::Spread)),
     }
+}
+
+/// The labels of `stats` without their standard errors.
+fn values(stats: LabelStats) -> Labels {
+    stats.into_iter().map(|(k, m)| (k, m.into_iter().map(|(o, (v, _))| (o, v)).collect())).collect()
 }
 
 /// The ceiling and baselines of one label; `seeds` sorted.
 fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeiling {
-    let labels = |keep: &dyn Fn(&Sample) -> bool| station_means(samples, &|s| keep(s).then(|| label.of(s)).flatten());
-    let all = labels(&|_| true);
+    let stats = |keep: &dyn Fn(&Sample) -> bool| station_labels(samples.iter().filter(|s| keep(s)), label);
+    let labels = |keep: &dyn Fn(&Sample) -> bool| values(stats(keep));
+    let all_stats = stats(&|_| true);
+    let mut errors: Vec<f64> = all_stats.values().flat_map(|m| m.values()).filter_map(|&(_, se)| se).collect();
+    let all = values(all_stats);
     // Seeds alternate between the halves in sorted order.
     let in_a = |s: &Sample| seeds.iter().position(|&x| x == s.seed).is_some_and(|i| i % 2 == 0);
     // With one seed the second half is empty: nothing to agree on.
@@ -167,11 +179,7 @@ fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeilin
     // Fewer edges key higher: predicted to drift more.
     let edges = station_means(samples, &|s| s.edges.map(|e| -f64::from(e)));
     let with_labels: Vec<_> = edges.iter().filter_map(|(k, e)| Some((e, all.get(k)?))).collect();
-    // The standard error of each mean, and each station's range of means
-    // across its offsets.
-    let values = station_values(samples, &|s| label.of(s));
-    let mut errors: Vec<f64> =
-        values.values().flat_map(|m| m.values()).filter_map(|v| mean_and_standard_error(v).1).collect();
+    // Each station's range of labels across its offsets.
     let mut ranges: Vec<f64> = all
         .values()
         .filter(|m| m.len() > 1)
@@ -200,7 +208,19 @@ mod tests {
         let edges = Some((1000.0 / (1.0 + drift_m)) as u32);
         // A rate that is the drift's, over 20 m.
         let drift_rate = Some(drift_m / 20.0);
-        Sample { scene: "s".into(), offset_m, seed, station, s_m: station as f64 * 2.0, drift_m, drift_rate, edges }
+        // An error along the road whose norm is the drift.
+        let error_xy_m = Some([drift_m, 0.0]);
+        Sample {
+            scene: "s".into(),
+            offset_m,
+            seed,
+            station,
+            s_m: station as f64 * 2.0,
+            drift_m,
+            drift_rate,
+            error_xy_m,
+            edges,
+        }
     }
 
     /// Labels that are the place's (drift falls to the left, the same on
@@ -242,6 +262,38 @@ mod tests {
         // A dataset made before rates were recorded has no rate ceiling.
         let old: Vec<Sample> = signal.iter().map(|s| Sample { drift_rate: None, ..s.clone() }).collect();
         assert_eq!(ceiling(&old).rate, None);
+    }
+
+    /// The spread is a label of its own: where the odometry's error
+    /// scatters more to the left, on every station, eight seeds order the
+    /// offsets by it nearly as the place does, whatever the mean error.
+    #[test]
+    fn the_spread_over_the_seeds_is_a_label_of_its_own() {
+        let offsets = [-5.0, -2.5, 0.0, 2.5, 5.0];
+        let mut rng = util::KeyedRng::new(&[11]);
+        let mut samples = Vec::new();
+        for station in 0..200 {
+            for seed in 0..8 {
+                for &o in &offsets {
+                    // The scatter doubles at each step to the left; the shared bias does not change.
+                    let sigma = 0.01 * 2f64.powf(o / 2.5);
+                    let e = [0.05 + sigma * rng.normal(), sigma * rng.normal()];
+                    let mut s = sample(station, o, seed, e[0].hypot(e[1]));
+                    s.error_xy_m = Some(e);
+                    samples.push(s);
+                }
+            }
+        }
+        let c = ceiling(&samples).spread.expect("error vectors recorded");
+        assert!(c.split_half.pairs.unwrap() > 0.85, "{c:?}");
+        assert!(c.baseline_right.pairs.unwrap() > 0.9 && c.baseline_left.pairs.unwrap() < 0.1, "{c:?}");
+        // At the middle offset the spread is 0.01 m, with 8 seeds known to about 18%.
+        let se = c.standard_error.unwrap();
+        assert!(se > 0.0005 && se < 0.004, "{c:?}");
+        // One seed has no spread; a dataset without error vectors has no spread ceiling.
+        assert_eq!(Label::Spread.over_seeds(&[&samples[0]]), None);
+        let old: Vec<Sample> = samples.iter().map(|s| Sample { error_xy_m: None, ..s.clone() }).collect();
+        assert_eq!(ceiling(&old).spread, None);
     }
 
     /// Ties in a baseline's key count as each order they allow: with the

@@ -45,6 +45,12 @@ pub struct Sample {
     /// before it was recorded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drift_rate: Option<f64>,
+    /// The odometry's error over that stretch in the ground plane (m):
+    /// along the heading and to the left at the stretch's true end. Its
+    /// spread over the seeds is `Label::Spread`. Absent in datasets made
+    /// before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error_xy_m: Option<[f64; 2]>,
     /// LOAM edge features (less sharp) the odometry found in the station's
     /// sweep: `ladfn`'s cue, for the ceiling's baseline. Absent in
     /// datasets made before it was recorded.
@@ -89,14 +95,53 @@ pub enum Label {
     Drift,
     /// The drift rate over it (m of error per m of road).
     Rate,
+    /// A Monte-Carlo localizability: how far the odometry's ground-plane
+    /// error over the stretch scatters over the seeds (m), the root mean
+    /// square distance of the seeds' error vectors from their mean. On a
+    /// static scene the seeds re-simulate the sweeps at the same true poses
+    /// with other noise, so this is the error the noise alone causes there,
+    /// without the bias all seeds share. Needs two seeds or more.
+    Spread,
 }
 
 impl Label {
-    /// The label of `sample`, if it has one of this kind.
-    pub fn of(self, sample: &Sample) -> Option<f64> {
+    /// The label of one (scene, station, offset) from its samples, one per
+    /// seed, with its standard error (`None` with too few seeds to tell).
+    /// `None` if a sample lacks what the label is made of (a dataset made
+    /// before it was recorded), or, for the spread, with one seed.
+    pub fn over_seeds(self, samples: &[&Sample]) -> Option<(f64, Option<f64>)> {
+        let values = |f: fn(&Sample) -> Option<f64>| samples.iter().map(|s| f(s)).collect::<Option<Vec<f64>>>();
+        if !samples.iter().all(|s| self.recorded(s)) {
+            return None;
+        }
         match self {
-            Label::Drift => Some(sample.drift_m),
-            Label::Rate => sample.drift_rate,
+            Label::Drift => Some(mean_and_standard_error(&values(|s| Some(s.drift_m))?)),
+            Label::Rate => Some(mean_and_standard_error(&values(|s| s.drift_rate)?)),
+            Label::Spread => {
+                let errors = samples.iter().map(|s| s.error_xy_m).collect::<Option<Vec<[f64; 2]>>>()?;
+                let n = errors.len() as f64;
+                if errors.len() < 2 {
+                    return None;
+                }
+                let mean = [0, 1].map(|k| errors.iter().map(|e| e[k]).sum::<f64>() / n);
+                let sum_sq: f64 = errors.iter().map(|e| (e[0] - mean[0]).powi(2) + (e[1] - mean[1]).powi(2)).sum();
+                let spread = (sum_sq / (n - 1.0)).sqrt();
+                // For Gaussian errors, sum_sq / sigma^2 is chi-squared with
+                // 2 (n - 1) degrees of freedom, so the relative standard
+                // error of the spread is about 1 / sqrt(4 (n - 1)).
+                Some((spread, Some(spread / (4.0 * (n - 1.0)).sqrt())))
+            }
+        }
+    }
+}
+
+impl Label {
+    /// Whether `sample` holds what this label is made of.
+    pub fn recorded(self, sample: &Sample) -> bool {
+        match self {
+            Label::Drift => true,
+            Label::Rate => sample.drift_rate.is_some(),
+            Label::Spread => sample.error_xy_m.is_some(),
         }
     }
 }
@@ -107,7 +152,8 @@ impl std::str::FromStr for Label {
         match s {
             "drift" => Ok(Label::Drift),
             "rate" => Ok(Label::Rate),
-            _ => Err(format!("`{s}`: the labels are `drift` and `rate`")),
+            "spread" => Ok(Label::Spread),
+            _ => Err(format!("`{s}`: the labels are `drift`, `rate` and `spread`")),
         }
     }
 }
@@ -117,11 +163,11 @@ pub type StationLabels = BTreeMap<u64, f64>;
 /// Mean label per (scene, station) and offset.
 pub type Labels<'a> = BTreeMap<(&'a str, u32), StationLabels>;
 /// The values per (scene, station) and offset, one per seed, in sample order.
-pub type StationValues<'a> = BTreeMap<(&'a str, u32), BTreeMap<u64, Vec<f64>>>;
+type StationValues<'a> = BTreeMap<(&'a str, u32), BTreeMap<u64, Vec<f64>>>;
 
 /// The values of `value` per (scene, station, offset), of the samples it
 /// has one for.
-pub fn station_values<'a>(samples: &'a [Sample], value: &dyn Fn(&Sample) -> Option<f64>) -> StationValues<'a> {
+fn station_values<'a>(samples: &'a [Sample], value: &dyn Fn(&Sample) -> Option<f64>) -> StationValues<'a> {
     let mut out: StationValues = BTreeMap::new();
     for (s, v) in samples.iter().filter_map(|s| Some((s, value(s)?))) {
         out.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default().push(v);
@@ -136,6 +182,22 @@ pub fn mean_and_standard_error(values: &[f64]) -> (f64, Option<f64>) {
     let mean = values.iter().sum::<f64>() / n;
     let variance = || values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
     (mean, (values.len() > 1).then(|| (variance() / n).sqrt()))
+}
+
+/// A label and its standard error per (scene, station) and offset.
+pub type LabelStats<'a> = BTreeMap<(&'a str, u32), BTreeMap<u64, (f64, Option<f64>)>>;
+
+/// `label` over the seeds of each (scene, station, offset) of `samples`
+/// (`Label::over_seeds`); the ones it cannot be made for are left out.
+pub fn station_labels<'a>(samples: impl Iterator<Item = &'a Sample>, label: Label) -> LabelStats<'a> {
+    let mut groups: BTreeMap<(&str, u32), BTreeMap<u64, Vec<&Sample>>> = BTreeMap::new();
+    for s in samples {
+        groups.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default().push(s);
+    }
+    groups
+        .into_iter()
+        .map(|(k, m)| (k, m.into_iter().filter_map(|(o, g)| Some((o, label.over_seeds(&g)?))).collect()))
+        .collect()
 }
 
 /// The mean over the seeds of each (scene, station, offset) of `value`,

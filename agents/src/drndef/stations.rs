@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::dataset::{mean_and_standard_error, station_values, Dataset, DatasetError, Label};
+use super::dataset::{station_labels, Dataset, DatasetError, Label};
 
 /// Image indices of a triplet: label(positive) < label(anchor) < label(negative).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,26 +50,28 @@ pub struct Station {
 pub struct StationConfig {
     /// The label.
     pub label: Label,
-    /// Smallest drift difference between neighbours of a triplet (m): for
-    /// the drift rate, this over the dataset's horizon.
+    /// Smallest drift difference between neighbours of a triplet (m; the
+    /// spread's too): for the drift rate, this over the dataset's horizon.
     pub min_gap_m: f64,
 }
 
-/// The mean label and its standard error (0 with one seed) of each image.
+/// The label over the seeds and its standard error (0 with one seed) of
+/// each image's (scene, station, offset).
 fn labels(data: &Dataset, label: Label) -> Result<Vec<(f64, f64)>, DatasetError> {
     let samples = &data.manifest.samples;
-    if let Some(i) = samples.iter().position(|s| label.of(s).is_none()) {
-        return Err(DatasetError::Invalid {
-            path: super::dataset::MANIFEST.into(),
-            reason: format!("samples[{i}] has no {label:?} label (a dataset made before it was recorded)"),
-        });
+    let invalid = |reason: String| DatasetError::Invalid { path: super::dataset::MANIFEST.into(), reason };
+    if let Some(i) = samples.iter().position(|s| !label.recorded(s)) {
+        return Err(invalid(format!("samples[{i}] has no {label:?} label (a dataset made before it was recorded)")));
     }
-    let values = station_values(samples, &|s| label.of(s));
-    let stats = |v: &[f64]| {
-        let (mean, se) = mean_and_standard_error(v);
-        (mean, se.unwrap_or(0.0))
-    };
-    Ok(samples.iter().map(|s| stats(&values[&(s.scene.as_str(), s.station)][&s.offset_m.to_bits()])).collect())
+    let stats = station_labels(samples.iter(), label);
+    samples
+        .iter()
+        .enumerate()
+        .map(|(i, s)| match stats[&(s.scene.as_str(), s.station)].get(&s.offset_m.to_bits()) {
+            Some(&(value, se)) => Ok((value, se.unwrap_or(0.0))),
+            None => Err(invalid(format!("samples[{i}]: the {label:?} label needs two seeds or more, it has one"))),
+        })
+        .collect()
 }
 
 /// The standard normal distribution function (Abramowitz and Stegun
@@ -88,7 +90,7 @@ impl Dataset {
     pub fn stations(&self, scenes: &[String], config: &StationConfig) -> Result<Vec<Station>, DatasetError> {
         let labels = labels(self, config.label)?;
         let gap = match config.label {
-            Label::Drift => config.min_gap_m,
+            Label::Drift | Label::Spread => config.min_gap_m,
             Label::Rate => config.min_gap_m / self.manifest.horizon_m,
         };
         // The images of each (scene, seed, station), in first-seen order.
@@ -168,6 +170,7 @@ mod tests {
                     s_m: 0.0,
                     drift_m,
                     drift_rate: Some(drift_m / 20.0),
+                    error_xy_m: Some([drift_m, 0.0]),
                     edges: None,
                 };
                 data.push(sample, &image, &classes);
@@ -208,6 +211,13 @@ mod tests {
         old.manifest.samples[3].drift_rate = None;
         let e = old.stations(&["s".into()], &rate).unwrap_err().to_string();
         assert!(e.contains("samples[3]") && e.contains("Rate"), "{e}");
+        // By the spread over the seeds, offset 1's agreeing seeds come first.
+        let spread = StationConfig { label: Label::Spread, ..config };
+        assert_eq!(data.stations(&["s".into()], &spread).unwrap()[0].pairs[0].less, hi);
+        let mut one = dataset([[0.09, 0.11], [0.10, 0.12], [0.30, 0.30]]);
+        one.manifest.samples.retain(|s| s.seed == 0);
+        let e = one.stations(&["s".into()], &spread).unwrap_err().to_string();
+        assert!(e.contains("samples[0]") && e.contains("two seeds"), "{e}");
     }
 
     #[test]
