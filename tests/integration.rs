@@ -473,6 +473,11 @@ fn dataset_train_and_run_with_the_trained_model() {
     assert!(samples.len() > 20, "{} samples", samples.len());
     assert_eq!(fs::metadata(data.join("images.bin")).unwrap().len(), samples.len() as u64 * 16 * 1800 * 2);
     assert!(samples.iter().all(|s| s["drift_m"].as_f64().unwrap() >= 0.0 && s["drift_rate"].as_f64().unwrap() >= 0.0));
+    // The error vector's ground-plane part is no longer than the drift (its norm with the vertical).
+    assert!(samples.iter().all(|s| {
+        let e: Vec<f64> = s["error_xy_m"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        e[0].hypot(e[1]) <= s["drift_m"].as_f64().unwrap() + 1e-4
+    }));
     // Held at d = 0 or 3 m the kinematic drive passes through the car: those
     // stations are left out and counted, those at -3 m kept.
     let near = dir.join("near");
@@ -492,6 +497,7 @@ fn dataset_train_and_run_with_the_trained_model() {
 
     let stats = ok(&drbench(&["dataset-stats", data.to_str().unwrap()]));
     assert!(stats.contains("label: drift over the stretch") && stats.contains("label: drift rate"), "{stats}");
+    assert!(stats.contains("label: spread of the error over the seeds"), "{stats}");
     assert!(stats.contains("; 0 images left out near traffic") && stats.contains("split-half agreement"), "{stats}");
     let stdout = ok(&drbench(&["train", data.to_str().unwrap(), "--out", model.to_str().unwrap(), "--epochs", "2"]));
     assert!(stdout.contains("epoch   2") && stdout.contains("triplet accuracy"), "{stdout}");
@@ -499,6 +505,10 @@ fn dataset_train_and_run_with_the_trained_model() {
     assert_eq!(prov["epochs"].as_array().unwrap().len(), 2);
     assert_eq!(prov["dataset_hash"].as_str().unwrap().len(), 16);
     assert!(prov["command"].as_str().unwrap().contains("train"));
+    // The provenance states the ceiling the accuracy is to be read against.
+    let ceiling = prov["validation"]["ceiling"]["pairs"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&ceiling), "{ceiling}");
+    assert!(stdout.contains("; ceiling "), "{stdout}");
 
     let run = dir.join("run");
     let s = test_scene("short_poles.yaml");

@@ -104,14 +104,27 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
 /// A model's report on a dataset, as `train` and `explain` print it.
 fn print_report(what: &str, r: &ranker::RankerReport) {
     let o = &r.overall;
+    let show = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3}"));
+    let ceiling = |c: &Option<agents::drndef::ceiling::Accuracy>| {
+        c.as_ref().map_or(String::new(), |c| format!("; ceiling {} / {}", show(c.triplets), show(c.pairs)))
+    };
     println!(
-        "{what}: triplet accuracy {:.3} on {} triplets, pair accuracy {:.3} on {} pairs",
-        o.accuracy, o.triplets, o.pair_accuracy, o.pairs
+        "{what}: triplet accuracy {:.3} on {} triplets, pair accuracy {:.3} on {} pairs{}",
+        o.accuracy,
+        o.triplets,
+        o.pair_accuracy,
+        o.pairs,
+        ceiling(&r.ceiling)
     );
     for s in &r.scenes {
         println!(
-            "  {:<36} triplets {:.3} ({}), pairs {:.3} ({})",
-            s.scene, s.accuracy, s.triplets, s.pair_accuracy, s.pairs
+            "  {:<36} triplets {:.3} ({}), pairs {:.3} ({}){}",
+            s.scene,
+            s.accuracy,
+            s.triplets,
+            s.pair_accuracy,
+            s.pairs,
+            ceiling(&s.ceiling)
         );
     }
     let shares: Vec<String> = r

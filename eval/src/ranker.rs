@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use agents::drndef::dataset::Dataset;
+use agents::drndef::ceiling::{split_half, Accuracy};
+use agents::drndef::dataset::{Dataset, Sample};
 use agents::drndef::deletion::{deletion, Deletion};
 use agents::drndef::features::vehicle_pixels;
 use agents::drndef::ground::heights_above_ground;
@@ -32,6 +33,11 @@ pub struct SceneAccuracy {
     pub pairs: usize,
     /// Share of pairs (whose labels differ) ordered right.
     pub pair_accuracy: f64,
+    /// The scene's ceiling: how often two halves of its seeds order its
+    /// pairs and triplets alike by the label trained on (every pair and
+    /// triplet, where the accuracy counts those the labels tell apart).
+    #[serde(default)]
+    pub ceiling: Option<Accuracy>,
 }
 
 /// Where the top-K GradCAM pixels fall, by class, against how often each
@@ -55,6 +61,9 @@ pub struct RankerReport {
     pub dataset_hash: String,
     /// Loss and accuracies over all stations.
     pub overall: Evaluation,
+    /// The ceiling over all its scenes (see `SceneAccuracy::ceiling`).
+    #[serde(default)]
+    pub ceiling: Option<Accuracy>,
     /// Accuracy per scene.
     pub scenes: Vec<SceneAccuracy>,
     /// Where the features fall, by class.
@@ -78,6 +87,11 @@ pub fn judge(
     // Every image ranked once; each scene scored from the same ranks.
     let z = ranks(ranker, data, &stations);
     let overall = score(&z, &stations, config);
+    let label = config.stations().label;
+    let ceiling_of = |keep: &dyn Fn(&str) -> bool| {
+        let samples: Vec<Sample> = data.manifest.samples.iter().filter(|s| keep(&s.scene)).cloned().collect();
+        Some(split_half(&samples, label))
+    };
     let mut per_scene = Vec::new();
     for s in &scenes {
         let e = score(&z, &data.stations(std::slice::from_ref(s), &config.stations())?, config);
@@ -87,6 +101,7 @@ pub fn judge(
             accuracy: e.accuracy,
             pairs: e.pairs,
             pair_accuracy: e.pair_accuracy,
+            ceiling: ceiling_of(&|name| name == s),
         });
     }
     let (mut features, mut returns) = ([0usize; Class::ALL.len()], [0usize; Class::ALL.len()]);
@@ -119,6 +134,7 @@ pub fn judge(
         dataset: dir.display().to_string(),
         dataset_hash: hash.to_string(),
         overall,
+        ceiling: ceiling_of(&|name| scenes.iter().any(|s| s == name)),
         scenes: per_scene,
         classes,
         deletion: DeletionSummary::of(&deletions),

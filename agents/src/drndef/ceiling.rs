@@ -7,14 +7,14 @@
 //! Trivial baselines are scored against the full labels. Each kind of
 //! label a dataset has (`Label`) gets its own ceiling and baselines.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::dataset::{station_labels, station_means, Label, LabelStats, Labels, Sample, StationLabels};
 
 /// How often a predictor orders the offsets of a station as the labels do:
 /// shares of pairs (chance 0.5) and of triplets (chance 1/6); `None` when
 /// there is none to count.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Accuracy {
     /// Pairs of offsets ordered the same way (a tie counts a half).
     pub pairs: Option<f64>,
@@ -158,18 +158,30 @@ fn values(stats: LabelStats) -> Labels {
     stats.into_iter().map(|(k, m)| (k, m.into_iter().map(|(o, (v, _))| (o, v)).collect())).collect()
 }
 
-/// The ceiling and baselines of one label; `seeds` sorted.
-fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeiling {
-    let stats = |keep: &dyn Fn(&Sample) -> bool| station_labels(samples.iter().filter(|s| keep(s)), label);
-    let labels = |keep: &dyn Fn(&Sample) -> bool| values(stats(keep));
-    let all_stats = stats(&|_| true);
-    let mut errors: Vec<f64> = all_stats.values().flat_map(|m| m.values()).filter_map(|&(_, se)| se).collect();
-    let all = values(all_stats);
+/// How often the two halves of the seeds of `samples` order the offsets
+/// of a station alike by `label`: the ceiling of a ranker of that label.
+pub fn split_half(samples: &[Sample], label: Label) -> Accuracy {
+    let seeds: Vec<u64> =
+        samples.iter().map(|s| s.seed).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+    split_half_of(samples, &seeds, label)
+}
+
+/// `split_half` with the samples' seeds, sorted.
+fn split_half_of(samples: &[Sample], seeds: &[u64], label: Label) -> Accuracy {
+    let labels = |keep: &dyn Fn(&Sample) -> bool| values(station_labels(samples.iter().filter(|s| keep(s)), label));
     // Seeds alternate between the halves in sorted order.
     let in_a = |s: &Sample| seeds.iter().position(|&x| x == s.seed).is_some_and(|i| i % 2 == 0);
     // With one seed the second half is empty: nothing to agree on.
     let (a, b) = (labels(&|s| in_a(s)), labels(&|s| !in_a(s)));
     let halves: Vec<_> = a.iter().filter_map(|(k, la)| Some((la, b.get(k)?))).collect();
+    accuracy(&halves)
+}
+
+/// The ceiling and baselines of one label; `seeds` sorted.
+fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeiling {
+    let all_stats = station_labels(samples.iter(), label);
+    let mut errors: Vec<f64> = all_stats.values().flat_map(|m| m.values()).filter_map(|&(_, se)| se).collect();
+    let all = values(all_stats);
     // A baseline keys each offset by a function of it, lower drifting less.
     let baseline = |key: fn(f64) -> f64| {
         let keys: Vec<StationLabels> =
@@ -188,7 +200,7 @@ fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeilin
         })
         .collect();
     LabelCeiling {
-        split_half: accuracy(&halves),
+        split_half: split_half_of(samples, seeds, label),
         standard_error: median(&mut errors),
         offset_range: median(&mut ranges),
         baseline_left: baseline(|o| -o),
