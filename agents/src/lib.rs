@@ -182,9 +182,14 @@ impl AgentKind {
         }
     }
 
+    /// Every built-in agent, the roster's first.
+    pub fn every() -> impl Iterator<Item = AgentKind> {
+        Self::ALL.into_iter().chain(Self::VARIANTS)
+    }
+
     /// Every agent's command-line name, the roster's first.
     pub fn names() -> Vec<&'static str> {
-        Self::ALL.iter().chain(&Self::VARIANTS).map(|k| k.name()).collect()
+        Self::every().map(|k| k.name()).collect()
     }
 
     /// Whether the agent runs the drift ranker (and its model file).
@@ -220,11 +225,7 @@ impl AgentKind {
 impl std::str::FromStr for AgentKind {
     type Err = AgentError;
     fn from_str(s: &str) -> Result<Self, AgentError> {
-        Self::ALL
-            .into_iter()
-            .chain(Self::VARIANTS)
-            .find(|k| k.name() == s)
-            .ok_or_else(|| AgentError::Unknown(s.to_string()))
+        Self::every().find(|k| k.name() == s).ok_or_else(|| AgentError::Unknown(s.to_string()))
     }
 }
 
@@ -245,16 +246,12 @@ mod tests {
 
     #[test]
     fn agent_kinds_parse_by_name_and_unknown_names_list_the_known() {
-        for kind in AgentKind::ALL.into_iter().chain(AgentKind::VARIANTS) {
+        for kind in AgentKind::every() {
             assert_eq!(kind.name().parse::<AgentKind>().unwrap(), kind);
             assert_eq!(kind.to_string(), kind.name());
         }
         let err = "nope".parse::<AgentKind>().unwrap_err().to_string();
         assert_eq!(err, "unknown agent `nope` (known: vc, ladfn, ours, ours-lidar)");
-        assert!(AgentKind::ALL
-            .iter()
-            .chain(&AgentKind::VARIANTS)
-            .filter(|k| k.uses_ranker())
-            .eq([&AgentKind::Ours, &AgentKind::OursLidar]));
+        assert!(AgentKind::every().filter(|k| k.uses_ranker()).eq([AgentKind::Ours, AgentKind::OursLidar]));
     }
 }

@@ -4,9 +4,9 @@
 //!
 //! 1. Each pixel with a return goes to the world through its column's pose
 //!    (the ground truth, as the agents' control uses).
-//! 2. A pixel moved if no point of the sweep half a second back
-//!    (`LOOKBACK_SWEEPS`) lies within `MOVED_M` of it (a hash of `MOVED_M`
-//!    cells). A static surface seen again from a few metres on is
+//! 2. A pixel moved if no point of the sweeps half a second to 0.8 s back
+//!    (`LOOKBACK_SWEEPS`, `WINDOW_SWEEPS`) lies within `MOVED_M` of it (a
+//!    hash of `MOVED_M` cells). A static surface seen again from a few metres on is
 //!    resampled within a ring's spacing; a vehicle has moved, though only
 //!    its leading and trailing faces show it.
 //! 3. The pixels above the ground (`ground.rs`) are cut into objects
@@ -105,10 +105,12 @@ impl MovingTraffic {
     pub fn mask(&mut self, scan: &Scan, image: &RangeImage, heights: &[f32]) -> Vec<bool> {
         let (rows, columns) = (image.rows, image.columns);
         let directions = image.directions();
+        // Each column's rotation once, not once a pixel.
+        let rotations: Vec<[[f64; 3]; 3]> = scan.column_pose.iter().map(|p| p.rotation()).collect();
         let world: Vec<Option<[f64; 3]>> = (0..rows * columns)
             .map(|i| {
-                let r = image.range[i] as f64;
-                (r > 0.0).then(|| scan.column_pose[i % columns].to_world(directions.point_of_pixel(i, r)))
+                let (r, c) = (image.range[i] as f64, i % columns);
+                (r > 0.0).then(|| scan.column_pose[c].to_world_with(&rotations[c], directions.point_of_pixel(i, r)))
             })
             .collect();
         let mut moving = vec![false; rows * columns];
@@ -138,10 +140,7 @@ impl MovingTraffic {
 /// the 4-neighbourhood (the width wraps), joined by the angle criterion.
 fn objects(image: &RangeImage, member: &dyn Fn(usize) -> bool) -> Vec<Vec<usize>> {
     let (rows, columns) = (image.rows, image.columns);
-    let (row_step, column_step) = (
-        ((image.fov_up_deg - image.fov_down_deg) / (rows - 1) as f64).to_radians(),
-        (360.0 / columns as f64).to_radians(),
-    );
+    let (row_step, column_step) = (image.row_step().to_radians(), (360.0 / columns as f64).to_radians());
     let min_beta = JOIN_ANGLE_DEG.to_radians();
     let joined = |a: usize, b: usize, alpha: f64| {
         let (ra, rb) = (image.range[a] as f64, image.range[b] as f64);

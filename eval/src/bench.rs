@@ -14,15 +14,21 @@ pub fn median_ms(warmup: usize, runs: usize, mut f: impl FnMut()) -> f64 {
     for _ in 0..warmup {
         f();
     }
-    let mut t: Vec<f64> = (0..runs)
-        .map(|_| {
-            let s = Instant::now();
-            f();
-            s.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t[t.len() / 2]
+    median(
+        (0..runs)
+            .map(|_| {
+                let s = Instant::now();
+                f();
+                s.elapsed().as_secs_f64() * 1e3
+            })
+            .collect(),
+    )
+}
+
+/// The median of `values` (the upper one of an even count); not empty.
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
 }
 
 /// The VLP-16 sweep (ours) against the same rays through rapier's query
@@ -92,17 +98,13 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
         let mut loam = odometry::Loam::new(odometry::OdometryConfig::default());
         scans.iter().map(|s| loam.process(s).diagnostics).collect::<Vec<_>>()
     });
-    let median = |f: fn(&odometry::Diagnostics) -> f64| {
-        let mut v: Vec<f64> = diags.iter().skip(1).map(f).collect();
-        v.sort_by(f64::total_cmp);
-        round(v[v.len() / 2], 3)
-    };
+    let median_of = |f: fn(&odometry::Diagnostics) -> f64| round(median(diags.iter().skip(1).map(f).collect()), 3);
     Ok(vec![json!({
         "bench": "odometry",
         "threads": 1,
-        "median_ms": median(|d| d.total_ms),
-        "features_ms": median(|d| d.features_ms),
-        "mapping_ms": median(|d| d.mapping_ms),
+        "median_ms": median_of(|d| d.total_ms),
+        "features_ms": median_of(|d| d.features_ms),
+        "mapping_ms": median_of(|d| d.mapping_ms),
         "sweeps": diags.len(),
         "scene": scene.name,
     })])
@@ -196,8 +198,9 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
             let mut stages: Vec<[f64; 3]> = Vec::new();
             let selection = SelectionConfig::default();
+            const WARMUP: usize = 3;
             let total = pool.install(|| {
-                median_ms(3, runs, || {
+                median_ms(WARMUP, runs, || {
                     stages.push(
                         std::hint::black_box(perceive(ranker, &selection, &mut TrafficMask::Class, &scan, None))
                             .stage_ms,
@@ -205,11 +208,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
                 })
             });
             // Each stage's median over the timed runs (the warm-up's left out).
-            let stage = |k: usize| {
-                let mut v: Vec<f64> = stages[3..].iter().map(|s| s[k]).collect();
-                v.sort_by(f64::total_cmp);
-                round(v[v.len() / 2], 3)
-            };
+            let stage = |k: usize| round(median(stages[WARMUP..].iter().map(|s| s[k]).collect()), 3);
             let input = range_image_of(&scan).0.normalized(R_MAX);
             let forward = pool.install(|| {
                 median_ms(3, runs, || {

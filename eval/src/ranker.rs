@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use agents::drndef::ceiling::{split_half, Accuracy};
-use agents::drndef::dataset::{Dataset, Sample};
+use agents::drndef::dataset::Dataset;
 use agents::drndef::deletion::{deletion, Deletion};
 use agents::drndef::features::vehicle_pixels;
 use agents::drndef::ground::heights_above_ground;
@@ -88,10 +88,8 @@ pub fn judge(
     let z = ranks(ranker, data, &stations);
     let overall = score(&z, &stations, config);
     let label = config.stations().label;
-    let ceiling_of = |keep: &dyn Fn(&str) -> bool| {
-        let samples: Vec<Sample> = data.manifest.samples.iter().filter(|s| keep(&s.scene)).cloned().collect();
-        Some(split_half(&samples, label))
-    };
+    let ceiling_of =
+        |keep: &dyn Fn(&str) -> bool| Some(split_half(data.manifest.samples.iter().filter(|s| keep(&s.scene)), label));
     let mut per_scene = Vec::new();
     for s in &scenes {
         let e = score(&z, &data.stations(std::slice::from_ref(s), &config.stations())?, config);

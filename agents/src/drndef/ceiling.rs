@@ -133,23 +133,22 @@ fn accuracy(stations: &[(&StationLabels, &StationLabels)]) -> Accuracy {
 /// The ceiling and the baselines of `samples`, for each label they have.
 pub fn ceiling(samples: &[Sample]) -> Ceiling {
     let distinct = |f: &dyn Fn(&Sample) -> u64| samples.iter().map(f).collect::<std::collections::BTreeSet<_>>();
-    let seeds: Vec<u64> = distinct(&|s| s.seed).into_iter().collect();
     let mut offsets: Vec<f64> = distinct(&|s| s.offset_m.to_bits()).into_iter().map(f64::from_bits).collect();
     offsets.sort_by(f64::total_cmp);
     let has = |f: fn(&Sample) -> bool| !samples.is_empty() && samples.iter().all(f);
     Ceiling {
         samples: samples.len(),
         scenes: samples.iter().map(|s| &s.scene).collect::<std::collections::BTreeSet<_>>().len(),
-        seeds: seeds.len(),
+        seeds: distinct(&|s| s.seed).len(),
         stations: samples
             .iter()
             .map(|s| (s.scene.as_str(), s.station))
             .collect::<std::collections::BTreeSet<_>>()
             .len(),
         offsets,
-        drift: label_ceiling(samples, &seeds, Label::Drift),
-        rate: has(|s| s.drift_rate.is_some()).then(|| label_ceiling(samples, &seeds, Label::Rate)),
-        spread: has(|s| s.error_xy_m.is_some()).then(|| label_ceiling(samples, &seeds, Label::Spread)),
+        drift: label_ceiling(samples, Label::Drift),
+        rate: has(|s| s.drift_rate.is_some()).then(|| label_ceiling(samples, Label::Rate)),
+        spread: has(|s| s.error_xy_m.is_some()).then(|| label_ceiling(samples, Label::Spread)),
     }
 }
 
@@ -160,15 +159,10 @@ fn values(stats: LabelStats) -> Labels {
 
 /// How often the two halves of the seeds of `samples` order the offsets
 /// of a station alike by `label`: the ceiling of a ranker of that label.
-pub fn split_half(samples: &[Sample], label: Label) -> Accuracy {
+pub fn split_half<'a>(samples: impl Iterator<Item = &'a Sample> + Clone, label: Label) -> Accuracy {
     let seeds: Vec<u64> =
-        samples.iter().map(|s| s.seed).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
-    split_half_of(samples, &seeds, label)
-}
-
-/// `split_half` with the samples' seeds, sorted.
-fn split_half_of(samples: &[Sample], seeds: &[u64], label: Label) -> Accuracy {
-    let labels = |keep: &dyn Fn(&Sample) -> bool| values(station_labels(samples.iter().filter(|s| keep(s)), label));
+        samples.clone().map(|s| s.seed).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+    let labels = |keep: &dyn Fn(&Sample) -> bool| values(station_labels(samples.clone().filter(|s| keep(s)), label));
     // Seeds alternate between the halves in sorted order.
     let in_a = |s: &Sample| seeds.iter().position(|&x| x == s.seed).is_some_and(|i| i % 2 == 0);
     // With one seed the second half is empty: nothing to agree on.
@@ -177,8 +171,8 @@ fn split_half_of(samples: &[Sample], seeds: &[u64], label: Label) -> Accuracy {
     accuracy(&halves)
 }
 
-/// The ceiling and baselines of one label; `seeds` sorted.
-fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeiling {
+/// The ceiling and baselines of one label.
+fn label_ceiling(samples: &[Sample], label: Label) -> LabelCeiling {
     let all_stats = station_labels(samples.iter(), label);
     let mut errors: Vec<f64> = all_stats.values().flat_map(|m| m.values()).filter_map(|&(_, se)| se).collect();
     let all = values(all_stats);
@@ -200,7 +194,7 @@ fn label_ceiling(samples: &[Sample], seeds: &[u64], label: Label) -> LabelCeilin
         })
         .collect();
     LabelCeiling {
-        split_half: split_half_of(samples, seeds, label),
+        split_half: split_half(samples.iter(), label),
         standard_error: median(&mut errors),
         offset_range: median(&mut ranges),
         baseline_left: baseline(|o| -o),

@@ -111,9 +111,6 @@ impl Label {
     /// before it was recorded), or, for the spread, with one seed.
     pub fn over_seeds(self, samples: &[&Sample]) -> Option<(f64, Option<f64>)> {
         let values = |f: fn(&Sample) -> Option<f64>| samples.iter().map(|s| f(s)).collect::<Option<Vec<f64>>>();
-        if !samples.iter().all(|s| self.recorded(s)) {
-            return None;
-        }
         match self {
             Label::Drift => Some(mean_and_standard_error(&values(|s| Some(s.drift_m))?)),
             Label::Rate => Some(mean_and_standard_error(&values(|s| s.drift_rate)?)),
@@ -133,9 +130,7 @@ impl Label {
             }
         }
     }
-}
 
-impl Label {
     /// Whether `sample` holds what this label is made of.
     pub fn recorded(self, sample: &Sample) -> bool {
         match self {
@@ -162,15 +157,14 @@ impl std::str::FromStr for Label {
 pub type StationLabels = BTreeMap<u64, f64>;
 /// Mean label per (scene, station) and offset.
 pub type Labels<'a> = BTreeMap<(&'a str, u32), StationLabels>;
-/// The values per (scene, station) and offset, one per seed, in sample order.
-type StationValues<'a> = BTreeMap<(&'a str, u32), BTreeMap<u64, Vec<f64>>>;
+/// The samples per (scene, station) and offset, in sample order.
+type Groups<'a> = BTreeMap<(&'a str, u32), BTreeMap<u64, Vec<&'a Sample>>>;
 
-/// The values of `value` per (scene, station, offset), of the samples it
-/// has one for.
-fn station_values<'a>(samples: &'a [Sample], value: &dyn Fn(&Sample) -> Option<f64>) -> StationValues<'a> {
-    let mut out: StationValues = BTreeMap::new();
-    for (s, v) in samples.iter().filter_map(|s| Some((s, value(s)?))) {
-        out.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default().push(v);
+/// `samples` grouped by (scene, station) and offset.
+fn groups<'a>(samples: impl Iterator<Item = &'a Sample>) -> Groups<'a> {
+    let mut out: Groups = BTreeMap::new();
+    for s in samples {
+        out.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default().push(s);
     }
     out
 }
@@ -190,11 +184,7 @@ pub type LabelStats<'a> = BTreeMap<(&'a str, u32), BTreeMap<u64, (f64, Option<f6
 /// `label` over the seeds of each (scene, station, offset) of `samples`
 /// (`Label::over_seeds`); the ones it cannot be made for are left out.
 pub fn station_labels<'a>(samples: impl Iterator<Item = &'a Sample>, label: Label) -> LabelStats<'a> {
-    let mut groups: BTreeMap<(&str, u32), BTreeMap<u64, Vec<&Sample>>> = BTreeMap::new();
-    for s in samples {
-        groups.entry((s.scene.as_str(), s.station)).or_default().entry(s.offset_m.to_bits()).or_default().push(s);
-    }
-    groups
+    groups(samples)
         .into_iter()
         .map(|(k, m)| (k, m.into_iter().filter_map(|(o, g)| Some((o, label.over_seeds(&g)?))).collect()))
         .collect()
@@ -203,9 +193,10 @@ pub fn station_labels<'a>(samples: impl Iterator<Item = &'a Sample>, label: Labe
 /// The mean over the seeds of each (scene, station, offset) of `value`,
 /// over the samples it has one for.
 pub fn station_means<'a>(samples: &'a [Sample], value: &dyn Fn(&Sample) -> Option<f64>) -> Labels<'a> {
-    station_values(samples, value)
+    let mean = |g: Vec<&Sample>| mean_and_standard_error(&g.into_iter().filter_map(value).collect::<Vec<f64>>()).0;
+    groups(samples.iter().filter(|s| value(s).is_some()))
         .into_iter()
-        .map(|(k, m)| (k, m.into_iter().map(|(o, v)| (o, mean_and_standard_error(&v).0)).collect()))
+        .map(|(k, m)| (k, m.into_iter().map(|(o, g)| (o, mean(g))).collect()))
         .collect()
 }
 

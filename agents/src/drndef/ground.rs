@@ -38,7 +38,7 @@ pub fn heights_above_ground(image: &RangeImage) -> Vec<f32> {
     let max_slope = MAX_GROUND_SLOPE_DEG.to_radians().tan();
     let mut height = vec![f32::NAN; image.range.len()];
     let directions = image.directions();
-    let point = |r: usize, c: usize| point(image, &directions, r, c);
+    let point = |r: usize, c: usize| return_point(image, &directions, r, c);
     let Some(plane) = lowest_ground_plane(image, &point) else {
         return height;
     };
@@ -127,7 +127,7 @@ fn fit_plane<'a>(points: impl Iterator<Item = &'a [f64; 3]>) -> Option<Plane> {
 }
 
 /// The point (sensor frame, m) of pixel (`r`, `c`)'s return, if it has one.
-fn point(image: &RangeImage, directions: &PixelDirections, r: usize, c: usize) -> Option<[f64; 3]> {
+fn return_point(image: &RangeImage, directions: &PixelDirections, r: usize, c: usize) -> Option<[f64; 3]> {
     let range = image.range[r * image.columns + c] as f64;
     (range > 0.0).then(|| directions.point(r, c, range))
 }

@@ -86,27 +86,13 @@ impl DriftRanker {
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, ModelError> {
         let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
         let device = Device::flex();
-        // The loader must not take the process down on a corrupt file.
-        let parses = || {
-            std::panic::catch_unwind(|| {
-                burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes.to_vec())).map(|_| ())
-            })
-            .map_err(|_| "the file does not parse".to_string())?
-            .map_err(|e| e.to_string())
-        };
-        let load = |head: HeadKind| {
-            std::panic::catch_unwind(|| {
-                let record =
-                    burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes.to_vec()))?;
-                Ranker::new(head, &device).try_load_record(record)
-            })
-            .map_err(|_| "the file does not parse".to_string())?
-            .map_err(|e| e.to_string())
-        };
         // Not a model file at all: one reason. Otherwise the file does not
         // say its head: the one whose parameters it holds exactly is it (a
         // load refuses missing and unused tensors).
-        parses().map_err(invalid)?;
+        let record =
+            unpanicking(|| burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes.to_vec())))
+                .map_err(invalid)?;
+        let load = |head: HeadKind| unpanicking(|| Ranker::new(head, &device).try_load_record(record.clone()));
         let loaded = match load(HeadKind::Sectors) {
             Ok(model) => model,
             Err(sectors) => load(HeadKind::Dense).map_err(|dense| {
@@ -154,4 +140,13 @@ impl DriftRanker {
     pub fn head_kind(&self) -> HeadKind {
         self.model.head_kind()
     }
+}
+
+/// `f`'s result, its error as text; a panic inside it (burn's on some
+/// corrupt files) is an error too: the loader must not take the process
+/// down.
+fn unpanicking<T, E: std::fmt::Display>(f: impl FnOnce() -> Result<T, E>) -> Result<T, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+        .map_err(|_| "the file does not parse".to_string())?
+        .map_err(|e| e.to_string())
 }

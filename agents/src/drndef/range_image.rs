@@ -38,7 +38,7 @@ impl RangeImage {
     }
 
     /// Elevation between neighbouring rows (deg).
-    fn row_step(&self) -> f64 {
+    pub fn row_step(&self) -> f64 {
         (self.fov_up_deg - self.fov_down_deg) / (self.rows - 1) as f64
     }
 
