@@ -180,14 +180,16 @@ impl Ground {
 
     /// `height` at (x, y) relative to the grid's origin (m), in f32: the ray
     /// caster's inner loop.
-    #[inline]
+    #[inline(always)]
     fn height_at(&self, x: f32, y: f32) -> f32 {
         if self.heights.is_empty() {
             return 0.0;
         }
         // Beyond the grid the ground continues level from its edge.
-        let u = (x * self.inv_cell).clamp(0.0, self.max_uv[0] * (1.0 - f32::EPSILON));
-        let v = (y * self.inv_cell).clamp(0.0, self.max_uv[1] * (1.0 - f32::EPSILON));
+        // max then min, not clamp: a NaN becomes 0, so the compiler may
+        // convert to an index without saturating.
+        let u = (x * self.inv_cell).max(0.0).min(self.max_uv[0] * (1.0 - f32::EPSILON));
+        let v = (y * self.inv_cell).max(0.0).min(self.max_uv[1] * (1.0 - f32::EPSILON));
         let ([h00, h10, h01, h11], fu, fv) = self.cell(u, v);
         let bottom = h00 + (h10 - h00) * fu;
         let top = h01 + (h11 - h01) * fu;
@@ -210,15 +212,23 @@ impl Ground {
     /// The bilinear cell at (u, v) (in cells from the grid's origin, inside
     /// the grid): its corners' heights (h00, h10, h01, h11) and the position
     /// within it.
-    #[inline]
+    #[inline(always)]
     fn cell(&self, u: f32, v: f32) -> ([f32; 4], f32, f32) {
         // Through i32: f32 to usize is a long conversion on x86, and the
         // grid is far smaller than 2^31 cells a side.
         let (i, j) = (u as i32, v as i32);
         let k = j as usize * self.nx + i as usize;
-        // One bounds check for the cell's two rows.
-        let h = &self.heights[k..k + self.nx + 2];
-        ([h[0], h[1], h[self.nx], h[self.nx + 1]], u - i as f32, v - j as f32)
+        // One bounds check per row of the cell.
+        let (near, far) = (&self.heights[k..k + 2], &self.heights[k + self.nx..k + self.nx + 2]);
+        ([near[0], near[1], far[0], far[1]], u - i as f32, v - j as f32)
+    }
+
+    /// Height of the ray's point at `t` above the ground (m), the ray
+    /// relative to the grid's origin.
+    #[inline(always)]
+    fn above(&self, o: Vec3, dir: Vec3, t: f32) -> f32 {
+        let p = o + dir * t;
+        p.z - self.height_at(p.x, p.y)
     }
 
     /// The first intersection of the ray `o + t dir` (`dir` unit) with the
@@ -240,52 +250,50 @@ impl Ground {
         }
         // The ray relative to the grid's origin, so f32 keeps sub-mm precision.
         let o = o - Vec3::new(self.origin[0] as f32, self.origin[1] as f32, 0.0);
-        let above = |t: f32| {
-            let p = o + dir * t;
-            p.z - self.height_at(p.x, p.y)
-        };
         let steps = ((t_end - t_top) / MARCH).ceil().max(1.0);
         let step = (t_end - t_top) / steps;
-        let (mut a, mut fa) = (t_top, above(t_top));
+        let (mut a, mut fa) = (t_top, self.above(o, dir, t_top));
         if fa <= 0.0 {
             return (t_top > 0.0).then_some(t_top);
         }
         for k in 1..=steps as usize {
             let b = if k == steps as usize { t_end } else { t_top + step * k as f32 };
-            let fb = above(b);
+            let fb = self.above(o, dir, b);
             if fb <= 0.0 {
-                return Some(refine(&above, (a, fa), (b, fb)));
+                return Some(self.refine(o, dir, (a, fa), (b, fb)));
             }
             (a, fa) = (b, fb);
         }
         None
     }
-}
 
-/// Regula falsi (Illinois) on a bracket with f(a) > 0 >= f(b).
-fn refine(f: &impl Fn(f32) -> f32, (mut a, mut fa): (f32, f32), (mut b, mut fb): (f32, f32)) -> f32 {
-    let mut side = 0;
-    for _ in 0..30 {
-        let t = a - fa * (b - a) / (fb - fa);
-        let ft = f(t);
-        if ft.abs() < 1e-4 || (b - a).abs() < 1e-4 {
-            return t;
-        }
-        if ft > 0.0 {
-            (a, fa) = (t, ft);
-            if side == 1 {
-                fb /= 2.0;
+    /// The crossing in a bracket with `above` > 0 at a and <= 0 at b, by
+    /// regula falsi (Illinois).
+    #[inline(always)]
+    fn refine(&self, o: Vec3, dir: Vec3, (mut a, mut fa): (f32, f32), (mut b, mut fb): (f32, f32)) -> f32 {
+        let mut side = 0;
+        for _ in 0..30 {
+            let t = a - fa * (b - a) / (fb - fa);
+            let ft = self.above(o, dir, t);
+            if ft.abs() < 1e-4 || (b - a).abs() < 1e-4 {
+                return t;
             }
-            side = 1;
-        } else {
-            (b, fb) = (t, ft);
-            if side == -1 {
-                fa /= 2.0;
+            if ft > 0.0 {
+                (a, fa) = (t, ft);
+                if side == 1 {
+                    fb /= 2.0;
+                }
+                side = 1;
+            } else {
+                (b, fb) = (t, ft);
+                if side == -1 {
+                    fa /= 2.0;
+                }
+                side = -1;
             }
-            side = -1;
         }
+        0.5 * (a + b)
     }
-    0.5 * (a + b)
 }
 
 #[cfg(test)]

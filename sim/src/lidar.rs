@@ -142,11 +142,12 @@ impl Lidar {
     /// Per ring, the band of slopes tan(elevation) its rays may take in the
     /// world when the sensor is tilted by up to `tilt` (rad) in roll and
     /// pitch together: tan(e -+ tilt), by the tangent's addition formula.
-    fn ring_slopes(&self, tilt: f64) -> [(f32, f32); 16] {
+    fn ring_slopes(&self, tilt: f64) -> RingSlopes {
         let t = (tilt + 1e-3).tan() as f32;
-        let mut out = [(0.0, 0.0); 16];
-        for (band, &e) in out.iter_mut().zip(&self.elev_tan) {
-            *band = ((e - t) / (1.0 + e * t), (e + t) / (1.0 - e * t));
+        // Rings the sensor does not have meet nothing.
+        let mut out = RingSlopes { lo: [f32::INFINITY; 16], hi: [f32::NEG_INFINITY; 16] };
+        for (r, &e) in self.elev_tan.iter().enumerate() {
+            (out.lo[r], out.hi[r]) = ((e - t) / (1.0 + e * t), (e + t) / (1.0 - e * t));
         }
         out
     }
@@ -236,6 +237,10 @@ impl Lidar {
         let bins = self.bin(input, &movers);
         let n_static = statics.len() as u32;
         let sweep_rng = KeyedRng::new(&[input.seeds[0], input.seeds[1], input.frame]);
+        // One band per ring for the whole sweep, for the largest tilt on the
+        // path: a column's own tilt, between its poses', is no larger (the
+        // sum of two linear functions' magnitudes peaks at an end).
+        let rings = self.ring_slopes(input.ego_path.iter().map(|p| p.roll.abs() + p.pitch.abs()).fold(0.0, f64::max));
 
         let columns: Vec<(SensorPose, [Ray; 16])> = (0..cfg.columns)
             .into_par_iter()
@@ -253,7 +258,6 @@ impl Lidar {
                     }
                 };
                 let origin = Vec3::new(pose.x as f32, pose.y as f32, pose.z as f32);
-                let rings = self.ring_slopes(pose.roll.abs() + pose.pitch.abs());
                 local.clear();
                 local.extend(cands.iter().map(|&k| {
                     let (shape, class) = shape_of(k);
@@ -261,6 +265,7 @@ impl Lidar {
                     Candidate { shape, seen, class, rings: ring_mask(&shape, origin, &rings) }
                 }));
                 let local = &local[..];
+                let seen_rings = local.iter().fold(0, |m, c| m | c.rings);
                 let rot = rot.map(|row| Vec3::new(row[0] as f32, row[1] as f32, row[2] as f32));
                 let to_world = |v: Vec3| Vec3::new(rot[0].dot(v), rot[1].dot(v), rot[2].dot(v));
                 let (ac, as_) = self.azim[c];
@@ -278,6 +283,10 @@ impl Lidar {
                         let [(c0, s0), (c1, s1)] = self.halves[c];
                         let (d0, d1) =
                             (to_world(Vec3::new(ec * c0, ec * s0, es)), to_world(Vec3::new(ec * c1, ec * s1, es)));
+                        // Nothing in the ring's slopes and both halves above level: no echo.
+                        if seen_rings & bit == 0 && d0.z >= 0.0 && d1.z >= 0.0 {
+                            continue;
+                        }
                         cross(local, bit, [d0, d1], t_max, &mut halves);
                         let [met0, met1] = &mut halves;
                         let first = end_of_ray(input.ground, met0, origin, d0, None, &mut rng);
@@ -291,6 +300,9 @@ impl Lidar {
                         beam::report(first.map(|h| echo(h, d0)), second.map(|h| echo(h, d1)))
                     } else {
                         let dir = to_world(dir_s);
+                        if seen_rings & bit == 0 && dir.z >= 0.0 {
+                            continue;
+                        }
                         cross(local, bit, [dir], t_max, &mut whole);
                         end_of_ray(input.ground, &mut whole[0], origin, dir, None, &mut rng)
                             .map(|h| Echo::new(h.t, h.class, h.normal.dot(dir), 1.0))
@@ -338,12 +350,20 @@ impl Lidar {
     }
 }
 
+/// Per ring, the lowest and highest slope its rays may take (two arrays, so
+/// that `ring_mask` compares all rings at once).
+struct RingSlopes {
+    lo: [f32; 16],
+    hi: [f32; 16],
+}
+
 /// Which rings may meet a primitive seen from `o`: those whose slope band
 /// (`Lidar::ring_slopes`) overlaps the slopes dz / dxy of the primitive's
 /// bounding cylinder. Rings outside never test it.
-fn ring_mask(shape: &Shape, o: Vec3, slopes: &[(f32, f32); 16]) -> u16 {
+fn ring_mask(shape: &Shape, o: Vec3, slopes: &RingSlopes) -> u16 {
     let ([cx, cy], r, [z0, z1]) = shape.bounds();
-    let d = (cx - o.x).hypot(cy - o.y);
+    let (dx, dy) = (cx - o.x, cy - o.y);
+    let d = (dx * dx + dy * dy).sqrt();
     let (near, far) = (d - r, d + r);
     if near <= 0.05 {
         return u16::MAX;
@@ -352,8 +372,8 @@ fn ring_mask(shape: &Shape, o: Vec3, slopes: &[(f32, f32); 16]) -> u16 {
     let lowest = dz0 / if dz0 < 0.0 { near } else { far };
     let highest = dz1 / if dz1 > 0.0 { near } else { far };
     let mut mask = 0;
-    for (ring, &(lo, hi)) in slopes.iter().enumerate() {
-        mask |= ((hi >= lowest && lo <= highest) as u16) << ring;
+    for ring in 0..16 {
+        mask |= (((slopes.hi[ring] >= lowest) & (slopes.lo[ring] <= highest)) as u16) << ring;
     }
     mask
 }
@@ -422,7 +442,7 @@ fn cross<'a, const N: usize>(
 /// stops the beam first. Canopies are tried nearest first, each with its
 /// own draw. `ground_hint`: where the other half of the beam crossed the
 /// ground.
-#[inline]
+#[inline(always)]
 fn end_of_ray(
     ground: &Ground,
     met: &mut Crossings,
