@@ -53,13 +53,15 @@ def tum_poses(path):
     return np.array(poses)
 
 
-def kiss_icp_poses(velodyne, max_frames, drop_below=None, voxel_size=None, keep_below=0.0):
+def kiss_icp_poses(velodyne, max_frames, drop_below=None, voxel_size=None, keep_below=0.0, points_per_voxel=None):
     from kiss_icp.config import load_config
     from kiss_icp.kiss_icp import KissICP
 
     config = load_config(None)
     if voxel_size:
         config.mapping.voxel_size = voxel_size
+    if points_per_voxel:
+        config.mapping.max_points_per_voxel = points_per_voxel
     odometry = KissICP(config)
     poses = []
     for k, path in enumerate(sorted(velodyne.glob("*.bin"))):
@@ -113,6 +115,12 @@ def main():
         default=None,
         help="KISS-ICP's map voxel (m) [default: its own, max_range / 100 = 1 m]",
     )
+    parser.add_argument(
+        "--points-per-voxel",
+        type=int,
+        default=None,
+        help="KISS-ICP's most points kept per map voxel (a full voxel takes no more) [default: its own, 20]",
+    )
     args = parser.parse_args()
     episodes = sorted(p.parent.parent for p in args.run_dir.glob("*/*/kitti/poses.txt"))
     if args.agent:
@@ -130,7 +138,14 @@ def main():
         # Ours in the first sweep's frame, as the KITTI poses are.
         first = np.linalg.inv(gt_world[0])
         ours = np.array([first @ p for p in ours_world])
-        peer = kiss_icp_poses(ep / "kitti" / "velodyne", args.max_frames, args.drop_below, args.voxel_size, args.keep_below)
+        peer = kiss_icp_poses(
+            ep / "kitti" / "velodyne",
+            args.max_frames,
+            args.drop_below,
+            args.voxel_size,
+            args.keep_below,
+            args.points_per_voxel,
+        )
         o, k = errors(truth, ours[: len(peer)]), errors(truth, peer)
         name = f"{ep.parent.name}/{ep.name}"
         pairs = " | ".join(f"{a:+.3f} | {b:+.3f}" for a, b in zip(o[1:4], k[1:4]))
