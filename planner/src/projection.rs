@@ -106,7 +106,29 @@ where
         let (ex, ey) = (x[k] - cs, y[k] - cd);
         r2[k] = ex * ex * ia2 + ey * ey * ib2;
     }
-    r2.iter().fold(false, |any, &r| any | (r < one))
+    // An integer OR, which vectorises (a bool's does not).
+    r2.iter().fold(0u8, |any, &r| any | (r < one) as u8) != 0
+}
+
+/// Adds to (dx, dy) each point (x, y)'s displacement to its projection
+/// onto the boundary of the ellipse about (cs, cd) it is inside (`r2`,
+/// its squared radius there, below 1), along the ray from the centre; a
+/// point at the centre is pushed sideways by the semi-axis `b`. Its own
+/// function, so that its slices are known not to overlap and it
+/// vectorises.
+#[inline(always)]
+fn displace(x: &[Lane], y: &[Lane], r2: &[Lane], (cs, cd, b): (Lane, Lane, Lane), dx: &mut [Lane], dy: &mut [Lane]) {
+    let m = r2.len();
+    let (x, y, dx, dy) = (&x[..m], &y[..m], &mut dx[..m], &mut dy[..m]);
+    for k in 0..m {
+        let (ex, ey) = (x[k] - cs, y[k] - cd);
+        let inv = 1.0 / r2[k].max(TINY).sqrt();
+        let centred = r2[k] <= 1e-18;
+        let (px, py) = (if centred { cs } else { cs + ex * inv }, if centred { cd + b } else { cd + ey * inv });
+        let inside = r2[k] < 1.0;
+        dx[k] += if inside { px - x[k] } else { 0.0 };
+        dy[k] += if inside { py - y[k] } else { 0.0 };
+    }
 }
 
 /// Row `r` (of `m` samples) of a lane-layout buffer.
@@ -266,19 +288,7 @@ impl Projection {
             if !ellipse_radii2(tr, t, x, y, r2) {
                 continue;
             }
-            let (cs, cd) = (tr.s[t], tr.d[t]);
-            for k in 0..m {
-                let (ex, ey) = (x[k] - cs, y[k] - cd);
-                let inv = 1.0 / r2[k].max(TINY).sqrt();
-                // Onto the boundary along the ray from the centre; a point
-                // at the centre is pushed sideways.
-                let centred = r2[k] <= 1e-18;
-                let (px, py) =
-                    (if centred { cs } else { cs + ex * inv }, if centred { cd + tr.b } else { cd + ey * inv });
-                let inside = r2[k] < 1.0;
-                dx[k] += if inside { px - x[k] } else { 0.0 };
-                dy[k] += if inside { py - y[k] } else { 0.0 };
-            }
+            displace(x, y, r2, (tr.s[t], tr.d[t], tr.b), dx, dy);
         }
     }
 }
