@@ -11,10 +11,12 @@
 //! collision-free in fewer iterations (`projection`).
 //!
 //! An iteration is two products per axis: the trajectories from the
-//! coefficients, and the coefficients from the targets through the KKT
-//! inverse and the basis' transpose, premultiplied. Between them the
-//! trajectories lie in lanes (a row per quantity and step, the samples
-//! along it), so that the projections vectorise over samples.
+//! coefficients' free part (the coefficients less their constant part, in
+//! the equality constraints' null space: 7 and 6 numbers, not 11), and that
+//! free part from the targets through the KKT inverse and the basis'
+//! transpose, premultiplied. Between them the trajectories lie in lanes (a
+//! row per quantity and step, the samples along it), so that the
+//! projections vectorise over samples.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -121,10 +123,16 @@ impl Default for Weights {
     }
 }
 
-/// The per-axis QP, factorised: c = m1 q + m2 b_eq.
+/// The per-axis QP, factorised: c = m1 q + m2 b_eq. Every such c keeps the
+/// equality constraints, so it is c0 + N z for the constant part c0 = m2
+/// b_eq (+ m1 of a constant q) and an orthonormal basis N of the
+/// constraints' null space, with z = N^T m1 q: the optimizer iterates on z,
+/// 7 and 6 numbers a sample per axis instead of 11.
 struct AxisQp {
     m1: DMatrix<f64>,
     m2: DMatrix<f64>,
+    /// N (coefficients x free directions).
+    null: DMatrix<f64>,
 }
 
 impl AxisQp {
@@ -136,7 +144,24 @@ impl AxisQp {
         k.view_mut((0, n), (n, e)).copy_from(&a_eq.transpose());
         k.view_mut((n, 0), (e, n)).copy_from(&a_eq);
         let inv = k.lu().try_inverse().expect("the planner's KKT matrix is invertible by construction");
-        AxisQp { m1: inv.view((0, 0), (n, n)).into_owned(), m2: inv.view((0, n), (n, e)).into_owned() }
+        // The null space: the eigenvectors of the projector onto it,
+        // I - A^+ A, with eigenvalue 1 (the others are 0).
+        let pinv = a_eq.clone().pseudo_inverse(1e-12).expect("the constraints' pseudo-inverse exists");
+        let projector = DMatrix::identity(n, n) - pinv * &a_eq;
+        let eigen = projector.symmetric_eigen();
+        let free: Vec<_> =
+            (0..n).filter(|&i| eigen.eigenvalues[i] > 0.5).map(|i| eigen.eigenvectors.column(i)).collect();
+        assert_eq!(free.len(), n - e, "the planner's equality constraints are independent by construction");
+        AxisQp {
+            m1: inv.view((0, 0), (n, n)).into_owned(),
+            m2: inv.view((0, n), (n, e)).into_owned(),
+            null: DMatrix::from_columns(&free),
+        }
+    }
+
+    /// Free directions.
+    fn free(&self) -> usize {
+        self.null.ncols()
     }
 }
 
@@ -156,9 +181,9 @@ pub struct BatchOptimizer {
     forward: DMatrix<f64>,
     /// `forward` in the lanes' type.
     forward_lanes: Vec<Lane>,
-    /// Per axis, the coefficients from the targets: M1 [P; P'; P'']^T
-    /// (coefficients x 3 steps, column-major), M1 the KKT inverse's cost
-    /// block, in the lanes' type.
+    /// Per axis, the free part z of the coefficients from the targets:
+    /// N^T M1 [P; P'; P'']^T (free directions x 3 steps, column-major), M1
+    /// the KKT inverse's cost block, in the lanes' type.
     solve_s: Vec<Lane>,
     solve_d: Vec<Lane>,
     obstacles: usize,
@@ -242,8 +267,8 @@ impl BatchOptimizer {
         let backward = forward.transpose();
         let lanes = |m: DMatrix<f64>| m.iter().map(|&x| x as Lane).collect();
         BatchOptimizer {
-            solve_s: lanes(&qp_s.m1 * &backward),
-            solve_d: lanes(&qp_d.m1 * &backward),
+            solve_s: lanes(qp_s.null.transpose() * &qp_s.m1 * &backward),
+            solve_d: lanes(qp_d.null.transpose() * &qp_d.m1 * &backward),
             forward_lanes: lanes(forward.clone()),
             qp_s,
             qp_d,
@@ -255,12 +280,14 @@ impl BatchOptimizer {
     }
 
     /// Floating-point operations of one iteration's matrix products for
-    /// `samples` samples: per axis the trajectories ([P; P'; P''], 3 steps x
-    /// coefficients) and the coefficients from the targets (the solve,
-    /// coefficients x (3 steps + 1)), a multiply and an add each.
+    /// `samples` samples: per axis the trajectories (3 steps x (free
+    /// directions + 1), the last column the constant part) and the free
+    /// part from the targets (free directions x 3 steps), a multiply and an
+    /// add each.
     pub fn product_flop_per_iteration(&self, samples: usize) -> f64 {
-        let (forward, solve) = (self.forward_lanes.len(), self.solve_s.len() + self.basis.coefficients());
-        (2 * 2 * (forward + solve) * samples) as f64
+        let rows = 3 * self.basis.steps();
+        let axis = |qp: &AxisQp| rows * (qp.free() + 1) + qp.free() * rows;
+        (2 * (axis(&self.qp_s) + axis(&self.qp_d)) * samples) as f64
     }
 
     /// The equality right-hand sides of a problem, per axis.
@@ -291,12 +318,8 @@ impl BatchOptimizer {
     /// (column-major, one column per sample) and `forward` ([P; P'; P'']).
     fn trajectories<T: Element + From<u8>>(&self, forward: &[T], c: (&[T], &[T]), traj: (&mut [T], &mut [T])) {
         let nc = self.basis.coefficients();
-        let (rows, m) = (3 * self.basis.steps(), c.0.len() / nc);
-        let (coefficients, lanes) = (Layout::col_major(nc, m).t(), Layout::col_major(m, rows));
-        let forward = (forward, Layout::col_major(rows, nc).t());
-        let (one, zero) = (T::from(1), T::from(0));
-        gemm(one, (c.0, coefficients), forward, zero, (traj.0, lanes));
-        gemm(one, (c.1, coefficients), forward, zero, (traj.1, lanes));
+        trajectories_of(forward, nc, c.0, traj.0);
+        trajectories_of(forward, nc, c.1, traj.1);
     }
 
     /// Runs `iterations` of alternating minimisation on every sample.
@@ -325,41 +348,69 @@ impl BatchOptimizer {
         let b = &self.basis;
         let (n, nc, m) = (b.steps(), b.coefficients(), batch.cs.ncols());
         let (bs, bd) = self.b_eq(pr);
-        // The objective's linear term toward y_feat, constant like the
-        // equality constraints, joins their part of the QP's solution: a
-        // last column of the solve, applied to a last target row of ones.
+        // The constant part of the QP's solution c0: the equality
+        // constraints' and the objective's linear term toward y_feat's.
         let lateral = DVector::from_fn(nc, |i, _| b.p.column(i).sum() * w.lateral * pr.y_feat);
         let offset_s = &self.qp_s.m2 * &bs;
         let offset_d = &self.qp_d.m2 * &bd + &self.qp_d.m1 * &lateral;
-        let with_offset = |solve: &[Lane], offset: &DVector<f64>| {
-            solve.iter().copied().chain(offset.iter().map(|&x| x as Lane)).collect::<Vec<Lane>>()
+        // Per axis, c = [N | c0] [z; 1], and the trajectories [P; P'; P''] c.
+        let lift = |qp: &AxisQp, c0: &DVector<f64>| {
+            let mut lift = DMatrix::zeros(nc, qp.free() + 1);
+            lift.view_mut((0, 0), (nc, qp.free())).copy_from(&qp.null);
+            lift.set_column(qp.free(), c0);
+            lift
         };
-        let (solve_s, solve_d) = (with_offset(&self.solve_s, &offset_s), with_offset(&self.solve_d, &offset_d));
+        let (lift_s, lift_d) = (lift(&self.qp_s, &offset_s), lift(&self.qp_d, &offset_d));
+        let lanes = |m: &DMatrix<f64>| m.iter().map(|&x| x as Lane).collect::<Vec<Lane>>();
+        let (forward_s, forward_d) = (lanes(&(&self.forward * &lift_s)), lanes(&(&self.forward * &lift_d)));
+        let (lift_s, lift_d) = (lanes(&lift_s), lanes(&lift_d));
+        let (fs, fd) = (self.qp_s.free(), self.qp_d.free());
         let mut projection = Projection::new(pr, w, &self.obstacle_tracks(pr), self.obstacles, n, m);
         let to_lanes = |v: &[f64]| v.iter().map(|&x| x as Lane).collect::<Vec<Lane>>();
         let (mut cs, mut cd) = (to_lanes(batch.cs.as_slice()), to_lanes(batch.cd.as_slice()));
+        // [z; 1] per sample (column-major).
+        let free = |f: usize| (0..m).flat_map(|_| std::iter::repeat_n(0.0, f).chain([1.0])).collect::<Vec<Lane>>();
+        let (mut zs, mut zd) = (free(fs), free(fd));
         let (mut traj_s, mut traj_d) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
-        let targets = || [vec![0.0; 3 * n * m], vec![1.0; m]].concat();
-        let (mut target_s, mut target_d) = (targets(), targets());
-        let rows = Layout::col_major(m, 3 * n + 1).t();
+        let (mut target_s, mut target_d) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
+        let rows = Layout::col_major(m, 3 * n).t();
+        let lift_to_lanes = |cs: &mut [Lane], cd: &mut [Lane], zs: &[Lane], zd: &[Lane]| {
+            for (c, lift, z, f) in [(cs, &lift_s, zs, fs), (cd, &lift_d, zd, fd)] {
+                let (lift, z) = ((lift.as_slice(), Layout::col_major(nc, f + 1)), (z, Layout::col_major(f + 1, m)));
+                gemm(1.0, lift, z, 0.0, (c, Layout::col_major(nc, m)));
+            }
+        };
         let to_batch = |batch: &mut Batch, cs: &[Lane], cd: &[Lane]| {
             for (to, from) in [(&mut batch.cs, cs), (&mut batch.cd, cd)] {
                 to.iter_mut().zip(from).for_each(|(to, &from)| *to = from as f64);
             }
         };
-        let steps = 3 * n * m;
         for iteration in 0..iterations {
-            self.trajectories(&self.forward_lanes, (&cs, &cd), (&mut traj_s, &mut traj_d));
-            projection.targets((&traj_s, &traj_d), (&mut target_s[..steps], &mut target_d[..steps]), iteration > 0);
-            // c = M1 [P; P'; P'']^T target + the constant part, every sample at once.
-            for (c, solve, target) in [(&mut cs, &solve_s, &target_s), (&mut cd, &solve_d, &target_d)] {
-                let solve = (solve.as_slice(), Layout::col_major(nc, 3 * n + 1));
-                gemm(1.0, solve, (target, rows), 0.0, (c.as_mut_slice(), Layout::col_major(nc, m)));
+            if iteration == 0 {
+                // The samples as drawn, which need not keep the constraints.
+                self.trajectories(&self.forward_lanes, (&cs, &cd), (&mut traj_s, &mut traj_d));
+            } else {
+                trajectories_of(&forward_s, fs + 1, &zs, &mut traj_s);
+                trajectories_of(&forward_d, fd + 1, &zd, &mut traj_d);
+            }
+            projection.targets((&traj_s, &traj_d), (&mut target_s, &mut target_d), iteration > 0);
+            // z = N^T M1 [P; P'; P'']^T target, every sample at once (the
+            // ones row below z stays).
+            for (z, f, solve, target) in
+                [(&mut zs, fs, &self.solve_s, &target_s), (&mut zd, fd, &self.solve_d, &target_d)]
+            {
+                let solve = (solve.as_slice(), Layout::col_major(f, 3 * n));
+                let free_rows = Layout { rows: f, cols: m, row_stride: 1, col_stride: f + 1 };
+                gemm(1.0, solve, (target, rows), 0.0, (z.as_mut_slice(), free_rows));
             }
             if let Some(observe) = observe.as_mut() {
+                lift_to_lanes(&mut cs, &mut cd, &zs, &zd);
                 to_batch(batch, &cs, &cd);
                 observe(iteration + 1, batch);
             }
+        }
+        if iterations > 0 {
+            lift_to_lanes(&mut cs, &mut cd, &zs, &zd);
         }
         to_batch(batch, &cs, &cd);
     }
@@ -413,6 +464,17 @@ impl BatchOptimizer {
         }
         Scores { cost, obstacle, road, dynamics, curvature }
     }
+}
+
+/// The trajectories [x; x'; x''] of every sample along one axis, in lanes
+/// (column-major samples x 3 steps), into `traj`, from `forward` (3 steps x
+/// `k`, column-major) and `k` numbers per sample in `c` (column-major, one
+/// column per sample).
+fn trajectories_of<T: Element + From<u8>>(forward: &[T], k: usize, c: &[T], traj: &mut [T]) {
+    let (rows, m) = (forward.len() / k, c.len() / k);
+    let (coefficients, lanes) = (Layout::col_major(k, m).t(), Layout::col_major(m, rows));
+    let forward = (forward, Layout::col_major(rows, k).t());
+    gemm(T::from(1), (c, coefficients), forward, T::from(0), (traj, lanes));
 }
 
 #[cfg(test)]
