@@ -106,10 +106,17 @@ impl GradCamFeatures {
 }
 
 /// The scan's range image and the class each pixel sees (the nearest
-/// return's, as the range).
+/// return's, as the range). A sweep in the image's own layout (the
+/// VLP-16's: ring r and column c are pixel (r, c), docs/DESIGN.md) is
+/// placed pixel by pixel; any other is projected point by point.
 pub fn range_image_of(scan: &Scan) -> (RangeImage, Vec<Class>) {
+    let image = RangeImage::vlp16();
     let returns = (0..scan.range.len()).filter(|&i| scan.has_return(i));
-    RangeImage::vlp16().project_labelled(returns.map(|i| (scan.points[i].map(f64::from), scan.class[i])))
+    let point = |i: usize| (scan.points[i].map(f64::from), scan.class[i]);
+    if (scan.rings, scan.columns, scan.fov_deg) == (image.rows, image.columns, [image.fov_up_deg, image.fov_down_deg]) {
+        return image.place_labelled(returns.map(|i| (i, point(i).0, point(i).1)));
+    }
+    image.project_labelled(returns.map(point))
 }
 
 impl FeatureSource for GradCamFeatures {

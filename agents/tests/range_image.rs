@@ -32,6 +32,12 @@ fn projecting_a_scan_puts_every_point_back_in_its_ring_and_column() {
             scan.range[i]
         );
     }
+    // The organised sweep placed pixel by pixel (`range_image_of`) is the
+    // same image and labels, to the bit, as the point-by-point projection.
+    let returns = || (0..scan.range.len()).filter(|&i| scan.has_return(i));
+    let general =
+        RangeImage::vlp16().project_labelled(returns().map(|i| (scan.points[i].map(f64::from), scan.class[i])));
+    assert_eq!(agents::ours::range_image_of(&scan), general);
     let px = projected.normalized(45.0);
     assert!(px.iter().all(|v| (0.0..=1.0).contains(v)));
     assert!(px.iter().filter(|v| **v == 0.0).count() >= scan.range.iter().filter(|r| **r == 0.0).count());

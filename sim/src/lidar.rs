@@ -332,6 +332,7 @@ impl Lidar {
             rings: cfg.rings,
             columns: cfg.columns,
             period: cfg.period,
+            fov_deg: [cfg.fov_up_deg, cfg.fov_down_deg],
             range: vec![none.range; n],
             points: vec![none.point; n],
             class: vec![none.class; n],

@@ -21,6 +21,9 @@ pub struct Scan {
     pub columns: usize,
     /// Sweep period (s).
     pub period: f64,
+    /// Elevation of the top and the bottom ring (deg), the rings equally
+    /// spaced between: with `rings` and `columns`, the sweep's layout.
+    pub fov_deg: [f64; 2],
     /// Measured range (m); 0 where there is no return.
     pub range: Vec<f32>,
     /// Point in the sensor frame at its column's firing time (m); zero

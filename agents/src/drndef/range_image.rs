@@ -93,17 +93,30 @@ impl RangeImage {
     /// The same, carrying a label per point: each pixel gets the nearest
     /// point's (default where there is none).
     pub fn project_labelled<L: Copy + Default>(
-        mut self,
+        self,
         points: impl IntoIterator<Item = ([f64; 3], L)>,
     ) -> (RangeImage, Vec<L>) {
+        let geometry = RangeImage { range: Vec::new(), ..self };
+        self.place_labelled(points.into_iter().map(move |(p, label)| {
+            let (row, col) = geometry.pixel_of(p);
+            (row * geometry.columns + col, p, label)
+        }))
+    }
+
+    /// `project_labelled` for points whose pixels are known (index row x
+    /// columns plus column), as an organised sweep in this image's layout
+    /// has them: the same image, without a projection's trigonometry per
+    /// point.
+    pub fn place_labelled<L: Copy + Default>(
+        mut self,
+        points: impl IntoIterator<Item = (usize, [f64; 3], L)>,
+    ) -> (RangeImage, Vec<L>) {
         let mut labels = vec![L::default(); self.range.len()];
-        for (p, label) in points {
+        for (i, p, label) in points {
             let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() as f32;
             if !(r > 0.0 && r.is_finite()) {
                 continue;
             }
-            let (row, col) = self.pixel_of(p);
-            let i = row * self.columns + col;
             if self.range[i] == 0.0 || r < self.range[i] {
                 self.range[i] = r;
                 labels[i] = label;
