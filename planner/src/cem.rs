@@ -23,7 +23,9 @@ pub struct PlannerConfig {
     pub samples: usize,
     /// Elites refitted per CEM iteration.
     pub elites: usize,
-    /// CEM iterations per cycle, and optimizer iterations per CEM iteration.
+    /// CEM iterations per cycle. One by default, as the paper's CEM-MPC
+    /// refits its distribution once per MPC iteration, warm-starting the
+    /// next (docs/planner.md, "One CEM iteration a cycle").
     pub cem_iterations: usize,
     /// Optimizer iterations per CEM iteration.
     pub inner_iterations: usize,
@@ -58,7 +60,7 @@ impl Default for PlannerConfig {
             horizon: 5.0,
             samples: 1000,
             elites: 50,
-            cem_iterations: 2,
+            cem_iterations: 1,
             inner_iterations: 10,
             max_obstacles: 5,
             weights: Weights::default(),
