@@ -114,7 +114,10 @@ pub fn range_image_of(scan: &Scan) -> (RangeImage, Vec<Class>) {
     let returns = (0..scan.range.len()).filter(|&i| scan.has_return(i));
     let point = |i: usize| (scan.points[i].map(f64::from), scan.class[i]);
     if (scan.rings, scan.columns, scan.fov_deg) == (image.rows, image.columns, [image.fov_up_deg, image.fov_down_deg]) {
-        return image.place_labelled(returns.map(|i| (i, point(i).0, point(i).1)));
+        return image.place_labelled(returns.map(|i| {
+            let (p, class) = point(i);
+            (i, p, class)
+        }));
     }
     image.project_labelled(returns.map(point))
 }

@@ -211,7 +211,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
             let stage = |k: usize| round(median(stages[WARMUP..].iter().map(|s| s[k]).collect()), 3);
             let input = range_image_of(&scan).0.normalized(R_MAX);
             let forward = pool.install(|| {
-                median_ms(3, runs, || {
+                median_ms(WARMUP, runs, || {
                     std::hint::black_box(ranker.rank(&[&input]));
                 })
             });

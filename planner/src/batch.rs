@@ -283,7 +283,8 @@ impl BatchOptimizer {
     /// `samples` samples: per axis the trajectories (3 steps x (free
     /// directions + 1), the last column the constant part) and the free
     /// part from the targets (free directions x 3 steps), a multiply and an
-    /// add each.
+    /// add each. The first iteration's trajectories, from the samples' own
+    /// coefficients (3 steps x coefficients), are counted as the others'.
     pub fn product_flop_per_iteration(&self, samples: usize) -> f64 {
         let rows = 3 * self.basis.steps();
         let axis = |qp: &AxisQp| rows * (qp.free() + 1) + qp.free() * rows;
@@ -361,13 +362,13 @@ impl BatchOptimizer {
             lift
         };
         let (lift_s, lift_d) = (lift(&self.qp_s, &offset_s), lift(&self.qp_d, &offset_d));
-        let lanes = |m: &DMatrix<f64>| m.iter().map(|&x| x as Lane).collect::<Vec<Lane>>();
-        let (forward_s, forward_d) = (lanes(&(&self.forward * &lift_s)), lanes(&(&self.forward * &lift_d)));
-        let (lift_s, lift_d) = (lanes(&lift_s), lanes(&lift_d));
+        let lanes = |v: &[f64]| v.iter().map(|&x| x as Lane).collect::<Vec<Lane>>();
+        let (forward_s, forward_d) =
+            (lanes((&self.forward * &lift_s).as_slice()), lanes((&self.forward * &lift_d).as_slice()));
+        let (lift_s, lift_d) = (lanes(lift_s.as_slice()), lanes(lift_d.as_slice()));
         let (fs, fd) = (self.qp_s.free(), self.qp_d.free());
         let mut projection = Projection::new(pr, w, &self.obstacle_tracks(pr), self.obstacles, n, m);
-        let to_lanes = |v: &[f64]| v.iter().map(|&x| x as Lane).collect::<Vec<Lane>>();
-        let (mut cs, mut cd) = (to_lanes(batch.cs.as_slice()), to_lanes(batch.cd.as_slice()));
+        let (mut cs, mut cd) = (lanes(batch.cs.as_slice()), lanes(batch.cd.as_slice()));
         // [z; 1] per sample (column-major).
         let free = |f: usize| (0..m).flat_map(|_| std::iter::repeat_n(0.0, f).chain([1.0])).collect::<Vec<Lane>>();
         let (mut zs, mut zd) = (free(fs), free(fd));

@@ -186,8 +186,8 @@ impl Ground {
             return 0.0;
         }
         // Beyond the grid the ground continues level from its edge.
-        // max then min, not clamp: a NaN becomes 0, so the compiler may
-        // convert to an index without saturating.
+        // max then min, not clamp: a NaN coordinate is taken as the grid's
+        // first row or column instead of giving a NaN height.
         let u = (x * self.inv_cell).max(0.0).min(self.max_uv[0] * (1.0 - f32::EPSILON));
         let v = (y * self.inv_cell).max(0.0).min(self.max_uv[1] * (1.0 - f32::EPSILON));
         let ([h00, h10, h01, h11], fu, fv) = self.cell(u, v);

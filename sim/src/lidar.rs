@@ -161,7 +161,7 @@ impl Lidar {
         let o = path[0];
         // Roll and pitch move the sensor sideways over its mount and turn a
         // beam's azimuth by at most tilt x tan(elevation).
-        let tilt = path.iter().map(|p| p.roll.abs() + p.pitch.abs()).fold(0.0, f64::max);
+        let tilt = largest_tilt(path);
         let steepest = cfg.fov_up_deg.abs().max(cfg.fov_down_deg.abs()).to_radians().tan();
         let travel =
             path.iter().map(|p| (p.x - o.x).hypot(p.y - o.y)).fold(0.0, f64::max) + 0.05 + cfg.mount_height * tilt;
@@ -240,7 +240,7 @@ impl Lidar {
         // One band per ring for the whole sweep, for the largest tilt on the
         // path: a column's own tilt, between its poses', is no larger (the
         // sum of two linear functions' magnitudes peaks at an end).
-        let rings = self.ring_slopes(input.ego_path.iter().map(|p| p.roll.abs() + p.pitch.abs()).fold(0.0, f64::max));
+        let rings = self.ring_slopes(largest_tilt(input.ego_path));
 
         let columns: Vec<(SensorPose, [Ray; 16])> = (0..cfg.columns)
             .into_par_iter()
@@ -349,6 +349,11 @@ impl Lidar {
         }
         scan
     }
+}
+
+/// The largest |roll| + |pitch| (rad) of the poses on `path`.
+fn largest_tilt(path: &[Pose3]) -> f64 {
+    path.iter().map(|p| p.roll.abs() + p.pitch.abs()).fold(0.0, f64::max)
 }
 
 /// Per ring, the lowest and highest slope its rays may take (two arrays, so
