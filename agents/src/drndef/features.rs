@@ -151,8 +151,14 @@ pub fn select(map: &[f32], facts: PixelFacts, config: &SelectionConfig, previous
         .filter(|&i| ((i % columns < half) == left) && classes[i] != Class::None && counted(i))
         .collect();
     let mut pixels: Vec<usize> = candidates.iter().copied().filter(|&i| masked[i] > 0.0).collect();
-    // Strongest first; ties by index, so the choice never depends on sorting.
-    pixels.sort_by(|&a, &b| masked[b].total_cmp(&masked[a]).then(a.cmp(&b)));
-    pixels.truncate(config.top_k);
+    // Strongest first; ties by index, so the choice never depends on
+    // sorting. The order is total, so the top K are one set: found first,
+    // then only they are sorted.
+    let stronger = |a: &usize, b: &usize| masked[*b].total_cmp(&masked[*a]).then(a.cmp(b));
+    if pixels.len() > config.top_k {
+        pixels.select_nth_unstable_by(config.top_k, stronger);
+        pixels.truncate(config.top_k);
+    }
+    pixels.sort_by(stronger);
     Selection { left, pixels, candidates, left_sum, right_sum }
 }

@@ -22,7 +22,11 @@ pub struct Explained {
 /// explanation that fits the model's head. The model is in evaluation mode
 /// on a plain device.
 pub fn explain(model: &Ranker, input: Tensor<4>) -> Vec<Explained> {
-    let activations = model.features(input);
+    explain_activations(model, model.features(input))
+}
+
+/// As `explain`, from the explained layer's `activations` ([B, C, 16, W]).
+pub fn explain_activations(model: &Ranker, activations: Tensor<4>) -> Vec<Explained> {
     match model.sector_head() {
         Some(head) => {
             let contributions = head.contributions(activations);
@@ -63,16 +67,19 @@ fn maps(cam: Tensor<4>, z: Tensor<1>) -> Vec<Explained> {
 fn upsample(deep: &[f32], rows: usize, columns: usize) -> Vec<f32> {
     assert_eq!(rows, ROWS, "the ranker keeps the image's rows");
     let f = COLUMNS as f32 / columns as f32;
-    let mut out = vec![0.0; ROWS * COLUMNS];
-    for r in 0..ROWS {
-        let row = &deep[r * columns..(r + 1) * columns];
-        for c in 0..COLUMNS {
+    // Each image column's two deep neighbours and weight, the same on every row.
+    let taps: Vec<(usize, usize, f32)> = (0..COLUMNS)
+        .map(|c| {
             let x = (c as f32 + 0.5) / f - 0.5;
             let k0 = x.floor();
-            let t = x - k0;
             let i0 = (k0 as isize).rem_euclid(columns as isize) as usize;
-            let i1 = (i0 + 1) % columns;
-            out[r * COLUMNS + c] = (1.0 - t) * row[i0] + t * row[i1];
+            (i0, (i0 + 1) % columns, x - k0)
+        })
+        .collect();
+    let mut out = vec![0.0; ROWS * COLUMNS];
+    for (row, out) in deep.chunks_exact(columns).zip(out.chunks_exact_mut(COLUMNS)) {
+        for (o, &(i0, i1, t)) in out.iter_mut().zip(&taps) {
+            *o = (1.0 - t) * row[i0] + t * row[i1];
         }
     }
     out

@@ -52,7 +52,9 @@ pub fn heights_above_ground(image: &RangeImage) -> Vec<f32> {
             let Some([x, y, z]) = point(r, c) else {
                 continue;
             };
-            let rho = x.hypot(y);
+            // Not `hypot`: libm's was a tenth of the perception's time, and
+            // a return's coordinates are far from overflow.
+            let rho = (x * x + y * y).sqrt();
             let (is_ground, above, slope) = match ground {
                 Some((ground_rho, ground_z, slope)) => {
                     let (run, rise) = (rho - ground_rho, z - ground_z);

@@ -3,6 +3,7 @@
 //! head's own), and the features it hands to the planner.
 
 pub mod ceiling;
+pub mod conv_stack;
 pub mod dataset;
 pub mod deletion;
 pub mod features;
@@ -18,7 +19,7 @@ pub mod train;
 
 pub use dataset::{Dataset, DatasetError, Label, Manifest, Sample};
 pub use features::{select, PixelFacts, Selection, SelectionConfig};
-pub use gradcam::{explain, grad_cam, Explained};
+pub use gradcam::{explain, explain_activations, grad_cam, Explained};
 pub use model_file::{DriftRanker, ModelError};
 pub use network::{HeadKind, Ranker};
 pub use range_image::RangeImage;

@@ -6,7 +6,10 @@ use std::path::{Path, PathBuf};
 
 use burn::prelude::*;
 
-use super::gradcam::{explain, Explained};
+use rayon::prelude::*;
+
+use super::conv_stack::ConvStack;
+use super::gradcam::{explain_activations, Explained};
 use super::network::{HeadKind, Ranker, COLUMNS, ROWS};
 
 /// The ranker model shipped in the repository (`models/ranker.bpk`, trained
@@ -50,6 +53,8 @@ pub enum ModelError {
 #[derive(Clone, Debug)]
 pub struct DriftRanker {
     model: Ranker,
+    /// The model's conv blocks folded for inference (`conv_stack.rs`).
+    stack: ConvStack,
     device: Device,
     /// FNV-1a hash of the file it was loaded from ("in-memory" if none).
     pub file_hash: String,
@@ -59,7 +64,8 @@ impl DriftRanker {
     /// A ranker around a trained network (with no file behind it).
     pub fn new(model: &Ranker) -> Self {
         let device = Device::flex();
-        Self { model: model.valid().to_device(&device), device, file_hash: "in-memory".into() }
+        let model = model.valid().to_device(&device);
+        Self { stack: ConvStack::of(&model), model, device, file_hash: "in-memory".into() }
     }
 
     /// A freshly initialised network with `head`: what a trained one
@@ -126,14 +132,23 @@ impl DriftRanker {
         Tensor::from_data(TensorData::new(data, [images.len(), 1, ROWS, COLUMNS]), &self.device)
     }
 
+    /// The explained layer's activations of each image (16 x 1800, eq. 3
+    /// values) as one batch, by the folded stack; the images in parallel.
+    fn activations(&self, images: &[&[f32]]) -> Tensor<4> {
+        let features: Vec<(Vec<f32>, [usize; 3])> = images.par_iter().map(|im| self.stack.features(im)).collect();
+        let [c, h, w] = features.first().map_or([0; 3], |f| f.1);
+        let data: Vec<f32> = features.into_iter().flat_map(|f| f.0).collect();
+        Tensor::from_data(TensorData::new(data, [images.len(), c, h, w]), &self.device)
+    }
+
     /// The rank z of each image.
     pub fn rank(&self, images: &[&[f32]]) -> Vec<f32> {
-        self.model.forward(self.input(images)).into_data().try_to_vec::<f32>().expect("f32 ranks")
+        self.model.head(self.activations(images)).into_data().try_to_vec::<f32>().expect("f32 ranks")
     }
 
     /// Rank and explanation map of one image.
     pub fn explain(&self, image: &[f32]) -> Explained {
-        explain(&self.model, self.input(&[image])).remove(0)
+        explain_activations(&self.model, self.activations(&[image])).remove(0)
     }
 
     /// Which head the network has.

@@ -37,11 +37,11 @@ pub fn circular_pad_width(x: Tensor<4>, p: usize) -> Tensor<4> {
 /// One block: circular width pad, conv (zero height pad), BatchNorm, LeakyReLU.
 #[derive(Module, Debug)]
 pub struct ConvBlock {
-    conv: Conv2d,
-    norm: BatchNorm,
+    pub(super) conv: Conv2d,
+    pub(super) norm: BatchNorm,
     act: LeakyRelu,
     #[module(skip)]
-    width_pad: usize,
+    pub(super) width_pad: usize,
 }
 
 impl ConvBlock {
@@ -146,6 +146,16 @@ impl Ranker {
         } else {
             HeadKind::Dense
         }
+    }
+
+    /// The five conv blocks, input first.
+    pub(super) fn blocks(&self) -> &[ConvBlock] {
+        &self.blocks
+    }
+
+    #[cfg(test)]
+    pub(super) fn blocks_mut(&mut self) -> &mut [ConvBlock] {
+        &mut self.blocks
     }
 
     /// The sector head, if this network has it.
