@@ -191,6 +191,7 @@ pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
     let results: Vec<(Vec<Kept>, usize)> = pool.install(|| {
         drives
             .par_iter()
+            .with_max_len(1) // one drive a job, so that no thread idles while another has a queue (run.rs)
             .map(|(scene, o, seed)| {
                 let r = drive(scene, *o, *seed, opts);
                 bar.inc(1);

@@ -268,9 +268,12 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.unwrap_or(0)).build()?;
     // Every episode runs even when one fails (each finished one is kept),
     // and the first failure in episode order is reported, whichever thread
-    // met it first.
+    // met it first. One episode a rayon job: rayon's default splitting
+    // leaves each thread a run of episodes that no idle thread can steal
+    // from, and the 5-seed benchmark spent 67 of its 623 s on one core.
     let outcomes: Vec<Result<(EpisodeKey, EpisodeTiming)>> = pool.install(|| {
         todo.par_iter()
+            .with_max_len(1)
             .map(|e| {
                 let t = run_one(e, opts, ranker.as_ref(), &frames)
                     .with_context(|| format!("episode {}", e.key.dir_name()))?;

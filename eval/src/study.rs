@@ -317,6 +317,7 @@ pub fn study(opts: &StudyOptions) -> Result<Vec<StudyRow>> {
                 for ov in &opts.odometry {
                     let errors = drives
                         .par_iter()
+                        .with_max_len(1)
                         .map(|d| replay(d, ov).map(|est| end_error(&d.truth, &est)))
                         .collect::<Result<Vec<_>>>()?;
                     let (world, sensor, odometry) = (wv.clone(), sv.clone(), ov.clone());
