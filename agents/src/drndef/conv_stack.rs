@@ -116,7 +116,8 @@ impl FoldedBlock {
         // im2col: row (c, a, b) holds, at output pixel (h, j), the input at
         // (c, h + a - kh / 2, j stride + b); zero above and below the image.
         let k = inp * kh * kw;
-        columns.clear();
+        // Every element is written below, so the buffer is not cleared first
+        // (that memset was a tenth of the stack's time).
         columns.resize(k * pixels, 0.0);
         for c in 0..inp {
             for a in 0..kh {
@@ -124,6 +125,7 @@ impl FoldedBlock {
                     let row = &mut columns[((c * kh + a) * kw + b) * pixels..][..pixels];
                     for h in 0..ROWS {
                         let Some(src_h) = (h + a).checked_sub(kh / 2).filter(|&r| r < ROWS) else {
+                            row[h * out_width..(h + 1) * out_width].fill(0.0);
                             continue;
                         };
                         let src = &padded[(c * ROWS + src_h) * padded_width + b..];
