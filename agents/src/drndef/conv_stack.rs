@@ -15,9 +15,6 @@ use burn::prelude::*;
 
 use super::network::{ConvBlock, Ranker, COLUMNS, ROWS};
 
-/// LeakyReLU's slope below zero, as the network's (`network.rs`).
-const NEGATIVE_SLOPE: f32 = 0.1;
-
 /// One block folded: y = LeakyReLU(W' * x + b'), with
 /// W' = W gamma / sqrt(var + eps) and b' = (b - mean) gamma / sqrt(var + eps) + beta.
 #[derive(Clone, Debug)]
@@ -31,6 +28,8 @@ struct FoldedBlock {
     width_stride: usize,
     /// Columns wrapped around on each side (the image is a full turn).
     width_pad: usize,
+    /// The block's LeakyReLU slope below zero.
+    negative_slope: f32,
 }
 
 /// The folded stack of a network's blocks.
@@ -93,6 +92,7 @@ fn fold(block: &ConvBlock) -> FoldedBlock {
         kernel: [kh, kw],
         width_stride: conv.stride[1],
         width_pad: block.width_pad,
+        negative_slope: block.act.negative_slope as f32,
     }
 }
 
@@ -163,7 +163,7 @@ impl FoldedBlock {
         for (plane, bias) in y.chunks_exact_mut(pixels).zip(&self.bias) {
             for v in plane {
                 let z = *v + bias;
-                *v = if z >= 0.0 { z } else { NEGATIVE_SLOPE * z };
+                *v = if z >= 0.0 { z } else { self.negative_slope * z };
             }
         }
         (y, out_width)

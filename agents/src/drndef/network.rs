@@ -39,7 +39,7 @@ pub fn circular_pad_width(x: Tensor<4>, p: usize) -> Tensor<4> {
 pub struct ConvBlock {
     pub(super) conv: Conv2d,
     pub(super) norm: BatchNorm,
-    act: LeakyRelu,
+    pub(super) act: LeakyRelu,
     #[module(skip)]
     pub(super) width_pad: usize,
 }
