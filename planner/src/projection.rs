@@ -125,9 +125,11 @@ fn displace(x: &[Lane], y: &[Lane], r2: &[Lane], (cs, cd, b): (Lane, Lane, Lane)
         let inv = 1.0 / r2[k].max(TINY).sqrt();
         let centred = r2[k] <= 1e-18;
         let (px, py) = (if centred { cs } else { cs + ex * inv }, if centred { cd + b } else { cd + ey * inv });
-        let inside = r2[k] < 1.0;
-        dx[k] += if inside { px - x[k] } else { 0.0 };
-        dy[k] += if inside { py - y[k] } else { 0.0 };
+        // Zero outside by a bit mask, not a select: LLVM turns the select
+        // into masked loads and stores, which are slow on AMD's cores.
+        let inside = (-((r2[k] < 1.0) as i32)) as u32;
+        dx[k] += Lane::from_bits((px - x[k]).to_bits() & inside);
+        dy[k] += Lane::from_bits((py - y[k]).to_bits() & inside);
     }
 }
 
