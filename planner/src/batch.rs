@@ -21,7 +21,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::bernstein::Basis;
-use crate::gemm::{gemm, Element, Layout};
+use crate::gemm::{gemm, Layout};
+use crate::lane_product::{product, LaneMatrix};
 use crate::projection::{ellipse_radii2, row, Lane, Projection, Track};
 
 /// A traffic vehicle, predicted at constant velocity, in the ego-centred
@@ -179,13 +180,13 @@ pub struct BatchOptimizer {
     /// Position, velocity and acceleration at every step from the
     /// coefficients: [P; P'; P''] (3 steps x coefficients).
     forward: DMatrix<f64>,
-    /// `forward` in the lanes' type.
-    forward_lanes: Vec<Lane>,
+    /// `forward` in the lanes' type, row-major.
+    forward_lanes: LaneMatrix,
     /// Per axis, the free part z of the coefficients from the targets:
-    /// N^T M1 [P; P'; P'']^T (free directions x 3 steps, column-major), M1
+    /// N^T M1 [P; P'; P'']^T (free directions x 3 steps, row-major), M1
     /// the KKT inverse's cost block, in the lanes' type.
-    solve_s: Vec<Lane>,
-    solve_d: Vec<Lane>,
+    solve_s: LaneMatrix,
+    solve_d: LaneMatrix,
     obstacles: usize,
 }
 
@@ -265,11 +266,10 @@ impl BatchOptimizer {
             &p.row_iter().chain(pd.row_iter()).chain(pdd.row_iter()).map(|r| r.into_owned()).collect::<Vec<_>>(),
         );
         let backward = forward.transpose();
-        let lanes = |m: DMatrix<f64>| m.iter().map(|&x| x as Lane).collect();
         BatchOptimizer {
-            solve_s: lanes(qp_s.null.transpose() * &qp_s.m1 * &backward),
-            solve_d: lanes(qp_d.null.transpose() * &qp_d.m1 * &backward),
-            forward_lanes: lanes(forward.clone()),
+            solve_s: lane_matrix(&(qp_s.null.transpose() * &qp_s.m1 * &backward)),
+            solve_d: lane_matrix(&(qp_d.null.transpose() * &qp_d.m1 * &backward)),
+            forward_lanes: lane_matrix(&forward),
             qp_s,
             qp_d,
             forward,
@@ -313,16 +313,6 @@ impl BatchOptimizer {
             .collect()
     }
 
-    /// The trajectories [x; x'; x''] of every sample along s and d, in lanes
-    /// (column-major samples x 3 steps: row j of the trajectories is
-    /// contiguous over the samples), into `traj`, from coefficients `c`
-    /// (column-major, one column per sample) and `forward` ([P; P'; P'']).
-    fn trajectories<T: Element + From<u8>>(&self, forward: &[T], c: (&[T], &[T]), traj: (&mut [T], &mut [T])) {
-        let nc = self.basis.coefficients();
-        trajectories_of(forward, nc, c.0, traj.0);
-        trajectories_of(forward, nc, c.1, traj.1);
-    }
-
     /// Runs `iterations` of alternating minimisation on every sample.
     pub fn optimize(&self, pr: &Problem, batch: &mut Batch, iterations: usize) {
         self.iterate(pr, batch, iterations, None);
@@ -362,48 +352,47 @@ impl BatchOptimizer {
             lift
         };
         let (lift_s, lift_d) = (lift(&self.qp_s, &offset_s), lift(&self.qp_d, &offset_d));
-        let lanes = |v: &[f64]| v.iter().map(|&x| x as Lane).collect::<Vec<Lane>>();
-        let (forward_s, forward_d) =
-            (lanes((&self.forward * &lift_s).as_slice()), lanes((&self.forward * &lift_d).as_slice()));
-        let (lift_s, lift_d) = (lanes(lift_s.as_slice()), lanes(lift_d.as_slice()));
+        let (forward_s, forward_d) = (lane_matrix(&(&self.forward * &lift_s)), lane_matrix(&(&self.forward * &lift_d)));
+        let (lift_s, lift_d) = (lane_matrix(&lift_s), lane_matrix(&lift_d));
         let (fs, fd) = (self.qp_s.free(), self.qp_d.free());
         let mut projection = Projection::new(pr, w, &self.obstacle_tracks(pr), self.obstacles, n, m);
-        let (mut cs, mut cd) = (lanes(batch.cs.as_slice()), lanes(batch.cd.as_slice()));
-        // [z; 1] per sample (column-major).
-        let free = |f: usize| (0..m).flat_map(|_| std::iter::repeat_n(0.0, f).chain([1.0])).collect::<Vec<Lane>>();
+        // Every buffer in lanes: the coefficients (a row per coefficient),
+        // [z; 1] (a row per free direction and a row of ones), the
+        // trajectories and the targets (a row per quantity and step).
+        let (mut cs, mut cd) = (row_major(&batch.cs), row_major(&batch.cd));
+        let free = |f: usize| {
+            let mut z = vec![0.0; (f + 1) * m];
+            z[f * m..].fill(1.0);
+            z
+        };
         let (mut zs, mut zd) = (free(fs), free(fd));
         let (mut traj_s, mut traj_d) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
         let (mut target_s, mut target_d) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
-        let rows = Layout::col_major(m, 3 * n).t();
         let lift_to_lanes = |cs: &mut [Lane], cd: &mut [Lane], zs: &[Lane], zd: &[Lane]| {
-            for (c, lift, z, f) in [(cs, &lift_s, zs, fs), (cd, &lift_d, zd, fd)] {
-                let (lift, z) = ((lift.as_slice(), Layout::col_major(nc, f + 1)), (z, Layout::col_major(f + 1, m)));
-                gemm(1.0, lift, z, 0.0, (c, Layout::col_major(nc, m)));
-            }
+            product(&lift_s, zs, cs);
+            product(&lift_d, zd, cd);
         };
         let to_batch = |batch: &mut Batch, cs: &[Lane], cd: &[Lane]| {
             for (to, from) in [(&mut batch.cs, cs), (&mut batch.cd, cd)] {
-                to.iter_mut().zip(from).for_each(|(to, &from)| *to = from as f64);
+                for (k, mut column) in to.column_iter_mut().enumerate() {
+                    column.iter_mut().enumerate().for_each(|(i, to)| *to = from[i * m + k] as f64);
+                }
             }
         };
         for iteration in 0..iterations {
             if iteration == 0 {
                 // The samples as drawn, which need not keep the constraints.
-                self.trajectories(&self.forward_lanes, (&cs, &cd), (&mut traj_s, &mut traj_d));
+                product(&self.forward_lanes, &cs, &mut traj_s);
+                product(&self.forward_lanes, &cd, &mut traj_d);
             } else {
-                trajectories_of(&forward_s, fs + 1, &zs, &mut traj_s);
-                trajectories_of(&forward_d, fd + 1, &zd, &mut traj_d);
+                product(&forward_s, &zs, &mut traj_s);
+                product(&forward_d, &zd, &mut traj_d);
             }
             projection.targets((&traj_s, &traj_d), (&mut target_s, &mut target_d), iteration > 0);
             // z = N^T M1 [P; P'; P'']^T target, every sample at once (the
             // ones row below z stays).
-            for (z, f, solve, target) in
-                [(&mut zs, fs, &self.solve_s, &target_s), (&mut zd, fd, &self.solve_d, &target_d)]
-            {
-                let solve = (solve.as_slice(), Layout::col_major(f, 3 * n));
-                let free_rows = Layout { rows: f, cols: m, row_stride: 1, col_stride: f + 1 };
-                gemm(1.0, solve, (target, rows), 0.0, (z.as_mut_slice(), free_rows));
-            }
+            product(&self.solve_s, &target_s, &mut zs[..fs * m]);
+            product(&self.solve_d, &target_d, &mut zd[..fd * m]);
             if let Some(observe) = observe.as_mut() {
                 lift_to_lanes(&mut cs, &mut cd, &zs, &zd);
                 to_batch(batch, &cs, &cd);
@@ -421,11 +410,9 @@ impl BatchOptimizer {
         let n = self.basis.steps();
         let m = batch.cs.ncols();
         let (mut traj_s, mut traj_d) = (vec![0.0; 3 * n * m], vec![0.0; 3 * n * m]);
-        self.trajectories(
-            self.forward.as_slice(),
-            (batch.cs.as_slice(), batch.cd.as_slice()),
-            (&mut traj_s, &mut traj_d),
-        );
+        let nc = self.basis.coefficients();
+        trajectories_of(self.forward.as_slice(), nc, batch.cs.as_slice(), &mut traj_s);
+        trajectories_of(self.forward.as_slice(), nc, batch.cd.as_slice(), &mut traj_d);
         let tracks = self.obstacle_tracks(pr);
         crate::simd::widest(
             #[inline(always)]
@@ -470,12 +457,23 @@ impl BatchOptimizer {
 /// The trajectories [x; x'; x''] of every sample along one axis, in lanes
 /// (column-major samples x 3 steps), into `traj`, from `forward` (3 steps x
 /// `k`, column-major) and `k` numbers per sample in `c` (column-major, one
-/// column per sample).
-fn trajectories_of<T: Element + From<u8>>(forward: &[T], k: usize, c: &[T], traj: &mut [T]) {
+/// column per sample), in f64 for the scores.
+fn trajectories_of(forward: &[f64], k: usize, c: &[f64], traj: &mut [f64]) {
     let (rows, m) = (forward.len() / k, c.len() / k);
     let (coefficients, lanes) = (Layout::col_major(k, m).t(), Layout::col_major(m, rows));
     let forward = (forward, Layout::col_major(rows, k).t());
-    gemm(T::from(1), (c, coefficients), forward, T::from(0), (traj, lanes));
+    gemm(1.0, (c, coefficients), forward, 0.0, (traj, lanes));
+}
+
+/// A matrix in the lanes' type, row-major (a lane buffer when its columns
+/// are samples).
+fn row_major(a: &DMatrix<f64>) -> Vec<Lane> {
+    a.transpose().iter().map(|&x| x as Lane).collect()
+}
+
+/// A matrix in the lanes' type, packed for `product`.
+fn lane_matrix(a: &DMatrix<f64>) -> LaneMatrix {
+    LaneMatrix::new(&row_major(a), a.nrows())
 }
 
 #[cfg(test)]

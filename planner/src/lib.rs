@@ -9,6 +9,7 @@ pub mod batch;
 pub mod bernstein;
 pub mod cem;
 mod gemm;
+mod lane_product;
 mod projection;
 mod simd;
 
