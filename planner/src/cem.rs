@@ -301,19 +301,23 @@ impl CemPlanner {
         let nc = self.basis().coefficients();
         let lateral_from = samples - (samples as f64 * self.config.lateral_share) as usize;
         let d_end = (self.basis().p.row(self.basis().steps() - 1) * mean.rows(nc, nc))[0];
-        // Per sample: 2 nc normals for the Gaussian, nc each for the smooth
-        // noise along s and d, and for some the lateral shift.
-        let draws: Vec<(Vec<f64>, Option<f64>)> = self.map_indices(samples, |k| {
+        // Per sample (a column): 2 nc normals for the Gaussian, nc each for
+        // the smooth noise along s and d, and for some the lateral shift.
+        let mut z = DMatrix::<f64>::zeros(4 * nc, samples);
+        let draw = |(k, column): (usize, &mut [f64])| {
             let mut rng = KeyedRng::new(&[self.config.seed, self.cycle, iteration as u64, k as u64]);
-            let z: Vec<f64> = (0..4 * nc).map(|_| rng.normal_ziggurat()).collect();
-            let shift = (k >= lateral_from).then(|| pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end);
-            (z, shift)
-        });
-        let z = |from: usize, rows: usize| DMatrix::from_fn(rows, samples, |i, k| draws[k].0[from + i]);
-        let c = cov_l * z(0, 2 * nc);
-        let mut cs = c.rows(0, nc) + &self.stomp_s * z(2 * nc, nc);
-        let mut cd = c.rows(nc, nc) + &self.stomp_d * z(3 * nc, nc);
-        for (k, (_, shift)) in draws.iter().enumerate() {
+            column.iter_mut().for_each(|z| *z = rng.normal_ziggurat());
+            (k >= lateral_from).then(|| pr.d_min + (pr.d_max - pr.d_min) * rng.uniform() - d_end)
+        };
+        let shifts: Vec<Option<f64>> = if self.config.parallel {
+            z.as_mut_slice().par_chunks_mut(4 * nc).enumerate().map(draw).collect()
+        } else {
+            z.as_mut_slice().chunks_mut(4 * nc).enumerate().map(draw).collect()
+        };
+        let c = cov_l * z.rows(0, 2 * nc);
+        let mut cs = c.rows(0, nc) + &self.stomp_s * z.rows(2 * nc, nc);
+        let mut cd = c.rows(nc, nc) + &self.stomp_d * z.rows(3 * nc, nc);
+        for (k, shift) in shifts.iter().enumerate() {
             cs.column_mut(k).axpy(1.0, &mean.rows(0, nc), 1.0);
             cd.column_mut(k).axpy(1.0, &mean.rows(nc, nc), 1.0);
             if let Some(shift) = shift {

@@ -102,12 +102,15 @@ where
     let (cs, cd, ia2, ib2) = (track.s[t], track.d[t], one / (track.a * track.a), one / (track.b * track.b));
     let m = r2.len();
     let (x, y) = (&x[..m], &y[..m]);
+    // An OR of integers as wide as the lanes, which vectorises without
+    // packing (a bool's does not vectorise, a byte's packs every vector).
+    let mut inside = 0u32;
     for k in 0..m {
         let (ex, ey) = (x[k] - cs, y[k] - cd);
         r2[k] = ex * ex * ia2 + ey * ey * ib2;
+        inside |= (r2[k] < one) as u32;
     }
-    // An integer OR, which vectorises (a bool's does not).
-    r2.iter().fold(0u8, |any, &r| any | (r < one) as u8) != 0
+    inside != 0
 }
 
 /// Adds to (dx, dy) each point (x, y)'s displacement to its projection
