@@ -23,6 +23,7 @@ struct Ziggurat {
     ratio: [f64; 128],
 }
 
+#[inline]
 fn ziggurat() -> &'static Ziggurat {
     static TABLES: std::sync::OnceLock<Ziggurat> = std::sync::OnceLock::new();
     TABLES.get_or_init(|| {
@@ -101,17 +102,32 @@ impl KeyedRng {
     /// Normal Random Samples", 2005): one draw of 64 bits for most values,
     /// no logarithm or cosine, so several times faster than `normal`, for
     /// the planner's thousands a cycle. A different stream from `normal`.
+    #[inline]
     pub fn normal_ziggurat(&mut self) -> f64 {
         let zig = ziggurat();
+        let (i, u) = self.ziggurat_draw();
+        // Inside the block's rectangle (most draws): inlined where it is called.
+        if u.abs() < zig.ratio[i] {
+            return u * zig.x[i];
+        }
+        self.ziggurat_beyond(zig, i, u)
+    }
+
+    /// One draw of 64 bits as the ziggurat's block (the low 7 bits) and
+    /// position in (-1, 1) (the top 53).
+    #[inline(always)]
+    fn ziggurat_draw(&mut self) -> (usize, f64) {
+        let bits = self.next_u64();
+        ((bits & 0x7F) as usize, 2.0 * ((bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64)) - 1.0)
+    }
+
+    /// `normal_ziggurat` after a draw (`i`, `u`) outside its block's
+    /// rectangle: the tail or the wedge, and the draws after a rejection
+    /// (the same stream as one loop over every draw).
+    #[cold]
+    #[inline(never)]
+    fn ziggurat_beyond(&mut self, zig: &Ziggurat, mut i: usize, mut u: f64) -> f64 {
         loop {
-            let bits = self.next_u64();
-            // The block from the low 7 bits, the position from the top 53.
-            let i = (bits & 0x7F) as usize;
-            let u = 2.0 * ((bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64)) - 1.0;
-            // Inside the block's rectangle (most draws).
-            if u.abs() < zig.ratio[i] {
-                return u * zig.x[i];
-            }
             // The bottom block: a draw from the tail beyond R (Marsaglia's method).
             if i == 0 {
                 loop {
@@ -128,6 +144,10 @@ impl KeyedRng {
             let f1 = (-0.5 * (zig.x[i + 1] * zig.x[i + 1] - x * x)).exp();
             if f1 + self.uniform() * (f0 - f1) < 1.0 {
                 return x;
+            }
+            (i, u) = self.ziggurat_draw();
+            if u.abs() < zig.ratio[i] {
+                return u * zig.x[i];
             }
         }
     }
