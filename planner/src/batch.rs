@@ -180,11 +180,11 @@ pub struct BatchOptimizer {
     /// Position, velocity and acceleration at every step from the
     /// coefficients: [P; P'; P''] (3 steps x coefficients).
     forward: DMatrix<f64>,
-    /// `forward` in the lanes' type, row-major.
+    /// `forward` in the lanes' type, packed for `lane_product`.
     forward_lanes: LaneMatrix,
     /// Per axis, the free part z of the coefficients from the targets:
-    /// N^T M1 [P; P'; P'']^T (free directions x 3 steps, row-major), M1
-    /// the KKT inverse's cost block, in the lanes' type.
+    /// N^T M1 [P; P'; P'']^T (free directions x 3 steps), M1 the KKT
+    /// inverse's cost block, in the lanes' type, packed.
     solve_s: LaneMatrix,
     solve_d: LaneMatrix,
     obstacles: usize,

@@ -1,6 +1,7 @@
 //! Matrix products on strided slices (matrixmultiply's kernels, which
-//! nalgebra's own products use), so the optimizer multiplies its buffers in
-//! whichever layout its loops want, with no copy or transpose.
+//! nalgebra's own products use), so the scores multiply their f64 buffers
+//! in whichever layout their loops want, with no copy or transpose (the
+//! optimizer's own f32 products are `lane_product`'s).
 
 /// Where a matrix lies in a slice: element (i, j) at `i * row_stride + j *
 /// col_stride`.
@@ -35,55 +36,11 @@ impl Layout {
     }
 }
 
-/// The element types with a kernel.
-pub(crate) trait Element: Copy {
-    /// c = alpha a b + beta c on raw parts (matrixmultiply's signature).
-    ///
-    /// # Safety
-    /// As `matrixmultiply::dgemm`: every element addressed lies in its
-    /// allocation and c aliases neither a nor b.
-    #[allow(clippy::too_many_arguments)]
-    unsafe fn kernel(
-        m: usize,
-        k: usize,
-        n: usize,
-        alpha: Self,
-        a: (*const Self, isize, isize),
-        b: (*const Self, isize, isize),
-        beta: Self,
-        c: (*mut Self, isize, isize),
-    );
-}
-
-/// `Element` for a type whose matrixmultiply kernel is `$kernel`.
-macro_rules! element {
-    ($t:ty, $kernel:path) => {
-        impl Element for $t {
-            unsafe fn kernel(
-                m: usize,
-                k: usize,
-                n: usize,
-                alpha: $t,
-                a: (*const $t, isize, isize),
-                b: (*const $t, isize, isize),
-                beta: $t,
-                c: (*mut $t, isize, isize),
-            ) {
-                // SAFETY: the caller's contract is the kernel's.
-                unsafe { $kernel(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
-            }
-        }
-    };
-}
-
-element!(f64, matrixmultiply::dgemm);
-element!(f32, matrixmultiply::sgemm);
-
 /// c = alpha a b + beta c.
 ///
 /// Panics if the shapes disagree or a layout does not fit its slice: the
-/// callers' buffers are sized by the optimizer itself, so either is a bug.
-pub(crate) fn gemm<T: Element>(alpha: T, a: (&[T], Layout), b: (&[T], Layout), beta: T, c: (&mut [T], Layout)) {
+/// callers' buffers are sized by the planner itself, so either is a bug.
+pub(crate) fn gemm(alpha: f64, a: (&[f64], Layout), b: (&[f64], Layout), beta: f64, c: (&mut [f64], Layout)) {
     let ((a, la), (b, lb), (c, lc)) = (a, b, c);
     assert!(la.cols == lb.rows && lc.rows == la.rows && lc.cols == lb.cols, "gemm shapes {la:?} {lb:?} {lc:?}");
     assert!(la.fits(a.len()) && lb.fits(b.len()) && lc.fits(c.len()) && lc.distinct(), "gemm layouts");
@@ -92,15 +49,21 @@ pub(crate) fn gemm<T: Element>(alpha: T, a: (&[T], Layout), b: (&[T], Layout), b
     // slice (both asserted above), c's elements are distinct, and c, a
     // mutable borrow, cannot alias a or b.
     unsafe {
-        T::kernel(
+        matrixmultiply::dgemm(
             la.rows,
             la.cols,
             lb.cols,
             alpha,
-            (a.as_ptr(), s(la.row_stride), s(la.col_stride)),
-            (b.as_ptr(), s(lb.row_stride), s(lb.col_stride)),
+            a.as_ptr(),
+            s(la.row_stride),
+            s(la.col_stride),
+            b.as_ptr(),
+            s(lb.row_stride),
+            s(lb.col_stride),
             beta,
-            (c.as_mut_ptr(), s(lc.row_stride), s(lc.col_stride)),
+            c.as_mut_ptr(),
+            s(lc.row_stride),
+            s(lc.col_stride),
         )
     }
 }
