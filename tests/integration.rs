@@ -195,6 +195,8 @@ fn rerun_log_is_written_and_readable() {
         "--agents",
         "ladfn,ours",
         "--rerun",
+        "--seeds",
+        "1",
         "--out",
         out.to_str().unwrap(),
     ]));
@@ -227,6 +229,8 @@ fn save_scans_writes_the_kitti_odometry_layout() {
         "--agents",
         "vc",
         "--save-scans",
+        "--seeds",
+        "1",
         "--out",
         out.to_str().unwrap(),
     ]));
