@@ -372,12 +372,10 @@ impl BatchOptimizer {
             product(&lift_s, zs, cs);
             product(&lift_d, zd, cd);
         };
+        // A lane buffer is its matrix row by row.
         let to_batch = |batch: &mut Batch, cs: &[Lane], cd: &[Lane]| {
-            for (to, from) in [(&mut batch.cs, cs), (&mut batch.cd, cd)] {
-                for (k, mut column) in to.column_iter_mut().enumerate() {
-                    column.iter_mut().enumerate().for_each(|(i, to)| *to = from[i * m + k] as f64);
-                }
-            }
+            batch.cs = DMatrix::from_row_slice(nc, m, cs).map(f64::from);
+            batch.cd = DMatrix::from_row_slice(nc, m, cd).map(f64::from);
         };
         for iteration in 0..iterations {
             if iteration == 0 {

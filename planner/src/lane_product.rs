@@ -55,13 +55,15 @@ fn product_with(width: Width, a: &LaneMatrix, x: &[Lane], out: &mut [Lane]) {
     let k = a.k;
     let m = x.len() / k;
     assert!(x.len() == k * m && out.len() == a.rows * m, "lane product shapes");
+    // Every vector width has AVX2's eight lanes and FMA.
+    let vector = width != Width::Baseline && Width::Avx2.supported();
     for (b, packed) in a.blocks.iter().enumerate() {
         let r0 = b * ROWS;
         // The block's size a constant, for the registers.
         macro_rules! rows_of {
             ($($r:literal)*) => {
                 match packed.len() / k {
-                    $($r => block::<$r>(width, packed.as_chunks::<$r>().0, x, m, &mut out[r0 * m..(r0 + $r) * m]),)*
+                    $($r => block::<$r>(vector, packed.as_chunks::<$r>().0, x, m, &mut out[r0 * m..(r0 + $r) * m]),)*
                     _ => unreachable!("a block has 1 to ROWS rows"),
                 }
             };
@@ -70,17 +72,15 @@ fn product_with(width: Width, a: &LaneMatrix, x: &[Lane], out: &mut [Lane]) {
     }
 }
 
-/// One block of rows of the product (`out`, its R rows), every sample.
-fn block<const R: usize>(width: Width, packed: &[[Lane; R]], x: &[Lane], m: usize, out: &mut [Lane]) {
+/// One block of rows of the product (`out`, its R rows), every sample;
+/// with the AVX2 kernel if `vector` (the CPU has AVX2 and FMA).
+fn block<const R: usize>(vector: bool, packed: &[[Lane; R]], x: &[Lane], m: usize, out: &mut [Lane]) {
     #[cfg(target_arch = "x86_64")]
-    if width != Width::Baseline
-        && std::arch::is_x86_feature_detected!("avx2")
-        && std::arch::is_x86_feature_detected!("fma")
-    {
-        // SAFETY: the CPU has AVX2 and FMA, detected just above.
+    if vector {
+        // SAFETY: `vector` only when the CPU has AVX2 and FMA (`product_with`).
         return unsafe { block_avx2(packed, x, m, out) };
     }
-    let _ = width;
+    let _ = vector;
     for col in 0..m {
         sum_at(packed, x, m, col, out);
     }

@@ -17,18 +17,27 @@ pub(crate) enum Width {
 }
 
 impl Width {
-    /// The widest this CPU has.
-    pub fn available() -> Width {
+    /// Whether this CPU has the instructions of `self` (with FMA for the
+    /// vector widths): the one place the lane code detects them.
+    pub fn supported(self) -> bool {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("fma") {
-                return Width::Avx512;
-            }
-            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-                return Width::Avx2;
+            let fma = std::arch::is_x86_feature_detected!("fma");
+            match self {
+                Width::Baseline => true,
+                Width::Avx2 => std::arch::is_x86_feature_detected!("avx2") && fma,
+                Width::Avx512 => std::arch::is_x86_feature_detected!("avx512f") && fma,
             }
         }
-        Width::Baseline
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            self == Width::Baseline
+        }
+    }
+
+    /// The widest this CPU has.
+    pub fn available() -> Width {
+        [Width::Avx512, Width::Avx2].into_iter().find(|w| w.supported()).unwrap_or(Width::Baseline)
     }
 }
 
@@ -47,14 +56,14 @@ pub(crate) fn run<R>(width: Width, f: impl FnOnce() -> R) -> R {
         fn avx2<R>(f: impl FnOnce() -> R) -> R {
             f()
         }
-        let fma = std::arch::is_x86_feature_detected!("fma");
-        if width == Width::Avx512 && std::arch::is_x86_feature_detected!("avx512f") && fma {
-            // SAFETY: the CPU has AVX-512F and FMA, detected just above.
-            return unsafe { avx512(f) };
-        }
-        if width == Width::Avx2 && std::arch::is_x86_feature_detected!("avx2") && fma {
-            // SAFETY: the CPU has AVX2 and FMA, detected just above.
-            return unsafe { avx2(f) };
+        if width.supported() {
+            match width {
+                // SAFETY: the CPU has AVX-512F and FMA (`supported`).
+                Width::Avx512 => return unsafe { avx512(f) },
+                // SAFETY: the CPU has AVX2 and FMA (`supported`).
+                Width::Avx2 => return unsafe { avx2(f) },
+                Width::Baseline => {}
+            }
         }
     }
     let _ = width;

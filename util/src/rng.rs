@@ -23,6 +23,15 @@ struct Ziggurat {
     ratio: [f64; 128],
 }
 
+impl Ziggurat {
+    /// The normal of a draw in block `i` at `u`, if it lies inside the
+    /// block's rectangle.
+    #[inline(always)]
+    fn in_rectangle(&self, i: usize, u: f64) -> Option<f64> {
+        (u.abs() < self.ratio[i]).then(|| u * self.x[i])
+    }
+}
+
 #[inline]
 fn ziggurat() -> &'static Ziggurat {
     static TABLES: std::sync::OnceLock<Ziggurat> = std::sync::OnceLock::new();
@@ -107,10 +116,7 @@ impl KeyedRng {
         let zig = ziggurat();
         let (i, u) = self.ziggurat_draw();
         // Inside the block's rectangle (most draws): inlined where it is called.
-        if u.abs() < zig.ratio[i] {
-            return u * zig.x[i];
-        }
-        self.ziggurat_beyond(zig, i, u)
+        zig.in_rectangle(i, u).unwrap_or_else(|| self.ziggurat_beyond(zig, i, u))
     }
 
     /// One draw of 64 bits as the ziggurat's block (the low 7 bits) and
@@ -146,8 +152,8 @@ impl KeyedRng {
                 return x;
             }
             (i, u) = self.ziggurat_draw();
-            if u.abs() < zig.ratio[i] {
-                return u * zig.x[i];
+            if let Some(x) = zig.in_rectangle(i, u) {
+                return x;
             }
         }
     }
