@@ -280,6 +280,29 @@ fn validate_refuses_a_bad_scene_with_a_clear_message() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("unknown agent `nope`"));
 }
 
+#[test]
+fn a_closed_standard_output_ends_a_command_quietly() {
+    // As `drbench validate ... | head -0`: the reader is gone before the
+    // first line is written. The command still does its work and ends with
+    // success, without a panic (`println!`'s) on standard error.
+    let scene = test_scene("short_poles.yaml");
+    for args in
+        [vec!["validate", scene.to_str().unwrap()], vec!["bench", "planner", "--samples", "64", "--cycles", "1"]]
+    {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = Command::new(BIN)
+            .args(&args)
+            .current_dir(root())
+            .stdout(writer)
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .expect("run drbench");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success() && !err.contains("panicked"), "{args:?}: {:?}\n{err}", out.status);
+    }
+}
+
 /// `drbench run` of vc on one seed of the short test scene into `out`.
 fn run_short_vc(out: &Path, extra: &[&str]) -> Output {
     let scene = test_scene("short_poles.yaml");

@@ -365,15 +365,12 @@ pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Res
     Ok(rows)
 }
 
-/// Prints rows as JSON lines or as a table.
-pub fn print(rows: &[serde_json::Value], as_json: bool) {
+/// Rows as JSON lines or as a table, for printing.
+pub fn table(rows: &[serde_json::Value], as_json: bool) -> String {
     if as_json {
-        for r in rows {
-            println!("{r}");
-        }
-        return;
+        return rows.iter().map(|r| r.to_string()).collect::<Vec<_>>().join("\n");
     }
-    println!("{:<30} {:>7} {:>10}  details", "bench", "threads", "median_ms");
+    let mut lines = vec![format!("{:<30} {:>7} {:>10}  details", "bench", "threads", "median_ms")];
     for r in rows {
         let details: Vec<String> = r
             .as_object()
@@ -383,6 +380,13 @@ pub fn print(rows: &[serde_json::Value], as_json: bool) {
             .map(|(k, v)| format!("{k}={v}"))
             .collect();
         let ms = r["median_ms"].as_f64().map_or("-".into(), |ms| format!("{ms:.3}"));
-        println!("{:<30} {:>7} {:>10}  {}", r["bench"].as_str().unwrap_or(""), r["threads"], ms, details.join(" "));
+        lines.push(format!(
+            "{:<30} {:>7} {:>10}  {}",
+            r["bench"].as_str().unwrap_or(""),
+            r["threads"],
+            ms,
+            details.join(" ")
+        ));
     }
+    lines.join("\n")
 }

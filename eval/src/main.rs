@@ -1,6 +1,7 @@
 //! The `drbench` command: parses the command line (`cli`) and hands each
 //! subcommand to the library, printing what it returns.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -9,6 +10,37 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use drbench::cli::{BenchCommand, Cli, Command, ScenesCommand, TrainArgs};
 use drbench::{bench, dataset, ranker, run, study};
+
+/// Standard output was closed before everything was printed (`drbench ... |
+/// head`): the reader wanted no more, so `main` ends quietly, as Unix tools
+/// do, instead of panicking in `println!`.
+#[derive(Debug)]
+struct StdoutClosed;
+
+impl std::fmt::Display for StdoutClosed {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("standard output closed")
+    }
+}
+
+impl std::error::Error for StdoutClosed {}
+
+/// `println!` that returns an error instead of panicking when standard
+/// output cannot be written (`StdoutClosed` for a closed pipe).
+macro_rules! out {
+    ($($arg:tt)*) => {
+        writeln!(std::io::stdout().lock(), $($arg)*).map_err(stdout_error)
+    };
+}
+
+/// A failed write to standard output: `StdoutClosed` for a closed pipe.
+fn stdout_error(e: std::io::Error) -> anyhow::Error {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        StdoutClosed.into()
+    } else {
+        anyhow::Error::new(e).context("cannot write to standard output")
+    }
+}
 
 fn main() -> ExitCode {
     let outcome = match Cli::parse().command {
@@ -25,6 +57,7 @@ fn main() -> ExitCode {
     };
     match outcome {
         Ok(code) => code,
+        Err(e) if e.is::<StdoutClosed>() => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
@@ -39,13 +72,17 @@ fn command_line() -> String {
 
 fn run_command(opts: run::RunOptions) -> Result<ExitCode> {
     let report = run::run(&opts)?;
-    println!("{}\n{}", report.summary.markdown(), report.summary.comparison_markdown());
+    out!("{}\n{}", report.summary.markdown(), report.summary.comparison_markdown())?;
     let mean = drbench::metrics::EpisodeTiming::mean(report.timings.iter().map(|(_, t)| t));
-    println!(
+    out!(
         "{} episodes run, {} already finished; {:.1} s wall; per frame: simulator {:.1} ms, agent {:.2} ms (means)",
-        report.ran, report.skipped, report.wall_s, mean.sim_ms_mean, mean.agent_ms_mean
-    );
-    println!("results in {}", opts.out.display());
+        report.ran,
+        report.skipped,
+        report.wall_s,
+        mean.sim_ms_mean,
+        mean.agent_ms_mean
+    )?;
+    out!("results in {}", opts.out.display())?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -53,7 +90,7 @@ fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
     let opts = dataset::DatasetOptions { command: command_line(), ..opts };
     let data = dataset::generate(&opts)?;
     let stations = data.stations(&data.scenes(), &TrainConfig::default().stations())?;
-    println!(
+    out!(
         "{} images from {} scenes, {} triplets and {} pairs at {} stations ({} images left out near traffic); written to {}",
         data.len(),
         data.scenes().len(),
@@ -62,7 +99,7 @@ fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
         stations.len(),
         data.manifest.near_traffic_dropped.unwrap_or(0),
         opts.out.display()
-    );
+    )?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -81,43 +118,45 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
         test: args.test,
         command: command_line(),
     };
+    // An epoch's line that cannot be printed does not stop the training:
+    // the model and its provenance are what it is for.
     let p = ranker::run_training(&opts, &mut |e| {
-        println!(
+        let _ = out!(
             "epoch {:>3}: train loss {:.4}  validation loss {:.4}  triplet accuracy {:.3} ({} triplets)  pair accuracy {:.3} ({} pairs)  {:.0} items/s  {:.1} s",
             e.epoch, e.train_loss, e.validation.loss, e.validation.accuracy, e.validation.triplets, e.validation.pair_accuracy, e.validation.pairs, e.items_per_s, e.seconds
         );
     })?;
-    println!(
+    out!(
         "best epoch {}; model {} (provenance {})",
         p.best_epoch,
         opts.out.display(),
         ranker::provenance_path(&opts.out).display()
-    );
+    )?;
     for (what, r) in [("validation", Some(&p.validation)), ("test", p.test.as_ref())] {
         if let Some(r) = r {
-            print_report(what, r);
+            print_report(what, r)?;
         }
     }
     Ok(ExitCode::SUCCESS)
 }
 
 /// A model's report on a dataset, as `train` and `explain` print it.
-fn print_report(what: &str, r: &ranker::RankerReport) {
+fn print_report(what: &str, r: &ranker::RankerReport) -> Result<()> {
     let o = &r.overall;
     let show = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3}"));
     let ceiling = |c: &Option<agents::drndef::ceiling::Accuracy>| {
         c.as_ref().map_or(String::new(), |c| format!("; ceiling {} / {}", show(c.triplets), show(c.pairs)))
     };
-    println!(
+    out!(
         "{what}: triplet accuracy {:.3} on {} triplets, pair accuracy {:.3} on {} pairs{}",
         o.accuracy,
         o.triplets,
         o.pair_accuracy,
         o.pairs,
         ceiling(&r.ceiling)
-    );
+    )?;
     for s in &r.scenes {
-        println!(
+        out!(
             "  {:<36} triplets {:.3} ({}), pairs {:.3} ({}){}",
             s.scene,
             s.accuracy,
@@ -125,16 +164,16 @@ fn print_report(what: &str, r: &ranker::RankerReport) {
             s.pair_accuracy,
             s.pairs,
             ceiling(&s.ceiling)
-        );
+        )?;
     }
     let shares: Vec<String> = r
         .classes
         .iter()
         .map(|c| format!("{} {:.0}% (of returns {:.0}%)", c.class, 100.0 * c.features, 100.0 * c.returns))
         .collect();
-    println!("  features by class: {}", shares.join(", "));
+    out!("  features by class: {}", shares.join(", "))?;
     let d = &r.deletion;
-    println!(
+    out!(
         "  deletion test on {} images, mean change of z: chosen pixels {:+.4}, as many random {:+.4} (chosen lower in {:.0}%), chosen half {:+.4}, other half {:+.4}",
         d.images,
         d.chosen,
@@ -142,17 +181,17 @@ fn print_report(what: &str, r: &ranker::RankerReport) {
         100.0 * d.chosen_below_random,
         d.chosen_half,
         d.other_half
-    );
+    )
 }
 
 fn explain_command(dataset: &Path, model: Option<PathBuf>, out: &Path) -> Result<ExitCode> {
     let ranker = agents::drndef::DriftRanker::load_or_built_in(model.as_deref())?;
     let data = agents::drndef::Dataset::load(dataset)?;
     for p in ranker::explain_pictures(&ranker, &data, out)? {
-        println!("{}", p.display());
+        out!("{}", p.display())?;
     }
     let report = ranker::judge(&ranker, &data, dataset, &data.hash(), &[], &TrainConfig::default())?;
-    print_report(&format!("{} ({:?} head)", dataset.display(), ranker.head_kind()), &report);
+    print_report(&format!("{} ({:?} head)", dataset.display(), ranker.head_kind()), &report)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -160,14 +199,14 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
     let manifest = agents::drndef::dataset::Manifest::load(dataset)?;
     let c = agents::drndef::ceiling::ceiling(&manifest.samples);
     if json {
-        println!("{}", serde_json::to_string_pretty(&c)?);
+        out!("{}", serde_json::to_string_pretty(&c)?)?;
         return Ok(ExitCode::SUCCESS);
     }
     let show = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3}"));
     let dropped = manifest
         .near_traffic_dropped
         .map_or("images left out near traffic not recorded".into(), |n| format!("{n} images left out near traffic"));
-    println!(
+    out!(
         "{}: {} samples, {} scenes, {} seeds, {} stations, offsets {:?} m; {dropped}",
         dataset.display(),
         c.samples,
@@ -175,7 +214,7 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
         c.seeds,
         c.stations,
         c.offsets
-    );
+    )?;
     let both =
         |a: &agents::drndef::ceiling::Accuracy| format!("pairs {}, triplets {}", show(a.pairs), show(a.triplets));
     let labels = [
@@ -185,19 +224,19 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
     ];
     for (name, l) in labels {
         let Some(l) = l else {
-            println!("\nlabel: {name}: not recorded in this dataset");
+            out!("\nlabel: {name}: not recorded in this dataset")?;
             continue;
         };
         let small = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3e}"));
-        println!(
+        out!(
             "\nlabel: {name}; median standard error {}, median range across a station's offsets {}",
             small(l.standard_error),
             small(l.offset_range)
-        );
-        println!(
+        )?;
+        out!(
             "split-half agreement (a perfect predictor's ceiling; chance: pairs 0.5, triplets 0.167): {}",
             both(&l.split_half)
-        );
+        )?;
         for (name, a) in [
             ("left drifts less", &l.baseline_left),
             ("right drifts less", &l.baseline_right),
@@ -205,7 +244,7 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
             ("further out drifts less", &l.baseline_outer),
             ("more LOAM edges drift less", &l.baseline_edges),
         ] {
-            println!("baseline \"{name}\": {}", both(a));
+            out!("baseline \"{name}\": {}", both(a))?;
         }
     }
     Ok(ExitCode::SUCCESS)
@@ -221,7 +260,7 @@ fn generate_scenes_command(n: u64, seed: u64, out: &Path) -> Result<ExitCode> {
         std::fs::write(&partial, &g.yaml).with_context(|| format!("{}: cannot write", partial.display()))?;
         std::fs::rename(&partial, &path).with_context(|| format!("{}: cannot write", path.display()))?;
     }
-    println!("{n} scenes of seed {seed} written to {}", out.display());
+    out!("{n} scenes of seed {seed} written to {}", out.display())?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -229,14 +268,14 @@ fn validate_command(scenes: &[PathBuf]) -> Result<ExitCode> {
     let mut bad = 0;
     for path in scenes {
         match sim::Scene::load(path) {
-            Ok(s) => println!(
+            Ok(s) => out!(
                 "ok {}: road {:.0} m, run {:.0} m, {} primitives, {} traffic",
                 path.display(),
                 s.road.length(),
                 s.spec.ego.run_length,
                 sim::layout::static_primitives(&s).len(),
                 s.spec.traffic.len()
-            ),
+            )?,
             Err(e) => {
                 eprintln!("{e}");
                 bad += 1;
@@ -249,16 +288,16 @@ fn validate_command(scenes: &[PathBuf]) -> Result<ExitCode> {
 fn report_command(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<ExitCode> {
     let out = out.unwrap_or_else(|| dirs[0].clone());
     let summary = run::report(dirs, &out)?;
-    println!("{}\n{}", summary.markdown(), summary.comparison_markdown());
+    out!("{}\n{}", summary.markdown(), summary.comparison_markdown())?;
     Ok(ExitCode::SUCCESS)
 }
 
 fn study_command(opts: &study::StudyOptions, json: bool) -> Result<ExitCode> {
     let rows = study::study(opts)?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        out!("{}", serde_json::to_string_pretty(&rows)?)?;
     } else {
-        print!("{}", study::markdown(&rows));
+        write!(std::io::stdout().lock(), "{}", study::markdown(&rows)).map_err(stdout_error)?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -275,6 +314,6 @@ fn bench_command(what: BenchCommand) -> Result<ExitCode> {
         BenchCommand::Odometry { scene, sweeps, json } => (bench::odometry(&scene, sweeps as usize)?, json),
         BenchCommand::All { no_run, seeds, json } => (bench::all(no_run, seeds)?, json),
     };
-    bench::print(&rows, json);
+    out!("{}", bench::table(&rows, json))?;
     Ok(ExitCode::SUCCESS)
 }
