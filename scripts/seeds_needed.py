@@ -27,7 +27,7 @@ with open(os.path.join(src, "manifest.json")) as f:
 cells = defaultdict(dict)  # (scene, station) -> offset -> seed -> drift
 for s in samples:
     cells[(s["scene"], s["station"])].setdefault(s["offset_m"], {})[s["seed"]] = s["drift_m"]
-pairs = []  # (D^2 estimate, var(d))
+pairs = []  # (D^2 estimate, var(d), seeds); fewer than 4 seeds give no usable var(d)
 for offsets in cells.values():
     for a, b in itertools.combinations(sorted(offsets), 2):
         seeds = sorted(set(offsets[a]) & set(offsets[b]))

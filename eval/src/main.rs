@@ -266,23 +266,32 @@ fn generate_scenes_command(n: u64, seed: u64, out: &Path) -> Result<ExitCode> {
 
 fn validate_command(scenes: &[PathBuf]) -> Result<ExitCode> {
     let mut bad = 0;
+    // Every scene is checked even when its "ok" line cannot be printed
+    // (`| head -1`): the exit status says whether all are valid.
+    let mut printed = Ok(());
     for path in scenes {
         match sim::Scene::load(path) {
-            Ok(s) => out!(
-                "ok {}: road {:.0} m, run {:.0} m, {} primitives, {} traffic",
-                path.display(),
-                s.road.length(),
-                s.spec.ego.run_length,
-                sim::layout::static_primitives(&s).len(),
-                s.spec.traffic.len()
-            )?,
+            Ok(s) if printed.is_ok() => {
+                printed = out!(
+                    "ok {}: road {:.0} m, run {:.0} m, {} primitives, {} traffic",
+                    path.display(),
+                    s.road.length(),
+                    s.spec.ego.run_length,
+                    sim::layout::static_primitives(&s).len(),
+                    s.spec.traffic.len()
+                )
+            }
+            Ok(_) => {}
             Err(e) => {
                 eprintln!("{e}");
                 bad += 1;
             }
         }
     }
-    Ok(if bad == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+    if bad > 0 {
+        return Ok(ExitCode::FAILURE);
+    }
+    printed.map(|()| ExitCode::SUCCESS)
 }
 
 fn report_command(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<ExitCode> {
