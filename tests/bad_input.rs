@@ -230,6 +230,12 @@ fn cases() -> Vec<Case> {
             &["--n"],
         ),
         case(
+            "scenes generate with an unknown frontage",
+            vec![],
+            &["scenes", "generate", "--n", "2", "--seed", "1", "--frontages", "open,lawn", "--out", "gen"],
+            &["--frontages", "lawn"],
+        ),
+        case(
             "scenes generate into a file",
             vec![("gen", b"x".to_vec())],
             &["scenes", "generate", "--n", "2", "--seed", "1", "--out", "gen"],

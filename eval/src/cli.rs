@@ -106,6 +106,11 @@ pub enum ScenesCommand {
         /// The generator's seed: the same seed writes the same files.
         #[arg(long)]
         seed: u64,
+        /// The frontages a block may get, comma-separated, from open, trees,
+        /// wall, buildings, hedge (all by default); the allowed ones keep
+        /// their relative weights.
+        #[arg(long, value_delimiter = ',', num_args = 1)]
+        frontages: Vec<sim::scene::generate::Frontage>,
         /// Directory of the scene files (created if missing).
         #[arg(long)]
         out: PathBuf,

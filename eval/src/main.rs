@@ -10,6 +10,7 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use drbench::cli::{BenchCommand, Cli, Command, ScenesCommand, TrainArgs};
 use drbench::{bench, dataset, ranker, run, study};
+use sim::scene::generate::Frontage;
 
 /// Standard output was closed before everything was printed (`drbench ... |
 /// head`): the reader wanted no more, so `main` ends quietly, as Unix tools
@@ -49,7 +50,9 @@ fn main() -> ExitCode {
         Command::Train(args) => train_command(args),
         Command::Explain { dataset, model, out } => explain_command(&dataset, model, &out),
         Command::DatasetStats { dataset, json } => dataset_stats_command(&dataset, json),
-        Command::Scenes { what: ScenesCommand::Generate { n, seed, out } } => generate_scenes_command(n, seed, &out),
+        Command::Scenes { what: ScenesCommand::Generate { n, seed, frontages, out } } => {
+            generate_scenes_command(n, seed, &frontages, &out)
+        }
         Command::Validate { scenes } => validate_command(&scenes),
         Command::Report { dirs, out } => report_command(&dirs, out),
         Command::Study { options, json } => study_command(&options, json),
@@ -250,9 +253,14 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn generate_scenes_command(n: u64, seed: u64, out: &Path) -> Result<ExitCode> {
+fn generate_scenes_command(n: u64, seed: u64, frontages: &[Frontage], out: &Path) -> Result<ExitCode> {
+    // No --frontages: every kind, in their order (a repeated kind counts once).
+    let mut allowed: Vec<Frontage> = Frontage::ALL.into_iter().filter(|f| frontages.contains(f)).collect();
+    if allowed.is_empty() {
+        allowed = Frontage::ALL.to_vec();
+    }
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the directory", out.display()))?;
-    for g in sim::scene::generate::generate(n as usize, seed) {
+    for g in sim::scene::generate::generate(n as usize, seed, &allowed) {
         let path = out.join(format!("{}.yaml", g.name));
         // Checked before it is written: a generated scene is always valid.
         sim::Scene::from_yaml(&g.yaml, &path)?;

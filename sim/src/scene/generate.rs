@@ -4,7 +4,10 @@
 //! frontage (open, a porous tree row, a wall with pillars or recesses,
 //! buildings with gaps, a hedge) and street furniture (a pole row, or a sign
 //! or a bus platform), and sometimes traffic. Every draw is a pure function
-//! of (seed, scene index), so the same command writes the same bytes.
+//! of (seed, scene index, the frontages allowed), so the same command writes
+//! the same bytes. The frontages can be restricted (`--frontages open,trees`:
+//! a training set of open roadsides, as most of the benchmark's scenes are);
+//! the allowed kinds keep their relative weights.
 //!
 //! Lateral bands per side keep objects of different rows apart (`h` the
 //! carriageway's half width, the sidewalk 3 m): furniture at h + 0.8 m,
@@ -36,22 +39,82 @@ pub struct GeneratedScene {
     pub yaml: String,
 }
 
-/// `n` scenes of generator seed `seed`, named `gen<seed>_<index>`.
-pub fn generate(n: usize, seed: u64) -> Vec<GeneratedScene> {
-    (0..n).map(|i| scene(seed, i)).collect()
+/// `n` scenes of generator seed `seed`, named `gen<seed>_<index>`, whose
+/// blocks draw their frontages from `frontages` (`Frontage::ALL`: every
+/// kind). `frontages` must not be empty.
+pub fn generate(n: usize, seed: u64, frontages: &[Frontage]) -> Vec<GeneratedScene> {
+    assert!(!frontages.is_empty(), "a block needs a frontage to draw");
+    (0..n).map(|i| scene(seed, i, frontages)).collect()
 }
 
 /// What one side's block holds along the road.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Frontage {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Frontage {
+    /// Nothing behind the sidewalk.
     Open,
+    /// A porous tree row.
     Trees,
+    /// A wall, plain or with pillars or recesses.
     Wall,
+    /// Buildings with gaps between them.
     Buildings,
+    /// A hedge.
     Hedge,
 }
 
-fn scene(seed: u64, index: usize) -> GeneratedScene {
+impl Frontage {
+    /// Every kind, in the order of `--frontages`' help.
+    pub const ALL: [Frontage; 5] =
+        [Frontage::Open, Frontage::Trees, Frontage::Wall, Frontage::Buildings, Frontage::Hedge];
+
+    /// The kind's name in `--frontages` and in a scene's summary line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Frontage::Open => "open",
+            Frontage::Trees => "trees",
+            Frontage::Wall => "wall",
+            Frontage::Buildings => "buildings",
+            Frontage::Hedge => "hedge",
+        }
+    }
+
+    /// How often a block gets this kind when every kind is allowed.
+    fn weight(self) -> f64 {
+        match self {
+            Frontage::Open => 0.2,
+            Frontage::Trees => 0.25,
+            Frontage::Wall => 0.2,
+            Frontage::Buildings => 0.2,
+            Frontage::Hedge => 0.15,
+        }
+    }
+
+    /// One kind of `allowed`, with probabilities in proportion to their
+    /// weights, from one uniform draw `u` in [0, 1).
+    fn draw(allowed: &[Frontage], u: f64) -> Frontage {
+        let mut left = u * allowed.iter().map(|f| f.weight()).sum::<f64>();
+        for &kind in allowed {
+            if left < kind.weight() {
+                return kind;
+            }
+            left -= kind.weight();
+        }
+        allowed[allowed.len() - 1]
+    }
+}
+
+impl std::str::FromStr for Frontage {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Frontage::ALL.into_iter().find(|f| f.name() == s).ok_or_else(|| {
+            let names: Vec<_> = Frontage::ALL.iter().map(|f| f.name()).collect();
+            format!("'{s}' is not a frontage (one of {})", names.join(", "))
+        })
+    }
+}
+
+fn scene(seed: u64, index: usize, frontages: &[Frontage]) -> GeneratedScene {
     let name = format!("gen{seed}_{index:03}");
     let mut rng = KeyedRng::new(&[0x5CE4E, seed, index as u64]);
     let mut yaml = String::new();
@@ -95,21 +158,9 @@ fn scene(seed: u64, index: usize) -> GeneratedScene {
         while s0 < road_m - 10.0 {
             let s1 = (s0 + rng.range(25.0, 60.0)).min(road_m);
             let block = Block { side, sign, h, s0: round(s0, 1), s1: round(s1, 1) };
-            let frontage = match rng.uniform() {
-                u if u < 0.2 => Frontage::Open,
-                u if u < 0.45 => Frontage::Trees,
-                u if u < 0.65 => Frontage::Wall,
-                u if u < 0.85 => Frontage::Buildings,
-                _ => Frontage::Hedge,
-            };
+            let frontage = Frontage::draw(frontages, rng.uniform());
             block.frontage(frontage, &mut rng, &mut objects);
-            kinds.push(match frontage {
-                Frontage::Open => "open",
-                Frontage::Trees => "trees",
-                Frontage::Wall => "wall",
-                Frontage::Buildings => "buildings",
-                Frontage::Hedge => "hedge",
-            });
+            kinds.push(frontage.name());
             // Furniture: a pole row, or now and then a sign or a platform
             // where no trees stand in their band.
             let poles = rng.uniform() < 0.5;
@@ -152,9 +203,16 @@ fn scene(seed: u64, index: usize) -> GeneratedScene {
         summary.push(format!("{vehicles} vehicles"));
     }
 
+    // The command that writes this file again.
+    let restricted = if frontages == Frontage::ALL {
+        String::new()
+    } else {
+        let names: Vec<_> = frontages.iter().map(|f| f.name()).collect();
+        format!(" --frontages {}", names.join(","))
+    };
     let _ = writeln!(
         yaml,
-        "# Generated by `drbench scenes generate --seed {seed}` (scene {index}): {}.",
+        "# Generated by `drbench scenes generate --seed {seed}{restricted}` (scene {index}): {}.",
         summary.join("; ")
     );
     let _ = writeln!(yaml, "seed: {}", rng.next_u64() % 1_000_000);
@@ -282,9 +340,9 @@ mod tests {
     /// Sixty scenes are valid, vary, and are the same for the same seed.
     #[test]
     fn generated_scenes_are_valid_varied_and_reproducible() {
-        let scenes = generate(60, 7);
-        assert_eq!(scenes, generate(60, 7));
-        assert_ne!(scenes, generate(60, 8));
+        let scenes = generate(60, 7, &Frontage::ALL);
+        assert_eq!(scenes, generate(60, 7, &Frontage::ALL));
+        assert_ne!(scenes, generate(60, 8, &Frontage::ALL));
         for g in &scenes {
             let path = std::path::PathBuf::from(format!("{}.yaml", g.name));
             if let Err(e) = Scene::from_yaml(&g.yaml, &path) {
@@ -300,5 +358,30 @@ mod tests {
         // The names are distinct.
         let names: std::collections::BTreeSet<_> = scenes.iter().map(|g| &g.name).collect();
         assert_eq!(names.len(), 60);
+    }
+
+    /// Restricted frontages: only the allowed kinds stand behind the
+    /// sidewalks, in proportion to their weights, and the file says how it
+    /// was made.
+    #[test]
+    fn restricted_frontages_give_only_those_kinds() {
+        let open = [Frontage::Open, Frontage::Trees];
+        let scenes = generate(30, 7, &open);
+        for g in &scenes {
+            let path = std::path::PathBuf::from(format!("{}.yaml", g.name));
+            Scene::from_yaml(&g.yaml, &path).unwrap_or_else(|e| panic!("{e}\n{}", g.yaml));
+            assert!(g.yaml.starts_with("# Generated by `drbench scenes generate --seed 7 --frontages open,trees`"));
+            for key in ["wall:", "building:", "hedge:"] {
+                assert!(!g.yaml.contains(key), "{key} in {}", g.name);
+            }
+        }
+        assert!(scenes.iter().filter(|g| g.yaml.contains("tree:")).count() >= 10);
+        // Trees on 0.25 / 0.45 of the draws, open on the rest.
+        let draws: Vec<Frontage> = (0..4000).map(|i| Frontage::draw(&open, i as f64 / 4000.0)).collect();
+        let trees = draws.iter().filter(|&&f| f == Frontage::Trees).count() as f64 / 4000.0;
+        assert!((trees - 0.25 / 0.45).abs() < 1e-3, "{trees}");
+        assert!(draws.iter().all(|f| open.contains(f)));
+        assert_eq!("hedge".parse::<Frontage>(), Ok(Frontage::Hedge));
+        assert!("lawn".parse::<Frontage>().unwrap_err().contains("'lawn' is not a frontage"));
     }
 }
