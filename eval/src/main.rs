@@ -254,13 +254,8 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
 }
 
 fn generate_scenes_command(n: u64, seed: u64, frontages: &[Frontage], out: &Path) -> Result<ExitCode> {
-    // No --frontages: every kind, in their order (a repeated kind counts once).
-    let mut allowed: Vec<Frontage> = Frontage::ALL.into_iter().filter(|f| frontages.contains(f)).collect();
-    if allowed.is_empty() {
-        allowed = Frontage::ALL.to_vec();
-    }
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the directory", out.display()))?;
-    for g in sim::scene::generate::generate(n as usize, seed, &allowed) {
+    for g in sim::scene::generate::generate(n as usize, seed, frontages) {
         let path = out.join(format!("{}.yaml", g.name));
         // Checked before it is written: a generated scene is always valid.
         sim::Scene::from_yaml(&g.yaml, &path)?;

@@ -40,11 +40,15 @@ pub struct GeneratedScene {
 }
 
 /// `n` scenes of generator seed `seed`, named `gen<seed>_<index>`, whose
-/// blocks draw their frontages from `frontages` (`Frontage::ALL`: every
-/// kind). `frontages` must not be empty.
+/// blocks draw their frontages from `frontages`: their order and repeats do
+/// not matter, and none means every kind.
 pub fn generate(n: usize, seed: u64, frontages: &[Frontage]) -> Vec<GeneratedScene> {
-    assert!(!frontages.is_empty(), "a block needs a frontage to draw");
-    (0..n).map(|i| scene(seed, i, frontages)).collect()
+    // One order for the draws and the files' command line, whatever was asked.
+    let mut allowed: Vec<Frontage> = Frontage::ALL.into_iter().filter(|f| frontages.contains(f)).collect();
+    if allowed.is_empty() {
+        allowed = Frontage::ALL.to_vec();
+    }
+    (0..n).map(|i| scene(seed, i, &allowed)).collect()
 }
 
 /// What one side's block holds along the road.
