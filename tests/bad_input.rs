@@ -242,6 +242,13 @@ fn cases() -> Vec<Case> {
             &["gen", "cannot create"],
         ),
         case("report of a directory without runs", vec![("empty/.keep", vec![])], &["report", "empty"], &["empty"]),
+        case("compare with a missing run", vec![("empty/.keep", vec![])], &["compare", "empty", "nope"], &["nope"]),
+        case(
+            "compare of runs with no episode in common",
+            vec![("a/.keep", vec![]), ("b/.keep", vec![])],
+            &["compare", "a", "b"],
+            &["a and b share no finished episode"],
+        ),
     ]
 }
 

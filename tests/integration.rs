@@ -184,6 +184,37 @@ fn shards_merge_into_the_summary_of_the_whole_run() {
     assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("1 <= K <= N"));
 }
 
+/// `compare` pairs two runs' episodes by scene, agent and seed: a run against
+/// itself changes nothing; a run whose drift is doubled changes it by +100%,
+/// distinguishably; runs with no episode in common are an error.
+#[test]
+fn compare_measures_one_run_against_another_by_seed() {
+    let scene = test_scene("short_poles.yaml");
+    let (before, after) = (tmp_dir("compare_before"), tmp_dir("compare_after"));
+    let b = before.to_str().unwrap();
+    ok(&drbench(&["run", scene.to_str().unwrap(), "--agents", "vc", "--seeds", "3", "--out", b]));
+    let same = ok(&drbench(&["compare", b, b]));
+    assert!(same.contains("| short_poles | vc | 3 |") && same.contains("+0.0% [+0.0, +0.0] n.d."), "{same}");
+    for seed in 0..3 {
+        let (from, to) =
+            (before.join(format!("short_poles/vc-seed{seed}")), after.join(format!("short_poles/vc-seed{seed}")));
+        fs::create_dir_all(&to).unwrap();
+        let mut m: serde_json::Value = serde_json::from_slice(&fs::read(from.join("metrics.json")).unwrap()).unwrap();
+        let ape = m["ape_xy_m"]["mean"].as_f64().unwrap();
+        m["ape_xy_m"]["mean"] = (2.0 * ape).into();
+        fs::write(to.join("metrics.json"), serde_json::to_vec(&m).unwrap()).unwrap();
+    }
+    let json = ok(&drbench(&["compare", b, after.to_str().unwrap(), "--json"]));
+    let rows: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let row = &rows.as_array().unwrap()[0];
+    assert_eq!((row["scene"].as_str(), row["pairs"].as_u64()), (Some("short_poles"), Some(3)), "{json}");
+    let change = &row["ape"];
+    assert!((change["change_pct"].as_f64().unwrap() - 100.0).abs() < 1e-9, "{json}");
+    assert!(change["ci95_pct"][0].as_f64().unwrap() > 99.9 && row["drl"]["change_pct"].as_f64() == Some(0.0), "{json}");
+    let none = drbench(&["compare", b, tmp_dir("compare_empty").to_str().unwrap()]);
+    assert!(!none.status.success() && String::from_utf8_lossy(&none.stderr).contains("share no finished episode"));
+}
+
 #[test]
 fn rerun_log_is_written_and_readable() {
     let out = tmp_dir("rerun");
@@ -457,19 +488,20 @@ fn ours_moves_toward_the_side_its_features_are_on() {
         let out = run_episode(&scene, ours.as_mut(), 0);
         assert!(out.metrics.finished && out.metrics.collisions == 0 && out.metrics.road_departures == 0);
         let get = |f: &Vec<_>, k: &str| scalar(f, k);
-        // Whichever half the selection keeps (the stronger one, or the one
-        // kept before unless the other is clearly stronger), y_feat lies on
-        // that side of the ego: its pixels re-project there, and the
-        // smoothing averages targets on that side.
+        // The features are the poles (the other side is bare sidewalk,
+        // dropped as ground), so y_feat lies on the poles' side of the ego.
+        // Not necessarily in the image half the selection keeps: with the
+        // car turned toward the poles, the poles far ahead are seen right of
+        // its heading.
         let mut agree = 0;
         for (f, p) in out.telemetry[10..].iter().zip(&out.groundtruth[10..]) {
-            let (left, y) = (get(f, "features_left") == 1.0, get(f, "y_feat_m"));
+            let y = get(f, "y_feat_m");
             let (_, d) = scene.road.to_frenet(p.pose.translation.x, p.pose.translation.y);
             // A car that has reached y_feat (at the road's edge, say) has it on neither side.
-            agree += (left == (y > d) || (y - d).abs() < 0.05) as usize;
+            agree += ((side == "left") == (y > d) || (y - d).abs() < 0.05) as usize;
         }
         let frames = out.telemetry.len() - 10;
-        assert!(agree * 10 >= frames * 9, "{side}: y_feat on the chosen half in {agree} of {frames} frames");
+        assert!(agree * 10 >= frames * 9, "{side}: y_feat on the poles' side in {agree} of {frames} frames");
         // And the car follows: it ends on the side most frames chose.
         let preferred_left = out.telemetry[10..].iter().filter(|f| get(f, "features_left") == 1.0).count() * 2 > frames;
         let last = out.groundtruth.last().unwrap().pose.translation;
@@ -532,6 +564,7 @@ fn dataset_train_and_run_with_the_trained_model() {
     assert_eq!(prov["epochs"].as_array().unwrap().len(), 2);
     assert_eq!(prov["dataset_hash"].as_str().unwrap().len(), 16);
     assert!(prov["command"].as_str().unwrap().contains("train"));
+    assert!(prov["dataset_command"].as_str().unwrap().contains("short_poles.yaml"), "{prov:#}");
     // The provenance states the ceiling the accuracy is to be read against.
     let ceiling = prov["validation"]["ceiling"]["pairs"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&ceiling), "{ceiling}");

@@ -174,6 +174,8 @@ impl FeatureSource for GradCamFeatures {
                 ("rank_z".into(), explained.rank as f64),
                 ("cam_left_share".into(), chosen.left_sum / (chosen.left_sum + chosen.right_sum).max(1e-12)),
                 ("features_left".into(), if chosen.left { 1.0 } else { 0.0 }),
+                // 0 when the chosen side has no pixel that qualifies: y_feat then holds.
+                ("features".into(), points.len() as f64),
             ],
             timings: vec![("perception_ms", perception_ms)],
             points: vec![("ours/features", points)],

@@ -208,6 +208,28 @@ fn synthetic(scenes: &[&str], stations: u32) -> Dataset {
     data
 }
 
+/// A dataset's identity is its data: the command that made it (whose paths
+/// differ from clone to clone) does not change it, an image or a class does.
+#[test]
+fn the_dataset_hash_is_of_the_data_not_of_the_command() {
+    let data = synthetic(&["a"], 1);
+    let (sample, image, classes) = (data.manifest.samples[0].clone(), data.image(0), data.classes(0).to_vec());
+    let hash = |image: &[f32], classes: &[Class], command: &str| {
+        let mut d = synthetic(&[], 0);
+        d.manifest.command = command.into();
+        d.push(sample.clone(), image, classes);
+        d.hash()
+    };
+    let here = hash(&image, &classes, "drbench dataset a.yaml");
+    assert_eq!(hash(&image, &classes, "drbench dataset /elsewhere/a.yaml"), here);
+    let mut brighter = image.clone();
+    brighter[0] += 0.1;
+    let mut poles = classes.clone();
+    poles[0] = Class::Pole;
+    assert_ne!(hash(&brighter, &classes, "drbench dataset a.yaml"), here);
+    assert_ne!(hash(&image, &poles, "drbench dataset a.yaml"), here);
+}
+
 #[test]
 fn training_learns_an_order_that_is_there() {
     let data = synthetic(&["a", "b"], 6);
@@ -255,8 +277,18 @@ fn a_saved_model_reloads_to_identical_outputs_and_bad_files_are_refused() {
         assert_eq!(loaded.head_kind(), head);
         assert_eq!(before, loaded.explain(&image));
     }
-    // The shipped model has the paper's head, saved before there were two.
-    assert_eq!(DriftRanker::load_or_built_in(None).unwrap().head_kind(), HeadKind::Dense);
+    // The same weights give the same file (burn's random parameter ids are
+    // left out of it).
+    let twin = |seed: u64, name: &str| {
+        device.seed(seed);
+        let path = dir.join(name);
+        DriftRanker::save(&Ranker::new(HeadKind::Sectors, &device), &path).unwrap();
+        std::fs::read(path).unwrap()
+    };
+    assert_eq!(twin(11, "a.bpk"), twin(11, "b.bpk"));
+    assert_ne!(twin(11, "a.bpk"), twin(12, "b.bpk"));
+    // The shipped model has the sector head, the training default.
+    assert_eq!(DriftRanker::load_or_built_in(None).unwrap().head_kind(), HeadKind::Sectors);
 
     let missing = DriftRanker::load(&dir.join("nope.bpk")).unwrap_err();
     assert!(matches!(missing, ModelError::Missing { .. }) && missing.to_string().contains("nope.bpk"), "{missing}");

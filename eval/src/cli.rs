@@ -73,6 +73,17 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// One agent in two runs (another model, build or parameter), paired by
+    /// scene and seed: the change of APE and DRL with 95% intervals.
+    Compare {
+        /// The run to compare against.
+        before: PathBuf,
+        /// The run whose change is measured.
+        after: PathBuf,
+        /// Print JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Experiments on where the odometry's error comes from: `vc` drives
     /// each scene, the sweeps are replayed through odometry variants, and the
     /// signed end errors are printed (means over seeds).

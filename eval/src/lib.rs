@@ -10,6 +10,7 @@ pub const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("DRBENCH
 
 pub mod bench;
 pub mod cli;
+pub mod compare;
 pub mod comparison;
 pub mod dataset;
 pub mod drift;

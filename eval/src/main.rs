@@ -9,7 +9,7 @@ use agents::drndef::TrainConfig;
 use anyhow::{Context, Result};
 use clap::Parser;
 use drbench::cli::{BenchCommand, Cli, Command, ScenesCommand, TrainArgs};
-use drbench::{bench, dataset, ranker, run, study};
+use drbench::{bench, compare, dataset, ranker, run, study};
 use sim::scene::generate::Frontage;
 
 /// Standard output was closed before everything was printed (`drbench ... |
@@ -55,6 +55,7 @@ fn main() -> ExitCode {
         }
         Command::Validate { scenes } => validate_command(&scenes),
         Command::Report { dirs, out } => report_command(&dirs, out),
+        Command::Compare { before, after, json } => compare_command(&before, &after, json),
         Command::Study { options, json } => study_command(&options, json),
         Command::Bench { what } => bench_command(what),
     };
@@ -301,6 +302,16 @@ fn report_command(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<ExitCode> {
     let out = out.unwrap_or_else(|| dirs[0].clone());
     let summary = run::report(dirs, &out)?;
     out!("{}\n{}", summary.markdown(), summary.comparison_markdown())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn compare_command(before: &Path, after: &Path, json: bool) -> Result<ExitCode> {
+    let rows = compare::compare_runs(before, after)?;
+    if json {
+        out!("{}", serde_json::to_string_pretty(&rows)?)?;
+    } else {
+        write!(std::io::stdout().lock(), "{}", compare::markdown(&rows, before, after)).map_err(stdout_error)?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 

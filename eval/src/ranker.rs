@@ -198,6 +198,11 @@ pub struct Provenance {
     pub dataset: String,
     /// The training dataset's FNV-1a hash.
     pub dataset_hash: String,
+    /// The command that made the training dataset (its manifest's), which
+    /// names the scene files; a generated scene's first line names the
+    /// command that wrote it.
+    #[serde(default)]
+    pub dataset_command: String,
     /// The training settings.
     pub config: TrainConfig,
     /// Scenes trained on.
@@ -281,6 +286,7 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
         command: opts.command.clone(),
         dataset: opts.dataset.display().to_string(),
         dataset_hash,
+        dataset_command: data.manifest.command.clone(),
         config: c.clone(),
         train_triplets: triplets(&train_st),
         validation_triplets: triplets(&val_st),

@@ -336,11 +336,15 @@ impl Dataset {
         Ok(Self { manifest, images, classes })
     }
 
-    /// FNV-1a (64 bit) of the manifest and the images: the dataset's identity
-    /// in a model's provenance.
+    /// FNV-1a (64 bit) of the manifest, the images and the classes: the
+    /// dataset's identity in a model's provenance. The manifest's command is
+    /// left out, so the same data made from scene files at other paths (a
+    /// clone elsewhere) has the same hash.
     pub fn hash(&self) -> String {
-        let manifest = serde_json::to_vec(&self.manifest).expect("a manifest serialises");
+        let manifest = Manifest { command: String::new(), ..self.manifest.clone() };
+        let manifest = serde_json::to_vec(&manifest).expect("a manifest serialises");
         let hash = self.images.iter().fold(fnv1a(&manifest), |h, v| fnv1a_continue(h, &v.to_le_bytes()));
+        let hash = self.classes.iter().fold(hash, |h, &c| fnv1a_continue(h, &[c as u8]));
         format!("{hash:016x}")
     }
 

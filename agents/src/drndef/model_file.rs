@@ -13,7 +13,7 @@ use super::gradcam::{explain_activations, Explained};
 use super::network::{HeadKind, Ranker, COLUMNS, ROWS};
 
 /// The ranker model shipped in the repository (`models/ranker.bpk`, trained
-/// by `drbench train` on `scenes/train/`, its provenance beside it), built
+/// by `drbench train` on `scenes/train_open/`, its provenance beside it), built
 /// into the binary so that an installed `drbench` needs no file.
 pub const BUILT_IN_MODEL: &[u8] = include_bytes!("../../../models/ranker.bpk");
 /// How errors and outputs name the built-in model.
@@ -117,9 +117,32 @@ impl DriftRanker {
     /// save never leaves half a model.
     pub fn save(model: &Ranker, path: &Path) -> Result<(), ModelError> {
         let write = |reason: String| ModelError::Write { path: path.to_path_buf(), reason };
+        let bytes = Self::file_bytes(model).map_err(write)?;
         let tmp = path.with_extension("bpk.partial");
-        model.valid().save_file(&tmp).map_err(|e| write(e.to_string()))?;
+        std::fs::write(&tmp, &bytes).map_err(|e| write(e.to_string()))?;
         std::fs::rename(&tmp, path).map_err(|e| write(e.to_string()))
+    }
+
+    /// The model file's bytes: burn's record of the weights, without the
+    /// parameter ids burn draws at random for every parameter (they matter
+    /// only to an optimizer's state), so that the same weights give the same
+    /// file.
+    fn file_bytes(model: &Ranker) -> Result<Vec<u8>, String> {
+        let record = model.valid().into_record().into_bytes().map_err(|e| e.to_string())?;
+        let tensors = burn_pack::Reader::from_bytes(record)
+            .and_then(burn_pack::Reader::into_tensors)
+            .and_then(|tensors| {
+                tensors
+                    .into_iter()
+                    .map(|t| {
+                        let (name, dtype, shape, _id, bytes) = t.into_parts()?;
+                        Ok(burn_pack::Tensor::new(name, dtype, shape, None, bytes))
+                    })
+                    .collect::<Result<Vec<_>, burn_pack::Error>>()
+            })
+            .map_err(|e| e.to_string())?;
+        let bytes = burn_pack::Writer::new(tensors).into_bytes().map_err(|e| e.to_string())?;
+        Ok(bytes.to_vec())
     }
 
     /// Network inputs (each 16 x 1800, eq. 3 values) as one batch.
