@@ -302,12 +302,15 @@ fn heat(v: f32) -> RGBColor {
     RGBColor(c(v), c(v - 1.0), c(v - 2.0))
 }
 
-/// One image explained: the range image, the GradCAM map with the chosen
+/// One image explained: the range image, the explanation map (`map_name`:
+/// GradCAM's, or the sector head's pixel contributions) with the chosen
 /// feature pixels ringed, and the class each pixel sees, stacked.
+#[allow(clippy::too_many_arguments)]
 pub fn gradcam_picture(
     path: &Path,
     title: &str,
     input: &[f32],
+    map_name: &str,
     map: &[f32],
     classes: &[Class],
     chosen: &[usize],
@@ -319,7 +322,8 @@ pub fn gradcam_picture(
     let root = BitMapBackend::new(path, (columns as u32, (3 * (band + 24) + 30) as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err)?;
     root.draw(&Text::new(title.to_string(), (6, 4), ("sans-serif", 18))).map_err(draw_err)?;
-    let labels = ["range image (1 - r / 45 m); left half is the ego's left, column 900 straight ahead", "GradCAM map, chosen pixels ringed", "class seen by each pixel: pole red, trunk brown, canopy green, wall yellow, building blue, platform pink, vehicle cyan"];
+    let map_label = format!("{map_name}, chosen pixels ringed");
+    let labels = ["range image (1 - r / 45 m); left half is the ego's left, column 900 straight ahead", &map_label, "class seen by each pixel: pole red, trunk brown, canopy green, wall yellow, building blue, platform pink, vehicle cyan"];
     for (k, label) in labels.iter().enumerate() {
         let top = 30 + k * (band + 24);
         root.draw(&Text::new(label.to_string(), (6, top as i32), ("sans-serif", 14))).map_err(draw_err)?;

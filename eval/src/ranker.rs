@@ -12,7 +12,8 @@ use agents::drndef::ground::heights_above_ground;
 use agents::drndef::network::R_MAX;
 use agents::drndef::train::{ranks, score, split_by_scene, EpochReport, Evaluation, TrainConfig};
 use agents::drndef::{
-    select, train, DriftRanker, Explained, PixelFacts, RangeImage, Selection, SelectionConfig, Station, Trained,
+    select, train, DriftRanker, Explained, HeadKind, PixelFacts, RangeImage, Selection, SelectionConfig, Station,
+    Trained,
 };
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
@@ -336,7 +337,12 @@ pub fn explain_pictures(ranker: &DriftRanker, data: &Dataset, out: &Path) -> Res
             if chosen.left { "left" } else { "right" }
         );
         let path = out.join(format!("gradcam_{scene}.png"));
-        crate::plots::gradcam_picture(&path, &title, &image, &explained.map, classes, &chosen.pixels, (rows, columns))?;
+        let map_name = match ranker.head_kind() {
+            HeadKind::Dense => "GradCAM map",
+            HeadKind::Sectors => "each pixel's share of the rank (the sector head's exact map)",
+        };
+        let size = (rows, columns);
+        crate::plots::gradcam_picture(&path, &title, &image, map_name, &explained.map, classes, &chosen.pixels, size)?;
         written.push(path);
     }
     Ok(written)
