@@ -12,9 +12,10 @@ use std::path::Path;
 use anyhow::{bail, Result};
 use serde::Serialize;
 
+use crate::comparison::{ape, drl, has_traffic, key, Measure};
 use crate::metrics::EpisodeMetrics;
 use crate::output::collect_metrics;
-use crate::stats::{paired_change, PairedChange};
+use crate::stats::{mean_ci95, paired_change, PairedChange};
 
 /// One agent on one scene (or one group of scenes), AFTER against BEFORE.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -36,11 +37,16 @@ pub struct RunChange {
     pub drl: Option<PairedChange>,
 }
 
-/// The episodes (index in AFTER, index in BEFORE) of every seed both runs
-/// finished for a scene and agent, in seed order.
-fn pairs(before: &[EpisodeMetrics], after: &[EpisodeMetrics], scene: &str, agent: &str) -> Vec<(usize, usize)> {
-    let finished = |runs: &[EpisodeMetrics], seed: u64| {
-        runs.iter().position(|m| m.scene == scene && m.agent == agent && m.seed == seed && m.failure.is_none())
+/// The (after, before) episodes of every seed both runs finished for a
+/// scene and agent, in seed order.
+fn pairs<'a>(
+    before: &'a [EpisodeMetrics],
+    after: &'a [EpisodeMetrics],
+    scene: &str,
+    agent: &str,
+) -> Vec<(&'a EpisodeMetrics, &'a EpisodeMetrics)> {
+    let finished = |runs: &'a [EpisodeMetrics], seed: u64| {
+        runs.iter().find(|m| m.scene == scene && m.agent == agent && m.seed == seed && m.failure.is_none())
     };
     let mut seeds: Vec<u64> = after.iter().filter(|m| m.scene == scene && m.agent == agent).map(|m| m.seed).collect();
     seeds.sort_unstable();
@@ -48,9 +54,43 @@ fn pairs(before: &[EpisodeMetrics], after: &[EpisodeMetrics], scene: &str, agent
     seeds.into_iter().filter_map(|s| Some((finished(after, s)?, finished(before, s)?))).collect()
 }
 
-fn mean(v: impl Iterator<Item = f64>) -> f64 {
-    let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
-    sum / n as f64
+/// The mean over strata of each stratum's mean of `measure`, before and after.
+fn means(strata: &[Vec<(&EpisodeMetrics, &EpisodeMetrics)>], measure: Measure) -> (f64, f64) {
+    let of = |pick: &dyn Fn(&(&EpisodeMetrics, &EpisodeMetrics)) -> f64| {
+        let scene_means: Vec<f64> =
+            strata.iter().map(|s| mean_ci95(&s.iter().map(pick).collect::<Vec<_>>()).0).collect();
+        mean_ci95(&scene_means).0
+    };
+    (of(&|p| measure(p.1)), of(&|p| measure(p.0)))
+}
+
+/// One row: the (scene, agent) `keys` pooled, each a stratum; `None` when
+/// no seed was finished in both runs.
+fn row(
+    scene: &str,
+    agent: &str,
+    keys: &[&(String, String)],
+    before: &[EpisodeMetrics],
+    after: &[EpisodeMetrics],
+) -> Option<RunChange> {
+    let strata: Vec<_> = keys.iter().map(|(s, a)| pairs(before, after, s, a)).filter(|p| !p.is_empty()).collect();
+    if strata.is_empty() {
+        return None;
+    }
+    let change = |measure: Measure, what: &str| {
+        let values: Vec<Vec<(f64, f64)>> =
+            strata.iter().map(|s| s.iter().map(|(a, b)| (measure(a), measure(b))).collect()).collect();
+        paired_change(&values, key(&format!("compare/{scene}/{agent}/{what}")))
+    };
+    Some(RunChange {
+        scene: scene.to_string(),
+        agent: agent.to_string(),
+        pairs: strata.iter().map(Vec::len).sum(),
+        ape_m: means(&strata, ape),
+        ape: change(ape, "ape"),
+        drl_m: means(&strata, drl),
+        drl: change(drl, "drl"),
+    })
 }
 
 /// Every (scene, agent) both runs have a finished seed of, then per agent the
@@ -59,49 +99,15 @@ pub fn compare(before: &[EpisodeMetrics], after: &[EpisodeMetrics]) -> Vec<RunCh
     let mut keys: Vec<(String, String)> = after.iter().map(|m| (m.scene.clone(), m.agent.clone())).collect();
     keys.sort();
     keys.dedup();
-    type Measure = fn(&EpisodeMetrics) -> f64;
-    let (ape, drl): (Measure, Measure) = (|m| m.ape_xy_m.mean, |m| m.drl_m);
-    let strata = |keys: &[&(String, String)], measure: Measure| -> Vec<Vec<(f64, f64)>> {
-        keys.iter()
-            .map(|(scene, agent)| {
-                pairs(before, after, scene, agent)
-                    .iter()
-                    .map(|&(a, b)| (measure(&after[a]), measure(&before[b])))
-                    .collect()
-            })
-            .filter(|s: &Vec<(f64, f64)>| !s.is_empty())
-            .collect()
-    };
-    // The mean over strata of each stratum's mean, before and after.
-    let means = |strata: &[Vec<(f64, f64)>]| {
-        let of = |pick: fn(&(f64, f64)) -> f64| mean(strata.iter().map(|s| mean(s.iter().map(pick))));
-        (of(|p| p.1), of(|p| p.0))
-    };
-    let row = |scene: &str, agent: &str, keys: &[&(String, String)]| {
-        let (ape_strata, drl_strata) = (strata(keys, ape), strata(keys, drl));
-        if ape_strata.is_empty() {
-            return None;
-        }
-        let key = |what: &str| util::fnv1a(format!("compare/{scene}/{agent}/{what}").as_bytes());
-        Some(RunChange {
-            scene: scene.to_string(),
-            agent: agent.to_string(),
-            pairs: ape_strata.iter().map(Vec::len).sum(),
-            ape_m: means(&ape_strata),
-            ape: paired_change(&ape_strata, key("ape")),
-            drl_m: means(&drl_strata),
-            drl: paired_change(&drl_strata, key("drl")),
-        })
-    };
-    let mut out: Vec<RunChange> = keys.iter().filter_map(|k| row(&k.0, &k.1, &[k])).collect();
+    let mut out: Vec<RunChange> = keys.iter().filter_map(|k| row(&k.0, &k.1, &[k], before, after)).collect();
     let mut agents: Vec<&String> = keys.iter().map(|k| &k.1).collect();
     agents.sort();
     agents.dedup();
     for agent in agents {
         for (group, traffic) in [("static (pooled)", false), ("traffic (pooled)", true)] {
             let of_group: Vec<&(String, String)> =
-                keys.iter().filter(|k| &k.1 == agent && k.0.starts_with("traffic_") == traffic).collect();
-            out.extend(row(group, agent, &of_group));
+                keys.iter().filter(|k| &k.1 == agent && has_traffic(&k.0) == traffic).collect();
+            out.extend(row(group, agent, &of_group, before, after));
         }
     }
     out

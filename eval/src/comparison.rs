@@ -34,14 +34,21 @@ pub struct SceneComparison {
 }
 
 /// What a comparison measures of an episode.
-type Measure = fn(&EpisodeMetrics) -> f64;
+pub(crate) type Measure = fn(&EpisodeMetrics) -> f64;
 
-fn ape(m: &EpisodeMetrics) -> f64 {
+/// The headline drift: APE in the ground plane (m).
+pub(crate) fn ape(m: &EpisodeMetrics) -> f64 {
     m.ape_xy_m.mean
 }
 
-fn drl(m: &EpisodeMetrics) -> f64 {
+/// The control cost: distance driven (m).
+pub(crate) fn drl(m: &EpisodeMetrics) -> f64 {
     m.drl_m
+}
+
+/// Scenes named `traffic_*` have moving traffic; the others are static.
+pub(crate) fn has_traffic(scene: &str) -> bool {
+    scene.starts_with("traffic_")
 }
 
 /// (ours, base) of `measure` for every seed both ran on `scene`.
@@ -59,7 +66,7 @@ fn pairs(episodes: &[EpisodeMetrics], scene: &str, base: AgentKind, measure: Mea
 }
 
 /// The bootstrap's key: the comparison's name, so every interval is reproducible.
-fn key(what: &str) -> u64 {
+pub(crate) fn key(what: &str) -> u64 {
     util::fnv1a(what.as_bytes())
 }
 
@@ -73,7 +80,7 @@ pub fn comparisons(groups: &[GroupRow], episodes: &[EpisodeMetrics]) -> Vec<Scen
         };
         out.push(SceneComparison {
             scene: scene.to_string(),
-            traffic: scene.starts_with("traffic_"),
+            traffic: has_traffic(scene),
             agents: chunk.iter().map(|g| (g.agent.clone(), g.ape_xy_mean_m, g.drl_m.mean, g.collisions)).collect(),
             ape_ours_vs_ladfn: change(AgentKind::Ladfn, "ape", ape),
             ape_ours_vs_vc: change(AgentKind::Vc, "ape", ape),

@@ -302,16 +302,14 @@ fn heat(v: f32) -> RGBColor {
     RGBColor(c(v), c(v - 1.0), c(v - 2.0))
 }
 
-/// One image explained: the range image, the explanation map (`map_name`:
-/// GradCAM's, or the sector head's pixel contributions) with the chosen
-/// feature pixels ringed, and the class each pixel sees, stacked.
-#[allow(clippy::too_many_arguments)]
+/// One image explained: the range image, the explanation map (its name and
+/// values: GradCAM's, or the sector head's pixel contributions) with the
+/// chosen feature pixels ringed, and the class each pixel sees, stacked.
 pub fn gradcam_picture(
     path: &Path,
     title: &str,
     input: &[f32],
-    map_name: &str,
-    map: &[f32],
+    (map_name, map): (&str, &[f32]),
     classes: &[Class],
     chosen: &[usize],
     (rows, columns): (usize, usize),

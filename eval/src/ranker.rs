@@ -309,6 +309,10 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
 pub fn explain_pictures(ranker: &DriftRanker, data: &Dataset, out: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let (rows, columns) = (data.manifest.rows, data.manifest.columns);
+    let map_name = match ranker.head_kind() {
+        HeadKind::Dense => "GradCAM map",
+        HeadKind::Sectors => "each pixel's share of the rank (the sector head's exact map)",
+    };
     let mut written = Vec::new();
     for scene in data.scenes() {
         let of_scene: Vec<usize> = (0..data.len())
@@ -337,12 +341,8 @@ pub fn explain_pictures(ranker: &DriftRanker, data: &Dataset, out: &Path) -> Res
             if chosen.left { "left" } else { "right" }
         );
         let path = out.join(format!("gradcam_{scene}.png"));
-        let map_name = match ranker.head_kind() {
-            HeadKind::Dense => "GradCAM map",
-            HeadKind::Sectors => "each pixel's share of the rank (the sector head's exact map)",
-        };
-        let size = (rows, columns);
-        crate::plots::gradcam_picture(&path, &title, &image, map_name, &explained.map, classes, &chosen.pixels, size)?;
+        let map = (map_name, explained.map.as_slice());
+        crate::plots::gradcam_picture(&path, &title, &image, map, classes, &chosen.pixels, (rows, columns))?;
         written.push(path);
     }
     Ok(written)

@@ -129,20 +129,15 @@ impl DriftRanker {
     /// file.
     fn file_bytes(model: &Ranker) -> Result<Vec<u8>, String> {
         let record = model.valid().into_record().into_bytes().map_err(|e| e.to_string())?;
-        let tensors = burn_pack::Reader::from_bytes(record)
-            .and_then(burn_pack::Reader::into_tensors)
-            .and_then(|tensors| {
-                tensors
-                    .into_iter()
-                    .map(|t| {
-                        let (name, dtype, shape, _id, bytes) = t.into_parts()?;
-                        Ok(burn_pack::Tensor::new(name, dtype, shape, None, bytes))
-                    })
-                    .collect::<Result<Vec<_>, burn_pack::Error>>()
-            })
-            .map_err(|e| e.to_string())?;
-        let bytes = burn_pack::Writer::new(tensors).into_bytes().map_err(|e| e.to_string())?;
-        Ok(bytes.to_vec())
+        let without_ids = || -> Result<Vec<u8>, burn_pack::Error> {
+            let mut tensors = Vec::new();
+            for t in burn_pack::Reader::from_bytes(record)?.into_tensors()? {
+                let (name, dtype, shape, _id, bytes) = t.into_parts()?;
+                tensors.push(burn_pack::Tensor::new(name, dtype, shape, None, bytes));
+            }
+            Ok(burn_pack::Writer::new(tensors).into_bytes()?.to_vec())
+        };
+        without_ids().map_err(|e| e.to_string())
     }
 
     /// Network inputs (each 16 x 1800, eq. 3 values) as one batch.
