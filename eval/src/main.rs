@@ -44,6 +44,7 @@ fn stdout_error(e: std::io::Error) -> anyhow::Error {
 }
 
 fn main() -> ExitCode {
+    drbench::heap::keep_freed_memory();
     let outcome = match Cli::parse().command {
         Command::Run(opts) => run_command(opts),
         Command::Dataset(opts) => dataset_command(opts),
