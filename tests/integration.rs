@@ -124,6 +124,61 @@ fn an_interrupted_run_resumes_without_redoing_finished_episodes() {
     assert!(tree(&out).iter().all(|(n, _)| !n.ends_with(".tmp")));
 }
 
+/// An interrupted `drbench dataset` keeps its finished drives: run again,
+/// it drives only the others (and again one whose images were damaged),
+/// and writes the same dataset as an uninterrupted run.
+#[test]
+fn an_interrupted_dataset_resumes_with_its_finished_drives() {
+    let dir = tmp_dir("dataset-resume");
+    let scene = test_scene("short_poles.yaml");
+    let args = |out: &Path| -> Vec<String> {
+        let mut v: Vec<String> = vec!["dataset".into(), scene.display().to_string()];
+        v.extend(["--offsets=-5,-3,-1", "--seeds", "2", "--jobs", "1", "--out"].map(String::from));
+        v.push(out.display().to_string());
+        v
+    };
+    let whole = dir.join("whole");
+    ok(&Command::new(BIN).args(args(&whole)).current_dir(root()).output().unwrap());
+    assert!(!whole.join("drives").exists(), "the finished drives are removed once the dataset is written");
+
+    let resumed = dir.join("resumed");
+    let mut child = Command::new(BIN)
+        .args(args(&resumed))
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Interrupt once two drives are complete (their record is written last).
+    let records = || -> Vec<PathBuf> {
+        let drives = fs::read_dir(resumed.join("drives")).into_iter().flatten().flatten();
+        drives.map(|d| d.path().join("drive.json")).filter(|p| p.exists()).collect()
+    };
+    let start = Instant::now();
+    while records().len() < 2 {
+        assert!(start.elapsed() < Duration::from_secs(120), "no drive finished");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let finished = records();
+    assert!(finished.len() < 6 && !resumed.join("manifest.json").exists(), "{} drives finished", finished.len());
+    // One finished drive loses its images: it is driven again.
+    fs::write(finished[0].with_file_name("images.bin"), b"").unwrap();
+
+    let stdout = ok(&Command::new(BIN).args(args(&resumed)).current_dir(root()).output().unwrap());
+    assert!(stdout.contains(&format!("{} drives finished by an earlier run reused", finished.len() - 1)), "{stdout}");
+    for file in ["images.bin", "classes.bin"] {
+        assert!(fs::read(whole.join(file)).unwrap() == fs::read(resumed.join(file)).unwrap(), "{file} differs");
+    }
+    let samples = |d: &Path| {
+        let m: serde_json::Value = serde_json::from_slice(&fs::read(d.join("manifest.json")).unwrap()).unwrap();
+        (m["samples"].clone(), m["near_traffic_dropped"].clone())
+    };
+    assert_eq!(samples(&whole), samples(&resumed));
+    assert!(!resumed.join("drives").exists());
+}
+
 /// An installed binary needs no file of the repository: `ours` runs from
 /// any directory on the model built into it; `--version` names the commit,
 /// and an episode another build finished is run again.

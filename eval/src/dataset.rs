@@ -9,15 +9,21 @@
 //! not yield to traffic), so a station whose stretch passes nearer than
 //! `NEAR_TRAFFIC_M` to a vehicle is left out and counted: no car would
 //! drive there, and the odometry's loss on it is not the place's.
+//!
+//! Each finished drive is kept on disk until the dataset is written
+//! (`DRIVES`), so an interrupted `drbench dataset` loses no finished drive:
+//! the same command run again drives only the others, and writes the same
+//! bytes as an uninterrupted run.
 
-use std::path::PathBuf;
+use std::fs;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
 use agents::drndef::network::{COLUMNS, ROWS, R_MAX};
 use agents::ours::range_image_of;
 use agents::Stanley;
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use sim::{Class, Scene};
@@ -25,6 +31,7 @@ use sim::{Class, Scene};
 use crate::drift::round;
 use crate::drift::{self, Pose};
 use crate::episode::{run_observed, EpisodeObserver, Frame};
+use crate::output::write_atomic;
 use crate::run::{check_lateral_offset, load_scenes};
 
 /// What `drbench dataset` generates (also its command-line arguments).
@@ -73,8 +80,34 @@ pub const STATION_SPACING_M: f64 = 2.0;
 /// the vehicle, which no driver would.
 pub const NEAR_TRAFFIC_M: f64 = 0.5;
 
-/// One kept image: its sample, the network input and each pixel's class.
-type Kept = (Sample, Vec<f32>, Vec<Class>);
+/// Where each finished drive waits, below the dataset's directory, until
+/// the dataset is written: `drives/<scene>_<offset>_seed<N>/`, a dataset of
+/// its own, with `DRIVE_DONE` written last. The directory goes once the
+/// dataset is written.
+pub const DRIVES: &str = "drives";
+/// A finished drive's record, written after its images.
+const DRIVE_DONE: &str = "drive.json";
+
+/// What a finished drive was made with: it is reused only if all of it
+/// matches (as `run` reuses an episode of the same scene file and build).
+#[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct DriveKey {
+    drbench_version: String,
+    scene_hash: String,
+    offset_m: f64,
+    seed: u64,
+    horizon_m: f64,
+    station_spacing_m: f64,
+}
+
+/// A dataset written by `generate`, and how many of its drives an earlier,
+/// interrupted run had already finished.
+pub struct Generated {
+    /// The dataset.
+    pub data: Dataset,
+    /// Drives reused from `DRIVES`.
+    pub reused: usize,
+}
 
 /// The first sweep at a station: (station, frame, s, (input, classes)).
 type AtStation = (u32, usize, f64, (Vec<f32>, Vec<Class>));
@@ -111,9 +144,9 @@ impl EpisodeObserver for Capture<'_> {
     }
 }
 
-/// One drive's samples, in station order, and how many stations were left
-/// out near traffic.
-fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result<(Vec<Kept>, usize)> {
+/// One drive's dataset: its samples in station order, and in its manifest
+/// how many stations were left out near traffic.
+fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result<Dataset> {
     let mut scene = scene.clone();
     scene.spec.ego.d = Some(offset);
     let mut capture = Capture {
@@ -132,7 +165,8 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
     let rate = drift::drift_rates(&truth, &est, opts.horizon_m);
     // One clearance per true pose, as the observer sees every frame.
     let clear = |i: usize, j: usize| capture.clearance_m[i..=j].iter().all(|&c| c >= NEAR_TRAFFIC_M);
-    let (mut kept, mut dropped) = (Vec::new(), 0);
+    let mut data = Dataset::new(manifest(opts, 0));
+    let mut dropped = 0;
     for (station, k, s, (image, class)) in std::mem::take(&mut capture.stations) {
         let Some(&(_, j, _)) = stretches.get(k) else { continue };
         if !clear(k, j) {
@@ -150,13 +184,60 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
             drift_rate: Some(round(rate[k], 7)),
             edges: out.diagnostics.get(k).map(|d| d.less_sharp as u32),
         };
-        kept.push((sample, image, class));
+        data.push(sample, &image, &class);
     }
-    Ok((kept, dropped))
+    data.manifest.near_traffic_dropped = Some(dropped);
+    Ok(data)
 }
 
-/// Drives every (scene, offset, seed), keeps the images and labels, and saves the dataset.
-pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
+/// The drive's dataset: the one finished in `dir` if it was made the same
+/// way (and `true`), else driven now and kept in `dir`.
+fn kept_drive(dir: &Path, scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result<(Dataset, bool)> {
+    let key = DriveKey {
+        drbench_version: crate::VERSION.to_string(),
+        scene_hash: format!("{:016x}", scene.content_hash),
+        offset_m: offset,
+        seed,
+        horizon_m: opts.horizon_m,
+        station_spacing_m: opts.station_spacing_m,
+    };
+    let done = dir.join(DRIVE_DONE);
+    let finished = fs::read(&done).ok().and_then(|text| serde_json::from_slice::<DriveKey>(&text).ok());
+    if finished.as_ref() == Some(&key) {
+        // A record whose images cannot be read is a drive to make again.
+        if let Ok(data) = Dataset::load(dir) {
+            return Ok((data, true));
+        }
+    }
+    // Without its record while the images are rewritten.
+    if done.exists() {
+        fs::remove_file(&done).with_context(|| format!("cannot remove {}", done.display()))?;
+    }
+    let data = drive(scene, offset, seed, opts)?;
+    data.save(dir)?;
+    write_atomic(&done, &serde_json::to_vec_pretty(&key)?)?;
+    Ok((data, false))
+}
+
+/// The dataset's settings, with no samples.
+fn manifest(opts: &DatasetOptions, near_traffic_dropped: usize) -> Manifest {
+    Manifest {
+        format: FORMAT.to_string(),
+        rows: ROWS,
+        columns: COLUMNS,
+        r_max_m: R_MAX,
+        horizon_m: opts.horizon_m,
+        station_spacing_m: opts.station_spacing_m,
+        offsets_m: opts.offsets_m.clone(),
+        near_traffic_dropped: Some(near_traffic_dropped),
+        command: opts.command.clone(),
+        samples: Vec::new(),
+    }
+}
+
+/// Drives every (scene, offset, seed) not finished by an interrupted run
+/// into `opts.out`, keeps the images and labels, and saves the dataset.
+pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
     let scenes = load_scenes(&opts.scenes)?;
     if opts.offsets_m.len() < 3 {
         bail!("--offsets: need at least 3 lateral offsets to form a triplet, got {}", opts.offsets_m.len());
@@ -188,33 +269,26 @@ pub fn generate(opts: &DatasetOptions) -> Result<Dataset> {
     }
     bar.set_style(ProgressStyle::with_template("drives {bar:30} {pos}/{len} {elapsed_precise} eta {eta}").unwrap());
     let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.unwrap_or(0)).build()?;
-    let results: Vec<(Vec<Kept>, usize)> = pool.install(|| {
+    let kept = opts.out.join(DRIVES);
+    let results: Vec<(Dataset, bool)> = pool.install(|| {
         drives
             .par_iter()
             .with_max_len(1) // one drive a job, so that no thread idles while another has a queue (run.rs)
             .map(|(scene, o, seed)| {
-                let r = drive(scene, *o, *seed, opts);
+                let r = kept_drive(&kept.join(format!("{}_{o}_seed{seed}", scene.name)), scene, *o, *seed, opts);
                 bar.inc(1);
                 r
             })
             .collect::<Result<_>>()
     })?;
     bar.finish_and_clear();
-    let mut data = Dataset::new(Manifest {
-        format: FORMAT.to_string(),
-        rows: ROWS,
-        columns: COLUMNS,
-        r_max_m: R_MAX,
-        horizon_m: opts.horizon_m,
-        station_spacing_m: opts.station_spacing_m,
-        offsets_m: opts.offsets_m.clone(),
-        near_traffic_dropped: Some(results.iter().map(|r| r.1).sum()),
-        command: opts.command.clone(),
-        samples: Vec::new(),
-    });
-    for (sample, image, class) in results.into_iter().flat_map(|r| r.0) {
-        data.push(sample, &image, &class);
+    let reused = results.iter().filter(|r| r.1).count();
+    let dropped = results.iter().map(|r| r.0.manifest.near_traffic_dropped.unwrap_or(0)).sum();
+    let mut data = Dataset::new(manifest(opts, dropped));
+    for (drive, _) in results {
+        data.append(drive);
     }
     data.save(&opts.out)?;
-    Ok(data)
+    fs::remove_dir_all(&kept).with_context(|| format!("cannot remove {}", kept.display()))?;
+    Ok(Generated { data, reused })
 }

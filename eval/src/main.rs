@@ -93,8 +93,11 @@ fn run_command(opts: run::RunOptions) -> Result<ExitCode> {
 
 fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
     let opts = dataset::DatasetOptions { command: command_line(), ..opts };
-    let data = dataset::generate(&opts)?;
+    let dataset::Generated { data, reused } = dataset::generate(&opts)?;
     let stations = data.stations(&data.scenes(), &TrainConfig::default().stations())?;
+    if reused > 0 {
+        out!("{reused} drives finished by an earlier run reused")?;
+    }
     out!(
         "{} images from {} scenes, {} triplets and {} pairs at {} stations ({} images left out near traffic); written to {}",
         data.len(),

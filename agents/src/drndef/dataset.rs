@@ -273,6 +273,14 @@ impl Dataset {
         self.images.extend(image.iter().map(|v| (v.clamp(0.0, 1.0) * 65535.0).round() as u16));
     }
 
+    /// Adds every image of `other`, with its sample and classes, as stored
+    /// (no second rounding).
+    pub fn append(&mut self, other: Dataset) {
+        self.manifest.samples.extend(other.manifest.samples);
+        self.images.extend(other.images);
+        self.classes.extend(other.classes);
+    }
+
     /// Number of images.
     pub fn len(&self) -> usize {
         self.manifest.samples.len()
