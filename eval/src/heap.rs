@@ -6,8 +6,9 @@
 //! system when freed (or trims the heap's top), so the next step touches
 //! new zeroed pages: measured, a quarter of a training epoch went to page
 //! faults and their zeroing (docs/ranker.md, "Training time"). Blocks up to
-//! 32 MB (glibc's largest threshold on 64-bit) now come from the heap, which
-//! is never trimmed. This changes where memory comes from, never a result.
+//! 32 MB (glibc's largest threshold on 64-bit) now come from the heap, whose
+//! top is given back only past 2 GB free. This changes where memory comes
+//! from, never a result.
 
 /// Sets the policy; call once, first thing in `main`. A no-op on targets
 /// without glibc.
