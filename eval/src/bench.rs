@@ -10,19 +10,22 @@ use sim::{Control, Scene, World};
 use crate::drift::round;
 
 /// Median of the wall times (ms) of `runs` calls after `warmup` calls.
-pub fn median_ms(warmup: usize, runs: usize, mut f: impl FnMut()) -> f64 {
+pub fn median_ms(warmup: usize, runs: usize, f: impl FnMut()) -> f64 {
+    median(wall_times_ms(warmup, runs, f))
+}
+
+/// The wall times (ms) of `runs` calls after `warmup` calls.
+fn wall_times_ms(warmup: usize, runs: usize, mut f: impl FnMut()) -> Vec<f64> {
     for _ in 0..warmup {
         f();
     }
-    median(
-        (0..runs)
-            .map(|_| {
-                let s = Instant::now();
-                f();
-                s.elapsed().as_secs_f64() * 1e3
-            })
-            .collect(),
-    )
+    (0..runs)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed().as_secs_f64() * 1e3
+        })
+        .collect()
 }
 
 /// The median of `values` (the upper one of an even count); not empty.
@@ -56,20 +59,26 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> 
     for threads in [threads_all, 1] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         let ours = pool.install(|| {
-            median_ms(3, scans, || {
+            wall_times_ms(3, scans, || {
                 std::hint::black_box(world.sweep(&path, world.time, 1));
             })
         });
         let rapier = pool.install(|| {
-            median_ms(3, scans, || {
+            wall_times_ms(3, scans, || {
                 std::hint::black_box(world.rapier_sweep());
             })
         });
-        for (name, ms) in [("lidar", ours), ("lidar_rapier_query_pipeline", rapier)] {
+        for (name, times) in [("lidar", ours), ("lidar_rapier_query_pipeline", rapier)] {
+            let fastest = times.iter().copied().fold(f64::INFINITY, f64::min);
+            let ms = median(times);
             rows.push(json!({
                 "bench": name,
                 "threads": threads,
                 "median_ms": round(ms, 3),
+                // On a host shared with other tenants the fastest sweep is
+                // the time least moved by them: the figure to compare two
+                // builds by (the median is the one to quote).
+                "fastest_ms": round(fastest, 3),
                 "rays_per_s": (rays / (ms / 1e3)).round(),
                 "scene": scene.name,
                 "primitives": world.statics.len(),
