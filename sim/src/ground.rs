@@ -369,44 +369,50 @@ mod tests {
     fn steep_and_grazing_rays_find_the_first_crossing() {
         // A crowned, rough road rising 8% after 40 m: rays from a sensor
         // over the lane, in every direction, at slopes down to half a
-        // degree below level (the grazing ones searched over many steps).
-        let road =
-            Road::new(vec![Piece::Straight { length: 40.0 }, Piece::Straight { length: 60.0 }], 7.0, 2, 0.15, 3.0)
-                .with_grades(&[0.0, 0.08]);
-        let ground = Ground::new(&road, 4);
+        // degree below level (the grazing ones searched over many steps);
+        // then a crest (12% up over 15 m and down again) that low rays
+        // along the road clip, entering and leaving it before they meet the
+        // ground beyond: a search in long steps would miss the clip.
+        let straights = |lengths: &[f64]| lengths.iter().map(|&length| Piece::Straight { length }).collect();
+        let rise = Road::new(straights(&[40.0, 60.0]), 7.0, 2, 0.15, 3.0).with_grades(&[0.0, 0.08]);
+        let crest =
+            Road::new(straights(&[20.0, 15.0, 15.0, 50.0]), 7.0, 2, 0.15, 3.0).with_grades(&[0.0, 0.12, -0.12, 0.0]);
         let mut rng = KeyedRng::new(&[9]);
-        for _ in 0..400 {
-            let (x, y) = (rng.range(5.0, 60.0), rng.range(-3.0, 3.0));
-            let o = Vec3::new(x as f32, y as f32, (ground.height(x, y) + 1.8) as f32);
-            let (az, down) = (rng.range(-3.2, 3.2), rng.range(0.5f64.to_radians(), 0.4));
-            let dir = Vec3::new((az.cos() * down.cos()) as f32, (az.sin() * down.cos()) as f32, -down.sin() as f32);
-            // The first crossing by brute force: 1 cm steps, then bisection.
-            let above = |t: f64| {
-                let p = o.as_dvec3() + dir.as_dvec3() * t;
-                p.z - ground.height(p.x, p.y)
-            };
-            let first = (1..20_000).map(|k| k as f64 * 0.01).find(|&t| above(t) <= 0.0);
-            let hit = ground.cast(o, dir, 200.0);
-            let (Some(b), Some(t)) = (first, hit) else {
-                assert_eq!(first.is_some(), hit.is_some(), "from {o} along {dir}: {first:?} vs {hit:?}");
-                continue;
-            };
-            let (mut a, mut b) = (b - 0.01, b);
-            while b - a > 1e-6 {
-                let m = 0.5 * (a + b);
-                if above(m) > 0.0 {
-                    a = m
-                } else {
-                    b = m
+        for (road, spread) in [(rise, 3.2), (crest, 0.2)] {
+            let ground = Ground::new(&road, 4);
+            for _ in 0..400 {
+                let (x, y) = (rng.range(5.0, 60.0).min(road.length() - 40.0), rng.range(-3.0, 3.0));
+                let o = Vec3::new(x as f32, y as f32, (ground.height(x, y) + 1.8) as f32);
+                let (az, down) = (rng.range(-spread, spread), rng.range(0.5f64.to_radians(), 0.4));
+                let dir = Vec3::new((az.cos() * down.cos()) as f32, (az.sin() * down.cos()) as f32, -down.sin() as f32);
+                // The first crossing by brute force: 1 cm steps, then bisection.
+                let above = |t: f64| {
+                    let p = o.as_dvec3() + dir.as_dvec3() * t;
+                    p.z - ground.height(p.x, p.y)
+                };
+                let first = (1..20_000).map(|k| k as f64 * 0.01).find(|&t| above(t) <= 0.0);
+                let hit = ground.cast(o, dir, 200.0);
+                let (Some(b), Some(t)) = (first, hit) else {
+                    assert_eq!(first.is_some(), hit.is_some(), "from {o} along {dir}: {first:?} vs {hit:?}");
+                    continue;
+                };
+                let (mut a, mut b) = (b - 0.01, b);
+                while b - a > 1e-6 {
+                    let m = 0.5 * (a + b);
+                    if above(m) > 0.0 {
+                        a = m
+                    } else {
+                        b = m
+                    }
                 }
+                // On the surface (f32 coordinates at 100 m: tenths of a mm), at
+                // the first crossing (the range's error is the height's over the
+                // ray's slope).
+                assert!(above(t as f64).abs() < 3e-4, "from {o} along {dir}: {} m up", above(t as f64));
+                assert!((t as f64 - b).abs() < 3e-4 / -dir.z as f64, "from {o} along {dir}: {t} vs {b}");
+                // A solid surface in front of the crossing hides it.
+                assert_eq!(ground.cast(o, dir, t * 0.9), None);
             }
-            // On the surface (f32 coordinates at 100 m: tenths of a mm), at
-            // the first crossing (the range's error is the height's over the
-            // ray's slope).
-            assert!(above(t as f64).abs() < 3e-4, "from {o} along {dir}: {} m up", above(t as f64));
-            assert!((t as f64 - b).abs() < 3e-4 / -dir.z as f64, "from {o} along {dir}: {t} vs {b}");
-            // A solid surface in front of the crossing hides it.
-            assert_eq!(ground.cast(o, dir, t * 0.9), None);
         }
     }
 
