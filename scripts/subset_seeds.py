@@ -8,7 +8,6 @@ not copied: dataset-stats reads the manifest alone).
 """
 import json
 import os
-import sys
 
 
 def subset(manifest, k, scene=None):
@@ -25,17 +24,16 @@ def write(manifest, out):
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    scene = None
-    if "--scene" in args:
-        i = args.index("--scene")
-        scene = args[i + 1]
-        del args[i : i + 2]
-    if len(args) != 3:
-        sys.exit(__doc__)
-    src, k, out = args[0], int(args[1]), args[2]
-    with open(os.path.join(src, "manifest.json")) as f:
-        cut = subset(json.load(f), k, scene)
-    write(cut, out)
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("data")
+    ap.add_argument("k", type=int)
+    ap.add_argument("out")
+    ap.add_argument("--scene")
+    args = ap.parse_args()
+    with open(os.path.join(args.data, "manifest.json")) as f:
+        cut = subset(json.load(f), args.k, args.scene)
+    write(cut, args.out)
     seeds = sorted({s["seed"] for s in cut["samples"]})
-    print(f"{len(cut['samples'])} samples of seeds {seeds} -> {out}/manifest.json")
+    print(f"{len(cut['samples'])} samples of seeds {seeds} -> {args.out}/manifest.json")

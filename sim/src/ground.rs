@@ -305,6 +305,12 @@ mod tests {
         Road::new(vec![Piece::Straight { length: 60.0 }], width, 2, 0.15, 3.0)
     }
 
+    /// A 7 m road of straight pieces, (length m, grade) each.
+    fn graded_road(pieces: &[(f64, f64)]) -> Road {
+        let straights = pieces.iter().map(|&(length, _)| Piece::Straight { length }).collect();
+        Road::new(straights, 7.0, 2, 0.15, 3.0).with_grades(&pieces.iter().map(|&(_, g)| g).collect::<Vec<_>>())
+    }
+
     #[test]
     fn the_crown_falls_at_the_cross_slope_to_gutters_at_zero() {
         let half = 3.5;
@@ -345,9 +351,7 @@ mod tests {
     #[test]
     fn a_ray_hits_a_graded_road_on_its_profile() {
         // 40 m level, then 60 m rising 5%.
-        let road =
-            Road::new(vec![Piece::Straight { length: 40.0 }, Piece::Straight { length: 60.0 }], 7.0, 2, 0.15, 3.0)
-                .with_grades(&[0.0, 0.05]);
+        let road = graded_road(&[(40.0, 0.0), (60.0, 0.05)]);
         let ground = Ground::new(&road, 3);
         // From the lane centre at s = 20, a beam at -5 deg straight ahead
         // meets the ground at about s = 40 on the level, and beyond it on the
@@ -361,7 +365,7 @@ mod tests {
         assert!(rough.abs() < 0.03, "{rough} m off the graded surface at s {s}");
         assert!(s > 30.0 && s < 40.0, "{s}");
         // Up the rise the ground is the grade's height, within the roughness.
-        let up = ground.height(90.0, 3.0) as f64;
+        let up = ground.height(90.0, 3.0);
         assert!((up - road.height(90.0)).abs() < 0.03 && road.height(90.0) > 2.0, "{up}");
     }
 
@@ -373,15 +377,13 @@ mod tests {
         // then a crest (12% up over 15 m and down again) that low rays
         // along the road clip, entering and leaving it before they meet the
         // ground beyond: a search in long steps would miss the clip.
-        let straights = |lengths: &[f64]| lengths.iter().map(|&length| Piece::Straight { length }).collect();
-        let rise = Road::new(straights(&[40.0, 60.0]), 7.0, 2, 0.15, 3.0).with_grades(&[0.0, 0.08]);
-        let crest =
-            Road::new(straights(&[20.0, 15.0, 15.0, 50.0]), 7.0, 2, 0.15, 3.0).with_grades(&[0.0, 0.12, -0.12, 0.0]);
+        let rise = graded_road(&[(40.0, 0.0), (60.0, 0.08)]);
+        let crest = graded_road(&[(20.0, 0.0), (15.0, 0.12), (15.0, -0.12), (50.0, 0.0)]);
         let mut rng = KeyedRng::new(&[9]);
         for (road, spread) in [(rise, 3.2), (crest, 0.2)] {
             let ground = Ground::new(&road, 4);
             for _ in 0..400 {
-                let (x, y) = (rng.range(5.0, 60.0).min(road.length() - 40.0), rng.range(-3.0, 3.0));
+                let (x, y) = (rng.range(5.0, 60.0), rng.range(-3.0, 3.0));
                 let o = Vec3::new(x as f32, y as f32, (ground.height(x, y) + 1.8) as f32);
                 let (az, down) = (rng.range(-spread, spread), rng.range(0.5f64.to_radians(), 0.4));
                 let dir = Vec3::new((az.cos() * down.cos()) as f32, (az.sin() * down.cos()) as f32, -down.sin() as f32);
