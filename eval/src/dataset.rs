@@ -17,7 +17,6 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
 use agents::drndef::network::{COLUMNS, ROWS, R_MAX};
@@ -235,6 +234,27 @@ fn manifest(opts: &DatasetOptions, near_traffic_dropped: usize) -> Manifest {
     }
 }
 
+/// One drive to make: its place in the dataset (scene by scene, offset by
+/// offset, seed by seed) and its (scene, offset, seed).
+type Drive<'a, S> = (usize, (&'a S, f64, u64));
+
+/// The drives in the order they are made: seed by seed, so that a long run
+/// stopped early has finished its first seeds for every (scene, offset),
+/// and those drives (hard-linked into another directory's `DRIVES`) make a
+/// dataset of fewer seeds without driving again.
+fn drive_order<'a, S>(scenes: &'a [S], offsets_m: &[f64], seeds: u64) -> Vec<Drive<'a, S>> {
+    let (n_offsets, n_seeds) = (offsets_m.len(), seeds as usize);
+    let mut drives = Vec::with_capacity(scenes.len() * n_offsets * n_seeds);
+    for seed in 0..seeds {
+        for (i, scene) in scenes.iter().enumerate() {
+            for (j, &o) in offsets_m.iter().enumerate() {
+                drives.push(((i * n_offsets + j) * n_seeds + seed as usize, (scene, o, seed)));
+            }
+        }
+    }
+    drives
+}
+
 /// Drives every (scene, offset, seed) not finished by an interrupted run
 /// into `opts.out`, keeps the images and labels, and saves the dataset.
 pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
@@ -255,14 +275,7 @@ pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
             check_lateral_offset(scene, o)?;
         }
     }
-    let mut drives: Vec<(Arc<Scene>, f64, u64)> = Vec::new();
-    for scene in &scenes {
-        for &o in &opts.offsets_m {
-            for seed in 0..opts.seeds {
-                drives.push((scene.clone(), o, seed));
-            }
-        }
-    }
+    let drives = drive_order(&scenes, &opts.offsets_m, opts.seeds);
     let bar = ProgressBar::new(drives.len() as u64);
     if !opts.show_progress {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -270,17 +283,19 @@ pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
     bar.set_style(ProgressStyle::with_template("drives {bar:30} {pos}/{len} {elapsed_precise} eta {eta}").unwrap());
     let pool = rayon::ThreadPoolBuilder::new().num_threads(opts.jobs.unwrap_or(0)).build()?;
     let kept = opts.out.join(DRIVES);
-    let results: Vec<(Dataset, bool)> = pool.install(|| {
+    let mut results: Vec<(usize, (Dataset, bool))> = pool.install(|| {
         drives
-            .par_iter()
-            .with_max_len(1) // one drive a job, so that no thread idles while another has a queue (run.rs)
-            .map(|(scene, o, seed)| {
-                let r = kept_drive(&kept.join(format!("{}_{o}_seed{seed}", scene.name)), scene, *o, *seed, opts);
+            .iter()
+            .par_bridge() // the threads take the drives in order, so whole seeds finish first
+            .map(|&(place, (scene, o, seed))| {
+                let r = kept_drive(&kept.join(format!("{}_{o}_seed{seed}", scene.name)), scene, o, seed, opts);
                 bar.inc(1);
-                r
+                Ok((place, r?))
             })
             .collect::<Result<_>>()
     })?;
+    results.sort_unstable_by_key(|r| r.0);
+    let results: Vec<(Dataset, bool)> = results.into_iter().map(|r| r.1).collect();
     bar.finish_and_clear();
     let reused = results.iter().filter(|r| r.1).count();
     let dropped = results.iter().map(|r| r.0.manifest.near_traffic_dropped.unwrap_or(0)).sum();
@@ -291,4 +306,29 @@ pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
     data.save(&opts.out)?;
     fs::remove_dir_all(&kept).with_context(|| format!("cannot remove {}", kept.display()))?;
     Ok(Generated { data, reused })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn drives_are_made_seed_by_seed_and_kept_in_dataset_order() {
+        let order = drive_order(&["a", "b"], &[-1.0, 0.0, 1.0], 3);
+        // Made seed by seed: the first 6 drives are seed 0 of every (scene, offset).
+        let seeds: Vec<u64> = order.iter().map(|d| d.1 .2).collect();
+        assert_eq!(seeds, [[0; 6], [1; 6], [2; 6]].concat());
+        // Their places are the dataset's order: scene, then offset, then seed.
+        let mut placed: Vec<_> = order.iter().map(|&(place, (s, o, seed))| (place, (*s, o, seed))).collect();
+        placed.sort_by_key(|d| d.0);
+        let mut expected = Vec::new();
+        for s in ["a", "b"] {
+            for o in [-1.0, 0.0, 1.0] {
+                for seed in 0..3 {
+                    expected.push((expected.len(), (s, o, seed)));
+                }
+            }
+        }
+        assert_eq!(placed, expected);
+    }
 }
