@@ -156,6 +156,10 @@ pub struct TrainArgs {
     /// A dataset of scenes never trained on, to report the model's accuracy on.
     #[arg(long)]
     pub test: Option<PathBuf>,
+    /// Train on the images of the seeds below N only, with labels over
+    /// every seed: the training's cost stays as the labels' seeds grow.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub image_seeds: Option<u64>,
 }
 
 /// The scene the single-scene benchmarks use by default.

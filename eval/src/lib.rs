@@ -21,6 +21,7 @@ pub mod metrics;
 pub mod output;
 pub mod plots;
 pub mod ranker;
+pub mod ranker_text;
 pub mod recording;
 pub mod roster;
 pub mod run;

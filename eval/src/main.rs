@@ -9,7 +9,7 @@ use agents::drndef::TrainConfig;
 use anyhow::{Context, Result};
 use clap::Parser;
 use drbench::cli::{BenchCommand, Cli, Command, ScenesCommand, TrainArgs};
-use drbench::{bench, compare, dataset, ranker, run, study};
+use drbench::{bench, compare, dataset, ranker, ranker_text, run, study};
 use sim::scene::generate::Frontage;
 
 /// Standard output was closed before everything was printed (`drbench ... |
@@ -119,6 +119,7 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
             loss: args.loss,
             head: args.head,
             label: args.label,
+            image_seeds: args.image_seeds,
             ..TrainConfig::default()
         },
         dataset: args.dataset,
@@ -150,46 +151,7 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
 
 /// A model's report on a dataset, as `train` and `explain` print it.
 fn print_report(what: &str, r: &ranker::RankerReport) -> Result<()> {
-    let o = &r.overall;
-    let show = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3}"));
-    let ceiling = |c: &Option<agents::drndef::ceiling::Accuracy>| {
-        c.as_ref().map_or(String::new(), |c| format!("; ceiling {} / {}", show(c.triplets), show(c.pairs)))
-    };
-    out!(
-        "{what}: triplet accuracy {:.3} on {} triplets, pair accuracy {:.3} on {} pairs{}",
-        o.accuracy,
-        o.triplets,
-        o.pair_accuracy,
-        o.pairs,
-        ceiling(&r.ceiling)
-    )?;
-    for s in &r.scenes {
-        out!(
-            "  {:<36} triplets {:.3} ({}), pairs {:.3} ({}){}",
-            s.scene,
-            s.accuracy,
-            s.triplets,
-            s.pair_accuracy,
-            s.pairs,
-            ceiling(&s.ceiling)
-        )?;
-    }
-    let shares: Vec<String> = r
-        .classes
-        .iter()
-        .map(|c| format!("{} {:.0}% (of returns {:.0}%)", c.class, 100.0 * c.features, 100.0 * c.returns))
-        .collect();
-    out!("  features by class: {}", shares.join(", "))?;
-    let d = &r.deletion;
-    out!(
-        "  deletion test on {} images, mean change of z: chosen pixels {:+.4}, as many random {:+.4} (chosen lower in {:.0}%), chosen half {:+.4}, other half {:+.4}",
-        d.images,
-        d.chosen,
-        d.random,
-        100.0 * d.chosen_below_random,
-        d.chosen_half,
-        d.other_half
-    )
+    out!("{}", ranker_text::report(what, r).trim_end())
 }
 
 fn explain_command(dataset: &Path, model: Option<PathBuf>, out: &Path) -> Result<ExitCode> {

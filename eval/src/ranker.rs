@@ -2,8 +2,10 @@
 //! scene on held-out data, which classes its features land on, and the
 //! deletion test of those features.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use agents::drndef::by_place::{versus_rules, VersusRules};
 use agents::drndef::ceiling::{split_half, Accuracy};
 use agents::drndef::dataset::Dataset;
 use agents::drndef::deletion::{deletion, Deletion};
@@ -39,6 +41,10 @@ pub struct SceneAccuracy {
     /// triplet, where the accuracy counts those the labels tell apart).
     #[serde(default)]
     pub ceiling: Option<Accuracy>,
+    /// The model against the trivial rules on the scene's every pair and
+    /// triplet (`RankerReport::versus_rules`).
+    #[serde(default)]
+    pub versus_rules: Option<VersusRules>,
 }
 
 /// Where the top-K GradCAM pixels fall, by class, against how often each
@@ -71,6 +77,10 @@ pub struct RankerReport {
     pub classes: Vec<ClassShare>,
     /// The deletion test of the features.
     pub deletion: DeletionSummary,
+    /// The model against the trivial rules on the same items (every pair
+    /// and triplet of each station), with intervals over stretches of road.
+    #[serde(default)]
+    pub versus_rules: Option<VersusRules>,
 }
 
 /// Judges `ranker` on the scenes of `data` given (all if empty); `hash`
@@ -91,6 +101,14 @@ pub fn judge(
     let label = config.stations().label;
     let ceiling_of =
         |keep: &dyn Fn(&str) -> bool| Some(split_half(data.manifest.samples.iter().filter(|s| keep(&s.scene)), label));
+    // Every image the stations rank, by sample index; stretches as long as the label's horizon.
+    let ranked: BTreeMap<usize, f64> =
+        stations.iter().flat_map(|s| &s.pairs).flat_map(|p| [p.less, p.more]).map(|i| (i, z[i])).collect();
+    let block = (data.manifest.horizon_m / data.manifest.station_spacing_m).ceil().max(1.0) as u32;
+    let versus = versus_rules(&data.manifest.samples, &ranked, label, block);
+    let of_scene = |scene: &str| -> BTreeMap<usize, f64> {
+        ranked.iter().filter(|(&i, _)| data.manifest.samples[i].scene == scene).map(|(&i, &zi)| (i, zi)).collect()
+    };
     let mut per_scene = Vec::new();
     for s in &scenes {
         let e = score(&z, &data.stations(std::slice::from_ref(s), &config.stations())?, config);
@@ -101,6 +119,7 @@ pub fn judge(
             pairs: e.pairs,
             pair_accuracy: e.pair_accuracy,
             ceiling: ceiling_of(&|name| name == s),
+            versus_rules: Some(versus_rules(&data.manifest.samples, &of_scene(s), label, block)),
         });
     }
     let (mut features, mut returns) = ([0usize; Class::ALL.len()], [0usize; Class::ALL.len()]);
@@ -137,6 +156,7 @@ pub fn judge(
         scenes: per_scene,
         classes,
         deletion: DeletionSummary::of(&deletions),
+        versus_rules: Some(versus),
     })
 }
 
@@ -281,7 +301,9 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
     let ranker = DriftRanker::load(&opts.out)?;
     let dataset_hash = data.hash();
     let validation = judge(&ranker, &data, &opts.dataset, &dataset_hash, &validation_scenes, c)?;
-    let test = test.map(|(dir, t)| judge(&ranker, &t, dir, &t.hash(), &[], c)).transpose()?;
+    // The test set is judged on every seed's images.
+    let every_image = TrainConfig { image_seeds: None, ..c.clone() };
+    let test = test.map(|(dir, t)| judge(&ranker, &t, dir, &t.hash(), &[], &every_image)).transpose()?;
     let provenance = Provenance {
         drbench_version: env!("CARGO_PKG_VERSION").to_string(),
         command: opts.command.clone(),

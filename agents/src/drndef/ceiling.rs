@@ -83,6 +83,12 @@ fn median(values: &mut [f64]) -> Option<f64> {
     (n > 0).then(|| if n % 2 == 1 { values[n / 2] } else { (values[n / 2 - 1] + values[n / 2]) / 2.0 })
 }
 
+/// The trivial rules, each a key of the offset (m, + left; lower: predicted
+/// to drift less): further left, further right, nearer the centreline,
+/// further out.
+pub const RULES: [(&str, fn(f64) -> f64); 4] =
+    [("left", |o| -o), ("right", |o| o), ("centre", |o| o.abs()), ("outer", |o| -o.abs())];
+
 /// The orders of two items, and of three.
 const PAIR_ORDERS: [[usize; 2]; 2] = [[0, 1], [1, 0]];
 const TRIPLET_ORDERS: [[usize; 3]; 6] = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
@@ -115,17 +121,26 @@ fn combinations(labels: &StationLabels) -> (Vec<[u64; 2]>, Vec<[u64; 3]>) {
     (pairs, triplets)
 }
 
-/// How the keys of the offsets per station (lower: predicted to drift
-/// less) rank them against the labels, over the offsets both know.
+/// How the keys of one station's offsets (lower: predicted to drift less)
+/// rank them against its labels, over the offsets both know: the score of
+/// each pair, and of each triplet (1 agree, 0 disagree, a share for a tie).
+pub fn station_agreement(predicted: &StationLabels, labels: &StationLabels) -> (Vec<f64>, Vec<f64>) {
+    let (a, b) = (|o: u64| predicted[&o], |o: u64| labels[&o]);
+    let known = |o: &u64| labels.contains_key(o);
+    let (p, t) = combinations(predicted);
+    let pairs = p.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &PAIR_ORDERS, &a, &b));
+    let triplets = t.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &TRIPLET_ORDERS, &a, &b));
+    (pairs.collect(), triplets.collect())
+}
+
+/// How the keys of the offsets per station rank them against the labels
+/// (`station_agreement`), over all the stations.
 fn accuracy(stations: &[(&StationLabels, &StationLabels)]) -> Accuracy {
     let (mut pairs, mut triplets) = (Vec::new(), Vec::new());
     for &(predicted, labels) in stations {
-        let (a, b) = (|o: u64| predicted[&o], |o: u64| labels[&o]);
-        let known = |o: &u64| labels.contains_key(o);
-        let (p, t) = combinations(predicted);
-        pairs.extend(p.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &PAIR_ORDERS, &a, &b)));
-        triplets
-            .extend(t.into_iter().filter(|x| x.iter().all(known)).map(|x| rank_agreement(x, &TRIPLET_ORDERS, &a, &b)));
+        let (p, t) = station_agreement(predicted, labels);
+        pairs.extend(p);
+        triplets.extend(t);
     }
     Accuracy { pairs: share(pairs.into_iter()), triplets: share(triplets.into_iter()) }
 }
@@ -153,7 +168,7 @@ pub fn ceiling(samples: &[Sample]) -> Ceiling {
 }
 
 /// The labels of `stats` without their standard errors.
-fn values(stats: LabelStats) -> Labels {
+pub fn values(stats: LabelStats) -> Labels {
     stats.into_iter().map(|(k, m)| (k, m.into_iter().map(|(o, (v, _))| (o, v)).collect())).collect()
 }
 
@@ -197,10 +212,10 @@ fn label_ceiling(samples: &[Sample], label: Label) -> LabelCeiling {
         split_half: split_half(samples.iter(), label),
         standard_error: median(&mut errors),
         offset_range: median(&mut ranges),
-        baseline_left: baseline(|o| -o),
-        baseline_right: baseline(|o| o),
-        baseline_centre: baseline(|o| o.abs()),
-        baseline_outer: baseline(|o| -o.abs()),
+        baseline_left: baseline(RULES[0].1),
+        baseline_right: baseline(RULES[1].1),
+        baseline_centre: baseline(RULES[2].1),
+        baseline_outer: baseline(RULES[3].1),
         baseline_edges: accuracy(&with_labels),
     }
 }

@@ -2,6 +2,7 @@
 //! ranker, its dataset and training, its explanation (GradCAM or the sector
 //! head's own), and the features it hands to the planner.
 
+pub mod by_place;
 pub mod ceiling;
 pub mod conv_stack;
 pub mod dataset;

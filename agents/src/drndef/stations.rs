@@ -53,6 +53,10 @@ pub struct StationConfig {
     /// Smallest drift difference between neighbours of a triplet (m; the
     /// spread's too): for the drift rate, this over the dataset's horizon.
     pub min_gap_m: f64,
+    /// Only the images of the seeds below this make stations (the labels
+    /// are over every seed); `None`: all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image_seeds: Option<u64>,
 }
 
 /// The label over the seeds and its standard error (0 with one seed) of
@@ -96,7 +100,9 @@ impl Dataset {
         // The images of each (scene, seed, station), in first-seen order.
         let mut index: std::collections::HashMap<(&str, u64, u32), usize> = Default::default();
         let mut groups: Vec<Vec<usize>> = Vec::new();
-        for (i, s) in self.manifest.samples.iter().enumerate().filter(|(_, s)| scenes.contains(&s.scene)) {
+        let kept =
+            |s: &super::dataset::Sample| scenes.contains(&s.scene) && config.image_seeds.is_none_or(|n| s.seed < n);
+        for (i, s) in self.manifest.samples.iter().enumerate().filter(|(_, s)| kept(s)) {
             let k = *index.entry((s.scene.as_str(), s.seed, s.station)).or_insert_with(|| {
                 groups.push(Vec::new());
                 groups.len() - 1
@@ -186,7 +192,7 @@ mod tests {
     fn pairs_are_as_sure_as_the_seeds_make_them() {
         // Means 0.10, 0.11, 0.30; standard errors 0.01, 0.01, 0 (sd / sqrt 2).
         let data = dataset([[0.09, 0.11], [0.10, 0.12], [0.30, 0.30]]);
-        let config = StationConfig { label: Label::Drift, min_gap_m: 0.005 };
+        let config = StationConfig { label: Label::Drift, min_gap_m: 0.005, image_seeds: None };
         let stations = data.stations(&["s".into()], &config).unwrap();
         // One station per (scene, seed, station).
         assert_eq!(stations.len(), 2);
@@ -201,6 +207,9 @@ mod tests {
         assert_eq!(stations[0].triplets, vec![Triplet { anchor: mid, positive: lo, negative: hi }]);
         let wide = StationConfig { min_gap_m: 0.02, ..config };
         assert!(data.stations(&["s".into()], &wide).unwrap()[0].triplets.is_empty());
+        // The images of seed 0 only: its station, with the labels of both seeds.
+        let first = StationConfig { image_seeds: Some(1), ..config };
+        assert_eq!(data.stations(&["s".into()], &first).unwrap(), stations[..1]);
         // Equal means: a target of 1/2.
         let tied = dataset([[0.1, 0.1], [0.1, 0.1], [0.2, 0.2]]);
         assert_eq!(tied.stations(&["s".into()], &config).unwrap()[0].pairs[0].target, 0.5);

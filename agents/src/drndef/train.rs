@@ -78,6 +78,13 @@ pub struct TrainConfig {
     /// is what the ego would see in the mirrored scene at the negated
     /// offset, whose drift is the same: the labels and their order hold.
     pub mirror: bool,
+    /// Train on the images of the seeds below this only; the labels are
+    /// still the means over every seed. A station's seeds see the same
+    /// place with other noise, so more seeds sharpen the labels far more
+    /// than the images: this keeps the training's cost while the labels
+    /// grow. `None`: every seed's images.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub image_seeds: Option<u64>,
 }
 
 impl Default for TrainConfig {
@@ -95,6 +102,7 @@ impl Default for TrainConfig {
             min_gap_m: 0.005,
             validation_share: 0.2,
             mirror: true,
+            image_seeds: None,
         }
     }
 }
@@ -102,7 +110,7 @@ impl Default for TrainConfig {
 impl TrainConfig {
     /// How the stations' items are made.
     pub fn stations(&self) -> StationConfig {
-        StationConfig { label: self.label, min_gap_m: self.min_gap_m }
+        StationConfig { label: self.label, min_gap_m: self.min_gap_m, image_seeds: self.image_seeds }
     }
 }
 

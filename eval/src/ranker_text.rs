@@ -1,0 +1,96 @@
+//! A ranker's report (`ranker::RankerReport`) as `drbench train` and
+//! `drbench explain` print it.
+
+use std::fmt::Write;
+
+use agents::drndef::by_place::{Interval, Shares, VersusRules};
+use agents::drndef::ceiling::Accuracy;
+
+use crate::ranker::RankerReport;
+
+/// A share, or a difference of shares (`signed`, marked `n.d.` when its
+/// interval holds 0), with its interval.
+fn interval(i: &Option<Interval>, signed: bool) -> String {
+    match i {
+        None => "-".into(),
+        Some(i) if signed => {
+            let nd = if i.excludes_zero() { "" } else { " n.d." };
+            format!("{:+.3} [{:+.3}, {:+.3}]{nd}", i.value, i.ci95.0, i.ci95.1)
+        }
+        Some(i) => format!("{:.3} [{:.3}, {:.3}]", i.value, i.ci95.0, i.ci95.1),
+    }
+}
+
+fn shares(s: &Shares, signed: bool) -> String {
+    format!("pairs {}, triplets {}", interval(&s.pairs, signed), interval(&s.triplets, signed))
+}
+
+fn ceiling(c: &Option<Accuracy>) -> String {
+    let show = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:.3}"));
+    c.as_ref().map_or("-".into(), |c| format!("pairs {}, triplets {}", show(c.pairs), show(c.triplets)))
+}
+
+/// The rule with the highest share of pairs: the one the model must beat.
+fn best_rule(v: &VersusRules) -> Option<&agents::drndef::by_place::RuleVersus> {
+    v.rules.iter().filter(|r| r.shares.pairs.is_some()).max_by(|a, b| {
+        a.shares.pairs.map(|i| i.value).unwrap_or(0.0).total_cmp(&b.shares.pairs.map(|i| i.value).unwrap_or(0.0))
+    })
+}
+
+/// The report as lines of text. The first block is the figures training
+/// selects by (triplets whose neighbours' labels are the minimum gap apart);
+/// the second scores the model, the ceiling and the rules on the same items
+/// (every pair and triplet of each station), with 95% intervals.
+pub fn report(what: &str, r: &RankerReport) -> String {
+    let mut t = String::new();
+    let o = &r.overall;
+    let _ = writeln!(
+        t,
+        "{what}: triplet accuracy {:.3} on {} triplets (labels the minimum gap apart), pair accuracy {:.3} on {} pairs",
+        o.accuracy, o.triplets, o.pair_accuracy, o.pairs
+    );
+    for s in &r.scenes {
+        let _ = writeln!(
+            t,
+            "  {:<36} triplets {:.3} ({}), pairs {:.3} ({})",
+            s.scene, s.accuracy, s.triplets, s.pair_accuracy, s.pairs
+        );
+    }
+    let shares_of_classes: Vec<String> = r
+        .classes
+        .iter()
+        .map(|c| format!("{} {:.0}% (of returns {:.0}%)", c.class, 100.0 * c.features, 100.0 * c.returns))
+        .collect();
+    let _ = writeln!(t, "  features by class: {}", shares_of_classes.join(", "));
+    let d = &r.deletion;
+    let _ = writeln!(
+        t,
+        "  deletion test on {} images, mean change of z: chosen pixels {:+.4}, as many random {:+.4} (chosen lower in {:.0}%), chosen half {:+.4}, other half {:+.4}",
+        d.images, d.chosen, d.random, 100.0 * d.chosen_below_random, d.chosen_half, d.other_half
+    );
+    let Some(v) = &r.versus_rules else { return t };
+    let _ = writeln!(
+        t,
+        "on every pair and triplet of each station (95% intervals over stretches of {} stations, within each scene):",
+        v.block_stations
+    );
+    let _ = writeln!(t, "  model   {}; ceiling {}", shares(&v.model, false), ceiling(&r.ceiling));
+    for rule in &v.rules {
+        let _ = writeln!(
+            t,
+            "  {:<7} {}; model - {0}: {}",
+            rule.rule,
+            shares(&rule.shares, false),
+            shares(&rule.model_minus_rule, true)
+        );
+    }
+    for s in &r.scenes {
+        let Some(v) = &s.versus_rules else { continue };
+        let best = best_rule(v).map_or(String::new(), |b| {
+            format!("; best rule {}: model - {0}: {}", b.rule, shares(&b.model_minus_rule, true))
+        });
+        let _ =
+            writeln!(t, "  {:<36} model {}; ceiling {}{best}", s.scene, shares(&v.model, false), ceiling(&s.ceiling));
+    }
+    t
+}
