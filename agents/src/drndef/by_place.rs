@@ -29,12 +29,15 @@ pub struct PlaceScore {
     pub triplets: (f64, usize),
 }
 
+/// A (scene, station).
+pub type Place<'a> = (&'a str, u32);
+
 /// Scores per (scene, station).
-pub type ByPlace<'a> = BTreeMap<(&'a str, u32), PlaceScore>;
+pub type ByPlace<'a> = BTreeMap<Place<'a>, PlaceScore>;
 
 /// The scores of `keys` (each a station's key per offset, lower predicted
 /// to drift less; several per station allowed) against `labels`.
-pub fn place_scores<'a>(keys: impl Iterator<Item = ((&'a str, u32), StationLabels)>, labels: &Labels) -> ByPlace<'a> {
+pub fn place_scores<'a>(keys: impl Iterator<Item = (Place<'a>, StationLabels)>, labels: &Labels) -> ByPlace<'a> {
     let mut out = ByPlace::new();
     for (place, key) in keys {
         let Some(label) = labels.get(&place) else { continue };
@@ -84,8 +87,8 @@ impl Interval {
 
 /// The stretches of each scene: the places of `scores`, grouped by scene
 /// and by `station / block`.
-fn stretches<'a>(scores: &ByPlace<'a>, block: u32) -> Vec<Vec<Vec<(&'a str, u32)>>> {
-    let mut by_scene: BTreeMap<&str, BTreeMap<u32, Vec<(&str, u32)>>> = BTreeMap::new();
+fn stretches<'a>(scores: &ByPlace<'a>, block: u32) -> Vec<Vec<Vec<Place<'a>>>> {
+    let mut by_scene: BTreeMap<&str, BTreeMap<u32, Vec<Place>>> = BTreeMap::new();
     for &place in scores.keys() {
         by_scene.entry(place.0).or_default().entry(place.1 / block.max(1)).or_default().push(place);
     }
@@ -99,7 +102,7 @@ fn stretches<'a>(scores: &ByPlace<'a>, block: u32) -> Vec<Vec<Vec<(&'a str, u32)
 pub fn share(a: &ByPlace, b: Option<&ByPlace>, items: Items, block: u32, key: u64) -> Option<Interval> {
     let places: ByPlace =
         a.iter().filter(|(p, _)| b.is_none_or(|b| b.contains_key(*p))).map(|(p, s)| (*p, *s)).collect();
-    let stat = |chosen: &mut dyn Iterator<Item = &(&str, u32)>| {
+    let stat = |chosen: &mut dyn Iterator<Item = &Place>| {
         let (mut sa, mut na, mut sb, mut nb) = (0.0, 0usize, 0.0, 0usize);
         for p in chosen {
             let (s, n) = items.of(&places[p]);

@@ -83,10 +83,13 @@ fn median(values: &mut [f64]) -> Option<f64> {
     (n > 0).then(|| if n % 2 == 1 { values[n / 2] } else { (values[n / 2 - 1] + values[n / 2]) / 2.0 })
 }
 
+/// A key of the offset (m): lower, predicted to drift less.
+pub type Rule = fn(f64) -> f64;
+
 /// The trivial rules, each a key of the offset (m, + left; lower: predicted
 /// to drift less): further left, further right, nearer the centreline,
 /// further out.
-pub const RULES: [(&str, fn(f64) -> f64); 4] =
+pub const RULES: [(&str, Rule); 4] =
     [("left", |o| -o), ("right", |o| o), ("centre", |o| o.abs()), ("outer", |o| -o.abs())];
 
 /// The orders of two items, and of three.
