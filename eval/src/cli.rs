@@ -48,6 +48,10 @@ pub enum Command {
         /// The ranker model [default: the built-in models/ranker.bpk].
         #[arg(long)]
         model: Option<PathBuf>,
+        /// Other models to score on the same items, each with the model's
+        /// lead over it and its interval (repeatable).
+        #[arg(long)]
+        against: Vec<PathBuf>,
         /// Directory of the pictures.
         #[arg(long)]
         out: PathBuf,

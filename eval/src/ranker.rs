@@ -2,10 +2,10 @@
 //! scene on held-out data, which classes its features land on, and the
 //! deletion test of those features.
 
-use std::collections::BTreeMap;
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use agents::drndef::by_place::{versus_rules, VersusRules};
+use agents::drndef::by_place::{versus, Ranks, Versus};
 use agents::drndef::ceiling::{split_half, Accuracy};
 use agents::drndef::dataset::Dataset;
 use agents::drndef::deletion::{deletion, Deletion};
@@ -41,10 +41,10 @@ pub struct SceneAccuracy {
     /// triplet, where the accuracy counts those the labels tell apart).
     #[serde(default)]
     pub ceiling: Option<Accuracy>,
-    /// The model against the trivial rules on the scene's every pair and
-    /// triplet (`RankerReport::versus_rules`).
+    /// The model against its rivals on the scene's every pair and triplet
+    /// (`RankerReport::versus`).
     #[serde(default)]
-    pub versus_rules: Option<VersusRules>,
+    pub versus: Option<Versus>,
 }
 
 /// Where the top-K GradCAM pixels fall, by class, against how often each
@@ -77,16 +77,19 @@ pub struct RankerReport {
     pub classes: Vec<ClassShare>,
     /// The deletion test of the features.
     pub deletion: DeletionSummary,
-    /// The model against the trivial rules on the same items (every pair
-    /// and triplet of each station), with intervals over stretches of road.
+    /// The model against the trivial rules and any other models on the
+    /// same items (every pair and triplet of each station), with intervals
+    /// over stretches of road as long as the label's horizon.
     #[serde(default)]
-    pub versus_rules: Option<VersusRules>,
+    pub versus: Option<Versus>,
 }
 
-/// Judges `ranker` on the scenes of `data` given (all if empty); `hash`
-/// is the dataset's.
+/// Judges `ranker` on the scenes of `data` given (all if empty), against
+/// the trivial rules and the `rivals` models (named) on the same items;
+/// `hash` is the dataset's.
 pub fn judge(
     ranker: &DriftRanker,
+    rivals: &[(String, &DriftRanker)],
     data: &Dataset,
     dir: &Path,
     hash: &str,
@@ -102,12 +105,16 @@ pub fn judge(
     let ceiling_of =
         |keep: &dyn Fn(&str) -> bool| Some(split_half(data.manifest.samples.iter().filter(|s| keep(&s.scene)), label));
     // Every image the stations rank, by sample index; stretches as long as the label's horizon.
-    let ranked: BTreeMap<usize, f64> =
-        stations.iter().flat_map(|s| &s.pairs).flat_map(|p| [p.less, p.more]).map(|i| (i, z[i])).collect();
-    let block = (data.manifest.horizon_m / data.manifest.station_spacing_m).ceil().max(1.0) as u32;
-    let versus = versus_rules(&data.manifest.samples, &ranked, label, block);
-    let of_scene = |scene: &str| -> BTreeMap<usize, f64> {
-        ranked.iter().filter(|(&i, _)| data.manifest.samples[i].scene == scene).map(|(&i, &zi)| (i, zi)).collect()
+    let images: BTreeSet<usize> = stations.iter().flat_map(|s| &s.pairs).flat_map(|p| [p.less, p.more]).collect();
+    let ranked = |z: &[f64], scene: Option<&str>| -> Ranks {
+        let keep = |i: &usize| scene.is_none_or(|s| data.manifest.samples[*i].scene == s);
+        images.iter().filter(|i| keep(i)).map(|&i| (i, z[i])).collect()
+    };
+    let rival_z: Vec<(String, Vec<f64>)> = rivals.iter().map(|(n, r)| (n.clone(), ranks(r, data, &stations))).collect();
+    let versus_of = |scene: Option<&str>| {
+        let others: Vec<(String, Ranks)> = rival_z.iter().map(|(n, z)| (n.clone(), ranked(z, scene))).collect();
+        let block = (data.manifest.horizon_m / data.manifest.station_spacing_m).ceil().max(1.0) as u32;
+        versus(&data.manifest.samples, &ranked(&z, scene), &others, label, block)
     };
     let mut per_scene = Vec::new();
     for s in &scenes {
@@ -119,7 +126,7 @@ pub fn judge(
             pairs: e.pairs,
             pair_accuracy: e.pair_accuracy,
             ceiling: ceiling_of(&|name| name == s),
-            versus_rules: Some(versus_rules(&data.manifest.samples, &of_scene(s), label, block)),
+            versus: Some(versus_of(Some(s))),
         });
     }
     let (mut features, mut returns) = ([0usize; Class::ALL.len()], [0usize; Class::ALL.len()]);
@@ -156,7 +163,7 @@ pub fn judge(
         scenes: per_scene,
         classes,
         deletion: DeletionSummary::of(&deletions),
-        versus_rules: Some(versus),
+        versus: Some(versus_of(None)),
     })
 }
 
@@ -300,10 +307,10 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
     DriftRanker::save(&model, &opts.out)?;
     let ranker = DriftRanker::load(&opts.out)?;
     let dataset_hash = data.hash();
-    let validation = judge(&ranker, &data, &opts.dataset, &dataset_hash, &validation_scenes, c)?;
+    let validation = judge(&ranker, &[], &data, &opts.dataset, &dataset_hash, &validation_scenes, c)?;
     // The test set is judged on every seed's images.
     let every_image = TrainConfig { image_seeds: None, ..c.clone() };
-    let test = test.map(|(dir, t)| judge(&ranker, &t, dir, &t.hash(), &[], &every_image)).transpose()?;
+    let test = test.map(|(dir, t)| judge(&ranker, &[], &t, dir, &t.hash(), &[], &every_image)).transpose()?;
     let provenance = Provenance {
         drbench_version: env!("CARGO_PKG_VERSION").to_string(),
         command: opts.command.clone(),

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use agents::drndef::by_place::{Interval, Shares, VersusRules};
+use agents::drndef::by_place::{Interval, Rival, Shares, Versus};
 use agents::drndef::ceiling::Accuracy;
 
 use crate::ranker::RankerReport;
@@ -30,9 +30,9 @@ fn ceiling(c: &Option<Accuracy>) -> String {
     c.as_ref().map_or("-".into(), |c| format!("pairs {}, triplets {}", show(c.pairs), show(c.triplets)))
 }
 
-/// The rule with the highest share of pairs: the one the model must beat.
-fn best_rule(v: &VersusRules) -> Option<&agents::drndef::by_place::RuleVersus> {
-    v.rules.iter().filter(|r| r.shares.pairs.is_some()).max_by(|a, b| {
+/// The rule with the highest share of pairs, chosen after the fact.
+fn best_rule(v: &Versus) -> Option<&Rival> {
+    v.rivals.iter().filter(|r| r.rule && r.shares.pairs.is_some()).max_by(|a, b| {
         a.shares.pairs.map(|i| i.value).unwrap_or(0.0).total_cmp(&b.shares.pairs.map(|i| i.value).unwrap_or(0.0))
     })
 }
@@ -68,29 +68,34 @@ pub fn report(what: &str, r: &RankerReport) -> String {
         "  deletion test on {} images, mean change of z: chosen pixels {:+.4}, as many random {:+.4} (chosen lower in {:.0}%), chosen half {:+.4}, other half {:+.4}",
         d.images, d.chosen, d.random, 100.0 * d.chosen_below_random, d.chosen_half, d.other_half
     );
-    let Some(v) = &r.versus_rules else { return t };
+    let Some(v) = &r.versus else { return t };
     let _ = writeln!(
         t,
         "on every pair and triplet of each station (95% intervals over stretches of {} stations, within each scene):",
         v.block_stations
     );
     let _ = writeln!(t, "  model   {}; ceiling {}", shares(&v.model, false), ceiling(&r.ceiling));
-    for rule in &v.rules {
+    for rival in &v.rivals {
         let _ = writeln!(
             t,
             "  {:<7} {}; model - {0}: {}",
-            rule.rule,
-            shares(&rule.shares, false),
-            shares(&rule.model_minus_rule, true)
+            rival.name,
+            shares(&rival.shares, false),
+            shares(&rival.model_minus_it, true)
         );
     }
     for s in &r.scenes {
-        let Some(v) = &s.versus_rules else { continue };
-        let best = best_rule(v).map_or(String::new(), |b| {
-            format!("; best rule {}: model - {0}: {}", b.rule, shares(&b.model_minus_rule, true))
-        });
-        let _ =
-            writeln!(t, "  {:<36} model {}; ceiling {}{best}", s.scene, shares(&v.model, false), ceiling(&s.ceiling));
+        let Some(v) = &s.versus else { continue };
+        let against = |r: &Rival| format!("model - {}: {}", r.name, shares(&r.model_minus_it, true));
+        let best = best_rule(v).map_or(String::new(), |b| format!("; best rule {}", against(b)));
+        let models: String = v.rivals.iter().filter(|r| !r.rule).map(|r| format!("; {}", against(r))).collect();
+        let _ = writeln!(
+            t,
+            "  {:<36} model {}; ceiling {}{best}{models}",
+            s.scene,
+            shares(&v.model, false),
+            ceiling(&s.ceiling)
+        );
     }
     t
 }

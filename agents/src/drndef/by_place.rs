@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::ceiling::{station_agreement, values, RULES};
+use super::ceiling::{station_agreement, values, Rule, RULES};
 use super::dataset::{station_labels, station_means, Label, Labels, Sample, StationLabels};
 
 /// Resamples of the stretch bootstrap.
@@ -157,62 +157,80 @@ impl Shares {
     }
 }
 
-/// A trivial rule's shares, and the model's lead over it.
+/// A rival's shares (a trivial rule's or another model's), and the
+/// model's lead over it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RuleVersus {
-    /// The rule (`ceiling::RULES`, or `edges`: more LOAM edges drifts less).
-    pub rule: String,
+pub struct Rival {
+    /// The rule (`ceiling::RULES`, or `edges`: more LOAM edges drifts
+    /// less), or the other model's name.
+    pub name: String,
+    /// Whether it is a trivial rule (else a model).
+    pub rule: bool,
     /// Its shares.
     pub shares: Shares,
-    /// The model's share minus the rule's, on the same items.
-    pub model_minus_rule: Shares,
+    /// The model's share minus the rival's, on the same items.
+    pub model_minus_it: Shares,
 }
 
-/// A model against the trivial rules on the same items, with intervals.
+/// A model against its rivals on the same items, with intervals.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct VersusRules {
+pub struct Versus {
     /// Stations per resampled stretch of road.
     pub block_stations: u32,
     /// The model's shares.
     pub model: Shares,
-    /// Each rule's, and the model's lead over it.
-    pub rules: Vec<RuleVersus>,
+    /// Each rival's, and the model's lead over it: the rules, then the
+    /// other models.
+    pub rivals: Vec<Rival>,
 }
 
-/// The model of ranks `z` (higher: predicted to drift less) against the
-/// rules, scored by `label` over `samples`, on the stations of the images
-/// `z` ranks (by sample index); `block` is the stations per stretch.
-pub fn versus_rules(samples: &[Sample], z: &BTreeMap<usize, f64>, label: Label, block: u32) -> VersusRules {
-    let labels = values(station_labels(samples.iter(), label));
-    // The model keys each seed's images of a station on their own.
+/// Ranks of images (higher: predicted to drift less), by sample index.
+pub type Ranks = BTreeMap<usize, f64>;
+
+/// The scores of the model of ranks `z`, which keys each seed's images of
+/// a station on their own, against `labels`.
+fn model_scores<'a>(samples: &'a [Sample], z: &Ranks, labels: &Labels) -> ByPlace<'a> {
     let mut per_seed: BTreeMap<(&str, u64, u32), StationLabels> = BTreeMap::new();
     for (&i, &zi) in z {
         let s = &samples[i];
         per_seed.entry((s.scene.as_str(), s.seed, s.station)).or_default().insert(s.offset_m.to_bits(), -zi);
     }
-    let model = place_scores(per_seed.into_iter().map(|((scene, _, station), k)| ((scene, station), k)), &labels);
-    // The rules are scored on the model's places only: the same items.
+    place_scores(per_seed.into_iter().map(|((scene, _, station), k)| ((scene, station), k)), labels)
+}
+
+/// The model of ranks `z` against the trivial rules and the `others`
+/// models (named, with their ranks of the same images), scored by `label`
+/// over `samples`, on the stations of the images `z` ranks; `block` is the
+/// stations per stretch.
+pub fn versus(samples: &[Sample], z: &Ranks, others: &[(String, Ranks)], label: Label, block: u32) -> Versus {
+    let labels = values(station_labels(samples.iter(), label));
+    let model = model_scores(samples, z, &labels);
+    // The rivals are scored on the model's places only: the same items.
     let labels: Labels = labels.into_iter().filter(|(p, _)| model.contains_key(p)).collect();
-    let rule_keys = |key: fn(f64) -> f64| {
+    let rule_keys = |key: Rule| {
         labels.iter().map(move |(&p, l)| (p, l.keys().map(|&o| (o, key(f64::from_bits(o)))).collect::<StationLabels>()))
     };
-    let mut rules: Vec<(String, ByPlace)> =
-        RULES.iter().map(|&(name, key)| (name.to_string(), place_scores(rule_keys(key), &labels))).collect();
+    let mut rivals: Vec<(String, bool, ByPlace)> =
+        RULES.iter().map(|&(name, key)| (name.to_string(), true, place_scores(rule_keys(key), &labels))).collect();
     // Fewer edges key higher: predicted to drift more.
     if samples.iter().all(|s| s.edges.is_some()) {
         let edges = station_means(samples, &|s| s.edges.map(|e| -f64::from(e)));
-        rules.push(("edges".to_string(), place_scores(edges.into_iter(), &labels)));
+        rivals.push(("edges".to_string(), true, place_scores(edges.into_iter(), &labels)));
     }
-    VersusRules {
+    for (name, ranks) in others {
+        rivals.push((name.clone(), false, model_scores(samples, ranks, &labels)));
+    }
+    Versus {
         block_stations: block,
         model: Shares::of(&model, None, block, 0),
-        rules: rules
+        rivals: rivals
             .iter()
             .enumerate()
-            .map(|(k, (rule, scores))| RuleVersus {
-                rule: rule.clone(),
+            .map(|(k, (name, rule, scores))| Rival {
+                name: name.clone(),
+                rule: *rule,
                 shares: Shares::of(scores, None, block, 10 + 2 * k as u64),
-                model_minus_rule: Shares::of(&model, Some(scores), block, 100 + 2 * k as u64),
+                model_minus_it: Shares::of(&model, Some(scores), block, 100 + 2 * k as u64),
             })
             .collect(),
     }
