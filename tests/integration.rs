@@ -624,6 +624,14 @@ fn dataset_train_and_run_with_the_trained_model() {
     let ceiling = prov["validation"]["ceiling"]["pairs"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&ceiling), "{ceiling}");
     assert!(stdout.contains("; ceiling "), "{stdout}");
+    assert!(prov["validation"]["versus"]["rivals"].as_array().unwrap().len() >= 4, "{prov:#}");
+    // Against itself, on the same items, the model leads by exactly nothing.
+    let pictures = dir.join("pictures");
+    let m = model.to_str().unwrap();
+    let args = ["explain", data.to_str().unwrap(), "--model", m, "--against", m, "--out", pictures.to_str().unwrap()];
+    let explained = ok(&drbench(&args));
+    assert!(explained.contains("on every pair and triplet of each station"), "{explained}");
+    assert!(explained.contains("pairs +0.000 [+0.000, +0.000] n.d."), "{explained}");
 
     let run = dir.join("run");
     let s = test_scene("short_poles.yaml");
