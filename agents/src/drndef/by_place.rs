@@ -97,7 +97,7 @@ fn stretches<'a>(scores: &ByPlace<'a>, block: u32) -> Vec<Vec<Vec<Place<'a>>>> {
 
 /// The share of `a`'s items that agree with the labels, minus `b`'s if
 /// given (scored over the places both have), with its interval; `None`
-/// without items. `key` seeds the resampling, so the interval is
+/// without items (or without a resample that has any). `key` seeds the resampling, so the interval is
 /// reproducible.
 pub fn share(a: &ByPlace, b: Option<&ByPlace>, items: Items, block: u32, key: u64) -> Option<Interval> {
     let places: ByPlace =
@@ -134,6 +134,9 @@ pub fn share(a: &ByPlace, b: Option<&ByPlace>, items: Items, block: u32, key: u6
         })
         .filter(|v| v.is_finite())
         .collect();
+    if draws.is_empty() {
+        return None;
+    }
     draws.sort_by(f64::total_cmp);
     let quantile = |q: f64| draws[((draws.len() - 1) as f64 * q).round() as usize];
     Some(Interval { value, ci95: (quantile(0.025), quantile(0.975)) })
