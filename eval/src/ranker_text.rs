@@ -87,7 +87,7 @@ pub fn report(what: &str, r: &RankerReport) -> String {
     for s in &r.scenes {
         let Some(v) = &s.versus else { continue };
         let against = |r: &Rival| format!("model - {}: {}", r.name, shares(&r.model_minus_it, true));
-        let best = best_rule(v).map_or(String::new(), |b| format!("; best rule {}", against(b)));
+        let best = best_rule(v).map_or(String::new(), |b| format!("; best rule {}: {}", b.name, against(b)));
         let models: String = v.rivals.iter().filter(|r| !r.rule).map(|r| format!("; {}", against(r))).collect();
         let _ = writeln!(
             t,
