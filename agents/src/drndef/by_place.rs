@@ -273,7 +273,8 @@ mod tests {
     fn the_interval_widens_with_fewer_stretches_and_covers_the_share() {
         let l = labels(200);
         // Right on even stretches of 5 stations, reversed on odd ones: half the pairs.
-        let half = |k: u32, o: f64| if (k / 5) % 2 == 0 { 1.0 } else { -1.0 } * [3.0, 1.0, 2.0][(o + 1.0) as usize];
+        let half =
+            |k: u32, o: f64| if (k / 5).is_multiple_of(2) { 1.0 } else { -1.0 } * [3.0, 1.0, 2.0][(o + 1.0) as usize];
         let wide = share(&place_scores(keyed(200, half), &l), None, Items::Pairs, 5, 7).unwrap();
         assert_eq!(wide.value, 0.5);
         assert!(wide.ci95.0 < 0.5 && wide.ci95.1 > 0.5, "{wide:?}");
