@@ -95,14 +95,13 @@ pub fn paired_change(strata: &[Vec<(f64, f64)>], key: u64) -> Option<PairedChang
         })
         .filter(|c| c.is_finite())
         .collect();
-    draws.sort_by(f64::total_cmp);
-    let quantile = |q: f64| draws[((draws.len() - 1) as f64 * q).round() as usize];
+    let ci95_pct = util::ci95_of_draws(&mut draws)?;
     let differences: Vec<f64> =
         strata.iter().flat_map(|s| s.iter()).filter(|p| p.1 > 0.0).map(|&(o, b)| (o - b) / b).collect();
     Some(PairedChange {
         pairs: strata.iter().map(|s| s.len()).sum(),
         change_pct,
-        ci95_pct: (quantile(0.025), quantile(0.975)),
+        ci95_pct,
         wilcoxon_p: wilcoxon_signed_rank_p(&differences),
     })
 }

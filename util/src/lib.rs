@@ -10,6 +10,17 @@ pub mod rng;
 pub use hash::{fnv1a, fnv1a_continue};
 pub use rng::KeyedRng;
 
+/// The 2.5% and 97.5% quantiles of `draws` (a percentile bootstrap's 95%
+/// interval), sorting them; `None` of none.
+pub fn ci95_of_draws(draws: &mut [f64]) -> Option<(f64, f64)> {
+    if draws.is_empty() {
+        return None;
+    }
+    draws.sort_by(f64::total_cmp);
+    let quantile = |q: f64| draws[((draws.len() - 1) as f64 * q).round() as usize];
+    Some((quantile(0.025), quantile(0.975)))
+}
+
 /// Rounds to `digits` decimals, so written numbers do not carry float noise.
 pub fn round(v: f64, digits: i32) -> f64 {
     let k = 10f64.powi(digits);

@@ -134,12 +134,7 @@ pub fn share(a: &ByPlace, b: Option<&ByPlace>, items: Items, block: u32, key: u6
         })
         .filter(|v| v.is_finite())
         .collect();
-    if draws.is_empty() {
-        return None;
-    }
-    draws.sort_by(f64::total_cmp);
-    let quantile = |q: f64| draws[((draws.len() - 1) as f64 * q).round() as usize];
-    Some(Interval { value, ci95: (quantile(0.025), quantile(0.975)) })
+    Some(Interval { value, ci95: util::ci95_of_draws(&mut draws)? })
 }
 
 /// A predictor's share of pairs and of triplets, each with its interval.
