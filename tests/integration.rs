@@ -632,6 +632,24 @@ fn dataset_train_and_run_with_the_trained_model() {
     let explained = ok(&drbench(&args));
     assert!(explained.contains("on every pair and triplet of each station"), "{explained}");
     assert!(explained.contains("pairs +0.000 [+0.000, +0.000] n.d."), "{explained}");
+    // Ranks from a file are scored on the same items: ranks that tie
+    // everywhere get half of every pair and a sixth of every triplet. A
+    // file of the wrong length, or with a rank that is not a number, is
+    // refused, naming the file and the line.
+    let given = |name: &str, text: String| {
+        let path = dir.join(name);
+        fs::write(&path, text).unwrap();
+        let p = path.to_str().unwrap().to_string();
+        drbench(&["explain", data.to_str().unwrap(), "--against-ranks", &p, "--out", pictures.to_str().unwrap()])
+    };
+    let flat = ok(&given("flat.ranks", "0\n".repeat(samples.len())));
+    assert!(flat.contains("flat.ranks pairs 0.500 [0.500, 0.500], triplets 0.167 [0.167, 0.167]"), "{flat}");
+    let short = given("short.ranks", "0\n".repeat(samples.len() - 1));
+    let err = String::from_utf8_lossy(&short.stderr);
+    assert!(!short.status.success() && err.contains("short.ranks") && err.contains("ranks for a dataset of"), "{err}");
+    let nan = given("nan.ranks", format!("0\nNaN\n{}", "0\n".repeat(samples.len() - 2)));
+    let err = String::from_utf8_lossy(&nan.stderr);
+    assert!(!nan.status.success() && err.contains("nan.ranks: line 2"), "{err}");
 
     let run = dir.join("run");
     let s = test_scene("short_poles.yaml");

@@ -52,6 +52,12 @@ pub enum Command {
         /// lead over it and its interval (repeatable).
         #[arg(long)]
         against: Vec<PathBuf>,
+        /// Ranks to score the same way: a file of one number per line, one
+        /// line per image of the dataset in manifest order, higher where
+        /// less drift is predicted (e.g. `scripts/feature_rival.py
+        /// --ranks-out`; repeatable).
+        #[arg(long, value_name = "FILE")]
+        against_ranks: Vec<PathBuf>,
         /// Directory of the pictures.
         #[arg(long)]
         out: PathBuf,

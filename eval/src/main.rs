@@ -49,7 +49,9 @@ fn main() -> ExitCode {
         Command::Run(opts) => run_command(opts),
         Command::Dataset(opts) => dataset_command(opts),
         Command::Train(args) => train_command(args),
-        Command::Explain { dataset, model, against, out } => explain_command(&dataset, model, &against, &out),
+        Command::Explain { dataset, model, against, against_ranks, out } => {
+            explain_command(&dataset, model, &against, &against_ranks, &out)
+        }
         Command::DatasetStats { dataset, json } => dataset_stats_command(&dataset, json),
         Command::Scenes { what: ScenesCommand::Generate { n, seed, frontages, out } } => {
             generate_scenes_command(n, seed, &frontages, &out)
@@ -154,14 +156,24 @@ fn print_report(what: &str, r: &ranker::RankerReport) -> Result<()> {
     out!("{}", ranker_text::report(what, r).trim_end())
 }
 
-fn explain_command(dataset: &Path, model: Option<PathBuf>, against: &[PathBuf], out: &Path) -> Result<ExitCode> {
+fn explain_command(
+    dataset: &Path,
+    model: Option<PathBuf>,
+    against: &[PathBuf],
+    against_ranks: &[PathBuf],
+    out: &Path,
+) -> Result<ExitCode> {
     let ranker = agents::drndef::DriftRanker::load_or_built_in(model.as_deref())?;
-    let rivals = against
+    let models = against
         .iter()
         .map(|p| Ok((p.display().to_string(), agents::drndef::DriftRanker::load(p)?)))
         .collect::<Result<Vec<_>>>()?;
-    let rivals: Vec<(String, &agents::drndef::DriftRanker)> = rivals.iter().map(|(n, r)| (n.clone(), r)).collect();
     let data = agents::drndef::Dataset::load(dataset)?;
+    let mut rivals: Vec<(String, ranker::RivalRanks)> =
+        models.iter().map(|(n, r)| (n.clone(), ranker::RivalRanks::Model(r))).collect();
+    for p in against_ranks {
+        rivals.push((p.display().to_string(), ranker::RivalRanks::Given(ranker::read_ranks(p, data.len())?)));
+    }
     for p in ranker::explain_pictures(&ranker, &data, out)? {
         out!("{}", p.display())?;
     }

@@ -84,12 +84,45 @@ pub struct RankerReport {
     pub versus: Option<Versus>,
 }
 
+/// What the judged model is scored against, besides the trivial rules.
+pub enum RivalRanks<'a> {
+    /// Another model, ranking the same images.
+    Model(&'a DriftRanker),
+    /// Ranks given per image of the dataset, in manifest order (higher,
+    /// predicted to drift less), e.g. a script's predictions (`read_ranks`).
+    Given(Vec<f64>),
+}
+
+/// The ranks of a file of one number per line, one line per image of a
+/// dataset of `images` images in manifest order (higher, predicted to
+/// drift less); a wrong count or a number that is not finite is an error
+/// naming the file and the line.
+pub fn read_ranks(path: &Path, images: usize) -> Result<Vec<f64>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read the ranks", path.display()))?;
+    let z = text
+        .lines()
+        .enumerate()
+        .map(|(n, line)| match line.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => bail!("{}: line {}: `{}` is not a finite rank", path.display(), n + 1, line.trim()),
+        })
+        .collect::<Result<Vec<f64>>>()?;
+    if z.len() != images {
+        bail!(
+            "{}: {} ranks for a dataset of {images} images (one line per image, in manifest order)",
+            path.display(),
+            z.len()
+        );
+    }
+    Ok(z)
+}
+
 /// Judges `ranker` on the scenes of `data` given (all if empty), against
-/// the trivial rules and the `rivals` models (named) on the same items;
-/// `hash` is the dataset's.
+/// the trivial rules and the `rivals` (named) on the same items; `hash` is
+/// the dataset's.
 pub fn judge(
     ranker: &DriftRanker,
-    rivals: &[(String, &DriftRanker)],
+    rivals: &[(String, RivalRanks)],
     data: &Dataset,
     dir: &Path,
     hash: &str,
@@ -110,7 +143,13 @@ pub fn judge(
         let keep = |i: &usize| scene.is_none_or(|s| data.manifest.samples[*i].scene == s);
         images.iter().filter(|i| keep(i)).map(|&i| (i, z[i])).collect()
     };
-    let rival_z: Vec<(String, Vec<f64>)> = rivals.iter().map(|(n, r)| (n.clone(), ranks(r, data, &stations))).collect();
+    let rival_z: Vec<(String, Vec<f64>)> = rivals
+        .iter()
+        .map(|(n, r)| match r {
+            RivalRanks::Model(m) => (n.clone(), ranks(m, data, &stations)),
+            RivalRanks::Given(z) => (n.clone(), z.clone()),
+        })
+        .collect();
     let versus_of = |scene: Option<&str>| {
         let others: Vec<(String, Ranks)> = rival_z.iter().map(|(n, z)| (n.clone(), ranked(z, scene))).collect();
         let block = (data.manifest.horizon_m / data.manifest.station_spacing_m).ceil().max(1.0) as u32;
