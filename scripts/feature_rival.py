@@ -6,8 +6,8 @@ Each image becomes a grid of counts of its points in the vehicle's frame:
 forward distance x lateral distance, each side apart, low (0.5-2.5 m above
 the flat ground at the car) and high (above 2.5 m), log(1 + count); points
 lower than 0.5 m are taken for ground. A learner maps the grid to the
-image's label relative to its station (the mean over the seeds of its
-offset's drift, minus the station's mean over its offsets); every training
+rank of the image's offset among its station's offsets, by the mean over
+the seeds of their drift (from -1/2, least, to +1/2); every training
 image is also seen mirrored (sides swapped), as the CNN's training sees
 it. Three learners: ridge regression (linear in the counts), boosted
 stumps (scikit-learn's HistGradientBoostingRegressor with trees of one
@@ -74,8 +74,9 @@ def mirrored(features):
 
 
 def labelled(data, label_seeds=None):
-    """Samples, the relative mean label per image (the mean over the seeds
-    below `label_seeds`, or all), and the mean labels per (scene, station, offset)."""
+    """Samples, each image's target (its offset's rank at its station by the
+    mean label over the seeds below `label_seeds`, or all), and the mean
+    labels per (scene, station, offset)."""
     with open(os.path.join(data, "manifest.json")) as f:
         samples = json.load(f)["samples"]
     by_offset = collections.defaultdict(list)
@@ -84,11 +85,16 @@ def labelled(data, label_seeds=None):
             by_offset[(s["scene"], s["station"], s["offset_m"])].append(s["drift_m"])
     mean = {k: sum(v) / len(v) for k, v in by_offset.items()}
     station = collections.defaultdict(list)
-    for (scene, st, _), m in mean.items():
-        station[(scene, st)].append(m)
-    centre = {k: sum(v) / len(v) for k, v in station.items()}
-    rel = np.array([mean.get((s["scene"], s["station"], s["offset_m"]), math.nan) - centre.get((s["scene"], s["station"]), 0.0)
-                    for s in samples], dtype=np.float64)
+    for (scene, st, offset), m in mean.items():
+        station[(scene, st)].append((m, offset))
+    # The target is the offset's rank among its station's offsets, from -1/2
+    # (least drift) to +1/2: what a ranking needs, and blind to the few labels
+    # of metres where the odometry lost itself, which would rule a squared loss.
+    rank = {}
+    for (scene, st), offsets in station.items():
+        for k, (_, offset) in enumerate(sorted(offsets)):
+            rank[(scene, st, offset)] = k / (len(offsets) - 1) - 0.5 if len(offsets) > 1 else 0.0
+    rel = np.array([rank.get((s["scene"], s["station"], s["offset_m"]), math.nan) for s in samples], dtype=np.float64)
     return samples, rel, mean
 
 
