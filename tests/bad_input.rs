@@ -218,6 +218,28 @@ fn cases() -> Vec<Case> {
             &["images.bin", "bytes"],
         ),
         case(
+            "ranks file of the wrong length",
+            vec![
+                ("data/manifest.json", manifest(2, 0.1)),
+                ("data/images.bin", vec![0; 2 * 16 * 1800 * 2]),
+                ("data/classes.bin", vec![0; 2 * 16 * 1800]),
+                ("r.ranks", b"0.5\n".to_vec()),
+            ],
+            &["explain", "data", "--against-ranks", "r.ranks", "--out", "pics"],
+            &["r.ranks", "1 ranks", "2 images"],
+        ),
+        case(
+            "ranks file with NaN",
+            vec![
+                ("data/manifest.json", manifest(2, 0.1)),
+                ("data/images.bin", vec![0; 2 * 16 * 1800 * 2]),
+                ("data/classes.bin", vec![0; 2 * 16 * 1800]),
+                ("r.ranks", b"0.5\nNaN\n".to_vec()),
+            ],
+            &["explain", "data", "--against-ranks", "r.ranks", "--out", "pics"],
+            &["r.ranks", "line 2"],
+        ),
+        case(
             "--out is a file",
             vec![good(), ("out", b"x".to_vec())],
             &["run", "good.yaml", "--agents", "vc", "--out", "out"],
