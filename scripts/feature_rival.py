@@ -18,10 +18,13 @@ triplet of offsets of its (scene, station, seed), against the mean label
 over the seeds; pairs whose labels tie are left out, a triplet counts if
 its whole order is right. With `--ranks-out DIR` the ranks of each test
 image are written for `drbench explain TEST --against-ranks FILE`, which
-scores them beside the CNN on the same items, with intervals.
+scores them beside the CNN on the same items, with intervals. With
+`--ahead-m M` each image's grid is the mean of its drive's grids from the
+station to M m further on: an oracle that sees the stretch the label is
+measured over, to tell how much one scan at the station leaves out.
 
     pip install numpy scikit-learn
-    scripts/feature_rival.py TRAIN_DATA TEST_DATA [TEST_DATA ...] [--image-seeds N] [--label-seeds K]
+    scripts/feature_rival.py TRAIN_DATA TEST_DATA [TEST_DATA ...] [--image-seeds N] [--label-seeds K] [--ahead-m M] [--ranks-out DIR]
 
 Reads the datasets' manifest.json and images.bin (`drbench dataset`). No
 interval here: `drbench explain --against-ranks` gives it.
@@ -67,6 +70,24 @@ def grids(data):
             iy = np.clip(np.searchsorted(Y_EDGES, np.abs(ys)) - 1, 0, ny - 1)
             np.add.at(out[start + k], (side, high, ix, iy), 1.0)
     return np.log1p(out)
+
+
+def ahead(samples, features, metres):
+    """Each image's features averaged with those of the same drive's images
+    up to `metres` further along the road: what the drive will see over the
+    label's stretch, which one scan at the station may not show."""
+    drives = collections.defaultdict(list)
+    for i, s in enumerate(samples):
+        drives[(s["scene"], s["offset_m"], s["seed"])].append(i)
+    out = np.empty_like(features)
+    for images in drives.values():
+        images.sort(key=lambda i: samples[i]["s_m"])
+        along = np.array([samples[i]["s_m"] for i in images])
+        cumulative = np.cumsum(np.concatenate([np.zeros((1,) + features.shape[1:]), features[images]]), axis=0)
+        for k, i in enumerate(images):
+            end = int(np.searchsorted(along, along[k] + metres, side="left"))
+            out[i] = (cumulative[end] - cumulative[k]) / (end - k)
+    return out
 
 
 def mirrored(features):
@@ -135,11 +156,14 @@ def main():
     ap.add_argument("test", nargs="+")
     ap.add_argument("--image-seeds", type=int, help="train on the images of the seeds below N only")
     ap.add_argument("--label-seeds", type=int, help="training labels: the mean over the seeds below K only")
+    ap.add_argument("--ahead-m", type=float, help="features averaged over the drive's images up to M m ahead")
     ap.add_argument("--ranks-out", help="write DIR/<test>_<learner>.ranks for `drbench explain --against-ranks`")
     args = ap.parse_args()
     train = args.train
     samples, rel, _ = labelled(train, args.label_seeds)
     g = grids(train)
+    if args.ahead_m:
+        g = ahead(samples, g, args.ahead_m)
     keep = np.array([args.image_seeds is None or s["seed"] < args.image_seeds for s in samples]) & np.isfinite(rel)
     samples, rel, g = [s for s, k in zip(samples, keep) if k], rel[keep], g[keep]
     x = np.concatenate([g, mirrored(g)]).reshape(2 * len(g), -1)
@@ -152,7 +176,10 @@ def main():
     print(f"trained on {train}: {len(samples)} images (and their mirror images), {x.shape[1]} features")
     for test in args.test:
         samples, _, mean = labelled(test)
-        t = grids(test).reshape(len(samples), -1)
+        t = grids(test)
+        if args.ahead_m:
+            t = ahead(samples, t, args.ahead_m)
+        t = t.reshape(len(samples), -1)
         print(f"{test}: {len(samples)} images")
         for name, learner in learners.items():
             predicted = learner.predict(t)
