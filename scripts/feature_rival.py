@@ -21,10 +21,12 @@ image are written for `drbench explain TEST --against-ranks FILE`, which
 scores them beside the CNN on the same items, with intervals. With
 `--ahead-m M` each image's grid is the mean of its drive's grids from the
 station to M m further on: an oracle that sees the stretch the label is
-measured over, to tell how much one scan at the station leaves out.
+measured over, to tell how much one scan at the station leaves out. With
+`--scenes 5,10,20` it trains on the first K training scenes for each K: a
+learning curve in the number of scenes.
 
     pip install numpy scikit-learn
-    scripts/feature_rival.py TRAIN_DATA TEST_DATA [TEST_DATA ...] [--image-seeds N] [--label-seeds K] [--ahead-m M] [--ranks-out DIR]
+    scripts/feature_rival.py TRAIN_DATA TEST_DATA [TEST_DATA ...] [--image-seeds N] [--label-seeds K] [--ahead-m M] [--scenes K,...] [--ranks-out DIR]
 
 Reads the datasets' manifest.json and images.bin (`drbench dataset`). No
 interval here: `drbench explain --against-ranks` gives it.
@@ -145,11 +147,19 @@ def report(name, per_scene):
           f"  ({' '.join(f'{s} {t[0] / t[1]:.3f}/{t[2] / t[3]:.3f}' for s, t in sorted(per_scene.items()))})")
 
 
-def main():
-    import argparse
-
+def learners(x, y):
     from sklearn.ensemble import HistGradientBoostingRegressor
     from sklearn.linear_model import Ridge
+
+    return {
+        "ridge": Ridge(alpha=10.0).fit(x, y),
+        "stumps": HistGradientBoostingRegressor(max_depth=1, max_iter=600, learning_rate=0.05, random_state=0).fit(x, y),
+        "trees": HistGradientBoostingRegressor(max_iter=300, learning_rate=0.05, random_state=0).fit(x, y),
+    }
+
+
+def main():
+    import argparse
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("train")
@@ -157,38 +167,42 @@ def main():
     ap.add_argument("--image-seeds", type=int, help="train on the images of the seeds below N only")
     ap.add_argument("--label-seeds", type=int, help="training labels: the mean over the seeds below K only")
     ap.add_argument("--ahead-m", type=float, help="features averaged over the drive's images up to M m ahead")
+    ap.add_argument("--scenes", help="a learning curve: train on the first K training scenes (by name), for each K of a list")
     ap.add_argument("--ranks-out", help="write DIR/<test>_<learner>.ranks for `drbench explain --against-ranks`")
     args = ap.parse_args()
-    train = args.train
-    samples, rel, _ = labelled(train, args.label_seeds)
-    g = grids(train)
-    if args.ahead_m:
-        g = ahead(samples, g, args.ahead_m)
+
+    def features(data, samples):
+        g = grids(data)
+        return ahead(samples, g, args.ahead_m) if args.ahead_m else g
+
+    samples, rel, _ = labelled(args.train, args.label_seeds)
+    g = features(args.train, samples)
     keep = np.array([args.image_seeds is None or s["seed"] < args.image_seeds for s in samples]) & np.isfinite(rel)
     samples, rel, g = [s for s, k in zip(samples, keep) if k], rel[keep], g[keep]
-    x = np.concatenate([g, mirrored(g)]).reshape(2 * len(g), -1)
-    y = np.concatenate([rel, rel])
-    learners = {
-        "ridge": Ridge(alpha=10.0).fit(x, y),
-        "stumps": HistGradientBoostingRegressor(max_depth=1, max_iter=600, learning_rate=0.05, random_state=0).fit(x, y),
-        "trees": HistGradientBoostingRegressor(max_iter=300, learning_rate=0.05, random_state=0).fit(x, y),
-    }
-    print(f"trained on {train}: {len(samples)} images (and their mirror images), {x.shape[1]} features")
+    tests = []
     for test in args.test:
-        samples, _, mean = labelled(test)
-        t = grids(test)
-        if args.ahead_m:
-            t = ahead(samples, t, args.ahead_m)
-        t = t.reshape(len(samples), -1)
-        print(f"{test}: {len(samples)} images")
-        for name, learner in learners.items():
-            predicted = learner.predict(t)
-            report(name, score(samples, mean, predicted))
-            if args.ranks_out:
-                os.makedirs(args.ranks_out, exist_ok=True)
-                path = os.path.join(args.ranks_out, f"{os.path.basename(os.path.normpath(test))}_{name}.ranks")
-                with open(path, "w") as f:
-                    f.writelines(f"{-float(p)!r}\n" for p in predicted)  # higher rank, less drift predicted
+        t_samples, _, mean = labelled(test)
+        tests.append((test, t_samples, mean, features(test, t_samples).reshape(len(t_samples), -1)))
+    names = sorted({s["scene"] for s in samples})
+    counts = [int(k) for k in args.scenes.split(",")] if args.scenes else [len(names)]
+    for k in counts:
+        chosen = set(names[:k])
+        use = np.array([s["scene"] in chosen for s in samples])
+        x = np.concatenate([g[use], mirrored(g[use])]).reshape(2 * int(use.sum()), -1)
+        y = np.concatenate([rel[use], rel[use]])
+        fitted = learners(x, y)
+        print(f"trained on {args.train}, {len(chosen)} scenes: {int(use.sum())} images (and their mirror images), {x.shape[1]} features")
+        for test, t_samples, mean, t in tests:
+            print(f"{test}: {len(t_samples)} images")
+            for name, learner in fitted.items():
+                predicted = learner.predict(t)
+                report(name, score(t_samples, mean, predicted))
+                if args.ranks_out:
+                    os.makedirs(args.ranks_out, exist_ok=True)
+                    suffix = f"_{k}scenes" if args.scenes else ""
+                    path = os.path.join(args.ranks_out, f"{os.path.basename(os.path.normpath(test))}_{name}{suffix}.ranks")
+                    with open(path, "w") as f:
+                        f.writelines(f"{-float(p)!r}\n" for p in predicted)  # higher rank, less drift predicted
 
 
 if __name__ == "__main__":
