@@ -16,7 +16,8 @@ and boosted trees of the default depth (which also combine cells). Each test
 image is then scored as `drbench explain` scores a model: every pair and
 triplet of offsets of its (scene, station, seed), against the mean label
 over the seeds; pairs whose labels tie are left out, a triplet counts if
-its whole order is right. With `--ranks-out DIR` the ranks of each test
+its whole order is right (a tie of two predictions counts as wrong, where
+`explain` counts a share: the two print the same figures to about 0.002). With `--ranks-out DIR` the ranks of each test
 image are written for `drbench explain TEST --against-ranks FILE`, which
 scores them beside the CNN on the same items, with intervals. With
 `--ahead-m M` each image's grid is the mean of its drive's grids from the

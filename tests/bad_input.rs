@@ -72,6 +72,16 @@ fn manifest(samples: usize, drift: f64) -> Vec<u8> {
     serde_json::to_vec(&m).unwrap()
 }
 
+/// A dataset of two blank images in `data/`, and `ranks` as `r.ranks`.
+fn two_images_and_ranks(ranks: &[u8]) -> Vec<(&'static str, Vec<u8>)> {
+    vec![
+        ("data/manifest.json", manifest(2, 0.1)),
+        ("data/images.bin", vec![0; 2 * 16 * 1800 * 2]),
+        ("data/classes.bin", vec![0; 2 * 16 * 1800]),
+        ("r.ranks", ranks.to_vec()),
+    ]
+}
+
 fn cases() -> Vec<Case> {
     let scene = |b: Vec<u8>| vec![("bad.yaml", b)];
     let validate = ["validate", "bad.yaml"];
@@ -219,23 +229,13 @@ fn cases() -> Vec<Case> {
         ),
         case(
             "ranks file of the wrong length",
-            vec![
-                ("data/manifest.json", manifest(2, 0.1)),
-                ("data/images.bin", vec![0; 2 * 16 * 1800 * 2]),
-                ("data/classes.bin", vec![0; 2 * 16 * 1800]),
-                ("r.ranks", b"0.5\n".to_vec()),
-            ],
+            two_images_and_ranks(b"0.5\n"),
             &["explain", "data", "--against-ranks", "r.ranks", "--out", "pics"],
             &["r.ranks", "1 ranks", "2 images"],
         ),
         case(
             "ranks file with NaN",
-            vec![
-                ("data/manifest.json", manifest(2, 0.1)),
-                ("data/images.bin", vec![0; 2 * 16 * 1800 * 2]),
-                ("data/classes.bin", vec![0; 2 * 16 * 1800]),
-                ("r.ranks", b"0.5\nNaN\n".to_vec()),
-            ],
+            two_images_and_ranks(b"0.5\nNaN\n"),
             &["explain", "data", "--against-ranks", "r.ranks", "--out", "pics"],
             &["r.ranks", "line 2"],
         ),
