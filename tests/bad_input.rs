@@ -198,6 +198,18 @@ fn cases() -> Vec<Case> {
             &["positive number of seconds"],
         ),
         case("--jobs with letters", vec![good()], &["run", "good.yaml", "--jobs", "two", "--out", "out"], &["--jobs"]),
+        case(
+            "--lateral-jitter -0.1",
+            vec![good()],
+            &["dataset", "good.yaml", "--lateral-jitter=-0.1", "--out", "data"],
+            &["--lateral-jitter", "non-negative"],
+        ),
+        case(
+            "--lateral-jitter off the road",
+            vec![good()],
+            &["dataset", "good.yaml", "--lateral-jitter", "3", "--out", "data"],
+            &["--lateral-jitter 3 m", "off the road"],
+        ),
         case("model file missing", vec![good()], &run_ours, &["bad.bpk"]),
         case("model file empty", vec![good(), ("bad.bpk", vec![])], &run_ours, &["bad.bpk"]),
         case(

@@ -54,6 +54,16 @@ pub struct DatasetOptions {
     /// Distance between the stations images are kept at (m).
     #[arg(long = "spacing", default_value_t = STATION_SPACING_M)]
     pub station_spacing_m: f64,
+    /// Each seed's drive starts a uniform fraction of one sweep's travel
+    /// further along the road, so that its sweeps fall elsewhere along the
+    /// road, as a repeat drive's would (the stations stay where they are).
+    #[arg(long)]
+    pub phase_jitter: bool,
+    /// Each seed's drive holds its offset plus a uniform draw in [-J, J]
+    /// (m), as a repeat drive's lane keeping would; the samples keep the
+    /// nominal offset.
+    #[arg(long = "lateral-jitter", default_value_t = 0.0)]
+    pub lateral_jitter_m: f64,
     /// Worker threads [default: all cores].
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -97,6 +107,10 @@ struct DriveKey {
     seed: u64,
     horizon_m: f64,
     station_spacing_m: f64,
+    #[serde(default)]
+    phase_jitter: bool,
+    #[serde(default)]
+    lateral_jitter_m: f64,
 }
 
 /// A dataset written by `generate`, and how many of its drives an earlier,
@@ -115,6 +129,8 @@ type AtStation = (u32, usize, f64, (Vec<f32>, Vec<Class>));
 /// ego's clearance to traffic at each frame.
 struct Capture<'a> {
     scene: &'a Scene,
+    /// Where station 0 is (m of arc length): the scene's start, before any jitter.
+    origin_s: f64,
     spacing_m: f64,
     stations: Vec<AtStation>,
     sweeps: usize,
@@ -126,7 +142,7 @@ impl EpisodeObserver for Capture<'_> {
     fn on_scan(&mut self, scan: &sim::Scan) -> Result<()> {
         let end = scan.column_pose[scan.columns - 1];
         let s = self.scene.road.to_frenet(end.x, end.y).0;
-        let station = ((s - self.scene.spec.ego.start_s) / self.spacing_m).floor();
+        let station = ((s - self.origin_s) / self.spacing_m).floor();
         if station >= 0.0 && self.stations.last().is_none_or(|k| (k.0 as f64) < station) {
             let (image, class) = range_image_of(scan);
             self.stations.push((station as u32, self.sweeps, s, (image.normalized(R_MAX), class)));
@@ -146,10 +162,14 @@ impl EpisodeObserver for Capture<'_> {
 /// One drive's dataset: its samples in station order, and in its manifest
 /// how many stations were left out near traffic.
 fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result<Dataset> {
+    let origin_s = scene.spec.ego.start_s;
+    let (along_m, across_m) = jitter(scene, offset, seed, opts);
     let mut scene = scene.clone();
-    scene.spec.ego.d = Some(offset);
+    scene.spec.ego.d = Some(offset + across_m);
+    scene.spec.ego.start_s += along_m;
     let mut capture = Capture {
         scene: &scene,
+        origin_s,
         spacing_m: opts.station_spacing_m,
         stations: Vec::new(),
         sweeps: 0,
@@ -189,6 +209,18 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
     Ok(data)
 }
 
+/// How far a seed's drive is moved from the nominal one, (along, across)
+/// the road (m): keyed by the scene's seed, the episode's and the offset, so
+/// that every (offset, seed) is its own repeat drive.
+fn jitter(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> (f64, f64) {
+    let mut rng = util::KeyedRng::new(&[scene.spec.seed, seed, 0x0D21F7, offset.to_bits()]);
+    let sweep_travel_m = scene.spec.ego.v_des * scene.lidar.period;
+    let along = if opts.phase_jitter { rng.range(0.0, sweep_travel_m) } else { 0.0 };
+    let j = opts.lateral_jitter_m;
+    let across = if j > 0.0 { rng.range(-j, j) } else { 0.0 };
+    (along, across)
+}
+
 /// The drive's dataset: the one finished in `dir` if it was made the same
 /// way (and `true`), else driven now and kept in `dir`.
 fn kept_drive(dir: &Path, scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result<(Dataset, bool)> {
@@ -199,6 +231,8 @@ fn kept_drive(dir: &Path, scene: &Scene, offset: f64, seed: u64, opts: &DatasetO
         seed,
         horizon_m: opts.horizon_m,
         station_spacing_m: opts.station_spacing_m,
+        phase_jitter: opts.phase_jitter,
+        lateral_jitter_m: opts.lateral_jitter_m,
     };
     let done = dir.join(DRIVE_DONE);
     let finished = fs::read(&done).ok().and_then(|text| serde_json::from_slice::<DriveKey>(&text).ok());
@@ -270,9 +304,17 @@ pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
             bail!("{name} must be a positive number of metres, got {v}");
         }
     }
+    let j = opts.lateral_jitter_m;
+    if !(j.is_finite() && j >= 0.0) {
+        bail!("--lateral-jitter must be a non-negative number of metres, got {j}");
+    }
     for scene in &scenes {
         for &o in &opts.offsets_m {
             check_lateral_offset(scene, o)?;
+            for held in [o - j, o + j] {
+                check_lateral_offset(scene, held)
+                    .with_context(|| format!("--offsets {o} m with --lateral-jitter {j} m"))?;
+            }
         }
     }
     let drives = drive_order(&scenes, &opts.offsets_m, opts.seeds);
@@ -330,5 +372,65 @@ mod tests {
             }
         }
         assert_eq!(placed, expected);
+    }
+
+    fn options(phase_jitter: bool, lateral_jitter_m: f64) -> DatasetOptions {
+        DatasetOptions {
+            scenes: vec![concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scenes/short_poles.yaml").into()],
+            out: PathBuf::new(),
+            offsets_m: vec![-2.0, 0.0, 2.0],
+            seeds: 2,
+            horizon_m: 5.0,
+            station_spacing_m: 2.0,
+            phase_jitter,
+            lateral_jitter_m,
+            jobs: Some(1),
+            show_progress: false,
+            command: String::new(),
+        }
+    }
+
+    #[test]
+    fn a_repeat_drive_moves_by_at_most_a_sweep_along_and_the_jitter_across() {
+        let opts = options(true, 0.05);
+        let scene = &load_scenes(&opts.scenes).unwrap()[0];
+        let travel = scene.spec.ego.v_des * scene.lidar.period;
+        let draws: Vec<(f64, f64)> = (0..50)
+            .flat_map(|seed| opts.offsets_m.iter().map(move |&o| (o, seed)))
+            .map(|(o, seed)| jitter(scene, o, seed, &opts))
+            .collect();
+        assert!(
+            draws.iter().all(|&(along, across)| (0.0..travel).contains(&along) && across.abs() <= 0.05),
+            "{draws:?}"
+        );
+        // Every (offset, seed) is its own drive, and the draws fill their ranges.
+        let mut alongs: Vec<f64> = draws.iter().map(|d| d.0).collect();
+        alongs.sort_by(f64::total_cmp);
+        alongs.dedup();
+        assert_eq!(alongs.len(), draws.len());
+        assert!(alongs[0] < 0.1 * travel && alongs[alongs.len() - 1] > 0.9 * travel);
+        assert!(draws.iter().any(|d| d.1 < -0.04) && draws.iter().any(|d| d.1 > 0.04));
+        assert_eq!(jitter(scene, 0.0, 3, &options(false, 0.0)), (0.0, 0.0));
+    }
+
+    #[test]
+    fn a_phase_jittered_drive_keeps_its_stations_where_they_are() {
+        let scene = &load_scenes(&options(false, 0.0).scenes).unwrap()[0];
+        let travel = scene.spec.ego.v_des * scene.lidar.period;
+        let stations = |phase_jitter: bool| {
+            let data = drive(scene, 0.0, 1, &options(phase_jitter, 0.0)).unwrap();
+            data.manifest.samples.iter().map(|s| (s.station, s.s_m, s.drift_m)).collect::<Vec<_>>()
+        };
+        let (exact, moved) = (stations(false), stations(true));
+        assert!(exact.len() >= 3 && exact.len() == moved.len(), "{exact:?} {moved:?}");
+        for (station, s_m, _) in exact.iter().chain(&moved) {
+            // A station's image is the drive's first sweep past the station.
+            let past = s_m - scene.spec.ego.start_s - 2.0 * *station as f64;
+            assert!((0.0..1.5 * travel).contains(&past), "station {station} at {s_m} m");
+        }
+        // The sweeps fall elsewhere along the road, and the odometry sees it.
+        let same =
+            |a: &[(u32, f64, f64)], f: fn(&(u32, f64, f64)) -> f64| a.iter().zip(&moved).all(|(x, y)| f(x) == f(y));
+        assert!(!same(&exact, |s| s.1) && !same(&exact, |s| s.2));
     }
 }
