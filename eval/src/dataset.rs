@@ -54,11 +54,15 @@ pub struct DatasetOptions {
     /// Distance between the stations images are kept at (m).
     #[arg(long = "spacing", default_value_t = STATION_SPACING_M)]
     pub station_spacing_m: f64,
-    /// Each seed's drive starts a uniform fraction of one sweep's travel
-    /// further along the road, so that its sweeps fall elsewhere along the
-    /// road, as a repeat drive's would (the stations stay where they are).
+    /// Start every seed's drive at the scene's start, so that every seed's
+    /// sweeps fall at the same places along the road (the only way before
+    /// 2026-12-23). By default each seed's drive starts a uniform fraction
+    /// of one sweep's travel further along, as a repeat drive's sweeps
+    /// would fall, and a label over the seeds is the place's rather than
+    /// one exact path's (docs/ranker.md, "How much of the ceiling is the
+    /// place"). The stations stay where they are either way.
     #[arg(long)]
-    pub phase_jitter: bool,
+    pub exact_phase: bool,
     /// Each seed's drive holds its offset plus a uniform draw in [-J, J]
     /// (m), as a repeat drive's lane keeping would; the samples keep the
     /// nominal offset.
@@ -107,6 +111,7 @@ struct DriveKey {
     seed: u64,
     horizon_m: f64,
     station_spacing_m: f64,
+    /// Absent in the records of drives made before it was an option: those started at the scene's start.
     #[serde(default)]
     phase_jitter: bool,
     #[serde(default)]
@@ -215,7 +220,7 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
 fn jitter(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> (f64, f64) {
     let mut rng = util::KeyedRng::new(&[scene.spec.seed, seed, 0x0D21F7, offset.to_bits()]);
     let sweep_travel_m = scene.spec.ego.v_des * scene.lidar.period;
-    let along = if opts.phase_jitter { rng.range(0.0, sweep_travel_m) } else { 0.0 };
+    let along = if opts.exact_phase { 0.0 } else { rng.range(0.0, sweep_travel_m) };
     let j = opts.lateral_jitter_m;
     let across = if j > 0.0 { rng.range(-j, j) } else { 0.0 };
     (along, across)
@@ -231,7 +236,7 @@ fn kept_drive(dir: &Path, scene: &Scene, offset: f64, seed: u64, opts: &DatasetO
         seed,
         horizon_m: opts.horizon_m,
         station_spacing_m: opts.station_spacing_m,
-        phase_jitter: opts.phase_jitter,
+        phase_jitter: !opts.exact_phase,
         lateral_jitter_m: opts.lateral_jitter_m,
     };
     let done = dir.join(DRIVE_DONE);
@@ -382,7 +387,7 @@ mod tests {
             seeds: 2,
             horizon_m: 5.0,
             station_spacing_m: 2.0,
-            phase_jitter,
+            exact_phase: !phase_jitter,
             lateral_jitter_m,
             jobs: Some(1),
             show_progress: false,
