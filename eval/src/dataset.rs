@@ -171,6 +171,8 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
     let (along_m, across_m) = jitter(scene, offset, seed, opts);
     let mut scene = scene.clone();
     scene.spec.ego.d = Some(offset + across_m);
+    // At most one sweep's travel (2 m at the largest valid v_des) further
+    // along: inside the 5 m of road a valid scene keeps past its run.
     scene.spec.ego.start_s += along_m;
     let mut capture = Capture {
         scene: &scene,
