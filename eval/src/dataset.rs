@@ -216,13 +216,18 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
     Ok(data)
 }
 
+/// How far the ego travels in one sweep at its desired speed (m): the
+/// spacing of a drive's sweeps along the road.
+fn sweep_travel_m(scene: &Scene) -> f64 {
+    scene.spec.ego.v_des * scene.lidar.period
+}
+
 /// How far a seed's drive is moved from the nominal one, (along, across)
 /// the road (m): keyed by the scene's seed, the episode's and the offset, so
 /// that every (offset, seed) is its own repeat drive.
 fn jitter(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> (f64, f64) {
     let mut rng = util::KeyedRng::new(&[scene.spec.seed, seed, 0x0D21F7, offset.to_bits()]);
-    let sweep_travel_m = scene.spec.ego.v_des * scene.lidar.period;
-    let along = if opts.exact_phase { 0.0 } else { rng.range(0.0, sweep_travel_m) };
+    let along = if opts.exact_phase { 0.0 } else { rng.range(0.0, sweep_travel_m(scene)) };
     let j = opts.lateral_jitter_m;
     let across = if j > 0.0 { rng.range(-j, j) } else { 0.0 };
     (along, across)
@@ -381,7 +386,7 @@ mod tests {
         assert_eq!(placed, expected);
     }
 
-    fn options(phase_jitter: bool, lateral_jitter_m: f64) -> DatasetOptions {
+    fn options(exact_phase: bool, lateral_jitter_m: f64) -> DatasetOptions {
         DatasetOptions {
             scenes: vec![concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scenes/short_poles.yaml").into()],
             out: PathBuf::new(),
@@ -389,7 +394,7 @@ mod tests {
             seeds: 2,
             horizon_m: 5.0,
             station_spacing_m: 2.0,
-            exact_phase: !phase_jitter,
+            exact_phase,
             lateral_jitter_m,
             jobs: Some(1),
             show_progress: false,
@@ -399,9 +404,9 @@ mod tests {
 
     #[test]
     fn a_repeat_drive_moves_by_at_most_a_sweep_along_and_the_jitter_across() {
-        let opts = options(true, 0.05);
+        let opts = options(false, 0.05);
         let scene = &load_scenes(&opts.scenes).unwrap()[0];
-        let travel = scene.spec.ego.v_des * scene.lidar.period;
+        let travel = sweep_travel_m(scene);
         let draws: Vec<(f64, f64)> = (0..50)
             .flat_map(|seed| opts.offsets_m.iter().map(move |&o| (o, seed)))
             .map(|(o, seed)| jitter(scene, o, seed, &opts))
@@ -417,27 +422,28 @@ mod tests {
         assert_eq!(alongs.len(), draws.len());
         assert!(alongs[0] < 0.1 * travel && alongs[alongs.len() - 1] > 0.9 * travel);
         assert!(draws.iter().any(|d| d.1 < -0.04) && draws.iter().any(|d| d.1 > 0.04));
-        assert_eq!(jitter(scene, 0.0, 3, &options(false, 0.0)), (0.0, 0.0));
+        assert_eq!(jitter(scene, 0.0, 3, &options(true, 0.0)), (0.0, 0.0));
     }
 
     #[test]
     fn a_phase_jittered_drive_keeps_its_stations_where_they_are() {
-        let scene = &load_scenes(&options(false, 0.0).scenes).unwrap()[0];
-        let travel = scene.spec.ego.v_des * scene.lidar.period;
-        let stations = |phase_jitter: bool| {
-            let data = drive(scene, 0.0, 1, &options(phase_jitter, 0.0)).unwrap();
+        let opts = options(true, 0.0);
+        let scene = &load_scenes(&opts.scenes).unwrap()[0];
+        let travel = sweep_travel_m(scene);
+        let stations = |exact_phase: bool| {
+            let data = drive(scene, 0.0, 1, &options(exact_phase, 0.0)).unwrap();
             data.manifest.samples.iter().map(|s| (s.station, s.s_m, s.drift_m)).collect::<Vec<_>>()
         };
-        let (exact, moved) = (stations(false), stations(true));
+        let (exact, moved) = (stations(true), stations(false));
         assert!(exact.len() >= 3 && exact.len() == moved.len(), "{exact:?} {moved:?}");
         for (station, s_m, _) in exact.iter().chain(&moved) {
             // A station's image is the drive's first sweep past the station.
-            let past = s_m - scene.spec.ego.start_s - 2.0 * *station as f64;
+            let past = s_m - scene.spec.ego.start_s - opts.station_spacing_m * *station as f64;
             assert!((0.0..1.5 * travel).contains(&past), "station {station} at {s_m} m");
         }
         // The sweeps fall elsewhere along the road, and the odometry sees it.
-        let same =
-            |a: &[(u32, f64, f64)], f: fn(&(u32, f64, f64)) -> f64| a.iter().zip(&moved).all(|(x, y)| f(x) == f(y));
-        assert!(!same(&exact, |s| s.1) && !same(&exact, |s| s.2));
+        let column = |v: &[(u32, f64, f64)], f: fn(&(u32, f64, f64)) -> f64| v.iter().map(f).collect::<Vec<f64>>();
+        assert_ne!(column(&exact, |s| s.1), column(&moved, |s| s.1));
+        assert_ne!(column(&exact, |s| s.2), column(&moved, |s| s.2));
     }
 }
