@@ -155,8 +155,7 @@ fn heights_above_ground_follow_a_graded_road_and_stand_a_wall_on_it() {
 #[test]
 fn the_deletion_test_removes_what_it_says() {
     let device = Device::flex();
-    device.seed(5);
-    let ranker = DriftRanker::new(&Ranker::new(HeadKind::Sectors, &device));
+    let ranker = DriftRanker::new(&Ranker::seeded(HeadKind::Sectors, 5, &device));
     let image: Vec<f32> = (0..ROWS * COLUMNS).map(|i| ((i * 7919) % 1000) as f32 / 2000.0).collect();
     let z = ranker.rank(&[&image])[0];
     let nothing = Selection { left: true, pixels: vec![], candidates: vec![1, 2, 3], left_sum: 1.0, right_sum: 0.0 };

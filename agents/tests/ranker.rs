@@ -3,7 +3,7 @@
 
 use agents::drndef::dataset::{Dataset, Manifest, Sample, FORMAT};
 use agents::drndef::loss::{pair_loss, pair_loss_value, triplet_loss, triplet_loss_value};
-use agents::drndef::network::{circular_pad_width, HeadKind, Ranker, COLUMNS, ROWS};
+use agents::drndef::network::{circular_pad_width, seeded_init, HeadKind, Ranker, COLUMNS, ROWS};
 use agents::drndef::sector_head::{sector_class, SectorHead, SECTORS};
 use agents::drndef::train::{evaluate, split_by_scene, LossKind};
 use agents::drndef::{explain, grad_cam, train, DriftRanker, ModelError, RangeImage, TrainConfig, Trained};
@@ -265,7 +265,6 @@ fn a_saved_model_reloads_to_identical_outputs_and_bad_files_are_refused() {
     let dir = std::env::temp_dir().join(format!("drbench-model-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let device = Device::flex();
-    device.seed(7);
     let path = dir.join("ranker.bpk");
     let image: Vec<f32> = (0..ROWS * COLUMNS).map(|i| ((i * 7919) % 1000) as f32 / 1000.0).collect();
     // Either head; the file tells which by the parameters it holds.
@@ -280,13 +279,20 @@ fn a_saved_model_reloads_to_identical_outputs_and_bad_files_are_refused() {
     // The same weights give the same file (burn's random parameter ids are
     // left out of it).
     let twin = |seed: u64, name: &str| {
-        device.seed(seed);
         let path = dir.join(name);
-        DriftRanker::save(&Ranker::new(HeadKind::Sectors, &device), &path).unwrap();
+        DriftRanker::save(&Ranker::seeded(HeadKind::Sectors, seed, &device), &path).unwrap();
         std::fs::read(path).unwrap()
     };
     assert_eq!(twin(11, "a.bpk"), twin(11, "b.bpk"));
     assert_ne!(twin(11, "a.bpk"), twin(12, "b.bpk"));
+    // Whatever runs beside: burn's generator is one per process, and another
+    // thread building networks meanwhile must not move a seeded init.
+    let reference = twin(11, "a.bpk");
+    let beside = std::thread::spawn(|| (0..40).for_each(|_| drop(Ranker::new(HeadKind::Dense, &Device::flex()))));
+    for _ in 0..40 {
+        assert!(twin(11, "b.bpk") == reference, "a seeded init moved by another thread's draws");
+    }
+    beside.join().unwrap();
     // The shipped model has the sector head, the training default.
     assert_eq!(DriftRanker::load_or_built_in(None).unwrap().head_kind(), HeadKind::Sectors);
 
@@ -302,7 +308,9 @@ fn a_saved_model_reloads_to_identical_outputs_and_bad_files_are_refused() {
     assert!(matches!(DriftRanker::load(&garbage), Err(ModelError::Invalid { .. })));
     // Another network's weights.
     let other = dir.join("other.bpk");
-    burn::nn::LinearConfig::new(3, 2).init(&device).save_file(&other).unwrap();
+    // (Drawn under the generator's lock, so as not to draw between another
+    // test's seed and its init.)
+    seeded_init(1, &device, || burn::nn::LinearConfig::new(3, 2).init(&device)).save_file(&other).unwrap();
     let e = DriftRanker::load(&other).unwrap_err();
     assert!(matches!(e, ModelError::Invalid { .. }), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
@@ -320,8 +328,7 @@ fn the_sector_head_is_a_sum_of_mirror_symmetric_contributions() {
     assert_eq!(sector_class(900 / 8), 0);
 
     let device = Device::flex();
-    device.seed(3);
-    let head = SectorHead::new(8, &device);
+    let head = seeded_init(3, &device, || SectorHead::new(8, &device));
     let (c, h, w) = (8, ROWS, COLUMNS / 8);
     let a: Vec<f32> = (0..c * h * w).map(|i| ((i * 2654435761usize) % 1000) as f32 / 500.0 - 1.0).collect();
     let activations = Tensor::<4>::from_data(TensorData::new(a.clone(), [1, c, h, w]), &device);
@@ -340,8 +347,7 @@ fn the_sector_head_is_a_sum_of_mirror_symmetric_contributions() {
 #[test]
 fn a_sector_head_network_explains_its_own_rank() {
     let device = Device::flex();
-    device.seed(11);
-    let model = Ranker::new(HeadKind::Sectors, &device).valid();
+    let model = Ranker::seeded(HeadKind::Sectors, 11, &device).valid();
     let image: Vec<f32> = (0..ROWS * COLUMNS).map(|i| ((i * 7919) % 1000) as f32 / 2000.0).collect();
     let ranker = DriftRanker::new(&model);
     let x = ranker.input(&[&image]);

@@ -184,8 +184,7 @@ mod tests {
     #[test]
     fn the_folded_stack_computes_the_networks_features() {
         let device = Device::flex();
-        device.seed(5);
-        let mut model = Ranker::new(HeadKind::Sectors, &device);
+        let mut model = Ranker::seeded(HeadKind::Sectors, 5, &device);
         for (i, block) in model.blocks_mut().iter_mut().enumerate() {
             let n = block.norm.gamma.val().dims()[0];
             let ramp = |a: f32, b: f32| {

@@ -9,10 +9,12 @@
 //! the full 16 x 1800 image by 4 along the width, the second by 2, so the
 //! deep blocks work on 16 x 225 maps; about 0.2 M parameters.
 
+use burn::module::{ModuleVisitor, Param};
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::pool::{MaxPool2d, MaxPool2dConfig};
 use burn::nn::{BatchNorm, BatchNormConfig, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::prelude::*;
+use std::sync::Mutex;
 
 pub use super::sector_head::SectorHead;
 
@@ -114,9 +116,49 @@ const POOL: [usize; 2] = [2, 5];
 pub const DEEP_COLUMNS: usize = COLUMNS / 8;
 const FLAT: usize = CHANNELS[4] * (ROWS / POOL[0]) * (DEEP_COLUMNS / POOL[1]);
 
+/// burn draws initial weights from one generator per process
+/// (`Backend::seed`), and draws a parameter's only at its first use, so a
+/// seed fixes an init only if no other thread draws between the seed and the
+/// last draw. Every network built here draws all its weights under this lock.
+static BURN_RNG: Mutex<()> = Mutex::new(());
+
+/// Runs `init` on burn's generator seeded with `seed` and draws every weight
+/// of what it builds, no other thread drawing meanwhile: the same seed gives
+/// the same weights, whatever runs beside it. `init` must not build a
+/// [`Ranker`] (the lock is not reentrant); use [`Ranker::seeded`] for that.
+pub fn seeded_init<M: Module>(seed: u64, device: &Device, init: impl FnOnce() -> M) -> M {
+    let _drawing = BURN_RNG.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    device.seed(seed);
+    drawn(init())
+}
+
+/// `module` with every lazily initialised weight drawn.
+fn drawn<M: Module>(module: M) -> M {
+    struct Draw;
+    impl ModuleVisitor for Draw {
+        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+            param.val();
+        }
+    }
+    module.visit(&mut Draw);
+    module
+}
+
 impl Ranker {
-    /// A network with freshly initialised weights and the `head` on `device`.
+    /// A network with freshly initialised weights and the `head` on `device`
+    /// (drawn from burn's generator as it stands; [`Ranker::seeded`] for
+    /// weights that are a function of a seed).
     pub fn new(head: HeadKind, device: &Device) -> Self {
+        let _drawing = BURN_RNG.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        drawn(Self::build(head, device))
+    }
+
+    /// A network whose initial weights are a function of `seed` alone.
+    pub fn seeded(head: HeadKind, seed: u64, device: &Device) -> Self {
+        seeded_init(seed, device, || Self::build(head, device))
+    }
+
+    fn build(head: HeadKind, device: &Device) -> Self {
         let c = CHANNELS;
         let blocks = vec![
             // 3 x 4 kernel at stride 4: each output column sees its own 4

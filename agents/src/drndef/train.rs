@@ -261,8 +261,7 @@ pub fn train(
     on_epoch: &mut dyn FnMut(&EpochReport),
 ) -> Trained {
     let device = Device::flex().autodiff();
-    device.seed(config.seed);
-    let mut model = Ranker::new(config.head, &device);
+    let mut model = Ranker::seeded(config.head, config.seed, &device);
     let mut optimizer: ModuleOptimizer = AdamConfig::new().init();
     let checked = if validation_stations.is_empty() { train_stations } else { validation_stations };
     let mut best: Option<(Ranker, Evaluation, usize)> = None;
