@@ -283,11 +283,11 @@ fn a_saved_model_reloads_to_identical_outputs_and_bad_files_are_refused() {
         DriftRanker::save(&Ranker::seeded(HeadKind::Sectors, seed, &device), &path).unwrap();
         std::fs::read(path).unwrap()
     };
-    assert_eq!(twin(11, "a.bpk"), twin(11, "b.bpk"));
-    assert_ne!(twin(11, "a.bpk"), twin(12, "b.bpk"));
+    let reference = twin(11, "a.bpk");
+    assert_eq!(twin(11, "b.bpk"), reference);
+    assert_ne!(twin(12, "b.bpk"), reference);
     // Whatever runs beside: burn's generator is one per process, and another
     // thread building networks meanwhile must not move a seeded init.
-    let reference = twin(11, "a.bpk");
     let beside = std::thread::spawn(|| (0..40).for_each(|_| drop(Ranker::new(HeadKind::Dense, &Device::flex()))));
     for _ in 0..40 {
         assert!(twin(11, "b.bpk") == reference, "a seeded init moved by another thread's draws");

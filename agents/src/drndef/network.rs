@@ -14,7 +14,7 @@ use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::pool::{MaxPool2d, MaxPool2dConfig};
 use burn::nn::{BatchNorm, BatchNormConfig, LeakyRelu, LeakyReluConfig, Linear, LinearConfig, PaddingConfig2d};
 use burn::prelude::*;
-use std::sync::Mutex;
+use std::sync::{Mutex, MutexGuard};
 
 pub use super::sector_head::SectorHead;
 
@@ -127,9 +127,16 @@ static BURN_RNG: Mutex<()> = Mutex::new(());
 /// the same weights, whatever runs beside it. `init` must not build a
 /// [`Ranker`] (the lock is not reentrant); use [`Ranker::seeded`] for that.
 pub fn seeded_init<M: Module>(seed: u64, device: &Device, init: impl FnOnce() -> M) -> M {
-    let _drawing = BURN_RNG.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let _drawing = drawing();
     device.seed(seed);
     drawn(init())
+}
+
+/// Holds burn's generator for this thread. A lock poisoned by a panic is
+/// taken as it is: a seeded init seeds the generator afresh, so what the
+/// panicking holder drew does not matter.
+fn drawing() -> MutexGuard<'static, ()> {
+    BURN_RNG.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 /// `module` with every lazily initialised weight drawn.
@@ -149,7 +156,7 @@ impl Ranker {
     /// (drawn from burn's generator as it stands; [`Ranker::seeded`] for
     /// weights that are a function of a seed).
     pub fn new(head: HeadKind, device: &Device) -> Self {
-        let _drawing = BURN_RNG.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        let _drawing = drawing();
         drawn(Self::build(head, device))
     }
 
