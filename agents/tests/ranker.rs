@@ -230,6 +230,44 @@ fn the_dataset_hash_is_of_the_data_not_of_the_command() {
     assert_ne!(hash(&image, &poles, "drbench dataset a.yaml"), here);
 }
 
+/// A merge keeps every part's images in order and how each was made, and
+/// refuses parts whose labels cannot rank together or that share a scene.
+#[test]
+fn datasets_merge_in_order_and_refuse_what_does_not_belong_together() {
+    let part = |scenes: &[&str], dropped: Option<usize>, command: &str| {
+        let mut d = synthetic(scenes, 2);
+        d.manifest.near_traffic_dropped = dropped;
+        d.manifest.command = command.into();
+        d
+    };
+    let (a, b) = (part(&["a"], Some(3), "made a"), part(&["b", "c"], Some(4), "made b"));
+    let expected: Vec<Vec<f32>> = (0..a.len()).map(|i| a.image(i)).chain((0..b.len()).map(|i| b.image(i))).collect();
+    let samples = [a.manifest.samples.clone(), b.manifest.samples.clone()].concat();
+    let merged = Dataset::merge(vec![("A".into(), a), ("B".into(), b)], "drbench dataset-merge A B").unwrap();
+    assert_eq!(merged.manifest.samples, samples);
+    assert_eq!((0..merged.len()).map(|i| merged.image(i)).collect::<Vec<_>>(), expected);
+    assert_eq!(merged.manifest.near_traffic_dropped, Some(7));
+    assert_eq!(merged.manifest.command, "drbench dataset-merge A B (merging A: made a; B: made b)");
+    // A part that did not count its images near traffic leaves the total unknown.
+    let merged =
+        Dataset::merge(vec![("A".into(), part(&["a"], Some(3), "")), ("B".into(), part(&["b"], None, ""))], "");
+    assert_eq!(merged.unwrap().manifest.near_traffic_dropped, None);
+
+    let refused = |b: Dataset| match Dataset::merge(vec![("A".into(), part(&["a"], None, "")), ("B".into(), b)], "") {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("merged"),
+    };
+    let mut longer = part(&["b"], None, "");
+    longer.manifest.horizon_m = 20.0;
+    let message = refused(longer);
+    assert!(message.starts_with("B/manifest.json") && message.contains("horizon_m is 20, A's is 15"), "{message}");
+    let mut fewer_offsets = part(&["b"], None, "");
+    fewer_offsets.manifest.offsets_m.pop();
+    assert!(refused(fewer_offsets).starts_with("B/manifest.json"));
+    let message = refused(part(&["b", "a"], None, ""));
+    assert!(message.starts_with("B/manifest.json") && message.contains("scene a is in A too"), "{message}");
+}
+
 #[test]
 fn training_learns_an_order_that_is_there() {
     let data = synthetic(&["a", "b"], 6);

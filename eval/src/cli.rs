@@ -30,6 +30,16 @@ pub enum Command {
     Dataset(DatasetOptions),
     /// Train the drift ranker on a dataset; saves the best model and its provenance.
     Train(TrainArgs),
+    /// One dataset of the images of several (made on other machines or
+    /// from other scene sets with the same settings; no scene in two).
+    DatasetMerge {
+        /// The datasets' directories, in the order their images go.
+        #[arg(required = true, num_args = 2..)]
+        datasets: Vec<PathBuf>,
+        /// The merged dataset's directory (not one of the inputs).
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// What a dataset's labels can teach: the split-seed agreement on pairs
     /// and triplets of offsets (a perfect predictor's ceiling) and trivial
     /// baselines, before any model.

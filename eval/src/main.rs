@@ -5,8 +5,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use agents::drndef::dataset::Dataset;
 use agents::drndef::TrainConfig;
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use clap::Parser;
 use drbench::cli::{BenchCommand, Cli, Command, ScenesCommand, TrainArgs};
 use drbench::{bench, compare, dataset, ranker, ranker_text, run, study};
@@ -52,6 +53,7 @@ fn main() -> ExitCode {
         Command::Explain { dataset, model, against, against_ranks, out } => {
             explain_command(&dataset, model, &against, &against_ranks, &out)
         }
+        Command::DatasetMerge { datasets, out } => dataset_merge_command(&datasets, &out),
         Command::DatasetStats { dataset, json } => dataset_stats_command(&dataset, json),
         Command::Scenes { what: ScenesCommand::Generate { n, seed, frontages, out } } => {
             generate_scenes_command(n, seed, &frontages, &out)
@@ -109,6 +111,30 @@ fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
         stations.len(),
         data.manifest.near_traffic_dropped.unwrap_or(0),
         opts.out.display()
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn dataset_merge_command(datasets: &[PathBuf], out: &Path) -> Result<ExitCode> {
+    // The inputs are read whole before the output is written, but an input
+    // overwritten by its merge would lose how it was made.
+    let same =
+        |a: &Path, b: &Path| a == b || a.canonicalize().ok().zip(b.canonicalize().ok()).is_some_and(|(a, b)| a == b);
+    if let Some(d) = datasets.iter().find(|d| same(d, out)) {
+        bail!("--out {}: is one of the datasets to merge ({}); write the merge elsewhere", out.display(), d.display());
+    }
+    let parts = datasets
+        .iter()
+        .map(|d| Ok((d.clone(), Dataset::load(d)?)))
+        .collect::<Result<Vec<_>, agents::drndef::dataset::DatasetError>>()?;
+    let data = Dataset::merge(parts, &command_line())?;
+    data.save(out)?;
+    out!(
+        "{} images from {} scenes ({} images left out near traffic); written to {}",
+        data.len(),
+        data.scenes().len(),
+        data.manifest.near_traffic_dropped.map_or("an unrecorded number of".into(), |n| n.to_string()),
+        out.display()
     )?;
     Ok(ExitCode::SUCCESS)
 }

@@ -281,6 +281,51 @@ impl Dataset {
         self.classes.extend(other.classes);
     }
 
+    /// One dataset of the images of `parts`, in order, each part with the
+    /// directory it was read from (for the errors). Their settings (range,
+    /// horizon, station spacing, offsets) must agree, and no scene may be in
+    /// two parts: a scene's name does not tell whether two parts drove the
+    /// same scene file. The manifest's command is `command`, followed by
+    /// each part's own, so the merged data keeps how every part was made.
+    pub fn merge(parts: Vec<(PathBuf, Dataset)>, command: &str) -> Result<Dataset, DatasetError> {
+        let mut parts = parts.into_iter();
+        let no_parts = || DatasetError::Invalid { path: PathBuf::new(), reason: "no datasets to merge".into() };
+        let (first_dir, first) = parts.next().ok_or_else(no_parts)?;
+        let settings = |m: &Manifest| {
+            [
+                ("r_max_m", m.r_max_m.to_string()),
+                ("horizon_m", m.horizon_m.to_string()),
+                ("station_spacing_m", m.station_spacing_m.to_string()),
+                ("offsets_m", format!("{:?}", m.offsets_m)),
+            ]
+        };
+        let mut commands = vec![format!("{}: {}", first_dir.display(), first.manifest.command)];
+        let mut merged = first;
+        let mut seen: BTreeMap<String, PathBuf> = merged.scenes().into_iter().map(|s| (s, first_dir.clone())).collect();
+        for (dir, part) in parts {
+            let invalid = |reason: String| DatasetError::Invalid { path: dir.join(MANIFEST), reason };
+            let differ = settings(&part.manifest).into_iter().zip(settings(&merged.manifest)).find(|(a, b)| a != b);
+            if let Some(((field, ours), (_, theirs))) = differ {
+                return Err(invalid(format!(
+                    "{field} is {ours}, {}'s is {theirs}: labels of other stretches or offsets do not rank together",
+                    first_dir.display()
+                )));
+            }
+            for scene in part.scenes() {
+                if let Some(other) = seen.get(&scene) {
+                    return Err(invalid(format!("scene {scene} is in {} too", other.display())));
+                }
+                seen.insert(scene, dir.clone());
+            }
+            let dropped = merged.manifest.near_traffic_dropped.zip(part.manifest.near_traffic_dropped);
+            merged.manifest.near_traffic_dropped = dropped.map(|(a, b)| a + b);
+            commands.push(format!("{}: {}", dir.display(), part.manifest.command));
+            merged.append(part);
+        }
+        merged.manifest.command = format!("{command} (merging {})", commands.join("; "));
+        Ok(merged)
+    }
+
     /// Number of images.
     pub fn len(&self) -> usize {
         self.manifest.samples.len()
