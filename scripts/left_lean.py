@@ -10,6 +10,9 @@ seeds, pairs whose labels differ), the share where the more-left offset
 drifts less; 0.5 for no lean. Printed for the scenes named by --static and
 for the others (traffic drives on one side of the road, so those scenes
 are not mirror-symmetric), with a 95% bootstrap interval over scenes.
+Over all scenes this is `drbench dataset-stats`'s baseline "left drifts
+less" on pairs (the same count: 0.561 on T12, 0.518 on TRAIN5 by both);
+the script adds the split and the interval.
 
     scripts/left_lean.py DATASET [--static a,b,c]
 

@@ -82,14 +82,13 @@ fn two_images_and_ranks(ranks: &[u8]) -> Vec<(&'static str, Vec<u8>)> {
     ]
 }
 
-/// The dataset of `two_images_and_ranks` in `other/`, with its horizon
-/// field written as `horizon` (the same scene name).
-fn other_dataset(horizon: &[u8]) -> Vec<(&'static str, Vec<u8>)> {
-    let text = String::from_utf8(manifest(2, 0.1)).unwrap();
-    assert!(text.contains(r#""horizon_m":20.0"#));
-    let text = text.replace(r#""horizon_m":20.0"#, std::str::from_utf8(horizon).unwrap());
+/// The dataset of `two_images_and_ranks` (the same scene) in `other/`, made
+/// with another horizon if `horizon_m` is not its 20 m.
+fn other_dataset(horizon_m: f64) -> Vec<(&'static str, Vec<u8>)> {
+    let mut m: Manifest = serde_json::from_slice(&manifest(2, 0.1)).unwrap();
+    m.horizon_m = horizon_m;
     vec![
-        ("other/manifest.json", text.into_bytes()),
+        ("other/manifest.json", serde_json::to_vec(&m).unwrap()),
         ("other/images.bin", vec![0; 2 * 16 * 1800 * 2]),
         ("other/classes.bin", vec![0; 2 * 16 * 1800]),
     ]
@@ -254,19 +253,19 @@ fn cases() -> Vec<Case> {
         ),
         case(
             "datasets to merge with other horizons",
-            [two_images_and_ranks(b""), other_dataset(br#""horizon_m":15.0"#)].concat(),
+            [two_images_and_ranks(b""), other_dataset(15.0)].concat(),
             &["dataset-merge", "data", "other", "--out", "merged"],
             &["other/manifest.json", "horizon_m is 15", "data's is 20"],
         ),
         case(
             "a scene in both datasets to merge",
-            [two_images_and_ranks(b""), other_dataset(br#""horizon_m":20.0"#)].concat(),
+            [two_images_and_ranks(b""), other_dataset(20.0)].concat(),
             &["dataset-merge", "data", "other", "--out", "merged"],
             &["other/manifest.json", "scene s is in data too"],
         ),
         case(
             "merge written over its input",
-            [two_images_and_ranks(b""), other_dataset(br#""horizon_m":20.0"#)].concat(),
+            [two_images_and_ranks(b""), other_dataset(20.0)].concat(),
             &["dataset-merge", "data", "other", "--out", "data"],
             &["--out data", "one of the datasets"],
         ),

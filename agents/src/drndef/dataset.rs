@@ -299,12 +299,13 @@ impl Dataset {
                 ("offsets_m", format!("{:?}", m.offsets_m)),
             ]
         };
+        let expected = settings(&first.manifest);
         let mut commands = vec![format!("{}: {}", first_dir.display(), first.manifest.command)];
         let mut merged = first;
         let mut seen: BTreeMap<String, PathBuf> = merged.scenes().into_iter().map(|s| (s, first_dir.clone())).collect();
         for (dir, part) in parts {
             let invalid = |reason: String| DatasetError::Invalid { path: dir.join(MANIFEST), reason };
-            let differ = settings(&part.manifest).into_iter().zip(settings(&merged.manifest)).find(|(a, b)| a != b);
+            let differ = settings(&part.manifest).into_iter().zip(expected.clone()).find(|(a, b)| a != b);
             if let Some(((field, ours), (_, theirs))) = differ {
                 return Err(invalid(format!(
                     "{field} is {ours}, {}'s is {theirs}: labels of other stretches or offsets do not rank together",
