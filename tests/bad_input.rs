@@ -305,6 +305,42 @@ fn cases() -> Vec<Case> {
             &["scenes", "generate", "--n", "2", "--seed", "1", "--out", "gen"],
             &["gen", "cannot create"],
         ),
+        case(
+            "reference file missing",
+            vec![good()],
+            &["run", "good.yaml", "--reference", "oracle-offset=nope.json", "--out", "out"],
+            &["nope.json", "--reference oracle-offset"],
+        ),
+        case(
+            "reference file not an oracle file",
+            vec![good(), ("o.json", b"{\"kind\": \"per_scene\"}".to_vec())],
+            &["run", "good.yaml", "--reference", "oracle-offset=o.json", "--out", "out"],
+            &["o.json", "not an oracle file", "missing field"],
+        ),
+        case(
+            "reference without NAME=",
+            vec![good()],
+            &["run", "good.yaml", "--reference", "o.json", "--out", "out"],
+            &["--reference", "NAME=FILE"],
+        ),
+        case(
+            "oracle with an offset that is NaN",
+            vec![good()],
+            &["oracle", "good.yaml", "--offsets=0,NaN", "--out", "o.json"],
+            &["--offsets", "finite"],
+        ),
+        case(
+            "oracle with offsets that fit no road",
+            vec![good()],
+            &["oracle", "good.yaml", "--offsets=9,-9", "--out", "o.json"],
+            &["--offsets", "good.yaml"],
+        ),
+        case(
+            "oracle for one offset that fits no road",
+            vec![good()],
+            &["oracle", "good.yaml", "--offsets=9", "--one-for-all", "--out", "o.json"],
+            &["--one-for-all", "no offset"],
+        ),
         case("report of a directory without runs", vec![("empty/.keep", vec![])], &["report", "empty"], &["empty"]),
         case("compare with a missing run", vec![("empty/.keep", vec![])], &["compare", "empty", "nope"], &["nope"]),
         case(

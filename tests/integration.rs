@@ -698,3 +698,103 @@ fn the_lidar_traffic_mask_finds_the_moving_car_and_spares_the_roadside() {
     let rest = share(&t, &|_| true);
     assert!(rest < 0.05, "porous trees masked {rest}");
 }
+
+/// Seeds are repeat drives: each seed starts a fraction of a sweep's travel
+/// further along the road, every agent of a seed at the same place; with
+/// `--exact-phase` every seed starts where the scene says. An episode run
+/// the other way is run again on resume.
+#[test]
+fn seeds_are_repeat_drives_shared_by_the_agents_of_a_seed() {
+    let dir = tmp_dir("repeat");
+    let scene = test_scene("short_poles.yaml");
+    let s = scene.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", s, "--agents", "vc,ladfn", "--seeds", "2", "--out", dir.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        ok(&drbench(&args))
+    };
+    run(&[]);
+    let phase = |agent: &str, seed: u64| -> f64 {
+        let path = dir.join(format!("short_poles/{agent}-seed{seed}/metrics.json"));
+        let m: serde_json::Value = serde_json::from_slice(&fs::read(path).unwrap()).unwrap();
+        m["start_phase_m"].as_f64().unwrap()
+    };
+    let scene = Scene::load(&scene).unwrap();
+    let travel = scene.spec.ego.v_des * scene.lidar.period;
+    for seed in 0..2 {
+        assert_eq!(phase("vc", seed), phase("ladfn", seed));
+        assert!((0.0..travel).contains(&phase("vc", seed)), "{} of {travel}", phase("vc", seed));
+    }
+    assert_ne!(phase("vc", 0), phase("vc", 1));
+    // The first true pose is the moved start's.
+    let truth = drbench::plots::read_tum(&dir.join("short_poles/vc-seed1/groundtruth.tum")).unwrap();
+    let (s0, _) = scene.road.to_frenet(truth[0][1], truth[0][2]);
+    assert!((s0 - scene.spec.ego.start_s - phase("vc", 1)).abs() < 0.3, "{s0}");
+    assert!(run(&["--exact-phase"]).contains("4 episodes run, 0 already finished"));
+    assert_eq!((phase("vc", 0), phase("vc", 1)), (0.0, 0.0));
+    assert!(run(&["--exact-phase"]).contains("0 episodes run, 4 already finished"));
+}
+
+/// `drbench oracle` drives vc at each offset on its own seeds and writes each
+/// scene's best; `run --reference` drives that offset under the reference's
+/// name, and the summary reads every agent against the headroom. A file
+/// without the scene, or not an oracle file, is refused naming it.
+#[test]
+fn the_oracle_chooses_an_offset_that_a_reference_then_drives() {
+    let dir = tmp_dir("oracle");
+    let scene = test_scene("short_poles.yaml");
+    let s = scene.to_str().unwrap();
+    let file = dir.join("oracle.json");
+    let f = file.to_str().unwrap();
+    let printed = ok(&drbench(&["oracle", s, "--seeds", "2", "--first-seed", "100", "--offsets=-1,1.5", "--out", f]));
+    assert!(printed.contains("| short_poles |") && printed.contains("best (m)"), "{printed}");
+    let oracle: serde_json::Value = serde_json::from_slice(&fs::read(&file).unwrap()).unwrap();
+    assert_eq!(oracle["kind"], "per_scene");
+    assert_eq!(oracle["seeds"], serde_json::json!([100, 101]));
+    let sc = &oracle["scenes"][0];
+    let apes: Vec<(f64, f64)> = sc["offsets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| (o["offset_m"].as_f64().unwrap(), o["ape_xy_m"].as_f64().unwrap()))
+        .collect();
+    assert_eq!(apes.len(), 2);
+    let best = apes.iter().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap().0;
+    assert_eq!(sc["best_offset_m"].as_f64(), Some(best));
+    // Its drives are kept beside it, on its seeds only.
+    assert!(dir.join("oracle.runs/short_poles/vc@-1.00-seed101/metrics.json").is_file());
+    assert!(!dir.join("oracle.runs/short_poles/vc-seed0").exists());
+
+    let out = dir.join("bench");
+    let reference = format!("oracle-offset={f}");
+    let args = ["run", s, "--agents", "vc,oracle-offset", "--reference", &reference, "--seeds", "2"];
+    ok(&drbench(&[&args[..], &["--out", out.to_str().unwrap()]].concat()));
+    let m: serde_json::Value =
+        serde_json::from_slice(&fs::read(out.join("short_poles/oracle-offset-seed0/metrics.json")).unwrap()).unwrap();
+    assert_eq!(m["agent"], "oracle-offset");
+    // It ends the run at its offset.
+    let truth = drbench::plots::read_tum(&out.join("short_poles/oracle-offset-seed0/groundtruth.tum")).unwrap();
+    let end = truth.last().unwrap();
+    let (_, d) = Scene::load(&scene).unwrap().road.to_frenet(end[1], end[2]);
+    assert!((d - best).abs() < 0.3, "ends at {d} m, holds {best}");
+    let summary = fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(summary.contains("headroom: oracle-offset against vc"), "{summary}");
+    assert!(summary.contains("| short_poles | oracle-offset |"), "{summary}");
+
+    // One offset for every scene.
+    let rule = dir.join("rule.json");
+    let one = ["oracle", s, "--seeds", "2", "--offsets=-1,1.5", "--one-for-all", "--out", rule.to_str().unwrap()];
+    assert!(ok(&drbench(&one)).contains("(chosen)"));
+    let rule: serde_json::Value = serde_json::from_slice(&fs::read(&rule).unwrap()).unwrap();
+    assert_eq!((rule["kind"].as_str(), rule["one_for_all"]["offset_m"].as_f64()), (Some("one_for_all"), Some(best)));
+
+    // Bad files: another scene's, and not an oracle file at all.
+    let other = test_scene("short_curve.yaml");
+    let bad = drbench(&["run", other.to_str().unwrap(), "--reference", &reference, "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success() && err.contains(f) && err.contains("no offset for scene `short_curve`"), "{err}");
+    fs::write(&file, b"{\"kind\": 3}").unwrap();
+    let bad = drbench(&["run", s, "--reference", &reference, "--out", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success() && err.contains(f) && err.contains("not an oracle file"), "{err}");
+}

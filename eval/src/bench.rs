@@ -326,22 +326,7 @@ pub fn all(no_run: bool, seeds: u64) -> Result<Vec<serde_json::Value>> {
 /// seeds) timed end to end into `out`, and where its time went: per agent,
 /// the mean per-frame cost of the simulator, the odometry and the agent.
 pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Result<Vec<serde_json::Value>> {
-    let opts = crate::run::RunOptions {
-        scenes,
-        agents: Vec::new(),
-        agent_cmd: Vec::new(),
-        agent_timeout: 1.0,
-        seeds,
-        out: out.to_path_buf(),
-        jobs: None,
-        rerun: false,
-        rerun_scan_every: 5,
-        shard: None,
-        episode_timeout: 3600.0,
-        show_progress: true,
-        save_scans: false,
-        model: None,
-    };
+    let opts = crate::run::RunOptions { seeds, ..crate::run::RunOptions::new(scenes, out.to_path_buf()) };
     let report = crate::run::run(&opts)?;
     let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut rows = vec![json!({

@@ -8,8 +8,10 @@ use agents::drndef::TrainConfig;
 use clap::{Parser, Subcommand};
 
 use crate::dataset::DatasetOptions;
+use crate::oracle::OracleOptions;
 use crate::run::{RunOptions, DEFAULT_SEEDS};
 use crate::study::StudyOptions;
+use crate::summary::SummaryOptions;
 
 /// The `drbench` command line.
 #[derive(Parser)]
@@ -92,7 +94,15 @@ pub enum Command {
         /// Where to write the summary [default: the first DIR].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// How the agents are compared.
+        #[command(flatten)]
+        summary: SummaryOptions,
     },
+    /// The oracle reference for lateral placement: `vc` holding each of
+    /// several fixed offsets on seeds the benchmark does not use; writes
+    /// each scene's offset of least drift (or, with --one-for-all, the one
+    /// offset best over all the scenes) for `run --reference`.
+    Oracle(OracleOptions),
     /// One agent in two runs (another model, build or parameter), paired by
     /// scene and seed: the change of APE and DRL with 95% intervals.
     Compare {

@@ -31,6 +31,7 @@ use crate::drift::round;
 use crate::drift::{self, Pose};
 use crate::episode::{run_observed, EpisodeObserver, Frame};
 use crate::output::write_atomic;
+use crate::repeat::sweep_travel_m;
 use crate::run::{check_lateral_offset, load_scenes};
 
 /// What `drbench dataset` generates (also its command-line arguments).
@@ -214,12 +215,6 @@ fn drive(scene: &Scene, offset: f64, seed: u64, opts: &DatasetOptions) -> Result
     }
     data.manifest.near_traffic_dropped = Some(dropped);
     Ok(data)
-}
-
-/// How far the ego travels in one sweep at its desired speed (m): the
-/// spacing of a drive's sweeps along the road.
-fn sweep_travel_m(scene: &Scene) -> f64 {
-    scene.spec.ego.v_des * scene.lidar.period
 }
 
 /// How far a seed's drive is moved from the nominal one, (along, across)

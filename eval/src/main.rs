@@ -10,7 +10,8 @@ use agents::drndef::TrainConfig;
 use anyhow::{bail, Context, Result};
 use clap::Parser;
 use drbench::cli::{BenchCommand, Cli, Command, ScenesCommand, TrainArgs};
-use drbench::{bench, compare, dataset, ranker, ranker_text, run, study};
+use drbench::summary::SummaryOptions;
+use drbench::{bench, compare, dataset, oracle, ranker, ranker_text, run, study};
 use sim::scene::generate::Frontage;
 
 /// Standard output was closed before everything was printed (`drbench ... |
@@ -59,7 +60,8 @@ fn main() -> ExitCode {
             generate_scenes_command(n, seed, &frontages, &out)
         }
         Command::Validate { scenes } => validate_command(&scenes),
-        Command::Report { dirs, out } => report_command(&dirs, out),
+        Command::Report { dirs, out, summary } => report_command(&dirs, out, &summary),
+        Command::Oracle(opts) => oracle_command(opts),
         Command::Compare { before, after, json } => compare_command(&before, &after, json),
         Command::Study { options, json } => study_command(&options, json),
         Command::Bench { what } => bench_command(what),
@@ -92,6 +94,14 @@ fn run_command(opts: run::RunOptions) -> Result<ExitCode> {
         mean.agent_ms_mean
     )?;
     out!("results in {}", opts.out.display())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn oracle_command(opts: oracle::OracleOptions) -> Result<ExitCode> {
+    let opts = oracle::OracleOptions { command: command_line(), ..opts };
+    let file = oracle::choose(&opts)?;
+    write!(std::io::stdout().lock(), "{}", oracle::markdown(&file)).map_err(stdout_error)?;
+    out!("written to {}", opts.out.display())?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -307,9 +317,9 @@ fn validate_command(scenes: &[PathBuf]) -> Result<ExitCode> {
     printed.map(|()| ExitCode::SUCCESS)
 }
 
-fn report_command(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<ExitCode> {
+fn report_command(dirs: &[PathBuf], out: Option<PathBuf>, options: &SummaryOptions) -> Result<ExitCode> {
     let out = out.unwrap_or_else(|| dirs[0].clone());
-    let summary = run::report(dirs, &out)?;
+    let summary = run::report(dirs, &out, options)?;
     out!("{}\n{}", summary.markdown(), summary.comparison_markdown())?;
     Ok(ExitCode::SUCCESS)
 }

@@ -25,6 +25,11 @@ pub struct EpisodeMetrics {
     pub scene_hash: String,
     /// The drbench version and commit that ran it (`crate::VERSION`).
     pub drbench_version: String,
+    /// How much further along the road than the scene's `ego.start_s` the
+    /// ego started (m): the seed's repeat drive (`repeat::start_phase_m`),
+    /// 0 with `run --exact-phase`.
+    #[serde(default)]
+    pub start_phase_m: f64,
     /// The run length was covered.
     pub finished: bool,
     /// The agent's fault that ended the episode early (an external agent
@@ -221,6 +226,7 @@ impl EpisodeMetrics {
             degenerate_sweeps: diagnostics.iter().filter(|d| d.degenerate_directions > 0).count() as u64,
             odometry_failed_sweeps: diagnostics.iter().filter(|d| d.map_status.is_failure()).count() as u64,
             odometry_dropped_points: diagnostics.iter().map(|d| d.dropped_points as u64).sum(),
+            start_phase_m: 0.0,
             model_hash: None,
             failure: None,
             agent_command: None,

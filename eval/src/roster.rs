@@ -12,6 +12,8 @@ use agents::{Agent, AgentKind};
 use anyhow::{bail, Result};
 use sim::Scene;
 
+use crate::reference::OffsetReference;
+
 /// The stderr of an external agent, in its episode's directory.
 pub const AGENT_LOG: &str = "agent.log";
 
@@ -22,6 +24,8 @@ pub enum AgentChoice {
     BuiltIn(AgentKind),
     /// Another program, over the process protocol.
     External(Arc<ExternalSpec>),
+    /// `vc` holding the offsets an oracle file chose (`--reference`).
+    Reference(Arc<OffsetReference>),
 }
 
 impl AgentChoice {
@@ -30,6 +34,7 @@ impl AgentChoice {
         match self {
             AgentChoice::BuiltIn(kind) => kind.name(),
             AgentChoice::External(spec) => &spec.name,
+            AgentChoice::Reference(r) => &r.name,
         }
     }
 
@@ -38,11 +43,13 @@ impl AgentChoice {
         matches!(self, AgentChoice::BuiltIn(kind) if kind.uses_ranker())
     }
 
-    /// An external agent's fingerprint (its command and the files it names).
+    /// An external agent's fingerprint (its command and the files it
+    /// names), or a reference's (its oracle file).
     pub fn fingerprint(&self) -> Option<&str> {
         match self {
             AgentChoice::BuiltIn(_) => None,
             AgentChoice::External(spec) => Some(&spec.fingerprint),
+            AgentChoice::Reference(r) => Some(&r.fingerprint),
         }
     }
 
@@ -59,13 +66,20 @@ impl AgentChoice {
             AgentChoice::External(spec) => {
                 Box::new(ExternalAgent::new(spec.clone(), scene.clone(), seed, dir.join(AGENT_LOG)))
             }
+            AgentChoice::Reference(r) => r.build(scene)?,
         })
     }
 }
 
-/// The agents named in `--agents` (all built-ins and every external one
-/// if none are named), with the external ones of `--agent-cmd`.
-pub fn resolve(names: &[String], commands: &[String], timeout_s: f64) -> Result<Vec<AgentChoice>> {
+/// The agents named in `--agents` (all built-ins and every external agent
+/// and reference if none are named), with the external ones of
+/// `--agent-cmd` and the references of `--reference`.
+pub fn resolve(
+    names: &[String],
+    commands: &[String],
+    timeout_s: f64,
+    references: &[OffsetReference],
+) -> Result<Vec<AgentChoice>> {
     let mut external = Vec::new();
     for c in commands {
         let spec = ExternalSpec::parse(c, Duration::from_secs_f64(timeout_s))
@@ -75,7 +89,13 @@ pub fn resolve(names: &[String], commands: &[String], timeout_s: f64) -> Result<
         }
         external.push(spec);
     }
-    let external: Vec<AgentChoice> = external.into_iter().map(|s| AgentChoice::External(Arc::new(s))).collect();
+    let mut external: Vec<AgentChoice> = external.into_iter().map(|s| AgentChoice::External(Arc::new(s))).collect();
+    for r in references {
+        if r.name.parse::<AgentKind>().is_ok() || external.iter().any(|e| e.name() == r.name) {
+            bail!("--reference {}: an agent of that name is already in the run", r.name);
+        }
+        external.push(AgentChoice::Reference(Arc::new(r.clone())));
+    }
     if names.is_empty() {
         return Ok(AgentKind::ALL.into_iter().map(AgentChoice::BuiltIn).chain(external).collect());
     }
@@ -114,8 +134,8 @@ mod tests {
     #[test]
     fn external_agents_join_the_built_ins_by_default_and_are_named_like_them() {
         let cmd = vec!["mine=python3 examples/agents/keep_lane.py".to_string()];
-        assert_eq!(names(&resolve(&[], &cmd, 1.0).unwrap()), ["vc", "ladfn", "ours", "mine"]);
-        let picked = resolve(&["mine".into(), "vc".into()], &cmd, 1.0).unwrap();
+        assert_eq!(names(&resolve(&[], &cmd, 1.0, &[]).unwrap()), ["vc", "ladfn", "ours", "mine"]);
+        let picked = resolve(&["mine".into(), "vc".into()], &cmd, 1.0, &[]).unwrap();
         assert_eq!(names(&picked), ["mine", "vc"]);
         let AgentChoice::External(spec) = &picked[0] else { panic!("mine is external") };
         assert_eq!(spec.argv, ["python3", "examples/agents/keep_lane.py"]);
@@ -128,7 +148,7 @@ mod tests {
         let err = |names: &[&str], cmds: &[&str]| {
             let names: Vec<String> = names.iter().map(|s| s.to_string()).collect();
             let cmds: Vec<String> = cmds.iter().map(|s| s.to_string()).collect();
-            resolve(&names, &cmds, 1.0).unwrap_err().to_string()
+            resolve(&names, &cmds, 1.0, &[]).unwrap_err().to_string()
         };
         assert!(
             err(&["nope"], &["mine=true"]).contains("unknown agent `nope` (known: vc, ladfn, ours, ours-lidar, mine")

@@ -11,14 +11,17 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use sim::Scene;
 
+use crate::drift;
 use crate::episode::{run_observed, EpisodeObserver, OnScan, Timeout};
 use crate::kitti::KittiWriter;
 use crate::metrics::{EpisodeMetrics, EpisodeTiming};
 use crate::output::{self, write_atomic, EpisodeKey};
 use crate::plots;
 use crate::recording::Recorder;
+use crate::reference::OffsetReference;
+use crate::repeat;
 use crate::roster::{self, AgentChoice};
-use crate::summary::Summary;
+use crate::summary::{Summary, SummaryOptions};
 
 /// Seeds per (scene, agent) of `drbench run` by default: enough for a 95%
 /// interval per scene, and the 3 x 10 x 5 episodes fit in the benchmark's
@@ -42,9 +45,25 @@ pub struct RunOptions {
     /// later answer ends its episode as failed.
     #[arg(long, default_value_t = 1.0, value_parser = parse_timeout)]
     pub agent_timeout: f64,
-    /// Seeds per (scene, agent): 0..N.
+    /// Seeds per (scene, agent): FIRST..FIRST+N (see --first-seed).
     #[arg(long, default_value_t = DEFAULT_SEEDS, value_parser = clap::value_parser!(u64).range(1..))]
     pub seeds: u64,
+    /// The first seed.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(..1 << 40))]
+    pub first_seed: u64,
+    /// Every seed drives the scene's exact start, as seeds did before they
+    /// were repeat drives (the seed then changes only the sensor's noise
+    /// and the traffic's jitter).
+    #[arg(long)]
+    pub exact_phase: bool,
+    /// A reference drive: `vc` holding the offsets an oracle file of
+    /// `drbench oracle` chose, e.g. oracle-offset=results/oracle/benchmark.json;
+    /// repeatable.
+    #[arg(long = "reference", value_name = "NAME=FILE")]
+    pub references: Vec<String>,
+    /// How the summary compares the agents (baselines, the oracle).
+    #[command(flatten)]
+    pub summary: SummaryOptions,
     /// Output directory (`results/runs/<UTC timestamp>` by default).
     #[arg(
         long,
@@ -79,6 +98,32 @@ pub struct RunOptions {
     /// The ranker model of `ours` [default: the built-in models/ranker.bpk].
     #[arg(long)]
     pub model: Option<PathBuf>,
+}
+
+impl RunOptions {
+    /// The options of `drbench run SCENES --out OUT`, every other flag at its default.
+    pub fn new(scenes: Vec<PathBuf>, out: PathBuf) -> RunOptions {
+        RunOptions {
+            scenes,
+            agents: Vec::new(),
+            agent_cmd: Vec::new(),
+            agent_timeout: 1.0,
+            seeds: DEFAULT_SEEDS,
+            first_seed: 0,
+            exact_phase: false,
+            references: Vec::new(),
+            summary: SummaryOptions::default(),
+            out,
+            jobs: None,
+            rerun: false,
+            rerun_scan_every: 5,
+            shard: None,
+            episode_timeout: 3600.0,
+            show_progress: true,
+            save_scans: false,
+            model: None,
+        }
+    }
 }
 
 /// What a `drbench run` did.
@@ -165,7 +210,7 @@ pub struct Episode {
 pub fn episode_list(
     scenes: &[Arc<Scene>],
     agents: &[AgentChoice],
-    seeds: u64,
+    seeds: std::ops::Range<u64>,
     shard: Option<(usize, usize)>,
 ) -> Vec<Episode> {
     let mut sorted: Vec<&Arc<Scene>> = scenes.iter().collect();
@@ -173,7 +218,13 @@ pub fn episode_list(
     let mut list = Vec::new();
     for scene in sorted {
         for agent in agents {
-            for seed in 0..seeds {
+            // A reference drives only the scenes it has an offset for.
+            if let AgentChoice::Reference(r) = agent {
+                if !r.offsets.contains_key(&scene.name) {
+                    continue;
+                }
+            }
+            for seed in seeds.clone() {
                 let key = EpisodeKey { scene: scene.name.clone(), agent: agent.name().to_string(), seed };
                 list.push(Episode { scene: scene.clone(), agent: agent.clone(), key });
             }
@@ -193,6 +244,8 @@ fn run_one(
 ) -> Result<EpisodeTiming> {
     let dir = output::episode_dir(&opts.out, key);
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let phase_m = start_phase_m(scene, key.seed, opts);
+    let scene = &Arc::new(repeat::moved_start(scene, phase_m));
     let mut driver = agent.build(ranker, scene, key.seed, &dir)?;
     let mut recorder =
         if opts.rerun { Some(Recorder::create(&dir.join(output::RERUN), opts.rerun_scan_every)?) } else { None };
@@ -208,6 +261,7 @@ fn run_one(
     }
     let mut out = run_observed(scene, driver.as_mut(), key.seed, &mut observers)?;
     drop(driver); // an external agent's process is reaped here
+    out.metrics.start_phase_m = drift::round(phase_m, 6);
     if agent.uses_ranker() {
         out.metrics.model_hash = ranker.map(|r| r.file_hash.clone());
     }
@@ -231,11 +285,26 @@ fn run_one(
     Ok(out.timing)
 }
 
+/// How much further along the road than `scene` says seed `seed` starts (m).
+fn start_phase_m(scene: &Scene, seed: u64, opts: &RunOptions) -> f64 {
+    if opts.exact_phase {
+        0.0
+    } else {
+        repeat::start_phase_m(scene, seed)
+    }
+}
+
 /// Runs every episode not yet finished, then writes the summary, figures and `run.json`.
 pub fn run(opts: &RunOptions) -> Result<RunReport> {
-    let start = Instant::now();
     let scenes = load_scenes(&opts.scenes)?;
-    let agents = roster::resolve(&opts.agents, &opts.agent_cmd, opts.agent_timeout)?;
+    let references = opts.references.iter().map(|r| OffsetReference::parse(r, &scenes)).collect::<Result<Vec<_>>>()?;
+    let agents = roster::resolve(&opts.agents, &opts.agent_cmd, opts.agent_timeout, &references)?;
+    run_agents(opts, &scenes, &agents)
+}
+
+/// `run` of agents already resolved on scenes already loaded.
+pub fn run_agents(opts: &RunOptions, scenes: &[Arc<Scene>], agents: &[AgentChoice]) -> Result<RunReport> {
+    let start = Instant::now();
     // Loaded once, before any episode, so a bad model file stops the run at once.
     let ranker = if agents.iter().any(|a| a.uses_ranker()) {
         Some(DriftRanker::load_or_built_in(opts.model.as_deref())?)
@@ -245,11 +314,14 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     if opts.seeds == 0 {
         bail!("--seeds must be at least 1");
     }
-    let list = episode_list(&scenes, &agents, opts.seeds, opts.shard);
+    let seeds = opts.first_seed..opts.first_seed + opts.seeds;
+    let list = episode_list(scenes, agents, seeds, opts.shard);
     let (todo, done): (Vec<_>, Vec<_>) = list.into_iter().partition(|e| {
         let model = ranker.as_ref().filter(|_| e.agent.uses_ranker()).map(|r| r.file_hash.as_str());
         let hash = format!("{:016x}", e.scene.content_hash);
-        output::finished_metrics(&output::episode_dir(&opts.out, &e.key), &hash, model, e.agent.fingerprint()).is_none()
+        let dir = output::episode_dir(&opts.out, &e.key);
+        let phase = drift::round(start_phase_m(&e.scene, e.key.seed, opts), 6);
+        output::finished_metrics(&dir, &hash, model, e.agent.fingerprint()).is_none_or(|m| m.start_phase_m != phase)
     });
 
     let multi = MultiProgress::new();
@@ -295,7 +367,7 @@ pub fn run(opts: &RunOptions) -> Result<RunReport> {
     episodes.finish_and_clear();
     frames.finish_and_clear();
 
-    let summary = Summary::new(output::collect_metrics(&opts.out)?);
+    let summary = Summary::new(output::collect_metrics(&opts.out)?, &opts.summary);
     summary.write(&opts.out)?;
     plots::write_all(&summary, std::slice::from_ref(&opts.out), &opts.out)?;
     let wall_s = start.elapsed().as_secs_f64();
@@ -333,7 +405,7 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)]) -> serde_jso
 
 /// `drbench report`: merges the finished episodes of several run (or shard)
 /// directories into one summary in `out`.
-pub fn report(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
+pub fn report(dirs: &[PathBuf], out: &Path, options: &SummaryOptions) -> Result<Summary> {
     let mut all = Vec::new();
     for d in dirs {
         let found = output::collect_metrics(d)?;
@@ -346,7 +418,7 @@ pub fn report(dirs: &[PathBuf], out: &Path) -> Result<Summary> {
             }
         }
     }
-    let summary = Summary::new(all);
+    let summary = Summary::new(all, options);
     summary.write(out)?;
     plots::write_all(&summary, dirs, out)?;
     Ok(summary)

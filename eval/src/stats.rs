@@ -106,6 +106,77 @@ pub fn paired_change(strata: &[Vec<(f64, f64)>], key: u64) -> Option<PairedChang
     })
 }
 
+/// The share of a headroom that an agent captures: over strata (scenes),
+/// each a list of (agent, baseline, reference) values of the same seed,
+/// the sum over strata of (baseline - agent) over the sum of (baseline -
+/// reference), the means over each stratum's seeds; 1 is all the
+/// reference's gain, 0 none, below 0 more drift than the baseline.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct HeadroomShare {
+    /// Strata (scenes) pooled.
+    pub scenes: usize,
+    /// Seeds with all three values, over the strata.
+    pub seeds: usize,
+    /// The share.
+    pub share: f64,
+    /// 2.5% and 97.5% quantiles of the share over bootstrap resamples of
+    /// the seeds within each stratum (the three values of a seed together).
+    pub ci95: (f64, f64),
+}
+
+impl HeadroomShare {
+    /// The share and its interval in percent, e.g. `42% [10, 71]`.
+    pub fn label(&self) -> String {
+        format!("{:.0}% [{:.0}, {:.0}]", 100.0 * self.share, 100.0 * self.ci95.0, 100.0 * self.ci95.1)
+    }
+}
+
+/// `HeadroomShare` of `strata` of (agent, baseline, reference) per seed;
+/// `key` seeds the bootstrap. `None` without seeds or without headroom
+/// (the reference's summed gain not above 0).
+pub fn headroom_share(strata: &[Vec<(f64, f64, f64)>], key: u64) -> Option<HeadroomShare> {
+    let strata: Vec<&Vec<(f64, f64, f64)>> = strata.iter().filter(|s| !s.is_empty()).collect();
+    // (gain of the agent, gain of the reference) of a stratum's seeds, means.
+    let gains = |seeds: &mut dyn Iterator<Item = (f64, f64, f64)>| {
+        let (mut a, mut r, mut n) = (0.0, 0.0, 0.0);
+        for (agent, base, reference) in seeds {
+            a += base - agent;
+            r += base - reference;
+            n += 1.0;
+        }
+        (a / n, r / n)
+    };
+    let share = |sums: (f64, f64)| sums.0 / sums.1;
+    let total = strata.iter().map(|s| gains(&mut s.iter().copied())).fold((0.0, 0.0), |t, g| (t.0 + g.0, t.1 + g.1));
+    if strata.is_empty() || total.1 <= 0.0 {
+        return None;
+    }
+    let mut rng = util::KeyedRng::new(&[key, 0x5_4A2E]);
+    let mut draws: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+        .map(|_| {
+            let mut sums = (0.0, 0.0);
+            for s in &strata {
+                let n = s.len() as u64;
+                let g = gains(&mut (0..n).map(|_| s[(rng.next_u64() % n) as usize]));
+                sums = (sums.0 + g.0, sums.1 + g.1);
+            }
+            // A resample without headroom has no share to speak of.
+            if sums.1 > 0.0 {
+                share(sums)
+            } else {
+                f64::NAN
+            }
+        })
+        .filter(|c| c.is_finite())
+        .collect();
+    Some(HeadroomShare {
+        scenes: strata.len(),
+        seeds: strata.iter().map(|s| s.len()).sum(),
+        share: share(total),
+        ci95: util::ci95_of_draws(&mut draws)?,
+    })
+}
+
 /// Two-sided p-value of the Wilcoxon signed-rank test that `differences`
 /// are centred on 0: zeros dropped, ties given their mean rank; exact (by
 /// counting the rank sums of every sign pattern) up to 200 differences,
@@ -223,5 +294,24 @@ mod tests {
         // The same key gives the same interval.
         assert_eq!(paired_change(&noisy, 1), paired_change(&noisy, 1));
         assert!(paired_change(&[vec![]], 1).is_none());
+    }
+
+    #[test]
+    fn a_share_of_the_headroom_is_the_gains_ratio_summed_over_scenes() {
+        // Scene 1: baseline 1.0, reference 0.6 (gain 0.4), agent 0.8 (0.2);
+        // scene 2: baseline 2.0, reference 1.8 (0.2), agent 2.0 (0): 0.2 / 0.6.
+        let strata = vec![vec![(0.8, 1.0, 0.6); 4], vec![(2.0, 2.0, 1.8); 3]];
+        let s = headroom_share(&strata, 3).unwrap();
+        assert!((s.share - 1.0 / 3.0).abs() < 1e-12 && s.scenes == 2 && s.seeds == 7, "{s:?}");
+        // Every seed alike: an interval of no width.
+        assert!((s.ci95.0 - s.share).abs() < 1e-12 && (s.ci95.1 - s.share).abs() < 1e-12, "{s:?}");
+        assert_eq!(s.label(), "33% [33, 33]");
+        // An agent above the baseline has a negative share; noise widens it.
+        let noisy = vec![vec![(1.1, 1.0, 0.5), (0.7, 1.0, 0.5), (1.0, 1.2, 0.6)]];
+        let n = headroom_share(&noisy, 3).unwrap();
+        assert!(n.ci95.0 < n.share && n.share < n.ci95.1, "{n:?}");
+        // No headroom: no share.
+        assert!(headroom_share(&[vec![(1.0, 1.0, 1.1)]], 3).is_none());
+        assert!(headroom_share(&[vec![]], 3).is_none());
     }
 }

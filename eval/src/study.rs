@@ -26,12 +26,17 @@ use crate::stats::mean_ci95;
 type Variant<T> = (&'static str, fn(&mut T));
 
 /// The sensor variants: the default VLP-16 model or one cause removed.
-const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 10] = [
+const SENSOR_VARIANTS: [Variant<sim::LidarConfig>; 11] = [
     ("default", |_| {}),
     ("no-noise", |l| l.range_noise_sigma = 0.0),
     ("half-noise", |l| l.range_noise_sigma /= 2.0),
     ("double-noise", |l| l.range_noise_sigma *= 2.0),
     ("no-dropouts", |l| l.dropout_probability = 0.0),
+    // CARLA's default ray-cast lidar drops 45% of its points at random
+    // (`FLidarDescription::DropOffGenRate = 0.45f`, LidarDescription.h,
+    // CARLA 0.9). Its intensity drop-off acts only where the intensity
+    // exp(-0.004 r) falls below 0.8, beyond 56 m: left out.
+    ("carla-dropoff", |l| l.dropout_probability = 0.45),
     ("rays", |l| l.beam_divergence = 0.0),
     ("detect-all", |l| l.detection_range = f64::INFINITY),
     ("ideal", |l| *l = l.ideal()),
@@ -97,7 +102,8 @@ fn lookup<T: Copy>(table: &[(&str, T)], what: &str, name: &str) -> Result<T> {
     }
 }
 
-fn sensor_variant(scene: &mut Scene, name: &str) -> Result<()> {
+/// Applies the sensor variant `name` to `scene`'s lidar.
+pub(crate) fn sensor_variant(scene: &mut Scene, name: &str) -> Result<()> {
     lookup(&SENSOR_VARIANTS, "sensor", name)?(&mut scene.lidar);
     Ok(())
 }

@@ -30,6 +30,25 @@ impl Spread {
     }
 }
 
+/// How a summary compares the agents of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, clap::Args)]
+pub struct SummaryOptions {
+    /// Baselines every other agent is compared against, paired by seed;
+    /// the first is the one the oracle's headroom is measured from.
+    #[arg(long = "baseline", value_name = "AGENT", value_delimiter = ',', default_values_t = ["vc".to_string(), "ladfn".to_string()])]
+    pub baselines: Vec<String>,
+    /// The reference whose gain over the first baseline is the headroom
+    /// (`drbench oracle`, `run --reference`).
+    #[arg(long, value_name = "AGENT", default_value = "oracle-offset")]
+    pub oracle: String,
+}
+
+impl Default for SummaryOptions {
+    fn default() -> Self {
+        SummaryOptions { baselines: vec!["vc".into(), "ladfn".into()], oracle: "oracle-offset".into() }
+    }
+}
+
 /// One (scene, agent) over its seeds.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct GroupRow {
@@ -77,9 +96,11 @@ pub struct GroupRow {
 pub struct Summary {
     /// Per (scene, agent), over seeds.
     pub groups: Vec<GroupRow>,
-    /// Per scene, the agents against each other.
+    /// How the agents are compared.
+    pub options: SummaryOptions,
+    /// Per scene, the agents against the baselines.
     pub comparisons: Vec<SceneComparison>,
-    /// The changes of ours pooled over the static and the traffic scenes.
+    /// The changes pooled over the static and the traffic scenes.
     pub pooled: Vec<PooledComparison>,
     /// Every episode's metrics.
     pub episodes: Vec<EpisodeMetrics>,
@@ -111,9 +132,21 @@ fn natural_key(name: &str) -> Vec<(String, u64)> {
     out
 }
 
+/// The agents of `groups` in the order tables show them: the roster's
+/// built-ins first, then the others by name.
+fn agent_order(groups: &[GroupRow]) -> Vec<String> {
+    let mut agents: Vec<String> = Vec::new();
+    for known in AgentKind::ALL.iter().map(|a| a.to_string()).chain(groups.iter().map(|g| g.agent.clone())) {
+        if groups.iter().any(|g| g.agent == known) && !agents.contains(&known) {
+            agents.push(known);
+        }
+    }
+    agents
+}
+
 impl Summary {
     /// Groups episodes by (scene, agent); the input order does not matter.
-    pub fn new(mut episodes: Vec<EpisodeMetrics>) -> Summary {
+    pub fn new(mut episodes: Vec<EpisodeMetrics>, options: &SummaryOptions) -> Summary {
         episodes.sort_by(|a, b| {
             natural_key(&a.scene).cmp(&natural_key(&b.scene)).then((&a.agent, a.seed).cmp(&(&b.agent, b.seed)))
         });
@@ -145,27 +178,22 @@ impl Summary {
                 time_to_finish_s: Spread::of(&finish),
             });
         }
-        let comparisons = comparison::comparisons(&groups, &episodes);
-        let pooled = comparison::pooled(&comparisons, &episodes);
-        Summary { comparisons, pooled, groups, episodes }
+        let order = agent_order(&groups);
+        let comparisons = comparison::comparisons(&groups, &episodes, &order, options);
+        let pooled = comparison::pooled(&comparisons, &episodes, &order, options);
+        Summary { options: options.clone(), comparisons, pooled, groups, episodes }
     }
 
     /// The agents in the order the tables show them.
-    fn agents(&self) -> Vec<String> {
-        let mut agents: Vec<String> = Vec::new();
-        for known in AgentKind::ALL.iter().map(|a| a.to_string()).chain(self.groups.iter().map(|g| g.agent.clone())) {
-            if self.groups.iter().any(|g| g.agent == known) && !agents.contains(&known) {
-                agents.push(known);
-            }
-        }
-        agents
+    pub fn agents(&self) -> Vec<String> {
+        agent_order(&self.groups)
     }
 
     /// The paper's Fig. 7 numbers as a table: APE per scene and agent, and
     /// the changes of ours with their intervals; then the pooled changes
     /// over static and traffic scenes.
     pub fn comparison_markdown(&self) -> String {
-        comparison::markdown(&self.comparisons, &self.pooled, &self.agents())
+        comparison::markdown(&self.comparisons, &self.pooled, &self.agents(), &self.options)
     }
 
     /// The full per-(scene, agent) table.
@@ -245,7 +273,7 @@ impl Summary {
     /// summary.md: the comparison, the full table, and the figures.
     pub fn report_markdown(&self) -> String {
         let mut md = format!("# drbench summary\n\n{} episodes.\n\n", self.episodes.len());
-        let _ = writeln!(md, "## Drift (APE) and control cost (DRL) per scene\n\nMean ± spread over seeds; relative changes are of the means (negative: ours lower), with their 95% intervals.\n\n{}", self.comparison_markdown());
+        let _ = writeln!(md, "## Drift (APE) and control cost (DRL) per scene\n\nMean ± spread over seeds; relative changes are of the means (negative: the agent lower than the baseline), with their 95% intervals.\n\n{}", self.comparison_markdown());
         let _ = writeln!(md, "## Every (scene, agent)\n\n{}", self.markdown());
         let failed: Vec<&EpisodeMetrics> = self.episodes.iter().filter(|m| m.failure.is_some()).collect();
         if !failed.is_empty() {
@@ -258,6 +286,9 @@ impl Summary {
         }
         let _ = writeln!(md, "## Figures\n");
         let _ = writeln!(md, "![APE against DRL](plots/ape_vs_drl.png)\n");
+        if self.comparisons.iter().any(|c| c.headroom.is_some()) {
+            let _ = writeln!(md, "![The headroom and each agent's gain](plots/headroom.png)\n");
+        }
         if self.groups.iter().any(|g| g.scene.starts_with("pole_spacing_")) {
             let _ = writeln!(md, "![APE against pole density](plots/ape_vs_pole_density.png)\n");
         }

@@ -2,7 +2,8 @@
 //! report` redraws exactly what `run` drew): per scene the top-down paths,
 //! truth against odometry, and the drift along the road (the paper's
 //! Fig. 5); APE against DRL per scene and agent (Fig. 7); APE against pole
-//! density on the ablation scenes (Fig. 8).
+//! density on the ablation scenes (Fig. 8); with an oracle, each agent's
+//! gain against the headroom (`headroom`).
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;
@@ -15,7 +16,9 @@ use sim::Class;
 use crate::output;
 use crate::summary::{GroupRow, Summary};
 
-const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+mod headroom;
+
+const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 fn register_font() {
     static ONCE: Once = Once::new();
@@ -88,6 +91,11 @@ pub fn write_all(summary: &Summary, dirs: &[PathBuf], out: &Path) -> Result<Vec<
     if !scenes.is_empty() {
         let path = dir.join("ape_vs_drl.png");
         ape_vs_drl(summary, &scenes, &path)?;
+        written.push(path);
+    }
+    if headroom::has_headroom(summary) {
+        let path = dir.join("headroom.png");
+        headroom::draw(summary, &path)?;
         written.push(path);
     }
     if let Some(path) = Some(dir.join("ape_vs_pole_density.png")).filter(|_| !density_points(summary).is_empty()) {
