@@ -18,6 +18,7 @@ odometry shows as a ratio near 0). Not part of the Rust test suite.
 """
 
 import argparse
+import json
 import math
 import sys
 from pathlib import Path
@@ -121,6 +122,7 @@ def main():
         default=None,
         help="KISS-ICP's most points kept per map voxel (a full voxel takes no more) [default: its own, 20]",
     )
+    parser.add_argument("--json", type=Path, default=None, help="also write every episode's figures to this file")
     args = parser.parse_args()
     episodes = sorted(p.parent.parent for p in args.run_dir.glob("*/*/kitti/poses.txt"))
     if args.agent:
@@ -132,6 +134,7 @@ def main():
         "| KISS-ICP | end height drbench (m) | KISS-ICP | KISS-ICP path / true path |"
     )
     print("|---|" + "---:|" * 9)
+    rows = []
     for ep in episodes:
         truth = kitti_poses(ep / "kitti" / "poses.txt")
         gt_world, ours_world = tum_poses(ep / "groundtruth.tum"), tum_poses(ep / "odometry.tum")
@@ -150,6 +153,22 @@ def main():
         name = f"{ep.parent.name}/{ep.name}"
         pairs = " | ".join(f"{a:+.3f} | {b:+.3f}" for a, b in zip(o[1:4], k[1:4]))
         print(f"| {name} | {o[0]:.3f} | {k[0]:.3f} | {pairs} | {k[4]:.2f} |")
+        distance = float(np.linalg.norm(np.diff(truth[:, :3, 3], axis=0), axis=1).sum())
+        rows.append({"scene": ep.parent.name, "episode": ep.name, "distance_m": distance, "drbench": o, "kiss_icp": k})
+    # Per scene, means over its episodes: the end error in percent of the
+    # distance (the KITTI-style figure) and the path ratio.
+    print("\n| scene | episodes | end error drbench (% of distance) | KISS-ICP | path ratio drbench | KISS-ICP |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for scene in sorted({r["scene"] for r in rows}):
+        mine = [r for r in rows if r["scene"] == scene]
+        end = lambda r, who: 100 * math.sqrt(sum(v * v for v in r[who][1:4])) / r["distance_m"]
+        mean = lambda f: sum(map(f, mine)) / len(mine)
+        print(
+            f"| {scene} | {len(mine)} | {mean(lambda r: end(r, 'drbench')):.2f} | {mean(lambda r: end(r, 'kiss_icp')):.2f} "
+            f"| {mean(lambda r: r['drbench'][4]):.2f} | {mean(lambda r: r['kiss_icp'][4]):.2f} |"
+        )
+    if args.json:
+        args.json.write_text(json.dumps(rows, indent=1))
 
 
 if __name__ == "__main__":

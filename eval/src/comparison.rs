@@ -159,7 +159,8 @@ pub fn comparisons(
         let headroom = (present.contains(&base) && present.contains(&oracle) && base != oracle)
             .then(|| {
                 let p = pairs(episodes, scene, oracle, base, ape);
-                let change = paired_change(&[p.clone()], key(&format!("{scene}/headroom/{oracle}/{base}")))?;
+                let change =
+                    paired_change(std::slice::from_ref(&p), key(&format!("{scene}/headroom/{oracle}/{base}")))?;
                 let metres = p.iter().map(|(o, b)| b - o).sum::<f64>() / p.len() as f64;
                 let exists = change.distinguishable() && change.change_pct < 0.0;
                 Some(Headroom { change, metres, exists })

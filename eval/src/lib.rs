@@ -15,6 +15,7 @@ pub mod comparison;
 pub mod dataset;
 pub mod drift;
 pub mod episode;
+pub mod feature_classes;
 pub mod heap;
 pub mod kitti;
 pub mod metrics;

@@ -19,8 +19,9 @@ use agents::drndef::{
 };
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
-use sim::Class;
 
+pub use crate::feature_classes::ClassShare;
+use crate::feature_classes::FeatureClasses;
 use crate::output::write_atomic;
 
 /// The ranker's accuracy on one scene.
@@ -45,18 +46,6 @@ pub struct SceneAccuracy {
     /// (`RankerReport::versus`).
     #[serde(default)]
     pub versus: Option<Versus>,
-}
-
-/// Where the top-K GradCAM pixels fall, by class, against how often each
-/// class is seen at all.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct ClassShare {
-    /// The class.
-    pub class: String,
-    /// Share of the selected feature pixels.
-    pub features: f64,
-    /// Share of all pixels with a return.
-    pub returns: f64,
 }
 
 /// How a model does on one dataset.
@@ -168,32 +157,19 @@ pub fn judge(
             versus: Some(versus_of(Some(s))),
         });
     }
-    let (mut features, mut returns) = ([0usize; Class::ALL.len()], [0usize; Class::ALL.len()]);
+    let mut feature_classes = FeatureClasses::default();
     let mut deletions = Vec::new();
     for i in (0..data.len()).filter(|&i| scenes.contains(&data.manifest.samples[i].scene)) {
         let classes = data.classes(i);
         let (image, _, chosen) = features_of(ranker, data, i);
-        for &p in &chosen.pixels {
-            features[classes[p] as usize] += 1;
-        }
-        for &c in classes.iter().filter(|&&c| c != Class::None) {
-            returns[c as usize] += 1;
-        }
+        let sample = &data.manifest.samples[i];
+        feature_classes.add(&sample.scene, sample.station, chosen.pixels.iter().map(|&p| classes[p]), classes);
         // One deletion test per station and offset: the seeds' images differ only by noise.
         if data.manifest.samples[i].seed == 0 && !chosen.pixels.is_empty() {
             deletions.push(deletion(ranker, &image, data.manifest.columns, &chosen, &[i as u64, 0xde1]));
         }
     }
-    let (fsum, rsum) = (features.iter().sum::<usize>().max(1) as f64, returns.iter().sum::<usize>().max(1) as f64);
-    let classes = Class::ALL
-        .iter()
-        .filter(|c| features[**c as usize] + returns[**c as usize] > 0)
-        .map(|c| ClassShare {
-            class: c.name().to_string(),
-            features: features[*c as usize] as f64 / fsum,
-            returns: returns[*c as usize] as f64 / rsum,
-        })
-        .collect();
+    let classes = feature_classes.shares();
     Ok(RankerReport {
         dataset: dir.display().to_string(),
         dataset_hash: hash.to_string(),

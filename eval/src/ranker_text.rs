@@ -62,6 +62,15 @@ pub fn report(what: &str, r: &RankerReport) -> String {
         .map(|c| format!("{} {:.0}% (of returns {:.0}%)", c.class, 100.0 * c.features, 100.0 * c.returns))
         .collect();
     let _ = writeln!(t, "  features by class: {}", shares_of_classes.join(", "));
+    let lifts: Vec<String> = r
+        .classes
+        .iter()
+        .filter_map(|c| Some(format!("{} {:.2} [{:.2}, {:.2}]", c.class, c.lift?, c.lift_ci95?.0, c.lift_ci95?.1)))
+        .collect();
+    if !lifts.is_empty() {
+        let _ =
+            writeln!(t, "  off the ground, chosen share / returned share (95% over stations): {}", lifts.join(", "));
+    }
     let d = &r.deletion;
     let _ = writeln!(
         t,
