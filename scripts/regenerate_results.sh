@@ -19,10 +19,10 @@ TRAIN=(scenes/train/*.yaml scenes/train_open/*.yaml)
 start=$(date +%s)
 step() { echo "== $* ($(( $(date +%s) - start )) s)"; }
 
-step "1. the oracles: vc at -5..+5 m every 1.25 m, seeds 100-104 (the rule: 100-101 on the training scenes)"
+step "1. the oracles: vc at -5..+5 m every 1.25 m, seeds 100-104 (the rule: seed 100 on the 40 training scenes)"
 "$BIN" oracle "${BENCH[@]}" --out results/oracle/benchmark.json
 "$BIN" oracle scenes/backdrop/*.yaml --out results/oracle/backdrop.json
-"$BIN" oracle "${TRAIN[@]}" --seeds 2 --one-for-all --out results/oracle/rule.json
+"$BIN" oracle "${TRAIN[@]}" --seeds 1 --one-for-all --out results/oracle/rule.json
 
 step "2. the suites, on seeds 0-9 (backdrop 0-4)"
 REFS=(--reference oracle-offset=results/oracle/benchmark.json --reference rule-offset=results/oracle/rule.json)
@@ -34,9 +34,9 @@ BACK=(--reference oracle-offset=results/oracle/backdrop.json --reference rule-of
 step "3. the same seeds on the exact path: how much the repeat drives widen the intervals"
 "$BIN" run "${BENCH[@]}" --agents vc --seeds 10 --exact-phase --out results/exact_phase
 
-step "4. does the oracle's choice hang on the sensor model? (the static scenes)"
+step "4. does the oracle's choice hang on the sensor model? (the static scenes, seeds 100-102)"
 for variant in half-noise double-noise carla-dropoff; do
-    "$BIN" oracle "${STATIC[@]}" --sensor "$variant" --out "results/oracle/sensor_$variant.json"
+    "$BIN" oracle "${STATIC[@]}" --seeds 3 --sensor "$variant" --out "results/oracle/sensor_$variant.json"
 done
 python3 scripts/oracle_sensitivity.py results/oracle/benchmark.json results/oracle/sensor_*.json \
     > results/oracle/sensitivity.md

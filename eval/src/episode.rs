@@ -17,7 +17,7 @@ use agents::{Agent, Observation, Telemetry};
 use anyhow::Result;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use odometry::{Diagnostics, Loam, OdometryConfig, SweepEstimate};
-use sim::{Scan, Scene, World};
+use sim::{Control, Scan, Scene, World};
 
 use crate::drift::{Pose, StampedPose};
 use crate::metrics::{EpisodeMetrics, EpisodeTiming, EpisodeTrace, StageTimes};
@@ -128,72 +128,122 @@ pub fn run_observed(
     seed: u64,
     observers: &mut [&mut dyn EpisodeObserver],
 ) -> Result<EpisodeOutput> {
-    let wall = Instant::now();
-    let mut world = World::new(scene, seed);
+    let mut run = EpisodeRun::start(scene, seed);
     agent.reset();
-    let mut times = StageTimes::default();
     for o in observers.iter_mut() {
-        o.on_start(&world)?;
+        o.on_start(&run.world)?;
     }
-    let mut scan = world.initial_scan();
-    notify_scan(observers, &scan)?;
-    let mut groundtruth = vec![sensor_pose(&world)];
-    // The odometry knows the true start pose and nothing else of the truth.
-    let mut odometry = Odometry::start(groundtruth[0].pose, &scan, world.time, &mut times);
-    let mut tally = Tally::new(&world);
-    let mut telemetry = Vec::new();
+    notify_scan(observers, &run.scan)?;
     let mut failure = None;
-
     loop {
         // 1. Observe: the ground-truth state and the latest sweep.
-        let traffic = world.traffic_states();
-        let obs = Observation::of_world(&world, &scan, &traffic);
+        let traffic = run.world.traffic_states();
+        let obs = Observation::of_world(&run.world, &run.scan, &traffic);
         // 2. Act, unless the agent fails.
-        let action = match StageTimes::time(&mut times.agent_ms, || agent.act(&obs)) {
+        let action = match StageTimes::time(&mut run.times.agent_ms, || agent.act(&obs)) {
             Ok(action) => action,
             Err(fault) => {
                 failure = Some(fault.0);
                 break;
             }
         };
-        telemetry.push(action.telemetry.scalars.clone());
-        notify_frame(observers, &world, &scan, &action.telemetry, &odometry, &groundtruth)?;
-        // 3. Step the world: ego, traffic and the sweep cast meanwhile.
-        let before = world.ego.state.pose;
-        let (next, events) = StageTimes::time(&mut times.sim_ms, || world.step(action.control));
-        scan = next;
-        notify_scan(observers, &scan)?;
-        // 4. Odometry on the new sweep, beside the truth.
-        odometry.process(&scan, world.time, &mut times);
-        groundtruth.push(sensor_pose(&world));
-        // 5. Tally the step; stop at the finish line or a cut.
-        if tally.step(&world, before, &events) != Verdict::Continue {
+        run.telemetry.push(action.telemetry.scalars.clone());
+        notify_frame(observers, &run, &action.telemetry)?;
+        // 3-5. Step the world, the odometry and the tally; stop at the finish line or a cut.
+        if run.step(action.control, &mut |scan| notify_scan(observers, scan))? != Verdict::Continue {
             break;
         }
     }
-    notify_frame(observers, &world, &scan, &Telemetry::default(), &odometry, &groundtruth)?;
+    notify_frame(observers, &run, &Telemetry::default())?;
+    Ok(run.finish(agent.name(), failure))
+}
 
-    let mut metrics = EpisodeMetrics::of(&EpisodeTrace {
-        scene,
-        agent: agent.name(),
-        seed,
-        frames: world.frame,
-        sim_time_s: world.time,
-        tally: &tally,
-        groundtruth: &groundtruth,
-        odometry: &odometry.poses,
-        diagnostics: &odometry.diagnostics,
-    });
-    metrics.failure = failure;
-    let timing = times.summary(wall.elapsed().as_secs_f64());
-    Ok(EpisodeOutput {
-        metrics,
-        groundtruth,
-        odometry: odometry.poses,
-        diagnostics: odometry.diagnostics,
-        telemetry,
-        timing,
-    })
+/// An episode driven a frame at a time: the world, the odometry beside it
+/// and the tally. `run_observed` drives one to its end; a caller that acts
+/// from outside (the Python environment) steps one itself.
+pub struct EpisodeRun {
+    /// The world, as the agent sees it before the next step.
+    pub world: World,
+    /// The latest sweep.
+    pub scan: Scan,
+    /// True sensor poses, the start's first and one per step.
+    pub groundtruth: Vec<StampedPose>,
+    /// The agent's telemetry scalars, per frame (the caller's to fill).
+    pub telemetry: Vec<Vec<(Cow<'static, str>, f64)>>,
+    /// Wall-clock samples of the stages.
+    pub times: StageTimes,
+    odometry: Odometry,
+    tally: Tally,
+    seed: u64,
+    wall: Instant,
+}
+
+impl EpisodeRun {
+    /// The world of `scene` for `seed` as built, its first sweep taken
+    /// standing, and the odometry started on it.
+    pub fn start(scene: &Scene, seed: u64) -> EpisodeRun {
+        let wall = Instant::now();
+        let world = World::new(scene, seed);
+        let mut times = StageTimes::default();
+        let scan = world.initial_scan();
+        let groundtruth = vec![sensor_pose(&world)];
+        // The odometry knows the true start pose and nothing else of the truth.
+        let odometry = Odometry::start(groundtruth[0].pose, &scan, world.time, &mut times);
+        let tally = Tally::new(&world);
+        EpisodeRun { world, scan, groundtruth, telemetry: Vec::new(), times, odometry, tally, seed, wall }
+    }
+
+    /// Applies `control` for one frame: the world steps (the new sweep is
+    /// shown to `on_scan`, whose error stops the step), the odometry
+    /// registers the sweep, and the tally counts the step.
+    pub fn step(&mut self, control: Control, on_scan: &mut dyn FnMut(&Scan) -> Result<()>) -> Result<Verdict> {
+        // Step the world: ego, traffic and the sweep cast meanwhile.
+        let before = self.world.ego.state.pose;
+        let (next, events) = StageTimes::time(&mut self.times.sim_ms, || self.world.step(control));
+        self.scan = next;
+        on_scan(&self.scan)?;
+        // Odometry on the new sweep, beside the truth.
+        self.odometry.process(&self.scan, self.world.time, &mut self.times);
+        self.groundtruth.push(sensor_pose(&self.world));
+        // Tally the step.
+        Ok(self.tally.step(&self.world, before, &events))
+    }
+
+    /// The counts so far: progress, DRL, collisions, departures.
+    pub fn tally(&self) -> &Tally {
+        &self.tally
+    }
+
+    /// The odometry's sensor poses so far, at the times of `groundtruth`.
+    pub fn odometry_poses(&self) -> &[StampedPose] {
+        &self.odometry.poses
+    }
+
+    /// The episode's outputs, as of now; `failure` is the agent's fault
+    /// that ended it, if any.
+    pub fn finish(self, agent: &str, failure: Option<String>) -> EpisodeOutput {
+        let mut metrics = EpisodeMetrics::of(&EpisodeTrace {
+            scene: &self.world.scene,
+            agent,
+            seed: self.seed,
+            frames: self.world.frame,
+            sim_time_s: self.world.time,
+            tally: &self.tally,
+            groundtruth: &self.groundtruth,
+            odometry: &self.odometry.poses,
+            diagnostics: &self.odometry.diagnostics,
+        });
+        metrics.failure = failure;
+        let timing = self.times.summary(self.wall.elapsed().as_secs_f64());
+        EpisodeOutput {
+            metrics,
+            groundtruth: self.groundtruth,
+            odometry: self.odometry.poses,
+            diagnostics: self.odometry.diagnostics,
+            telemetry: self.telemetry,
+            timing,
+        }
+    }
 }
 
 /// The true sensor pose at the end of the latest sweep.
@@ -234,24 +284,17 @@ fn notify_scan(observers: &mut [&mut dyn EpisodeObserver], scan: &Scan) -> Resul
     observers.iter_mut().try_for_each(|o| o.on_scan(scan))
 }
 
-fn notify_frame(
-    observers: &mut [&mut dyn EpisodeObserver],
-    world: &World,
-    scan: &Scan,
-    telemetry: &Telemetry,
-    odometry: &Odometry,
-    groundtruth: &[StampedPose],
-) -> Result<()> {
+fn notify_frame(observers: &mut [&mut dyn EpisodeObserver], run: &EpisodeRun, telemetry: &Telemetry) -> Result<()> {
     if observers.is_empty() {
         return Ok(());
     }
     let frame = Frame {
-        world,
-        scan,
+        world: &run.world,
+        scan: &run.scan,
         telemetry,
-        estimate: &odometry.estimate,
-        truth: groundtruth.last().expect("the truth starts with the start pose"),
-        odometry: odometry.poses.last().expect("the odometry starts with the start pose"),
+        estimate: &run.odometry.estimate,
+        truth: run.groundtruth.last().expect("the truth starts with the start pose"),
+        odometry: run.odometry.poses.last().expect("the odometry starts with the start pose"),
     };
     observers.iter_mut().try_for_each(|o| o.on_frame(&frame))
 }

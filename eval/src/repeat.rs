@@ -28,6 +28,14 @@ pub fn moved_start(scene: &Scene, phase_m: f64) -> Scene {
     moved
 }
 
+/// The scene as `drbench run` drives seed `seed`, and how far its start
+/// moved (m, rounded as `metrics.json` writes it): the seed's repeat drive,
+/// or the scene's exact start with `exact_phase`.
+pub fn seed_drive(scene: &Scene, seed: u64, exact_phase: bool) -> (Scene, f64) {
+    let phase_m = if exact_phase { 0.0 } else { start_phase_m(scene, seed) };
+    (moved_start(scene, phase_m), util::round(phase_m, 6))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

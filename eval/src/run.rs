@@ -11,7 +11,6 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use sim::Scene;
 
-use crate::drift;
 use crate::episode::{run_observed, EpisodeObserver, OnScan, Timeout};
 use crate::kitti::KittiWriter;
 use crate::metrics::{EpisodeMetrics, EpisodeTiming};
@@ -244,8 +243,8 @@ fn run_one(
 ) -> Result<EpisodeTiming> {
     let dir = output::episode_dir(&opts.out, key);
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let phase_m = start_phase_m(scene, key.seed, opts);
-    let scene = &Arc::new(repeat::moved_start(scene, phase_m));
+    let (moved, phase_m) = repeat::seed_drive(scene, key.seed, opts.exact_phase);
+    let scene = &Arc::new(moved);
     let mut driver = agent.build(ranker, scene, key.seed, &dir)?;
     let mut recorder =
         if opts.rerun { Some(Recorder::create(&dir.join(output::RERUN), opts.rerun_scan_every)?) } else { None };
@@ -261,7 +260,7 @@ fn run_one(
     }
     let mut out = run_observed(scene, driver.as_mut(), key.seed, &mut observers)?;
     drop(driver); // an external agent's process is reaped here
-    out.metrics.start_phase_m = drift::round(phase_m, 6);
+    out.metrics.start_phase_m = phase_m;
     if agent.uses_ranker() {
         out.metrics.model_hash = ranker.map(|r| r.file_hash.clone());
     }
@@ -283,15 +282,6 @@ fn run_one(
     // Last: its presence marks the episode complete.
     write_atomic(&dir.join(output::METRICS), serde_json::to_string_pretty(&out.metrics)?.as_bytes())?;
     Ok(out.timing)
-}
-
-/// How much further along the road than `scene` says seed `seed` starts (m).
-fn start_phase_m(scene: &Scene, seed: u64, opts: &RunOptions) -> f64 {
-    if opts.exact_phase {
-        0.0
-    } else {
-        repeat::start_phase_m(scene, seed)
-    }
 }
 
 /// Runs every episode not yet finished, then writes the summary, figures and `run.json`.
@@ -320,7 +310,7 @@ pub fn run_agents(opts: &RunOptions, scenes: &[Arc<Scene>], agents: &[AgentChoic
         let model = ranker.as_ref().filter(|_| e.agent.uses_ranker()).map(|r| r.file_hash.as_str());
         let hash = format!("{:016x}", e.scene.content_hash);
         let dir = output::episode_dir(&opts.out, &e.key);
-        let phase = drift::round(start_phase_m(&e.scene, e.key.seed, opts), 6);
+        let (_, phase) = repeat::seed_drive(&e.scene, e.key.seed, opts.exact_phase);
         output::finished_metrics(&dir, &hash, model, e.agent.fingerprint()).is_none_or(|m| m.start_phase_m != phase)
     });
 
