@@ -24,7 +24,7 @@ use crate::summary::{Summary, SummaryOptions};
 
 /// Seeds per (scene, agent) of `drbench run` by default: enough for a 95%
 /// interval per scene, and the 3 x 10 x 5 episodes fit in the benchmark's
-/// 10-minute budget on 2 cores (522-527 s measured, README "Benchmarks").
+/// 10-minute budget on 2 cores (522-527 s measured, docs/benchmarks.md).
 pub const DEFAULT_SEEDS: u64 = 5;
 
 /// What `drbench run` runs, and how (also its command-line arguments).

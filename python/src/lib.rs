@@ -160,11 +160,7 @@ impl Env {
 
     /// One frame: (observation, reward, terminated, truncated, info); a bad
     /// action raises `ValueError` and changes nothing.
-    fn step<'py>(
-        &self,
-        py: Python<'py>,
-        action: PyReadonlyArray1<'py, f64>,
-    ) -> PyResult<Step<'py>> {
+    fn step<'py>(&self, py: Python<'py>, action: PyReadonlyArray1<'py, f64>) -> PyResult<Step<'py>> {
         guarded("step", || {
             let action = action_vec(action);
             let mut guard = self.core.lock().expect("one caller at a time");

@@ -3,7 +3,7 @@
 //! seeded roughness, as a height field z = h(x, y) over a grid around the
 //! road (the sidewalks and curbs stay boxes on top of it).
 //!
-//! Physical basis (README, "The world"):
+//! Physical basis (docs/world.md):
 //! - crown: the carriageway falls from its centreline to both gutters at
 //!   `CROSS_SLOPE` (2%, the middle of the 1.5-2.5% that road design guides
 //!   give for paved urban roads, e.g. AASHTO's Green Book), rounded over

@@ -5,7 +5,7 @@
 //! LeakyReLU. What `Ranker::features` computes, to float rounding (a test
 //! holds the two together), in a fraction of its time: burn's CPU
 //! convolution fills its im2col tiles one scalar at a time, which was most
-//! of the ranker's 4.5 ms a scan (README, "Benchmarks").
+//! of the ranker's 4.5 ms a scan (docs/benchmarks.md).
 //!
 //! One image at a time and one thread: an episode already runs on one core
 //! of the pool, and a product that is never split gives the same bits
