@@ -752,14 +752,18 @@ fn the_oracle_chooses_an_offset_that_a_reference_then_drives() {
     assert_eq!(oracle["kind"], "per_scene");
     assert_eq!(oracle["seeds"], serde_json::json!([100, 101]));
     let sc = &oracle["scenes"][0];
-    let apes: Vec<(f64, f64)> = sc["offsets"]
+    // (offset, APE, safe: no collision nor road departure on any seed).
+    let apes: Vec<(f64, f64, bool)> = sc["offsets"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|o| (o["offset_m"].as_f64().unwrap(), o["ape_xy_m"].as_f64().unwrap()))
+        .map(|o| {
+            let safe = o["collisions"] == 0 && o["road_departures"] == 0;
+            (o["offset_m"].as_f64().unwrap(), o["ape_xy_m"].as_f64().unwrap(), safe)
+        })
         .collect();
     assert_eq!(apes.len(), 2);
-    let best = apes.iter().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap().0;
+    let best = apes.iter().filter(|a| a.2).min_by(|a, b| a.1.total_cmp(&b.1)).unwrap().0;
     assert_eq!(sc["best_offset_m"].as_f64(), Some(best));
     // Its drives are kept beside it, on its seeds only.
     assert!(dir.join("oracle.runs/short_poles/vc@-1.00-seed101/metrics.json").is_file());

@@ -1,7 +1,8 @@
 //! `drbench oracle`: how much drift a car could save by where it drives.
 //! `vc` holds each of several fixed lateral offsets on seeds the benchmark
 //! does not use (repeat drives, as the benchmark's), and each scene's offset
-//! of least mean APE is written down, or with `--one-for-all` the single
+//! of least mean APE among those without a collision or a road departure
+//! on any seed is written down, or with `--one-for-all` the single
 //! offset best over all the scenes given (a rule that needs no perception,
 //! chosen on training scenes). `run --reference NAME=FILE` then drives it on
 //! the benchmark's own seeds.
@@ -11,7 +12,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use agents::AgentKind;
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use sim::Scene;
 
 use crate::metrics::EpisodeMetrics;
@@ -123,7 +124,16 @@ pub fn choose(opts: &OracleOptions) -> Result<OracleFile> {
             bail!("{}: {} of {} seeds of {agent} finished in {}", scene.name, ape.len(), seeds.len(), runs.display());
         }
         let (mean, half) = mean_ci95(&ape);
-        Ok(OffsetDrift { offset_m, ape_xy_m: util::round(mean, 5), ci95_m: util::round(half, 5), seeds: ape.len() })
+        let of = episodes.iter().filter(|m| m.scene == scene.name && m.agent == agent && seeds.contains(&m.seed));
+        let (collisions, road_departures) = of.fold((0, 0), |(c, d), m| (c + m.collisions, d + m.road_departures));
+        Ok(OffsetDrift {
+            offset_m,
+            ape_xy_m: util::round(mean, 5),
+            ci95_m: util::round(half, 5),
+            seeds: ape.len(),
+            collisions,
+            road_departures,
+        })
     };
     let mut per_scene = Vec::new();
     for scene in &scenes {
@@ -134,13 +144,11 @@ pub fn choose(opts: &OracleOptions) -> Result<OracleFile> {
             .filter(|&&o| check_lateral_offset(scene, o).is_ok())
             .map(|&o| drift(scene, &offset_name(o), o))
             .collect::<Result<Vec<_>>>()?;
-        // Checked before any drive: some offset fits every scene.
-        let best = tried.iter().min_by(|a, b| a.ape_xy_m.total_cmp(&b.ape_xy_m)).context("no offset fits")?;
         per_scene.push(SceneOffsets {
             scene: scene.name.clone(),
             scene_hash: format!("{:016x}", scene.content_hash),
+            best_offset_m: best_offset(&tried, lane_d),
             lane,
-            best_offset_m: best.offset_m,
             offsets: tried,
         });
     }
@@ -159,11 +167,21 @@ pub fn choose(opts: &OracleOptions) -> Result<OracleFile> {
     Ok(file)
 }
 
+/// The least drift among the offsets that neither collide nor leave the
+/// road on any seed; `lane_d` if none is safe.
+fn best_offset(tried: &[OffsetDrift], lane_d: f64) -> f64 {
+    let best = tried.iter().filter(|d| d.safe()).min_by(|a, b| a.ape_xy_m.total_cmp(&b.ape_xy_m));
+    best.map_or(lane_d, |b| b.offset_m)
+}
+
 /// The offset whose APE relative to each scene's `vc` in its lane is least
 /// on average over the scenes (every offset fits every scene here).
 fn one_for_all(scenes: &[SceneOffsets], offsets: &[f64]) -> OneForAll {
+    // An offset that collides or leaves the road on any scene is no rule.
+    let safe = |o: f64| scenes.iter().all(|s| s.offsets.iter().any(|d| d.offset_m == o && d.safe()));
     let relative_ape: Vec<(f64, f64)> = offsets
         .iter()
+        .filter(|&&o| safe(o))
         .map(|&o| {
             let ratios: Vec<f64> = scenes
                 .iter()
@@ -172,6 +190,7 @@ fn one_for_all(scenes: &[SceneOffsets], offsets: &[f64]) -> OneForAll {
             (o, util::round(ratios.iter().sum::<f64>() / ratios.len() as f64, 5))
         })
         .collect();
+    // With no safe offset at all, the road's centre line (every scene's lane is its own).
     let best = relative_ape.iter().min_by(|a, b| a.1.total_cmp(&b.1)).map_or(0.0, |b| b.0);
     OneForAll { offset_m: best, relative_ape }
 }
@@ -191,6 +210,9 @@ pub fn markdown(file: &OracleFile) -> String {
                 Some(d) if d.offset_m == sc.best_offset_m => {
                     let _ = write!(s, " **{:.3} ± {:.3}** |", d.ape_xy_m, d.ci95_m);
                 }
+                Some(d) if !d.safe() => {
+                    let _ = write!(s, " {:.3} ± {:.3} ({} collisions) |", d.ape_xy_m, d.ci95_m, d.collisions);
+                }
                 Some(d) => {
                     let _ = write!(s, " {:.3} ± {:.3} |", d.ape_xy_m, d.ci95_m);
                 }
@@ -200,7 +222,10 @@ pub fn markdown(file: &OracleFile) -> String {
         let _ = writeln!(s, " {:+.2} |", sc.best_offset_m);
     }
     let seeds = format!("{}-{}", file.seeds.first().unwrap_or(&0), file.seeds.last().unwrap_or(&0));
-    let _ = writeln!(s, "\nAPE xy (m), mean ± 95% half-width over seeds {seeds}.");
+    let _ = writeln!(
+        s,
+        "\nAPE xy (m), mean ± 95% half-width over seeds {seeds}; an offset with a collision or a road departure on any seed is never chosen."
+    );
     if let Some(o) = &file.one_for_all {
         let _ = writeln!(s, "\n| offset (m) | APE relative to vc in its lane, mean over scenes |\n|---:|---:|");
         for (d, r) in &o.relative_ape {
@@ -209,4 +234,34 @@ pub fn markdown(file: &OracleFile) -> String {
         }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(offset_m: f64, ape_xy_m: f64, collisions: u32) -> OffsetDrift {
+        OffsetDrift { offset_m, ape_xy_m, ci95_m: 0.01, seeds: 5, collisions, road_departures: 0 }
+    }
+
+    /// An offset that collides on any seed is never chosen, however little it drifts.
+    #[test]
+    fn the_oracle_chooses_the_least_drift_among_safe_offsets() {
+        let tried = [at(-2.5, 0.3, 0), at(0.0, 0.1, 2), at(2.5, 0.2, 0)];
+        assert_eq!(best_offset(&tried, -1.75), 2.5);
+        assert_eq!(best_offset(&[at(0.0, 0.1, 1)], -1.75), -1.75);
+        let scene = |name: &str, offsets: Vec<OffsetDrift>| SceneOffsets {
+            scene: name.into(),
+            scene_hash: String::new(),
+            lane: at(-1.75, 0.4, 0),
+            offsets,
+            best_offset_m: 0.0,
+        };
+        // 0 m drifts least on both scenes but collides on one: the rule takes 2.5.
+        let scenes =
+            [scene("a", vec![at(0.0, 0.1, 0), at(2.5, 0.3, 0)]), scene("b", vec![at(0.0, 0.1, 3), at(2.5, 0.2, 0)])];
+        let rule = one_for_all(&scenes, &[0.0, 2.5]);
+        assert_eq!(rule.offset_m, 2.5);
+        assert_eq!(rule.relative_ape, vec![(2.5, util::round((0.3 / 0.4 + 0.2 / 0.4) / 2.0, 5))]);
+    }
 }

@@ -59,7 +59,7 @@ pub struct SceneOffsets {
     pub lane: OffsetDrift,
     /// Each offset that fits the road, in order.
     pub offsets: Vec<OffsetDrift>,
-    /// The offset of least mean APE (m).
+    /// The safe offset of least mean APE (m); the lane's centre if no offset is safe.
     pub best_offset_m: f64,
 }
 
@@ -74,6 +74,20 @@ pub struct OffsetDrift {
     pub ci95_m: f64,
     /// Seeds finished.
     pub seeds: usize,
+    /// Collisions over those seeds' episodes.
+    #[serde(default)]
+    pub collisions: u32,
+    /// Road departures over those seeds' episodes.
+    #[serde(default)]
+    pub road_departures: u32,
+}
+
+impl OffsetDrift {
+    /// Neither a collision nor a road departure on any seed: an offset the
+    /// oracle may choose (a reference that crashes is none).
+    pub fn safe(&self) -> bool {
+        self.collisions == 0 && self.road_departures == 0
+    }
 }
 
 /// The single offset best over all scenes.
@@ -81,8 +95,8 @@ pub struct OffsetDrift {
 pub struct OneForAll {
     /// The offset chosen (m).
     pub offset_m: f64,
-    /// Per offset fitting every scene: (offset, the mean over scenes of its
-    /// APE divided by that scene's `vc` in its lane).
+    /// Per offset fitting every scene and safe on all of them: (offset, the
+    /// mean over scenes of its APE divided by that scene's `vc` in its lane).
     pub relative_ape: Vec<(f64, f64)>,
 }
 
