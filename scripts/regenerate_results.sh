@@ -19,10 +19,10 @@ TRAIN=(scenes/train/*.yaml scenes/train_open/*.yaml)
 start=$(date +%s)
 step() { echo "== $* ($(( $(date +%s) - start )) s)"; }
 
-step "1. the oracles: vc at -5..+5 m every 1.25 m, seeds 100-104 (the rule: seed 100 on the 40 training scenes)"
+step "1. the oracles: vc at -5..+5 m every 1.25 m, seeds 100-104 (the rule: seeds 100-101 on the 40 training scenes)"
 "$BIN" oracle "${BENCH[@]}" --out results/oracle/benchmark.json
 "$BIN" oracle scenes/backdrop/*.yaml --out results/oracle/backdrop.json
-"$BIN" oracle "${TRAIN[@]}" --seeds 1 --one-for-all --out results/oracle/rule.json
+"$BIN" oracle "${TRAIN[@]}" --seeds 2 --one-for-all --out results/oracle/rule.json
 
 step "2. the suites, on seeds 0-9 (backdrop 0-4)"
 REFS=(--reference oracle-offset=results/oracle/benchmark.json --reference rule-offset=results/oracle/rule.json)
@@ -34,9 +34,9 @@ BACK=(--reference oracle-offset=results/oracle/backdrop.json --reference rule-of
 step "3. the same seeds on the exact path: how much the repeat drives widen the intervals"
 "$BIN" run "${BENCH[@]}" --agents vc --seeds 10 --exact-phase --out results/exact_phase
 
-step "4. does the oracle's choice hang on the sensor model? (the static scenes, seeds 100-102)"
+step "4. does the oracle's choice hang on the sensor model? (the static scenes, seeds 100-101)"
 for variant in half-noise double-noise carla-dropoff; do
-    "$BIN" oracle "${STATIC[@]}" --seeds 3 --sensor "$variant" --out "results/oracle/sensor_$variant.json"
+    "$BIN" oracle "${STATIC[@]}" --seeds 2 --sensor "$variant" --out "results/oracle/sensor_$variant.json"
 done
 python3 scripts/oracle_sensitivity.py results/oracle/benchmark.json results/oracle/sensor_*.json \
     > results/oracle/sensitivity.md
@@ -46,6 +46,13 @@ step "5. a peer odometry: KISS-ICP on vc's sweeps, 3 seeds per scene"
 python3 scripts/peer_kiss_icp.py results/peer/runs --agent vc --json results/peer/kiss_icp.json \
     > results/peer/kiss_icp.md
 
-step "6. the results page"
+step "6. what the explanation maps pick (claim C5): one seed of every offset on the benchmark scenes"
+"$BIN" dataset "${BENCH[@]}" --seeds 1 --out data/bench_images
+{ echo "# $("$BIN" --version), the commands:"
+  echo "#   drbench dataset scenes/*.yaml --seeds 1 --out data/bench_images"
+  echo "#   drbench explain data/bench_images --out results/ranker"; echo
+  "$BIN" explain data/bench_images --out results/ranker; } > results/ranker/explain.txt
+
+step "7. the results page"
 python3 scripts/results_page.py --wall-s $(( $(date +%s) - start )) > results/README.md
 step "done"

@@ -198,6 +198,22 @@ def table_i(ablation, out):
     return {"change_pct": change, "ci95_pct": [draws[250], draws[9749]]}, spacing(scenes[0]), spacing(scenes[-1])
 
 
+def class_lifts(path):
+    """{class: (lift, lo, hi)} from `drbench explain`'s output, if saved."""
+    if not path.is_file():
+        return {}
+    for line in path.read_text().splitlines():
+        if "chosen share / returned share" in line:
+            out = {}
+            for part in line.split(": ", 1)[1].split("], "):
+                name, rest = part.split(" ", 1)
+                lift, ci = rest.split(" [")
+                lo, hi = ci.rstrip("]").split(", ")
+                out[name] = (float(lift), float(lo), float(hi))
+            return out
+    return {}
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--results", type=Path, default=Path("results"))
@@ -260,10 +276,19 @@ def main():
             f"| C4 Table I: ours drifts less where poles are denser ({lo} m against {hi} m spacing) | "
             f"{100 * (PAPER_TABLE_I[4][0] / PAPER_TABLE_I[12][0] - 1):+.1f}% | {ci_text(trend)} | {verdict(trend)} |"
         )
-    out.append(
-        "| C5 the explanation maps pick poles and platforms beyond their share of the returns | qualitative | "
-        "see docs/ranker.md (the shipped model's feature classes); not yet with intervals over stations | not measured here |"
-    )
+    lifts = class_lifts(r / "ranker/explain.txt")
+    if lifts:
+        picked = [c for c in ("pole", "platform") if c in lifts]
+        low = min(lifts[c][1] for c in picked)
+        high = max(lifts[c][2] for c in picked)
+        v = "reproduced" if low > 1 else ("not reproduced" if high < 1 else "not distinguishable")
+        text = "; ".join(f"{c} {lifts[c][0]:.2f} [{lifts[c][1]:.2f}, {lifts[c][2]:.2f}]" for c in lifts)
+        out.append(
+            "| C5 the explanation maps pick poles and platforms beyond their share of the off-ground returns "
+            f"(lift: chosen share / returned share, 95% over stations) | qualitative | {text} | {v} |"
+        )
+    else:
+        out.append("| C5 the explanation maps pick poles and platforms | qualitative | - | not measured |")
     out.append("")
 
     if bench:

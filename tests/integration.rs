@@ -792,6 +792,14 @@ fn the_oracle_chooses_an_offset_that_a_reference_then_drives() {
     let rule: serde_json::Value = serde_json::from_slice(&fs::read(&rule).unwrap()).unwrap();
     assert_eq!((rule["kind"].as_str(), rule["one_for_all"]["offset_m"].as_f64()), (Some("one_for_all"), Some(best)));
 
+    // One seed: no interval, and the file still reads.
+    let one = dir.join("one.json");
+    let args1 = ["oracle", s, "--seeds", "1", "--offsets=-1,1.5", "--out", one.to_str().unwrap()];
+    ok(&drbench(&args1));
+    let reference1 = format!("o1={}", one.display());
+    let o = out.to_str().unwrap();
+    ok(&drbench(&["run", s, "--agents", "o1", "--reference", &reference1, "--seeds", "1", "--out", o]));
+
     // Bad files: another scene's, and not an oracle file at all.
     let other = test_scene("short_curve.yaml");
     let bad = drbench(&["run", other.to_str().unwrap(), "--reference", &reference, "--out", out.to_str().unwrap()]);

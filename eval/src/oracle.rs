@@ -129,7 +129,7 @@ pub fn choose(opts: &OracleOptions) -> Result<OracleFile> {
         Ok(OffsetDrift {
             offset_m,
             ape_xy_m: util::round(mean, 5),
-            ci95_m: util::round(half, 5),
+            ci95_m: half.is_finite().then(|| util::round(half, 5)),
             seeds: ape.len(),
             collisions,
             road_departures,
@@ -195,6 +195,14 @@ fn one_for_all(scenes: &[SceneOffsets], offsets: &[f64]) -> OneForAll {
     OneForAll { offset_m: best, relative_ape }
 }
 
+/// `mean ± half-width`, or the mean alone of one seed.
+fn drift_cell(d: &OffsetDrift) -> String {
+    match d.ci95_m {
+        Some(h) => format!("{:.3} ± {h:.3}", d.ape_xy_m),
+        None => format!("{:.3}", d.ape_xy_m),
+    }
+}
+
 /// The oracle file as tables: per scene the APE at each offset, the best marked.
 pub fn markdown(file: &OracleFile) -> String {
     let mut s = String::new();
@@ -204,17 +212,17 @@ pub fn markdown(file: &OracleFile) -> String {
     }
     let _ = writeln!(s, " best (m) |\n|---|---:|{}---:|", "---:|".repeat(file.offsets_m.len()));
     for sc in &file.scenes {
-        let _ = write!(s, "| {} | {:.3} ± {:.3} |", sc.scene, sc.lane.ape_xy_m, sc.lane.ci95_m);
+        let _ = write!(s, "| {} | {} |", sc.scene, drift_cell(&sc.lane));
         for o in &file.offsets_m {
             match sc.offsets.iter().find(|d| d.offset_m == *o) {
                 Some(d) if d.offset_m == sc.best_offset_m => {
-                    let _ = write!(s, " **{:.3} ± {:.3}** |", d.ape_xy_m, d.ci95_m);
+                    let _ = write!(s, " **{}** |", drift_cell(d));
                 }
                 Some(d) if !d.safe() => {
-                    let _ = write!(s, " {:.3} ± {:.3} ({} collisions) |", d.ape_xy_m, d.ci95_m, d.collisions);
+                    let _ = write!(s, " {} ({} collisions) |", drift_cell(d), d.collisions);
                 }
                 Some(d) => {
-                    let _ = write!(s, " {:.3} ± {:.3} |", d.ape_xy_m, d.ci95_m);
+                    let _ = write!(s, " {} |", drift_cell(d));
                 }
                 None => s.push_str(" off road |"),
             }
@@ -241,7 +249,7 @@ mod tests {
     use super::*;
 
     fn at(offset_m: f64, ape_xy_m: f64, collisions: u32) -> OffsetDrift {
-        OffsetDrift { offset_m, ape_xy_m, ci95_m: 0.01, seeds: 5, collisions, road_departures: 0 }
+        OffsetDrift { offset_m, ape_xy_m, ci95_m: Some(0.01), seeds: 5, collisions, road_departures: 0 }
     }
 
     /// An offset that collides on any seed is never chosen, however little it drifts.

@@ -70,8 +70,9 @@ pub struct OffsetDrift {
     pub offset_m: f64,
     /// Mean over the seeds of the episodes' mean APE xy (m).
     pub ape_xy_m: f64,
-    /// Half-width of its 95% interval (Student's t over the seeds; m).
-    pub ci95_m: f64,
+    /// Half-width of its 95% interval (Student's t over the seeds; m);
+    /// none with a single seed.
+    pub ci95_m: Option<f64>,
     /// Seeds finished.
     pub seeds: usize,
     /// Collisions over those seeds' episodes.
