@@ -47,7 +47,13 @@ def paper_mean_change(rows, base):
 
 
 def load(path):
-    return json.loads(path.read_text()) if path.is_file() else None
+    """A file's JSON; a summary of a drbench older than the every-agent comparisons counts as not run."""
+    if not path.is_file():
+        return None
+    data = json.loads(path.read_text())
+    if path.name == "summary.json" and "options" not in data:
+        return None
+    return data
 
 
 def ci_text(c):
@@ -225,11 +231,14 @@ def main():
     oracle, oracle_back, rule = load(r / "oracle/benchmark.json"), load(r / "oracle/backdrop.json"), load(r / "oracle/rule.json")
     run = load(r / "benchmark/run.json") or {}
     out = ["# Results: drbench against the paper", ""]
+    walls = [load(p).get("wall_s", 0.0) for p in sorted(r.glob("**/run.json"))]
     out.append(
-        "Made by one command, `scripts/regenerate_results.sh`, from one build on a clean tree "
-        f"(commit `{(run.get('commit') or '?')[:12]}`; each directory's `run.json` names its command, commit, "
-        "cores and wall time)"
-        + (f", in {args.wall_s / 3600:.1f} h on 2 cores" if args.wall_s else "")
+        "Made by the commands of `scripts/regenerate_results.sh` (which runs them all, each resuming), from one "
+        f"build on a clean tree (commit `{(run.get('commit') or '?')[:12]}`; each directory's `run.json` names "
+        "its command, commit, cores and wall time"
+        + (f"; together {sum(walls) / 3600:.1f} h of wall time on 2 cores" if walls else "")
+        + ")"
+        + (f", in {args.wall_s / 3600:.1f} h in all" if args.wall_s else "")
         + ". This page is written by `scripts/results_page.py` from the summaries; every number on it is read "
         "from them, and every interval is a 95% bootstrap interval over seeds (paired by seed between agents)."
     )
