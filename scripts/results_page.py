@@ -242,6 +242,13 @@ def main():
         + ". This page is written by `scripts/results_page.py` from the summaries; every number on it is read "
         "from them, and every interval is a 95% bootstrap interval over seeds (paired by seed between agents)."
     )
+    dirty = sorted(p.parent.relative_to(r).as_posix() for p in r.glob("**/run.json") if load(p).get("uncommitted_changes"))
+    if dirty:
+        out.append(
+            f" The `run.json` of {', '.join(dirty)} says `uncommitted_changes: true`: those runs rewrote the committed "
+            "files of the results they replaced, in their own output directory; the code was the commit's (its "
+            "`drbench_version`), and `run` now leaves its own output directory out of that check."
+        )
     out.append("")
     out.append("## Figures\n")
     if bench:

@@ -361,13 +361,16 @@ pub fn run_agents(opts: &RunOptions, scenes: &[Arc<Scene>], agents: &[AgentChoic
     summary.write(&opts.out)?;
     plots::write_all(&summary, std::slice::from_ref(&opts.out), &opts.out)?;
     let wall_s = start.elapsed().as_secs_f64();
-    write_atomic(&opts.out.join("run.json"), serde_json::to_string_pretty(&provenance(wall_s, &timings))?.as_bytes())?;
+    write_atomic(
+        &opts.out.join("run.json"),
+        serde_json::to_string_pretty(&provenance(wall_s, &timings, &opts.out))?.as_bytes(),
+    )?;
     Ok(RunReport { summary, ran: timings.len(), skipped: done.len(), wall_s, timings })
 }
 
 /// `run.json`: how this invocation ran (not reproducible: kept out of the
 /// summary): the command, the commit, the machine's cores, the wall time.
-fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)]) -> serde_json::Value {
+fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)], out: &Path) -> serde_json::Value {
     let git = |args: &[&str]| {
         std::process::Command::new("git")
             .args(args)
@@ -380,7 +383,10 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)]) -> serde_jso
     serde_json::json!({
         "command": std::env::args().collect::<Vec<_>>().join(" "),
         "commit": git(&["rev-parse", "HEAD"]),
-        "uncommitted_changes": git(&["status", "--porcelain", "--untracked-files=no"]).map(|s| !s.is_empty()),
+        // Changes outside the run's own outputs: a run that rewrites a
+        // committed results directory does not make its own tree unclean.
+        "uncommitted_changes": git(&["status", "--porcelain", "--untracked-files=no", "--", ".", &format!(":!{}", out.display())])
+            .map(|s| !s.is_empty()),
         "drbench_version": crate::VERSION,
         "cores": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
         "episodes_run": timings.len(),
