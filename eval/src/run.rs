@@ -385,8 +385,12 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)], out: &Path) 
         "commit": git(&["rev-parse", "HEAD"]),
         // Changes outside the run's own outputs: a run that rewrites a
         // committed results directory does not make its own tree unclean.
-        "uncommitted_changes": git(&["status", "--porcelain", "--untracked-files=no", "--", ".", &format!(":!{}", out.display())])
-            .map(|s| !s.is_empty()),
+        "uncommitted_changes": git(&["status", "--porcelain", "--untracked-files=no"]).map(|status| {
+            let top = git(&["rev-parse", "--show-toplevel"]).map(PathBuf::from);
+            let own = top.zip(out.canonicalize().ok()).and_then(|(t, o)| o.strip_prefix(t).ok().map(Path::to_path_buf));
+            // Porcelain lines are "XY path", the path from the top of the tree.
+            status.lines().any(|l| own.as_ref().is_none_or(|own| !Path::new(l.get(3..).unwrap_or("")).starts_with(own)))
+        }),
         "drbench_version": crate::VERSION,
         "cores": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
         "episodes_run": timings.len(),
