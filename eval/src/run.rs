@@ -388,8 +388,10 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)], out: &Path) 
         "uncommitted_changes": git(&["status", "--porcelain", "--untracked-files=no"]).map(|status| {
             let top = git(&["rev-parse", "--show-toplevel"]).map(PathBuf::from);
             let own = top.zip(out.canonicalize().ok()).and_then(|(t, o)| o.strip_prefix(t).ok().map(Path::to_path_buf));
-            // Porcelain lines are "XY path", the path from the top of the tree.
-            status.lines().any(|l| own.as_ref().is_none_or(|own| !Path::new(l.get(3..).unwrap_or("")).starts_with(own)))
+            // Porcelain lines are "XY path" (the output comes trimmed, so the
+            // first may have lost a blank of XY), the path from the tree's top.
+            let path = |l: &str| Path::new(l.split_whitespace().last().unwrap_or("")).to_path_buf();
+            status.lines().any(|l| own.as_ref().is_none_or(|own| !path(l).starts_with(own)))
         }),
         "drbench_version": crate::VERSION,
         "cores": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
