@@ -1,4 +1,4 @@
-//! The bad-input table (docs/bad-input.md, issue 15): kinds of bad input a
+//! The bad-input table (docs/bad-input.md, the bad-input work): kinds of bad input a
 //! user can give (scene files, command-line arguments, model files,
 //! datasets, output paths), each run through the binary. Every one must
 //! fail with a non-zero status, no panic, and a message naming what is

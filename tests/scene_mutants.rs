@@ -1,4 +1,4 @@
-//! Property test of the scene loader (issue 15): mutants of the shipped
+//! Property test of the scene loader (the bad-input work): mutants of the shipped
 //! scenes (numbers set to extremes, lines dropped or duplicated, values
 //! retyped, bytes inserted) are either refused with an error naming the file
 //! or accepted, and every accepted one builds a world and runs

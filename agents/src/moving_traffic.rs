@@ -1,6 +1,6 @@
 //! Moving traffic from the lidar alone: the pixels of objects that moved
 //! since the last sweep, for `ours`'s traffic mask without the simulator's
-//! semantic class (issue 12, part 6).
+//! semantic class (the ranker's second version).
 //!
 //! 1. Each pixel with a return goes to the world through its column's pose
 //!    (the ground truth, as the agents' control uses).

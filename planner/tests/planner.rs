@@ -80,7 +80,7 @@ fn an_obstacle_in_the_lane_is_passed_outside_its_ellipse() {
     assert!(s_end > car.s + car.a, "still behind: {s_end}");
 }
 
-/// Issue 13's obstacle cases: an oncoming car in the ego's lane, and a slower
+/// The planner's rework's obstacle cases: an oncoming car in the ego's lane, and a slower
 /// car ahead in it. Over receding cycles every plan keeps its residuals within
 /// the feasibility tolerance (no fallback) and the path driven stays outside
 /// the predicted ellipses.

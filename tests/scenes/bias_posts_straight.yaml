@@ -1,7 +1,7 @@
 # bias_posts_straight: bias_straight.yaml with square posts (0.3 m, 4 m high,
 # flat faces) where it has round poles: the odometry's signed end error
 # along the road without the round objects' view-dependent faces
-# (tests/odometry.rs, issue 11).
+# (tests/odometry.rs, the odometry's fix).
 seed: 31
 road:
   width: 14

@@ -1,7 +1,7 @@
 # bias_straight: the benchmark's road (curbs, sidewalks, crown), a wall with
 # pillars on the left and poles every 6 m on the right, driven straight at
 # constant speed: the odometry's signed end error along the road and in
-# height (tests/odometry.rs, issue 11).
+# height (tests/odometry.rs, the odometry's fix).
 seed: 31
 road:
   width: 14

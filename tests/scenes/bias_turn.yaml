@@ -1,5 +1,5 @@
 # bias_turn: bias_straight's wall and poles along a road that turns 60
-# degrees to the left between two straights (tests/odometry.rs, issue 11).
+# degrees to the left between two straights (tests/odometry.rs, the odometry's fix).
 seed: 32
 road:
   width: 14

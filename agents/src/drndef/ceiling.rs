@@ -1,4 +1,4 @@
-//! How much a dataset's labels can teach (issue 12): the ceiling of any
+//! How much a dataset's labels can teach (the ranker's second version): the ceiling of any
 //! ranker, measured before any model is trained. The seeds are split into
 //! two disjoint halves, and each half's mean label per (scene, station,
 //! offset) is computed. Pairs and triplets of offsets at one station are
