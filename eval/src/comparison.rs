@@ -120,6 +120,23 @@ fn compared<'a>(present: &[&'a str], opts: &'a SummaryOptions) -> Vec<(&'a str, 
     out
 }
 
+/// Every (agent, baseline) of `compared`, its APE and DRL changes by `change`.
+fn changes_of(
+    present: &[&str],
+    opts: &SummaryOptions,
+    change: impl Fn(&str, &str, &str, Measure) -> Option<PairedChange>,
+) -> Vec<Change> {
+    compared(present, opts)
+        .into_iter()
+        .map(|(agent, base)| Change {
+            agent: agent.to_string(),
+            baseline: base.to_string(),
+            ape: change(agent, base, "ape", ape),
+            drl: change(agent, base, "drl", drl),
+        })
+        .collect()
+}
+
 /// The agents whose share of the headroom is measured: all but the
 /// baseline and the oracle.
 fn sharers<'a>(present: &[&'a str], base: &str, oracle: &str) -> Vec<&'a str> {
@@ -145,15 +162,7 @@ pub fn comparisons(
                 key(&format!("{scene}/{what}/{agent}/{base}")),
             )
         };
-        let changes = compared(&present, opts)
-            .into_iter()
-            .map(|(agent, base)| Change {
-                agent: agent.to_string(),
-                baseline: base.to_string(),
-                ape: change(agent, base, "ape", ape),
-                drl: change(agent, base, "drl", drl),
-            })
-            .collect();
+        let changes = changes_of(&present, opts, change);
         let base = opts.baselines.first().map(String::as_str).unwrap_or_default();
         let oracle = opts.oracle.as_str();
         let headroom = (present.contains(&base) && present.contains(&oracle) && base != oracle)
@@ -232,15 +241,7 @@ pub fn pooled(
                 scenes.iter().map(|c| pairs(episodes, &c.scene, agent, base, measure)).collect();
             paired_change(&strata, key(&format!("{name}/{what}/{agent}/{base}")))
         };
-        let changes = compared(&present, opts)
-            .into_iter()
-            .map(|(agent, base)| Change {
-                agent: agent.to_string(),
-                baseline: base.to_string(),
-                ape: change(agent, base, "ape", ape),
-                drl: change(agent, base, "drl", drl),
-            })
-            .collect();
+        let changes = changes_of(&present, opts, change);
         let with_headroom: Vec<&SceneComparison> =
             scenes.iter().copied().filter(|c| c.headroom.as_ref().is_some_and(|h| h.exists)).collect();
         let base = opts.baselines.first().map(String::as_str).unwrap_or_default();
