@@ -60,8 +60,7 @@ pub struct DatasetOptions {
     /// 2026-12-23). By default each seed's drive starts a uniform fraction
     /// of one sweep's travel further along, as a repeat drive's sweeps
     /// would fall, and a label over the seeds is the place's rather than
-    /// one exact path's (docs/ranker.md, "How much of the ceiling is the
-    /// place"). The stations stay where they are either way.
+    /// one exact path's (docs/notes/2026-12-23-ceiling-and-place.md). The stations stay where they are either way.
     #[arg(long)]
     pub exact_phase: bool,
     /// Each seed's drive holds its offset plus a uniform draw in [-J, J]

@@ -5,7 +5,7 @@
 //! by default serves such blocks with `mmap` and gives them back to the
 //! system when freed (or trims the heap's top), so the next step touches
 //! new zeroed pages: measured, a quarter of a training epoch went to page
-//! faults and their zeroing (docs/ranker.md, "Training time"). Blocks up to
+//! faults and their zeroing (docs/notes/2026-12-21-training-heap.md). Blocks up to
 //! 32 MB (glibc's largest threshold on 64-bit) now come from the heap, whose
 //! top is given back only past 2 GB free. This changes where memory comes
 //! from, never a result.

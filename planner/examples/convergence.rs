@@ -2,7 +2,7 @@
 //! residuals after N iterations on the obstacle-free QP problems of
 //! `tests/qp_optimum.rs` (their optima: 62.1, 26.7, 123.1) and on a lane
 //! change past a stopped car. `cargo run --release -p planner --example
-//! convergence` (docs/planner.md, "Convergence").
+//! convergence` (docs/notes/2026-12-14-planner-convergence.md).
 
 use planner::batch::{Batch, BatchOptimizer};
 use planner::bernstein::Basis;

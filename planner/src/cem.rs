@@ -25,7 +25,7 @@ pub struct PlannerConfig {
     pub elites: usize,
     /// CEM iterations per cycle. One by default, as the paper's CEM-MPC
     /// refits its distribution once per MPC iteration, warm-starting the
-    /// next (docs/planner.md, "One CEM iteration a cycle").
+    /// next (docs/notes/2026-12-20-planner-one-cem-iteration.md).
     pub cem_iterations: usize,
     /// Optimizer iterations per CEM iteration.
     pub inner_iterations: usize,

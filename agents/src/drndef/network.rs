@@ -5,7 +5,7 @@
 //! paper's max-pool, flatten and fully connected layers, or a head pooled
 //! over azimuth sectors.
 //!
-//! Sized for a 2-core CPU (docs/ranker.md, "In short"): the first block strides
+//! Sized for a 2-core CPU (docs/ranker.md, "The parts"): the first block strides
 //! the full 16 x 1800 image by 4 along the width, the second by 2, so the
 //! deep blocks work on 16 x 225 maps; about 0.2 M parameters.
 
