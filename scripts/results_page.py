@@ -231,18 +231,33 @@ def main():
     oracle, oracle_back, rule = load(r / "oracle/benchmark.json"), load(r / "oracle/backdrop.json"), load(r / "oracle/rule.json")
     run = load(r / "benchmark/run.json") or {}
     out = ["# Results: drbench against the paper", ""]
-    walls = [load(p).get("wall_s", 0.0) for p in sorted(r.glob("**/run.json"))]
+    # results/runs/ is `drbench run`'s default output, kept out of git: not part of the results.
+    runs = [p for p in sorted(r.glob("**/run.json")) if p.relative_to(r).parts[0] != "runs"]
+    walls = [load(p).get("wall_s", 0.0) for p in runs]
+    commits = {}
+    for p in runs:
+        commits.setdefault((load(p).get("commit") or "?")[:12], []).append(p.parent.relative_to(r).as_posix())
+    if len(commits) == 1:
+        built = f"one build on a clean tree (commit `{next(iter(commits))}`"
+    else:
+        main = max(commits, key=lambda c: len(commits[c]))
+        others = "; ".join(f"`{c}` for {', '.join(d)}" for c, d in commits.items() if c != main)
+        built = (
+            f"builds on a clean tree: commit `{main}`, and {others}, whose simulation, odometry and agents are "
+            f"the same code (the episodes `{main}` drove again gave those of the other commit to the byte but "
+            "for `drbench_version`)"
+        )
     out.append(
-        "Made by the commands of `scripts/regenerate_results.sh` (which runs them all, each resuming), from one "
-        f"build on a clean tree (commit `{(run.get('commit') or '?')[:12]}`; each directory's `run.json` names "
-        "its command, commit, cores and wall time"
+        "Made by the commands of `scripts/regenerate_results.sh` (which runs them all, each resuming), from "
+        + built
+        + "; each directory's `run.json` names its command, commit, cores and wall time"
         + (f"; together {sum(walls) / 3600:.1f} h of wall time on 2 cores" if walls else "")
         + ")"
         + (f", in {args.wall_s / 3600:.1f} h in all" if args.wall_s else "")
         + ". This page is written by `scripts/results_page.py` from the summaries; every number on it is read "
         "from them, and every interval is a 95% bootstrap interval over seeds (paired by seed between agents)."
     )
-    dirty = sorted(p.parent.relative_to(r).as_posix() for p in r.glob("**/run.json") if load(p).get("uncommitted_changes"))
+    dirty = sorted(p.parent.relative_to(r).as_posix() for p in runs if load(p).get("uncommitted_changes"))
     if dirty:
         out.append(
             f" The `run.json` of {', '.join(dirty)} says `uncommitted_changes: true`: those runs rewrote the committed "
