@@ -79,7 +79,7 @@ fn main() -> Result<()> {
         s => bail!("matches {s:?}: both, edges or planes"),
     };
     scene.spec.ego.run_length = scene.spec.ego.run_length.min(60.0);
-    let drive = drbench::study::record(&scene, 0)?;
+    let drive = drbench::commands::study::record(&scene, 0)?;
     let config = odometry::OdometryConfig::default();
     let mut edge_map = VoxelMap::new(config.edge_resolution, MapUpdate::FirstCome);
     let mut plane_map = VoxelMap::new(config.plane_resolution, MapUpdate::FirstCome);

@@ -6,12 +6,16 @@ core and the vector env on every core.
     scripts/bench_python.py [--scene FILE] [--steps N] [--envs N]
 
 Prints the median of five timed runs of N steps each (after one warm-up
-run), for `DriftEnv` and for `DriftVectorEnv` (steps of all its envs per
-second). RAYON_NUM_THREADS=1 pins the single env's sweep to one core.
+run), for `DriftEnv` on one core (a child process with RAYON_NUM_THREADS=1,
+so that its sweep runs on one thread) and for `DriftVectorEnv` on every core
+(steps of all its envs per second), and their ratio.
 """
 
 import argparse
+import os
 import statistics
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -22,6 +26,7 @@ ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDe
 ap.add_argument("--scene", default="scenes/poles_platforms_dense_vs_trees.yaml")
 ap.add_argument("--steps", type=int, default=200)
 ap.add_argument("--envs", type=int, default=2)
+ap.add_argument("--single-only", action="store_true", help=argparse.SUPPRESS)
 args = ap.parse_args()
 
 
@@ -39,8 +44,12 @@ def timed(reset, step, per_step):
     return statistics.median(rates)
 
 
-env = drbench.DriftEnv(args.scene)
-one = timed(lambda: env.reset(seed=0), lambda: env.step(np.array([0.0])), 1)
+if args.single_only:
+    env = drbench.DriftEnv(args.scene)
+    print(timed(lambda: env.reset(seed=0), lambda: env.step(np.array([0.0])), 1))
+    sys.exit()
+child = [sys.executable, __file__, "--scene", args.scene, "--steps", str(args.steps), "--single-only"]
+one = float(subprocess.run(child, env={**os.environ, "RAYON_NUM_THREADS": "1"}, capture_output=True, text=True, check=True).stdout)
 vec = drbench.DriftVectorEnv(args.scene, args.envs)
 many = timed(lambda: vec.reset(seed=0), lambda: vec.step(np.zeros((args.envs, 1))), args.envs)
 print(f"DriftEnv: {one:.0f} steps/s; DriftVectorEnv x{args.envs}: {many:.0f} steps/s ({many / one:.2f}x)")

@@ -12,9 +12,9 @@ use std::fs;
 use std::path::Path;
 use std::process::Command;
 
-use agents::drndef::dataset::{FORMAT, IMAGES, MANIFEST};
-use agents::drndef::{Manifest, Sample};
 use common::{root, BIN};
+use ranker::dataset::{FORMAT, IMAGES, MANIFEST};
+use ranker::{Manifest, Sample};
 
 /// One bad input: what it is, the files it needs (path, bytes) and the
 /// arguments; `expect` are parts the message must contain.

@@ -68,7 +68,7 @@ fn the_python_lane_keeper_drives_the_path_of_its_rust_twin() {
 
     let scene = Scene::load(&scene_path).unwrap();
     // Seed 0's repeat drive, as `run` drove it.
-    let scene = drbench::repeat::moved_start(&scene, drbench::repeat::start_phase_m(&scene, 0));
+    let scene = drbench::episode::repeat::moved_start(&scene, drbench::episode::repeat::start_phase_m(&scene, 0));
     let twin = run_episode(&scene, &mut KeepLaneTwin::default(), 0);
     let python = fs::read_to_string(dir.join("short_curve/keep_lane-seed0/groundtruth.tum")).unwrap();
     assert_eq!(python.lines().count(), twin.groundtruth.len());

@@ -431,14 +431,16 @@ fn an_episode_that_cannot_write_fails_the_run_and_leaves_no_metrics() {
         let out = run_short_vc(&dir, &[]);
         assert!(!out.status.success());
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains(&tmp.display().to_string()) && err.contains("No space left on device"), "{err}");
+        // The message names the file the run was writing (its temporary twin is gone).
+        let named = episode.join(file).display().to_string();
+        assert!(err.contains(&named) && err.contains("No space left on device"), "{err}");
         assert!(!episode.join("metrics.json").exists() && !tmp.exists(), "{file}");
     }
 }
 
 /// Signed lateral error of the ground-truth path against the lane centre,
 /// after the first `settle` metres.
-fn lane_errors(scene: &Scene, poses: &[drbench::drift::StampedPose], settle: f64) -> Vec<f64> {
+fn lane_errors(scene: &Scene, poses: &[drbench::measure::drift::StampedPose], settle: f64) -> Vec<f64> {
     let lane = scene.road.lane_center(scene.spec.ego.lane);
     poses
         .iter()
@@ -727,7 +729,7 @@ fn seeds_are_repeat_drives_shared_by_the_agents_of_a_seed() {
     }
     assert_ne!(phase("vc", 0), phase("vc", 1));
     // The first true pose is the moved start's.
-    let truth = drbench::plots::read_tum(&dir.join("short_poles/vc-seed1/groundtruth.tum")).unwrap();
+    let truth = drbench::io::plots::read_tum(&dir.join("short_poles/vc-seed1/groundtruth.tum")).unwrap();
     let (s0, _) = scene.road.to_frenet(truth[0][1], truth[0][2]);
     assert!((s0 - scene.spec.ego.start_s - phase("vc", 1)).abs() < 0.3, "{s0}");
     assert!(run(&["--exact-phase"]).contains("4 episodes run, 0 already finished"));
@@ -777,7 +779,7 @@ fn the_oracle_chooses_an_offset_that_a_reference_then_drives() {
         serde_json::from_slice(&fs::read(out.join("short_poles/oracle-offset-seed0/metrics.json")).unwrap()).unwrap();
     assert_eq!(m["agent"], "oracle-offset");
     // It ends the run at its offset.
-    let truth = drbench::plots::read_tum(&out.join("short_poles/oracle-offset-seed0/groundtruth.tum")).unwrap();
+    let truth = drbench::io::plots::read_tum(&out.join("short_poles/oracle-offset-seed0/groundtruth.tum")).unwrap();
     let end = truth.last().unwrap();
     let (_, d) = Scene::load(&scene).unwrap().road.to_frenet(end[1], end[2]);
     assert!((d - best).abs() < 0.3, "ends at {d} m, holds {best}");

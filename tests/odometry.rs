@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use agents::{Action, Agent, AgentFault, Observation};
+use drbench::commands::study::{end_error, EndError};
 use drbench::episode::{run_episode, EpisodeOutput};
-use drbench::study::{end_error, EndError};
 use sim::{Control, Scene};
 
 fn scene(name: &str) -> Scene {
@@ -80,7 +80,7 @@ fn end_errors(name: &str) -> Vec<EndError> {
     (0..3)
         .map(|seed| {
             let out = drive(name, seed);
-            let poses = |v: &[drbench::drift::StampedPose]| v.iter().map(|p| p.pose).collect::<Vec<_>>();
+            let poses = |v: &[drbench::measure::drift::StampedPose]| v.iter().map(|p| p.pose).collect::<Vec<_>>();
             end_error(&poses(&out.groundtruth), &poses(&out.odometry))
         })
         .collect()

@@ -4,7 +4,6 @@
 
 #![warn(missing_docs)]
 
-pub mod drndef;
 pub mod edge;
 pub mod external;
 pub mod lidar_input;
@@ -148,7 +147,7 @@ pub enum AgentError {
     Unknown(String),
     /// The ranker model of `ours` cannot be loaded.
     #[error(transparent)]
-    Model(#[from] drndef::ModelError),
+    Model(#[from] ranker::ModelError),
 }
 
 /// The agents this build knows, by their command-line names.
@@ -198,7 +197,7 @@ impl AgentKind {
     }
 
     /// A fresh agent; `ours` runs `ranker`, or the built-in model if none.
-    pub fn build(self, ranker: Option<&drndef::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
+    pub fn build(self, ranker: Option<&ranker::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
         // Episodes are the unit of parallelism: a planner inside one stays
         // on its thread. Nested in the episodes' pool, a planner waiting for
         // its chunks could take up another episode's work, and its plan_ms
@@ -210,7 +209,7 @@ impl AgentKind {
             AgentKind::Ours | AgentKind::OursLidar => {
                 let ranker = match ranker {
                     Some(r) => r.clone(),
-                    None => drndef::DriftRanker::load_or_built_in(None)?,
+                    None => ranker::DriftRanker::load_or_built_in(None)?,
                 };
                 let traffic = match self {
                     AgentKind::OursLidar => ours::TrafficMask::Lidar(Default::default()),
@@ -236,7 +235,7 @@ impl std::fmt::Display for AgentKind {
 }
 
 /// Builds an agent by its command-line name; `ours` runs `ranker`.
-pub fn by_name(name: &str, ranker: Option<&drndef::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
+pub fn by_name(name: &str, ranker: Option<&ranker::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
     name.parse::<AgentKind>()?.build(ranker)
 }
 

@@ -22,7 +22,7 @@ use std::collections::{HashMap, VecDeque};
 
 use sim::Scan;
 
-use crate::drndef::RangeImage;
+use ranker::RangeImage;
 
 /// A point is moved when the sweep `LOOKBACK_SWEEPS` back had none this
 /// close (m).
@@ -197,7 +197,7 @@ fn horizontal_extent(points: impl Iterator<Item = [f64; 3]>) -> f64 {
 /// (seed `seed`) in its lane at its desired speed, `frames` sweeps at most:
 /// how the mask agrees with the simulator's classes.
 pub fn agreement_with_classes(scene: &sim::Scene, seed: u64, frames: usize) -> Vec<(usize, usize)> {
-    use crate::drndef::ground::heights_above_ground;
+    use ranker::inference::ground::heights_above_ground;
     let mut world = sim::World::new(scene, seed);
     let mut detector = MovingTraffic::default();
     let mut tally = vec![(0usize, 0usize); sim::Class::ALL.len()];

@@ -7,13 +7,13 @@ use std::time::Instant;
 
 use sim::{Class, Scan};
 
-use crate::drndef::features::vehicle_pixels;
-use crate::drndef::ground::heights_above_ground;
-use crate::drndef::network::{COLUMNS, ROWS, R_MAX};
-use crate::drndef::{select, DriftRanker, Explained, PixelFacts, RangeImage, Selection, SelectionConfig};
 use crate::moving_traffic::MovingTraffic;
 use crate::planned::FeatureSource;
 use crate::{GrayImage, Observation, Telemetry};
+use ranker::inference::features::vehicle_pixels;
+use ranker::inference::ground::heights_above_ground;
+use ranker::inference::network::{COLUMNS, ROWS, R_MAX};
+use ranker::{select, DriftRanker, Explained, PixelFacts, RangeImage, Selection, SelectionConfig};
 
 /// What `ours` makes of one scan.
 pub struct Perception {

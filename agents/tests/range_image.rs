@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use agents::drndef::RangeImage;
+use ranker::RangeImage;
 use sim::{Control, Scene, World};
 
 #[test]

@@ -4,14 +4,14 @@
 
 use std::path::PathBuf;
 
-use agents::drndef::TrainConfig;
 use clap::{Parser, Subcommand};
+use ranker::TrainConfig;
 
-use crate::dataset::DatasetOptions;
-use crate::oracle::OracleOptions;
-use crate::run::{RunOptions, DEFAULT_SEEDS};
-use crate::study::StudyOptions;
-use crate::summary::SummaryOptions;
+use crate::commands::dataset::DatasetOptions;
+use crate::commands::oracle::OracleOptions;
+use crate::commands::run::{RunOptions, DEFAULT_SEEDS};
+use crate::commands::study::StudyOptions;
+use crate::measure::summary::SummaryOptions;
 
 /// The `drbench` command line.
 #[derive(Parser)]
@@ -174,15 +174,15 @@ pub struct TrainArgs {
     pub seed: u64,
     /// The loss: `ranking` (pairs with soft targets) or `paper` (eq. 1, triplets).
     #[arg(long, default_value = "ranking")]
-    pub loss: agents::drndef::train::LossKind,
+    pub loss: ranker::training::LossKind,
     /// The network's head: `sectors` (pooled over azimuth sectors, exactly
     /// explained) or `dense` (the paper's fully connected layers, GradCAM).
     #[arg(long, default_value = "sectors")]
-    pub head: agents::drndef::HeadKind,
+    pub head: ranker::HeadKind,
     /// The label the offsets are ordered by: `drift` (over the stretch
     /// ahead), `rate`, or `spread` (of the error over the seeds).
     #[arg(long, default_value = "drift")]
-    pub label: agents::drndef::Label,
+    pub label: ranker::Label,
     /// A dataset of scenes never trained on, to report the model's accuracy on.
     #[arg(long)]
     pub test: Option<PathBuf>,

@@ -1,5 +1,14 @@
 //! drbench: episodes, metrics, reports, benchmarks and the command line,
-//! on top of the `sim` world and the `agents`.
+//! on top of the `sim` world and the `agents`, in four layers, each using
+//! only those before it:
+//!
+//! - [`measure`]: what an episode's numbers are (the tally of a drive, the
+//!   drift, the metrics) and the statistics over episodes (intervals, tests,
+//!   the summary's groups and comparisons);
+//! - [`episode`]: the episode pipeline (world, lidar, odometry, agent, step
+//!   by step), which agents a run drives, and the seeds' repeat drives;
+//! - [`io`]: files in and out (episode outputs, KITTI, rerun logs, plots);
+//! - [`commands`]: one module per subcommand of the `drbench` binary.
 
 #![warn(missing_docs)]
 
@@ -8,28 +17,9 @@
 /// `drbench_version`, so that `run` redoes the episodes of another build.
 pub const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (", env!("DRBENCH_COMMIT"), ")");
 
-pub mod bench;
 pub mod cli;
-pub mod compare;
-pub mod comparison;
-pub mod dataset;
-pub mod drift;
+pub mod commands;
 pub mod episode;
-pub mod feature_classes;
 pub mod heap;
-pub mod kitti;
-pub mod metrics;
-pub mod oracle;
-pub mod output;
-pub mod plots;
-pub mod ranker;
-pub mod ranker_text;
-pub mod recording;
-pub mod reference;
-pub mod repeat;
-pub mod roster;
-pub mod run;
-pub mod stats;
-pub mod study;
-pub mod summary;
-pub mod tally;
+pub mod io;
+pub mod measure;

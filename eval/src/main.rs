@@ -5,13 +5,14 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use agents::drndef::dataset::Dataset;
-use agents::drndef::TrainConfig;
 use anyhow::{bail, Context, Result};
 use clap::Parser;
 use drbench::cli::{BenchCommand, Cli, Command, ScenesCommand, TrainArgs};
-use drbench::summary::SummaryOptions;
-use drbench::{bench, compare, dataset, oracle, ranker, ranker_text, run, study};
+use drbench::commands::{bench, compare, dataset, model, model_text, oracle, run, study};
+use drbench::measure::summary::SummaryOptions;
+use ranker::dataset::Dataset;
+use ranker::TrainConfig;
+
 use sim::scene::generate::Frontage;
 
 /// Standard output was closed before everything was printed (`drbench ... |
@@ -84,7 +85,7 @@ fn command_line() -> String {
 fn run_command(opts: run::RunOptions) -> Result<ExitCode> {
     let report = run::run(&opts)?;
     out!("{}\n{}", report.summary.markdown(), report.summary.comparison_markdown())?;
-    let mean = drbench::metrics::EpisodeTiming::mean(report.timings.iter().map(|(_, t)| t));
+    let mean = drbench::measure::metrics::EpisodeTiming::mean(report.timings.iter().map(|(_, t)| t));
     out!(
         "{} episodes run, {} already finished; {:.1} s wall; per frame: simulator {:.1} ms, agent {:.2} ms (means)",
         report.ran,
@@ -136,7 +137,7 @@ fn dataset_merge_command(datasets: &[PathBuf], out: &Path) -> Result<ExitCode> {
     let parts = datasets
         .iter()
         .map(|d| Ok((d.clone(), Dataset::load(d)?)))
-        .collect::<Result<Vec<_>, agents::drndef::dataset::DatasetError>>()?;
+        .collect::<Result<Vec<_>, ranker::dataset::DatasetError>>()?;
     let data = Dataset::merge(parts, &command_line())?;
     data.save(out)?;
     out!(
@@ -150,7 +151,7 @@ fn dataset_merge_command(datasets: &[PathBuf], out: &Path) -> Result<ExitCode> {
 }
 
 fn train_command(args: TrainArgs) -> Result<ExitCode> {
-    let opts = ranker::TrainOptions {
+    let opts = model::TrainOptions {
         config: TrainConfig {
             epochs: args.epochs,
             seed: args.seed,
@@ -167,7 +168,7 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
     };
     // An epoch's line that cannot be printed does not stop the training:
     // the model and its provenance are what it is for.
-    let p = ranker::run_training(&opts, &mut |e| {
+    let p = model::run_training(&opts, &mut |e| {
         let _ = out!(
             "epoch {:>3}: train loss {:.4}  validation loss {:.4}  triplet accuracy {:.3} ({} triplets)  pair accuracy {:.3} ({} pairs)  {:.0} items/s  {:.1} s",
             e.epoch, e.train_loss, e.validation.loss, e.validation.accuracy, e.validation.triplets, e.validation.pair_accuracy, e.validation.pairs, e.items_per_s, e.seconds
@@ -177,7 +178,7 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
         "best epoch {}; model {} (provenance {})",
         p.best_epoch,
         opts.out.display(),
-        ranker::provenance_path(&opts.out).display()
+        model::provenance_path(&opts.out).display()
     )?;
     for (what, r) in [("validation", Some(&p.validation)), ("test", p.test.as_ref())] {
         if let Some(r) = r {
@@ -188,8 +189,8 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
 }
 
 /// A model's report on a dataset, as `train` and `explain` print it.
-fn print_report(what: &str, r: &ranker::RankerReport) -> Result<()> {
-    out!("{}", ranker_text::report(what, r).trim_end())
+fn print_report(what: &str, r: &model::RankerReport) -> Result<()> {
+    out!("{}", model_text::report(what, r).trim_end())
 }
 
 fn explain_command(
@@ -199,28 +200,28 @@ fn explain_command(
     against_ranks: &[PathBuf],
     out: &Path,
 ) -> Result<ExitCode> {
-    let ranker = agents::drndef::DriftRanker::load_or_built_in(model.as_deref())?;
+    let ranker = ranker::DriftRanker::load_or_built_in(model.as_deref())?;
     let models = against
         .iter()
-        .map(|p| Ok((p.display().to_string(), agents::drndef::DriftRanker::load(p)?)))
+        .map(|p| Ok((p.display().to_string(), ranker::DriftRanker::load(p)?)))
         .collect::<Result<Vec<_>>>()?;
-    let data = agents::drndef::Dataset::load(dataset)?;
-    let mut rivals: Vec<(String, ranker::RivalRanks)> =
-        models.iter().map(|(n, r)| (n.clone(), ranker::RivalRanks::Model(r))).collect();
+    let data = ranker::Dataset::load(dataset)?;
+    let mut rivals: Vec<(String, model::RivalRanks)> =
+        models.iter().map(|(n, r)| (n.clone(), model::RivalRanks::Model(r))).collect();
     for p in against_ranks {
-        rivals.push((p.display().to_string(), ranker::RivalRanks::Given(ranker::read_ranks(p, data.len())?)));
+        rivals.push((p.display().to_string(), model::RivalRanks::Given(model::read_ranks(p, data.len())?)));
     }
-    for p in ranker::explain_pictures(&ranker, &data, out)? {
+    for p in model::explain_pictures(&ranker, &data, out)? {
         out!("{}", p.display())?;
     }
-    let report = ranker::judge(&ranker, &rivals, &data, dataset, &data.hash(), &[], &TrainConfig::default())?;
+    let report = model::judge(&ranker, &rivals, &data, dataset, &data.hash(), &[], &TrainConfig::default())?;
     print_report(&format!("{} ({:?} head)", dataset.display(), ranker.head_kind()), &report)?;
     Ok(ExitCode::SUCCESS)
 }
 
 fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
-    let manifest = agents::drndef::dataset::Manifest::load(dataset)?;
-    let c = agents::drndef::ceiling::ceiling(&manifest.samples);
+    let manifest = ranker::dataset::Manifest::load(dataset)?;
+    let c = ranker::evaluation::ceiling::ceiling(&manifest.samples);
     if json {
         out!("{}", serde_json::to_string_pretty(&c)?)?;
         return Ok(ExitCode::SUCCESS);
@@ -239,7 +240,7 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
         c.offsets
     )?;
     let both =
-        |a: &agents::drndef::ceiling::Accuracy| format!("pairs {}, triplets {}", show(a.pairs), show(a.triplets));
+        |a: &ranker::evaluation::ceiling::Accuracy| format!("pairs {}, triplets {}", show(a.pairs), show(a.triplets));
     let labels = [
         ("drift over the stretch (m)", Some(&c.drift)),
         ("drift rate (m/m)", c.rate.as_ref()),
@@ -279,9 +280,7 @@ fn generate_scenes_command(n: u64, seed: u64, frontages: &[Frontage], out: &Path
         let path = out.join(format!("{}.yaml", g.name));
         // Checked before it is written: a generated scene is always valid.
         sim::Scene::from_yaml(&g.yaml, &path)?;
-        let partial = path.with_extension("yaml.partial");
-        std::fs::write(&partial, &g.yaml).with_context(|| format!("{}: cannot write", partial.display()))?;
-        std::fs::rename(&partial, &path).with_context(|| format!("{}: cannot write", path.display()))?;
+        util::write_atomic(&path, g.yaml.as_bytes())?;
     }
     out!("{n} scenes of seed {seed} written to {}", out.display())?;
     Ok(ExitCode::SUCCESS)

@@ -3,7 +3,7 @@
 that learns where to drive laterally, with Gymnasium's tools. Not run by CI.
 
     pip install ./python stable-baselines3
-    python3 examples/python/ppo_offsets.py --steps 100000 --out ppo_offsets.zip
+    python3 examples/python/ppo_offsets.py --steps 100000 --budget-min 30 --out ppo_offsets.zip
     python3 examples/python/ppo_offsets.py --evaluate ppo_offsets.zip --seeds 10
 
 Training uses the training scenes only (scenes/train/, scenes/train_open/),
@@ -12,7 +12,10 @@ benchmark scenes on seeds 0..N-1 and prints each episode's APE beside vc's
 on the same seed and the paired change with a bootstrap 95% interval. The
 policy sees the range image min-pooled to 16 x 180 (0.1 m resolution in
 range, 2 deg in azimuth) and the ego state; it picks a lateral offset target
-every 10 sweeps (1 s), which Stanley tracks.
+every 10 sweeps (1 s), which Stanley tracks. Training stops at --steps
+decisions or after --budget-min minutes of wall time, whichever comes first;
+the learning curve (every episode's return) is the Monitor's CSV beside the
+model, and its summary (mean return per tenth of the episodes) is printed.
 """
 
 import argparse
@@ -106,20 +109,41 @@ def evaluate(model_path, seeds):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--steps", type=int, default=100_000, help="decisions to train on (each 1 s of driving)")
+    ap.add_argument("--budget-min", type=float, default=None, help="stop training after this many minutes")
     ap.add_argument("--out", default="ppo_offsets.zip")
     ap.add_argument("--evaluate", default=None, help="a trained model to drive the static benchmark scenes")
     ap.add_argument("--seeds", type=int, default=10)
     args = ap.parse_args()
     if args.evaluate:
         return evaluate(args.evaluate, args.seeds)
+    import time
+
     from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.monitor import Monitor
+
+    class Budget(BaseCallback):
+        """Stops the training once its wall-time budget is spent."""
+
+        def __init__(self, minutes):
+            super().__init__()
+            self.end = time.monotonic() + 60 * minutes if minutes else None
+
+        def _on_step(self):
+            return self.end is None or time.monotonic() < self.end
 
     scenes = sorted(glob.glob("scenes/train/*.yaml") + glob.glob("scenes/train_open/*.yaml"))
     env = Monitor(SceneCycle(scenes, seed=0), filename=args.out + ".monitor.csv")
-    model = PPO("MultiInputPolicy", env, n_steps=512, batch_size=64, seed=0, verbose=1)
-    model.learn(total_timesteps=args.steps)
+    model = PPO("MultiInputPolicy", env, n_steps=512, batch_size=64, seed=0, verbose=0)
+    start = time.monotonic()
+    model.learn(total_timesteps=args.steps, callback=Budget(args.budget_min))
     model.save(args.out)
+    returns = env.get_episode_rewards()
+    print(f"{model.num_timesteps} decisions, {len(returns)} episodes in {(time.monotonic() - start) / 60:.1f} min")
+    tenth = max(1, len(returns) // 10)
+    for i in range(0, len(returns), tenth):
+        block = returns[i : i + tenth]
+        print(f"episodes {i + 1}-{i + len(block)}: mean return {np.mean(block):+.4f}")
     print(f"model {args.out}; learning curve (episode returns) in {args.out}.monitor.csv")
 
 

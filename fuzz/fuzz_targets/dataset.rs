@@ -4,9 +4,9 @@
 //! dataset whose labels and triplets can be computed.
 #![no_main]
 
-use agents::drndef::dataset::{CLASSES, IMAGES, MANIFEST};
-use agents::drndef::range_image::{COLUMNS, ROWS};
-use agents::drndef::Dataset;
+use ranker::dataset::{CLASSES, IMAGES, MANIFEST};
+use ranker::inference::range_image::{COLUMNS, ROWS};
+use ranker::Dataset;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -5,8 +5,8 @@
 use std::path::Path;
 use std::sync::Once;
 
-use agents::drndef::range_image::{COLUMNS, ROWS};
-use agents::drndef::DriftRanker;
+use ranker::inference::range_image::{COLUMNS, ROWS};
+use ranker::DriftRanker;
 use libfuzzer_sys::fuzz_target;
 
 static QUIET: Once = Once::new();

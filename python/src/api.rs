@@ -225,7 +225,7 @@ fn run_episode(
         } else {
             return Err(PyValueError::new_err("agent: give a built-in agent's name or a callable"));
         };
-        let (moved, phase) = drbench::repeat::seed_drive(&scene, seed, exact_phase);
+        let (moved, phase) = drbench::episode::repeat::seed_drive(&scene, seed, exact_phase);
         // A Python agent takes the GIL back itself at every frame.
         let mut out = py.detach(|| drbench::episode::run_episode(&moved, driver.as_mut(), seed));
         out.metrics.start_phase_m = phase;

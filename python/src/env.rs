@@ -5,14 +5,14 @@
 
 use std::sync::Arc;
 
-use agents::drndef::network::R_MAX;
 use agents::ours::range_image_of;
 use agents::planned::{FeatureSource, PlannerAgent};
 use agents::{Agent, Observation, Stanley, Telemetry};
-use drbench::drift;
+use drbench::episode::repeat;
 use drbench::episode::EpisodeRun;
-use drbench::repeat;
-use drbench::tally::Verdict;
+use drbench::measure::drift;
+use drbench::measure::tally::Verdict;
+use ranker::inference::network::R_MAX;
 use sim::{Control, Scene, VehicleParams};
 
 /// The range image's layout, the ranker's (rows, columns).
@@ -309,7 +309,7 @@ impl EnvCore {
 
     /// Ends the episode: its metrics as `metrics.json` holds them, under
     /// the agent name `agent` (None before any reset).
-    pub fn finish(&mut self, agent: &str) -> Option<drbench::metrics::EpisodeMetrics> {
+    pub fn finish(&mut self, agent: &str) -> Option<drbench::measure::metrics::EpisodeMetrics> {
         let mut metrics = self.run.take()?.finish(agent, None).metrics;
         metrics.start_phase_m = drift::round(self.phase_m, 6);
         self.ended = true;

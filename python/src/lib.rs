@@ -190,7 +190,7 @@ impl Env {
     }
 }
 
-/// N environments of one configuration, stepped on threads with the GIL
+/// N environments of one configuration, stepped in rayon's pool with the GIL
 /// released (the Rust side of `drbench.DriftVectorEnv`). Autoreset is
 /// Gymnasium's next-step mode: the step after an episode ends resets that
 /// environment (with the next seed of its own sequence) and returns its first
@@ -320,20 +320,14 @@ impl VecEnv {
     }
 }
 
-/// `f` on every slot, each on its own thread (environments are independent
-/// and deterministic, so the outcome is the same on any number of cores).
+/// `f` on every slot, each a task of rayon's pool, as `drbench run` drives
+/// its episodes: a slot's own parallel work (the lidar's sweep) is stolen
+/// by whichever worker is idle, where threads of their own would wait on
+/// the pool for it. Environments are independent and deterministic, so the
+/// outcome is the same on any number of cores.
 fn parallel<T: Send>(envs: &mut [Slot], f: impl Fn(&mut Slot, usize) -> T + Sync) -> Vec<T> {
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = envs
-            .iter_mut()
-            .enumerate()
-            .map(|(i, slot)| {
-                let f = &f;
-                scope.spawn(move || f(slot, i))
-            })
-            .collect();
-        handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
-    })
+    use rayon::prelude::*;
+    envs.par_iter_mut().enumerate().with_max_len(1).map(|(i, slot)| f(slot, i)).collect()
 }
 
 /// A `(rings, columns, 3)` array of `points` as float32, for `World.sweep`.

@@ -1,12 +1,15 @@
 //! Small pieces every drbench crate may use without depending on another:
 //! a content hash and keyed random numbers, the two things that make runs
-//! reproducible byte for byte, and the rounding of written numbers.
+//! reproducible byte for byte, the rounding of written numbers, and the one
+//! way files are written (whole or not at all).
 
 #![warn(missing_docs)]
 
+pub mod fs;
 pub mod hash;
 pub mod rng;
 
+pub use fs::{temp_path, write_atomic, WriteError};
 pub use hash::{fnv1a, fnv1a_continue};
 pub use rng::KeyedRng;
 
