@@ -812,3 +812,33 @@ fn the_oracle_chooses_an_offset_that_a_reference_then_drives() {
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(!bad.status.success() && err.contains(f) && err.contains("not an oracle file"), "{err}");
 }
+
+/// `vc` held 1 m left: a library user's own agent.
+fn held_left() -> Box<dyn Agent> {
+    let mut vc = agents::Stanley::default();
+    vc.target_d = Some(1.0);
+    Box::new(vc)
+}
+
+#[test]
+fn a_custom_agent_runs_beside_the_built_ins_and_is_driven_again_when_its_version_changes() {
+    use drbench::commands::run::{load_scenes, run_agents, RunOptions};
+    use drbench::episode::roster::AgentChoice;
+    let dir = tmp_dir("custom-agent");
+    let mut opts = RunOptions::new(vec![test_scene("short_poles.yaml")], dir.0.clone());
+    opts.seeds = 1;
+    opts.show_progress = false;
+    let scenes = load_scenes(&opts.scenes).unwrap();
+    let vc = AgentChoice::BuiltIn(agents::AgentKind::Vc);
+    let mine = |version: &str| AgentChoice::custom("left", version, |_, _| held_left()).unwrap();
+    let first = run_agents(&opts, &scenes, &[vc.clone(), mine("v1")]).unwrap();
+    assert_eq!(first.ran, 2);
+    assert_eq!(first.summary.agents(), ["vc", "left"]);
+    let metrics = fs::read_to_string(dir.0.join("short_poles/left-seed0/metrics.json")).unwrap();
+    assert!(metrics.contains("\"agent\": \"left\""), "{metrics}");
+    // The same version resumes; another is driven again, and only it.
+    assert_eq!(run_agents(&opts, &scenes, &[vc.clone(), mine("v1")]).unwrap().ran, 0);
+    assert_eq!(run_agents(&opts, &scenes, &[vc, mine("v2")]).unwrap().ran, 1);
+    // A built-in agent's name is refused.
+    assert!(AgentChoice::custom("ours", "v1", |_, _| held_left()).is_err());
+}

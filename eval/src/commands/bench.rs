@@ -4,10 +4,44 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
+use ranker::dataset::{Dataset, Manifest, Sample, FORMAT};
+use ranker::inference::network::{COLUMNS, ROWS, R_MAX};
+use ranker::training::LossKind;
+use ranker::{train, DriftRanker, HeadKind, SelectionConfig, TrainConfig};
+use serde::Serialize;
 use serde_json::json;
 use sim::{Control, Scene, World};
 
 use crate::measure::drift::round;
+
+/// One row of `drbench bench`: what was timed, on how many threads, its
+/// median (none for a trace), and what else that bench reports.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchRow {
+    /// The bench's name, e.g. `lidar`.
+    pub bench: String,
+    /// The threads it ran on.
+    pub threads: usize,
+    /// The median wall time (ms).
+    pub median_ms: Option<f64>,
+    /// The bench's own figures and settings (a JSON object).
+    #[serde(flatten)]
+    pub details: serde_json::Map<String, serde_json::Value>,
+}
+
+impl BenchRow {
+    fn new(bench: impl Into<String>, threads: usize, median_ms: Option<f64>) -> BenchRow {
+        BenchRow { bench: bench.into(), threads, median_ms, details: serde_json::Map::new() }
+    }
+
+    /// The row with `details` (a JSON object) added.
+    fn with(mut self, details: serde_json::Value) -> BenchRow {
+        if let serde_json::Value::Object(map) = details {
+            self.details.extend(map);
+        }
+        self
+    }
+}
 
 /// Median of the wall times (ms) of `runs` calls after `warmup` calls.
 pub fn median_ms(warmup: usize, runs: usize, f: impl FnMut()) -> f64 {
@@ -36,7 +70,7 @@ fn median(mut values: Vec<f64>) -> f64 {
 
 /// The VLP-16 sweep (ours) against the same rays through rapier's query
 /// pipeline, on a scene of scenes/, with the ego driving at v_des.
-pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> {
+pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<BenchRow>> {
     let scene = Scene::load(scene_path)?;
     let mut world = World::new(&scene, 0);
     // Drive 20 m in, so the sensor sees the scene rather than its start
@@ -54,9 +88,8 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> 
     let moved = sim::Pose3 { x: p.x + v * dt * p.yaw.cos(), y: p.y + v * dt * p.yaw.sin(), ..p };
     let path = [p, moved];
     let rays = world.lidar.config.rays() as f64;
-    let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut rows = Vec::new();
-    for threads in [threads_all, 1] {
+    for threads in [all_threads(), 1] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         let ours = pool.install(|| {
             wall_times_ms(3, scans, || {
@@ -71,10 +104,7 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> 
         for (name, times) in [("lidar", ours), ("lidar_rapier_query_pipeline", rapier)] {
             let fastest = times.iter().copied().fold(f64::INFINITY, f64::min);
             let ms = median(times);
-            rows.push(json!({
-                "bench": name,
-                "threads": threads,
-                "median_ms": round(ms, 3),
+            rows.push(BenchRow::new(name, threads, Some(round(ms, 3))).with(json!({
                 // On a host shared with other tenants the fastest sweep is
                 // the time least moved by them: the figure to compare two
                 // builds by (the median is the one to quote).
@@ -82,7 +112,7 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> 
                 "rays_per_s": (rays / (ms / 1e3)).round(),
                 "scene": scene.name,
                 "primitives": world.statics.len(),
-            }));
+            })));
         }
     }
     Ok(rows)
@@ -90,7 +120,7 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<serde_json::Value>> 
 
 /// The whole odometry (features, deskew, scan-to-scan, mapping) per sweep,
 /// on one core, over sweeps recorded while `vc` drives a scene.
-pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Value>> {
+pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<BenchRow>> {
     let mut scene = Scene::load(scene_path)?;
     scene.spec.ego.time_limit = Some(sweeps as f64 * scene.lidar.period);
     let mut scans = Vec::new();
@@ -108,20 +138,17 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<serde_json::Valu
         scans.iter().map(|s| loam.process(s).diagnostics).collect::<Vec<_>>()
     });
     let median_of = |f: fn(&odometry::Diagnostics) -> f64| round(median(diags.iter().skip(1).map(f).collect()), 3);
-    Ok(vec![json!({
-        "bench": "odometry",
-        "threads": 1,
-        "median_ms": median_of(|d| d.total_ms),
+    Ok(vec![BenchRow::new("odometry", 1, Some(median_of(|d| d.total_ms))).with(json!({
         "features_ms": median_of(|d| d.features_ms),
         "mapping_ms": median_of(|d| d.mapping_ms),
         "sweeps": diags.len(),
         "scene": scene.name,
-    })])
+    }))])
 }
 
 /// One full CEM-MPC cycle (all CEM and optimizer iterations) with
 /// `samples` samples and 5 moving obstacles, on all cores and on one.
-pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Vec<serde_json::Value>> {
+pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Vec<BenchRow>> {
     use planner::{CemPlanner, Obstacle, PlannerConfig, Problem};
     let obstacle = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
     let problem = Problem::reference(
@@ -141,35 +168,31 @@ pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Ve
             .trace(&problem, iterations)
             .iter()
             .map(|p| {
-                json!({
-                    "bench": "planner-trace", "threads": 1, "median_ms": null, "iteration": p.iteration,
+                BenchRow::new("planner-trace", 1, None).with(json!({
+                    "iteration": p.iteration,
                     "cost": p.cost, "obstacle": p.obstacle, "road": p.road, "dynamics": p.dynamics,
                     "feasible_share": p.feasible,
-                })
+                }))
             })
             .collect());
     }
-    let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut rows = Vec::new();
-    for threads in [threads_all, 1] {
+    for threads in [all_threads(), 1] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         let config = PlannerConfig { samples, ..PlannerConfig::default() };
         let mut planner = CemPlanner::new(config);
         let mut last = None;
         let ms = pool.install(|| median_ms(3, cycles, || last = Some(planner.plan(&problem))));
         let plan = last.expect("ran");
-        rows.push(json!({
-            "bench": "planner",
-            "threads": threads,
+        rows.push(BenchRow::new("planner", threads, Some(round(ms, 3))).with(json!({
             "samples": samples,
-            "median_ms": round(ms, 3),
             // The products' FLOP over the whole cycle's time: a floor on
             // the products' own rate.
             "product_gflop_per_s": round(planner.product_flop_per_cycle() / (ms * 1e6), 1),
             "cem_iterations": config.cem_iterations,
             "inner_iterations": config.inner_iterations,
             "feasible": plan.feasible,
-        }));
+        })));
     }
     Ok(rows)
 }
@@ -179,20 +202,9 @@ pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Ve
 /// model and a fresh network of the other head; and training throughput
 /// (items per second of Adam steps on batches of about 32: pairs for the
 /// ranking loss, triplets for the paper's).
-pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Vec<serde_json::Value>> {
-    use agents::ours::{perceive, range_image_of, TrafficMask};
-    use ranker::dataset::{Dataset, Manifest, Sample, FORMAT};
-    use ranker::inference::network::{COLUMNS, ROWS, R_MAX};
-    use ranker::training::LossKind;
-    use ranker::{train, DriftRanker, HeadKind, SelectionConfig, TrainConfig};
-
+pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Vec<BenchRow>> {
     let scene = Scene::load(scene_path)?;
-    let mut world = World::new(&scene, 0);
-    let mut scan = world.initial_scan();
-    for _ in 0..100 {
-        let v = world.ego.state.speed;
-        scan = world.step(Control { accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0), steer: 0.0 }).0;
-    }
+    let scan = scan_at_speed(&scene);
     let given = DriftRanker::load_or_built_in(model)?;
     // The other head, fresh: the same arithmetic as a trained one.
     let other = match given.head_kind() {
@@ -200,46 +212,73 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
         HeadKind::Sectors => HeadKind::Dense,
     };
     let fresh = DriftRanker::untrained(other);
-    let threads_all = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut rows = Vec::new();
     for (ranker, model_name) in [(&given, "given"), (&fresh, "fresh")] {
-        for threads in [threads_all, 1] {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-            let mut stages: Vec<[f64; 3]> = Vec::new();
-            let selection = SelectionConfig::default();
-            const WARMUP: usize = 3;
-            let total = pool.install(|| {
-                median_ms(WARMUP, runs, || {
-                    stages.push(
-                        std::hint::black_box(perceive(ranker, &selection, &mut TrafficMask::Class, &scan, None))
-                            .stage_ms,
-                    );
-                })
-            });
-            // Each stage's median over the timed runs (the warm-up's left out).
-            let stage = |k: usize| round(median(stages[WARMUP..].iter().map(|s| s[k]).collect()), 3);
-            let input = range_image_of(&scan).0.normalized(R_MAX);
-            let forward = pool.install(|| {
-                median_ms(WARMUP, runs, || {
-                    std::hint::black_box(ranker.rank(&[&input]));
-                })
-            });
-            rows.push(json!({
-                "bench": "ranker_perception",
-                "model": model_name,
-                "head": format!("{:?}", ranker.head_kind()).to_lowercase(),
-                "threads": threads,
-                "median_ms": round(total, 3),
-                "forward_only_ms": round(forward, 3),
-                "range_image_ms": stage(0),
-                "ranker_explained_ms": stage(1),
-                "selection_ms": stage(2),
-            }));
+        for threads in [all_threads(), 1] {
+            rows.push(perception_row(ranker, model_name, &scan, threads, runs)?);
         }
     }
-    // Training throughput on copies of this scan: 8 stations x 5 images,
-    // drifts ordered so that every station gives its 10 triplets.
-    let image = range_image_of(&scan);
+    rows.extend(training_rows(&scan)?);
+    Ok(rows)
+}
+
+/// The cores this machine has.
+fn all_threads() -> usize {
+    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+}
+
+/// The sweep after 10 s of driving the scene's lane toward its speed.
+fn scan_at_speed(scene: &Scene) -> sim::Scan {
+    let mut world = World::new(scene, 0);
+    let mut scan = world.initial_scan();
+    for _ in 0..100 {
+        let v = world.ego.state.speed;
+        scan = world.step(Control { accel: (scene.spec.ego.v_des - v).clamp(-2.0, 2.0), steer: 0.0 }).0;
+    }
+    scan
+}
+
+/// `ours`'s perception of `scan` on `threads` threads: the whole and each stage's median.
+fn perception_row(
+    ranker: &DriftRanker,
+    model_name: &str,
+    scan: &sim::Scan,
+    threads: usize,
+    runs: usize,
+) -> Result<BenchRow> {
+    use agents::ours::{perceive, range_image_of, TrafficMask};
+    const WARMUP: usize = 3;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    let mut stages: Vec<[f64; 3]> = Vec::new();
+    let selection = SelectionConfig::default();
+    let total = pool.install(|| {
+        median_ms(WARMUP, runs, || {
+            stages
+                .push(std::hint::black_box(perceive(ranker, &selection, &mut TrafficMask::Class, scan, None)).stage_ms);
+        })
+    });
+    // Each stage's median over the timed runs (the warm-up's left out).
+    let stage = |k: usize| round(median(stages[WARMUP..].iter().map(|s| s[k]).collect()), 3);
+    let input = range_image_of(scan).0.normalized(R_MAX);
+    let forward = pool.install(|| {
+        median_ms(WARMUP, runs, || {
+            std::hint::black_box(ranker.rank(&[&input]));
+        })
+    });
+    Ok(BenchRow::new("ranker_perception", threads, Some(round(total, 3))).with(json!({
+        "model": model_name,
+        "head": format!("{:?}", ranker.head_kind()).to_lowercase(),
+        "forward_only_ms": round(forward, 3),
+        "range_image_ms": stage(0),
+        "ranker_explained_ms": stage(1),
+        "selection_ms": stage(2),
+    })))
+}
+
+/// A dataset of copies of `scan`: 8 stations x 5 images, drifts ordered so
+/// that every station gives its 10 triplets.
+fn copies_of(scan: &sim::Scan) -> Dataset {
+    let image = agents::ours::range_image_of(scan);
     let input = image.0.normalized(R_MAX);
     let mut data = Dataset::new(Manifest {
         format: FORMAT.into(),
@@ -269,7 +308,14 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
             data.push(sample, &input, &image.1);
         }
     }
+    data
+}
+
+/// Training throughput, one epoch on copies of `scan`, for each loss and head, on all cores and on one.
+fn training_rows(scan: &sim::Scan) -> Result<Vec<BenchRow>> {
+    let data = copies_of(scan);
     let stations = data.stations(&["bench".to_string()], &TrainConfig::default().stations())?;
+    let mut rows = Vec::new();
     for (loss, head) in [
         (LossKind::Ranking, HeadKind::Sectors),
         (LossKind::Paper, HeadKind::Sectors),
@@ -278,23 +324,20 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
         let config = TrainConfig { epochs: 1, loss, head, ..TrainConfig::default() };
         let items: usize =
             stations.iter().map(|s| if loss == LossKind::Paper { s.triplets.len() } else { s.pairs.len() }).sum();
-        for threads in [threads_all, 1] {
+        for threads in [all_threads(), 1] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
             let ms = pool.install(|| {
                 median_ms(1, 3, || {
                     std::hint::black_box(train(&data, &stations, &[], &config, &mut |_| {}));
                 })
             });
-            rows.push(json!({
-                "bench": "ranker_training",
-                "threads": threads,
-                "median_ms": round(ms, 3),
+            rows.push(BenchRow::new("ranker_training", threads, Some(round(ms, 3))).with(json!({
                 "loss": format!("{loss:?}").to_lowercase(),
                 "head": format!("{head:?}").to_lowercase(),
                 "items": items,
                 "items_per_s": ((items as f64) / (ms / 1e3)).round(),
                 "note": "one epoch incl. validation pass; items are pairs (ranking) or triplets (paper)",
-            }));
+            })));
         }
     }
     Ok(rows)
@@ -303,7 +346,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
 /// Every benchmark in one table (`drbench bench all`): the lidar, the
 /// odometry on two scenes, the planner, the ranker, and unless `no_run` the
 /// default benchmark run end to end with `seeds` seeds.
-pub fn all(no_run: bool, seeds: u64) -> Result<Vec<serde_json::Value>> {
+pub fn all(no_run: bool, seeds: u64) -> Result<Vec<BenchRow>> {
     let scene = Path::new("scenes/poles_platforms_dense_vs_trees.yaml");
     let mut rows = lidar(scene, 30)?;
     rows.extend(odometry(scene, 200)?);
@@ -325,20 +368,17 @@ pub fn all(no_run: bool, seeds: u64) -> Result<Vec<serde_json::Value>> {
 /// The default benchmark (`drbench run scenes/*.yaml`, all agents, default
 /// seeds) timed end to end into `out`, and where its time went: per agent,
 /// the mean per-frame cost of the simulator, the odometry and the agent.
-pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Result<Vec<serde_json::Value>> {
+pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Result<Vec<BenchRow>> {
     let opts =
         crate::commands::run::RunOptions { seeds, ..crate::commands::run::RunOptions::new(scenes, out.to_path_buf()) };
     let report = crate::commands::run::run(&opts)?;
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    let mut rows = vec![json!({
-        "bench": "default_benchmark",
-        "threads": threads,
-        "median_ms": (report.wall_s * 1e3).round(),
+    let run = BenchRow::new("default_benchmark", all_threads(), Some((report.wall_s * 1e3).round()));
+    let mut rows = vec![run.with(json!({
         "wall_s": round(report.wall_s, 1),
         "episodes_run": report.ran,
         "episodes_skipped": report.skipped,
         "out": out.display().to_string(),
-    })];
+    }))];
     for agent in agents::AgentKind::ALL {
         let t: Vec<_> = report.timings.iter().filter(|(k, _)| k.agent == agent.name()).map(|(_, t)| t).collect();
         if t.is_empty() {
@@ -346,42 +386,34 @@ pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Res
         }
         let m = crate::measure::metrics::EpisodeTiming::mean(t);
         let ms = |v: f64| round(v, 3);
-        rows.push(json!({
-            "bench": format!("benchmark_frame_{agent}"),
-            "threads": 1,
-            "median_ms": ms(m.sim_ms_mean + m.odometry_ms_mean + m.agent_ms_mean),
-            "simulator_ms": ms(m.sim_ms_mean),
-            "odometry_ms": ms(m.odometry_ms_mean),
-            "agent_ms": ms(m.agent_ms_mean),
-            "episode_wall_s": round(m.wall_s, 1),
-            "note": "per frame, means over episodes (episodes run in parallel)",
-        }));
+        rows.push(
+            BenchRow::new(
+                format!("benchmark_frame_{agent}"),
+                1,
+                Some(ms(m.sim_ms_mean + m.odometry_ms_mean + m.agent_ms_mean)),
+            )
+            .with(json!({
+                "simulator_ms": ms(m.sim_ms_mean),
+                "odometry_ms": ms(m.odometry_ms_mean),
+                "agent_ms": ms(m.agent_ms_mean),
+                "episode_wall_s": round(m.wall_s, 1),
+                "note": "per frame, means over episodes (episodes run in parallel)",
+            })),
+        );
     }
     Ok(rows)
 }
 
 /// Rows as JSON lines or as a table, for printing.
-pub fn table(rows: &[serde_json::Value], as_json: bool) -> String {
+pub fn table(rows: &[BenchRow], as_json: bool) -> String {
     if as_json {
-        return rows.iter().map(|r| r.to_string()).collect::<Vec<_>>().join("\n");
+        return rows.iter().map(|r| serde_json::to_string(r).unwrap_or_default()).collect::<Vec<_>>().join("\n");
     }
     let mut lines = vec![format!("{:<30} {:>7} {:>10}  details", "bench", "threads", "median_ms")];
     for r in rows {
-        let details: Vec<String> = r
-            .as_object()
-            .into_iter()
-            .flatten()
-            .filter(|(k, _)| !matches!(k.as_str(), "bench" | "threads" | "median_ms"))
-            .map(|(k, v)| format!("{k}={v}"))
-            .collect();
-        let ms = r["median_ms"].as_f64().map_or("-".into(), |ms| format!("{ms:.3}"));
-        lines.push(format!(
-            "{:<30} {:>7} {:>10}  {}",
-            r["bench"].as_str().unwrap_or(""),
-            r["threads"],
-            ms,
-            details.join(" ")
-        ));
+        let details: Vec<String> = r.details.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        let ms = r.median_ms.map_or("-".into(), |ms| format!("{ms:.3}"));
+        lines.push(format!("{:<30} {:>7} {:>10}  {}", r.bench, r.threads, ms, details.join(" ")));
     }
     lines.join("\n")
 }

@@ -75,28 +75,14 @@ fn offset_name(offset_m: f64) -> String {
 /// Drives every offset (and `vc` in its lane) on every scene, then writes
 /// and returns the oracle file.
 pub fn choose(opts: &OracleOptions) -> Result<OracleFile> {
-    if opts.offsets.is_empty() || opts.offsets.iter().any(|o| !o.is_finite()) {
-        bail!("--offsets: give finite offsets in metres, e.g. --offsets=-2.5,0,2.5");
-    }
-    let mut offsets = opts.offsets.clone();
-    offsets.sort_by(f64::total_cmp);
-    offsets.dedup();
     let mut scenes = load_scenes(&opts.scenes)?;
     for scene in &mut scenes {
         crate::commands::study::sensor_variant(Arc::make_mut(scene), &opts.sensor)?;
     }
+    let offsets = offsets_to_try(opts, &scenes)?;
     // Each offset on the scenes whose road it fits.
     let fits =
         |o: f64| -> Vec<Arc<Scene>> { scenes.iter().filter(|s| check_lateral_offset(s, o).is_ok()).cloned().collect() };
-    if opts.one_for_all {
-        offsets.retain(|&o| fits(o).len() == scenes.len());
-        if offsets.is_empty() {
-            bail!("--one-for-all: no offset of --offsets fits the road of every scene");
-        }
-    }
-    if let Some(s) = scenes.iter().find(|s| offsets.iter().all(|&o| check_lateral_offset(s, o).is_err())) {
-        bail!("--offsets: none fits the road of {} ({})", s.name, s.file.display());
-    }
     let mut agents = vec![AgentChoice::BuiltIn(AgentKind::Vc)];
     for &o in &offsets {
         let on = fits(o);
@@ -115,28 +101,7 @@ pub fn choose(opts: &OracleOptions) -> Result<OracleFile> {
     run::run_agents(&run_opts, &scenes, &agents)?;
     let episodes = output::collect_metrics(&runs)?;
     let seeds: Vec<u64> = (opts.first_seed..opts.first_seed + opts.seeds).collect();
-    let drift = |scene: &Scene, agent: &str, offset_m: f64| -> Result<OffsetDrift> {
-        let ape: Vec<f64> = episodes
-            .iter()
-            .filter(|m| m.scene == scene.name && m.agent == agent && seeds.contains(&m.seed))
-            .filter(|m| m.failure.is_none())
-            .map(|m: &EpisodeMetrics| m.ape_xy_m.mean)
-            .collect();
-        if ape.len() != seeds.len() {
-            bail!("{}: {} of {} seeds of {agent} finished in {}", scene.name, ape.len(), seeds.len(), runs.display());
-        }
-        let (mean, half) = mean_ci95(&ape);
-        let of = episodes.iter().filter(|m| m.scene == scene.name && m.agent == agent && seeds.contains(&m.seed));
-        let (collisions, road_departures) = of.fold((0, 0), |(c, d), m| (c + m.collisions, d + m.road_departures));
-        Ok(OffsetDrift {
-            offset_m,
-            ape_xy_m: util::round(mean, 5),
-            ci95_m: half.is_finite().then(|| util::round(half, 5)),
-            seeds: ape.len(),
-            collisions,
-            road_departures,
-        })
-    };
+    let drift = |scene: &Scene, agent: &str, offset_m: f64| drift_of(&episodes, &seeds, &runs, scene, agent, offset_m);
     let mut per_scene = Vec::new();
     for scene in &scenes {
         let lane_d = scene.spec.ego.d.unwrap_or_else(|| scene.road.lane_center(scene.spec.ego.lane));
@@ -167,6 +132,54 @@ pub fn choose(opts: &OracleOptions) -> Result<OracleFile> {
     };
     write_atomic(&opts.out, serde_json::to_string_pretty(&file)?.as_bytes())?;
     Ok(file)
+}
+
+/// `--offsets` sorted and deduplicated; with `--one-for-all` only those
+/// that fit every scene's road. Refused: none finite, or a scene none fits.
+fn offsets_to_try(opts: &OracleOptions, scenes: &[Arc<Scene>]) -> Result<Vec<f64>> {
+    if opts.offsets.is_empty() || opts.offsets.iter().any(|o| !o.is_finite()) {
+        bail!("--offsets: give finite offsets in metres, e.g. --offsets=-2.5,0,2.5");
+    }
+    let mut offsets = opts.offsets.clone();
+    offsets.sort_by(f64::total_cmp);
+    offsets.dedup();
+    if opts.one_for_all {
+        offsets.retain(|&o| scenes.iter().all(|s| check_lateral_offset(s, o).is_ok()));
+        if offsets.is_empty() {
+            bail!("--one-for-all: no offset of --offsets fits the road of every scene");
+        }
+    }
+    if let Some(s) = scenes.iter().find(|s| offsets.iter().all(|&o| check_lateral_offset(s, o).is_err())) {
+        bail!("--offsets: none fits the road of {} ({})", s.name, s.file.display());
+    }
+    Ok(offsets)
+}
+
+/// `agent`'s drift on `scene` over `seeds`, from the run's `episodes`
+/// (all of them must have finished), with its collisions and departures.
+fn drift_of(
+    episodes: &[EpisodeMetrics],
+    seeds: &[u64],
+    runs: &std::path::Path,
+    scene: &Scene,
+    agent: &str,
+    offset_m: f64,
+) -> Result<OffsetDrift> {
+    let of = || episodes.iter().filter(|m| m.scene == scene.name && m.agent == agent && seeds.contains(&m.seed));
+    let ape: Vec<f64> = of().filter(|m| m.failure.is_none()).map(|m| m.ape_xy_m.mean).collect();
+    if ape.len() != seeds.len() {
+        bail!("{}: {} of {} seeds of {agent} finished in {}", scene.name, ape.len(), seeds.len(), runs.display());
+    }
+    let (mean, half) = mean_ci95(&ape);
+    let (collisions, road_departures) = of().fold((0, 0), |(c, d), m| (c + m.collisions, d + m.road_departures));
+    Ok(OffsetDrift {
+        offset_m,
+        ape_xy_m: util::round(mean, 5),
+        ci95_m: half.is_finite().then(|| util::round(half, 5)),
+        seeds: ape.len(),
+        collisions,
+        road_departures,
+    })
 }
 
 /// The least drift among the offsets that neither collide nor leave the

@@ -250,9 +250,13 @@ fn run_one(
     if agent.uses_ranker() {
         out.metrics.model_hash = ranker.map(|r| r.file_hash.clone());
     }
+    // The agent of the metrics is the run's name for it (a custom agent's
+    // own `name()` may be another), and its fingerprint is what a resumed run
+    // checks a finished episode against.
+    out.metrics.agent = key.agent.clone();
+    out.metrics.agent_hash = agent.fingerprint().map(str::to_string);
     if let AgentChoice::External(spec) = agent {
         out.metrics.agent_command = Some(spec.command.clone());
-        out.metrics.agent_hash = Some(spec.fingerprint.clone());
     }
     if let Some(k) = kitti {
         k.finish(&out.groundtruth)?;

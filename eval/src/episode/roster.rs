@@ -1,6 +1,8 @@
-//! Which agents a run drives: the built-ins by name and external programs
-//! given as `--agent-cmd NAME="COMMAND"` (docs/agent-protocol.md), resolved
-//! once before any episode so that a bad name stops the run at once.
+//! Which agents a run drives: the built-ins by name, external programs
+//! given as `--agent-cmd NAME="COMMAND"` (docs/agent-protocol.md), oracle
+//! references, and Rust agents of a library user's own (`CustomAgent`,
+//! examples/my_agent.rs), resolved once before any episode so that a bad
+//! name stops the run at once.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -26,6 +28,36 @@ pub enum AgentChoice {
     External(Arc<ExternalSpec>),
     /// `vc` holding the offsets an oracle file chose (`--reference`).
     Reference(Arc<OffsetReference>),
+    /// A Rust agent of the library user's own, made by its constructor.
+    Custom(Arc<CustomAgent>),
+}
+
+/// A Rust agent of your own in a run: its name in directories and
+/// summaries, a version (its episodes are driven again when it changes), and
+/// the constructor of a fresh agent for each episode, given the episode's
+/// scene and seed.
+pub struct CustomAgent {
+    /// The name in directories and summaries; not a built-in agent's.
+    pub name: String,
+    /// Say what the agent is (e.g. "hold 1.25 m, v2"): a finished episode
+    /// of another version is driven again.
+    pub version: String,
+    /// A fresh agent for an episode of (scene, seed).
+    #[allow(clippy::type_complexity)]
+    pub make: Box<dyn Fn(&Scene, u64) -> Box<dyn Agent> + Send + Sync>,
+}
+
+impl std::fmt::Debug for CustomAgent {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.debug_struct("CustomAgent").field("name", &self.name).field("version", &self.version).finish()
+    }
+}
+
+/// Two custom agents are the same agent when their names are.
+impl PartialEq for CustomAgent {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+    }
 }
 
 impl AgentChoice {
@@ -35,6 +67,7 @@ impl AgentChoice {
             AgentChoice::BuiltIn(kind) => kind.name(),
             AgentChoice::External(spec) => &spec.name,
             AgentChoice::Reference(r) => &r.name,
+            AgentChoice::Custom(c) => &c.name,
         }
     }
 
@@ -44,13 +77,31 @@ impl AgentChoice {
     }
 
     /// An external agent's fingerprint (its command and the files it
-    /// names), or a reference's (its oracle file).
+    /// names), a reference's (its oracle file), or a custom agent's version.
     pub fn fingerprint(&self) -> Option<&str> {
         match self {
             AgentChoice::BuiltIn(_) => None,
             AgentChoice::External(spec) => Some(&spec.fingerprint),
             AgentChoice::Reference(r) => Some(&r.fingerprint),
+            AgentChoice::Custom(c) => Some(&c.version),
         }
+    }
+
+    /// A custom agent in a run: `make` builds a fresh one for each episode.
+    /// Its name must not be a built-in agent's.
+    pub fn custom(
+        name: &str,
+        version: &str,
+        make: impl Fn(&Scene, u64) -> Box<dyn Agent> + Send + Sync + 'static,
+    ) -> Result<AgentChoice> {
+        if name.parse::<AgentKind>().is_ok() || name.is_empty() || name.contains(['/', '@']) {
+            bail!("custom agent `{name}`: the name is a built-in agent's, empty, or has a / or @ in it");
+        }
+        Ok(AgentChoice::Custom(Arc::new(CustomAgent {
+            name: name.into(),
+            version: version.into(),
+            make: Box::new(make),
+        })))
     }
 
     /// A fresh agent for the episode (`scene`, `seed`) whose directory is `dir`.
@@ -67,6 +118,7 @@ impl AgentChoice {
                 Box::new(ExternalAgent::new(spec.clone(), scene.clone(), seed, dir.join(AGENT_LOG)))
             }
             AgentChoice::Reference(r) => r.build(scene)?,
+            AgentChoice::Custom(c) => (c.make)(scene, seed),
         })
     }
 }

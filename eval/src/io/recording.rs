@@ -123,12 +123,20 @@ impl Recorder {
         put_static(rec, "world/road/centreline", &rerun::LineStrips3D::new([centre]))
     }
 
-    /// One frame: the ego, the traffic, the scan (every `scan_every` frames),
-    /// the agent's telemetry.
+    /// One frame: the ego, the odometry, the traffic, the scan (every
+    /// `scan_every` frames), the agent's telemetry.
     pub fn log_frame(&mut self, frame: &Frame) -> Result<()> {
-        let Frame { world, scan, telemetry, .. } = *frame;
+        self.rec.set_duration_secs("sim_time", frame.world.time);
+        self.log_ego(frame)?;
+        self.log_odometry(frame)?;
+        self.log_traffic_and_scan(frame)?;
+        self.log_agent(frame)
+    }
+
+    /// The ego's body on its suspension and, once a second, the paths so far.
+    fn log_ego(&mut self, frame: &Frame) -> Result<()> {
+        let world = frame.world;
         let rec = &self.rec;
-        rec.set_duration_secs("sim_time", world.time);
         let p = world.ego.params;
         self.truth_path.push(xyz(frame.truth));
         self.odometry_path.push(xyz(frame.odometry));
@@ -159,6 +167,12 @@ impl Recorder {
                 )?;
             }
         }
+        Ok(())
+    }
+
+    /// The odometry's drift, its diagnostics, and this sweep's features.
+    fn log_odometry(&self, frame: &Frame) -> Result<()> {
+        let rec = &self.rec;
         let drift = (frame.truth.pose.translation.vector - frame.odometry.pose.translation.vector).norm();
         put(rec, "odometry/drift_m", &rerun::Scalars::single(drift))?;
         let d = &frame.estimate.diagnostics;
@@ -182,6 +196,13 @@ impl Recorder {
                     .with_radii([0.08]),
             )?;
         }
+        Ok(())
+    }
+
+    /// The traffic as the lidar sees it, and the scan every `scan_every` frames.
+    fn log_traffic_and_scan(&self, frame: &Frame) -> Result<()> {
+        let Frame { world, scan, .. } = *frame;
+        let rec = &self.rec;
         // The traffic as the lidar sees it (on the road's profile).
         let traffic: Vec<_> = world
             .traffic
@@ -204,6 +225,13 @@ impl Recorder {
                     .with_radii([0.04]),
             )?;
         }
+        Ok(())
+    }
+
+    /// The ego's state and the agent's telemetry: scalars, points, paths, images.
+    fn log_agent(&self, frame: &Frame) -> Result<()> {
+        let Frame { world, telemetry, .. } = *frame;
+        let rec = &self.rec;
         let st = world.ego.state;
         let (_, d) = world.ego_frenet();
         put(rec, "ego/speed_mps", &rerun::Scalars::single(st.speed))?;

@@ -288,6 +288,21 @@ pub fn markdown(
     opts: &SummaryOptions,
 ) -> String {
     let mut s = String::new();
+    let bases: Vec<&String> = opts.baselines.iter().filter(|b| agents.contains(b)).collect();
+    let has_oracle = comparisons.iter().any(|c| c.headroom.is_some());
+    ape_table(&mut s, comparisons, agents);
+    if !bases.is_empty() {
+        changes_table(&mut s, comparisons, agents, &bases, has_oracle);
+    }
+    if has_oracle {
+        headroom_table(&mut s, comparisons, opts, &bases);
+    }
+    pooled_lines(&mut s, comparisons, pooled, agents, has_oracle);
+    s
+}
+
+/// APE per scene and agent, and the collisions.
+fn ape_table(s: &mut String, comparisons: &[SceneComparison], agents: &[String]) {
     let _ = write!(s, "| scene |");
     for a in agents {
         let _ = write!(s, " APE xy {a} (m) |");
@@ -310,59 +325,77 @@ pub fn markdown(
             .collect();
         let _ = writeln!(s, " {} |", coll.join("/"));
     }
-    let bases: Vec<&String> = opts.baselines.iter().filter(|b| agents.contains(b)).collect();
-    let has_oracle = comparisons.iter().any(|c| c.headroom.is_some());
-    if !bases.is_empty() {
-        let _ = write!(s, "\n| scene | agent |");
-        for b in &bases {
-            let _ = write!(s, " APE vs {b} |");
-        }
-        for b in &bases {
-            let _ = write!(s, " DRL vs {b} |");
-        }
-        if has_oracle {
-            s.push_str(" share of the headroom |");
-        }
-        let _ = writeln!(s, "\n|---|---|{}", "---:|".repeat(2 * bases.len() + usize::from(has_oracle)));
-        for c in comparisons {
-            for a in agents.iter().filter(|a| c.changes.iter().any(|x| &x.agent == *a)) {
-                let _ = write!(s, "| {} | {a} |", c.scene);
-                for b in &bases {
-                    let _ = write!(s, " {} |", change_cell(&c.changes, a, b, |c| &c.ape));
-                }
-                for b in &bases {
-                    let _ = write!(s, " {} |", change_cell(&c.changes, a, b, |c| &c.drl));
-                }
-                if has_oracle {
-                    let share = c.shares.iter().find(|x| &x.0 == a).map_or("-".into(), |x| x.1.label());
-                    let _ = write!(s, " {share} |");
-                }
-                s.push('\n');
+}
+
+/// Each agent's changes against each baseline, per scene, and its share of the headroom.
+fn changes_table(
+    s: &mut String,
+    comparisons: &[SceneComparison],
+    agents: &[String],
+    bases: &[&String],
+    has_oracle: bool,
+) {
+    let _ = write!(s, "\n| scene | agent |");
+    for b in bases {
+        let _ = write!(s, " APE vs {b} |");
+    }
+    for b in bases {
+        let _ = write!(s, " DRL vs {b} |");
+    }
+    if has_oracle {
+        s.push_str(" share of the headroom |");
+    }
+    let _ = writeln!(s, "\n|---|---|{}", "---:|".repeat(2 * bases.len() + usize::from(has_oracle)));
+    for c in comparisons {
+        for a in agents.iter().filter(|a| c.changes.iter().any(|x| &x.agent == *a)) {
+            let _ = write!(s, "| {} | {a} |", c.scene);
+            for b in bases {
+                let _ = write!(s, " {} |", change_cell(&c.changes, a, b, |c| &c.ape));
             }
+            for b in bases {
+                let _ = write!(s, " {} |", change_cell(&c.changes, a, b, |c| &c.drl));
+            }
+            if has_oracle {
+                let share = c.shares.iter().find(|x| &x.0 == a).map_or("-".into(), |x| x.1.label());
+                let _ = write!(s, " {share} |");
+            }
+            s.push('\n');
         }
-        let _ = writeln!(
+    }
+    let _ = writeln!(
             s,
             "\nChanges are of the means over seeds, with the 95% paired-bootstrap interval over the seeds; n.d.: the interval covers 0, not distinguishable."
         );
-    }
-    if has_oracle {
-        let _ = writeln!(
-            s,
-            "\n| scene | headroom: {} against {} | (m) |\n|---|---:|---:|",
-            opts.oracle,
-            bases.first().map_or("-", |b| b.as_str())
-        );
-        for c in comparisons {
-            if let Some(h) = &c.headroom {
-                let verdict = if h.exists { String::new() } else { " (no headroom)".into() };
-                let _ = writeln!(s, "| {} | {}{verdict} | {:.3} |", c.scene, h.change.label(), h.metres);
-            }
+}
+
+/// The oracle's headroom against the first baseline, per scene.
+fn headroom_table(s: &mut String, comparisons: &[SceneComparison], opts: &SummaryOptions, bases: &[&String]) {
+    let _ = writeln!(
+        s,
+        "\n| scene | headroom: {} against {} | (m) |\n|---|---:|---:|",
+        opts.oracle,
+        bases.first().map_or("-", |b| b.as_str())
+    );
+    for c in comparisons {
+        if let Some(h) = &c.headroom {
+            let verdict = if h.exists { String::new() } else { " (no headroom)".into() };
+            let _ = writeln!(s, "| {} | {}{verdict} | {:.3} |", c.scene, h.change.label(), h.metres);
         }
-        let _ = writeln!(
+    }
+    let _ = writeln!(
             s,
             "\nThe share of the headroom is (APE of the baseline - APE of the agent) / (APE of the baseline - APE of the oracle), the means over the seeds all three ran, with a paired-bootstrap 95% interval; pooled, the gains are summed over the scenes with headroom. 100% is the oracle's gain, below 0 more drift than the baseline."
         );
-    }
+}
+
+/// The pooled changes over the static and the traffic scenes, one line per agent.
+fn pooled_lines(
+    s: &mut String,
+    comparisons: &[SceneComparison],
+    pooled: &[PooledComparison],
+    agents: &[String],
+    has_oracle: bool,
+) {
     let mut lines = Vec::new();
     for p in pooled {
         let scenes: Vec<&SceneComparison> =
@@ -413,7 +446,6 @@ pub fn markdown(
     if !lines.is_empty() {
         let _ = writeln!(s, "\n{}", lines.join("\n"));
     }
-    s
 }
 
 #[cfg(test)]

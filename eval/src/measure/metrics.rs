@@ -102,7 +102,8 @@ pub struct EpisodeMetrics {
     /// the agent changed redoes its episodes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub agent_command: Option<String>,
-    /// The fingerprint of the external agent's command and files.
+    /// The fingerprint of a non-built-in agent: an external agent's command and
+    /// files, a reference's oracle file, a custom agent's version.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub agent_hash: Option<String>,
 }

@@ -1,88 +1,25 @@
-//! The `drbench` command: parses the command line (`cli`) and hands each
-//! subcommand to the library, printing what it returns.
+//! What each subcommand prints: the library's result, as text or JSON.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
-use clap::Parser;
-use drbench::cli::{BenchCommand, Cli, Command, ScenesCommand, TrainArgs};
+use drbench::cli::{BenchCommand, TrainArgs};
 use drbench::commands::{bench, compare, dataset, model, model_text, oracle, run, study};
 use drbench::measure::summary::SummaryOptions;
 use ranker::dataset::Dataset;
 use ranker::TrainConfig;
-
 use sim::scene::generate::Frontage;
 
-/// Standard output was closed before everything was printed (`drbench ... |
-/// head`): the reader wanted no more, so `main` ends quietly, as Unix tools
-/// do, instead of panicking in `println!`.
-#[derive(Debug)]
-struct StdoutClosed;
-
-impl std::fmt::Display for StdoutClosed {
-    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        f.write_str("standard output closed")
-    }
-}
-
-impl std::error::Error for StdoutClosed {}
-
-/// `println!` that returns an error instead of panicking when standard
-/// output cannot be written (`StdoutClosed` for a closed pipe).
-macro_rules! out {
-    ($($arg:tt)*) => {
-        writeln!(std::io::stdout().lock(), $($arg)*).map_err(stdout_error)
-    };
-}
-
-/// A failed write to standard output: `StdoutClosed` for a closed pipe.
-fn stdout_error(e: std::io::Error) -> anyhow::Error {
-    if e.kind() == std::io::ErrorKind::BrokenPipe {
-        StdoutClosed.into()
-    } else {
-        anyhow::Error::new(e).context("cannot write to standard output")
-    }
-}
-
-fn main() -> ExitCode {
-    drbench::heap::keep_freed_memory();
-    let outcome = match Cli::parse().command {
-        Command::Run(opts) => run_command(opts),
-        Command::Dataset(opts) => dataset_command(opts),
-        Command::Train(args) => train_command(args),
-        Command::Explain { dataset, model, against, against_ranks, out } => {
-            explain_command(&dataset, model, &against, &against_ranks, &out)
-        }
-        Command::DatasetMerge { datasets, out } => dataset_merge_command(&datasets, &out),
-        Command::DatasetStats { dataset, json } => dataset_stats_command(&dataset, json),
-        Command::Scenes { what: ScenesCommand::Generate { n, seed, frontages, out } } => {
-            generate_scenes_command(n, seed, &frontages, &out)
-        }
-        Command::Validate { scenes } => validate_command(&scenes),
-        Command::Report { dirs, out, summary } => report_command(&dirs, out, &summary),
-        Command::Oracle(opts) => oracle_command(opts),
-        Command::Compare { before, after, json } => compare_command(&before, &after, json),
-        Command::Study { options, json } => study_command(&options, json),
-        Command::Bench { what } => bench_command(what),
-    };
-    match outcome {
-        Ok(code) => code,
-        Err(e) if e.is::<StdoutClosed>() => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::FAILURE
-        }
-    }
-}
+use crate::stdout_error;
 
 /// The command as typed, for manifests and provenance files.
-fn command_line() -> String {
+pub(crate) fn command_line() -> String {
     std::env::args().collect::<Vec<_>>().join(" ")
 }
 
-fn run_command(opts: run::RunOptions) -> Result<ExitCode> {
+pub(crate) fn run_command(opts: run::RunOptions) -> Result<ExitCode> {
     let report = run::run(&opts)?;
     out!("{}\n{}", report.summary.markdown(), report.summary.comparison_markdown())?;
     let mean = drbench::measure::metrics::EpisodeTiming::mean(report.timings.iter().map(|(_, t)| t));
@@ -98,7 +35,7 @@ fn run_command(opts: run::RunOptions) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn oracle_command(opts: oracle::OracleOptions) -> Result<ExitCode> {
+pub(crate) fn oracle_command(opts: oracle::OracleOptions) -> Result<ExitCode> {
     let opts = oracle::OracleOptions { command: command_line(), ..opts };
     let file = oracle::choose(&opts)?;
     write!(std::io::stdout().lock(), "{}", oracle::markdown(&file)).map_err(stdout_error)?;
@@ -106,7 +43,7 @@ fn oracle_command(opts: oracle::OracleOptions) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
+pub(crate) fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
     let opts = dataset::DatasetOptions { command: command_line(), ..opts };
     let dataset::Generated { data, reused } = dataset::generate(&opts)?;
     let stations = data.stations(&data.scenes(), &TrainConfig::default().stations())?;
@@ -126,7 +63,7 @@ fn dataset_command(opts: dataset::DatasetOptions) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn dataset_merge_command(datasets: &[PathBuf], out: &Path) -> Result<ExitCode> {
+pub(crate) fn dataset_merge_command(datasets: &[PathBuf], out: &Path) -> Result<ExitCode> {
     // The inputs are read whole before the output is written, but an input
     // overwritten by its merge would lose how it was made.
     let same =
@@ -150,7 +87,7 @@ fn dataset_merge_command(datasets: &[PathBuf], out: &Path) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn train_command(args: TrainArgs) -> Result<ExitCode> {
+pub(crate) fn train_command(args: TrainArgs) -> Result<ExitCode> {
     let opts = model::TrainOptions {
         config: TrainConfig {
             epochs: args.epochs,
@@ -189,11 +126,11 @@ fn train_command(args: TrainArgs) -> Result<ExitCode> {
 }
 
 /// A model's report on a dataset, as `train` and `explain` print it.
-fn print_report(what: &str, r: &model::RankerReport) -> Result<()> {
+pub(crate) fn print_report(what: &str, r: &model::RankerReport) -> Result<()> {
     out!("{}", model_text::report(what, r).trim_end())
 }
 
-fn explain_command(
+pub(crate) fn explain_command(
     dataset: &Path,
     model: Option<PathBuf>,
     against: &[PathBuf],
@@ -219,7 +156,7 @@ fn explain_command(
     Ok(ExitCode::SUCCESS)
 }
 
-fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
+pub(crate) fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
     let manifest = ranker::dataset::Manifest::load(dataset)?;
     let c = ranker::evaluation::ceiling::ceiling(&manifest.samples);
     if json {
@@ -274,7 +211,7 @@ fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn generate_scenes_command(n: u64, seed: u64, frontages: &[Frontage], out: &Path) -> Result<ExitCode> {
+pub(crate) fn generate_scenes_command(n: u64, seed: u64, frontages: &[Frontage], out: &Path) -> Result<ExitCode> {
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the directory", out.display()))?;
     for g in sim::scene::generate::generate(n as usize, seed, frontages) {
         let path = out.join(format!("{}.yaml", g.name));
@@ -286,7 +223,7 @@ fn generate_scenes_command(n: u64, seed: u64, frontages: &[Frontage], out: &Path
     Ok(ExitCode::SUCCESS)
 }
 
-fn validate_command(scenes: &[PathBuf]) -> Result<ExitCode> {
+pub(crate) fn validate_command(scenes: &[PathBuf]) -> Result<ExitCode> {
     let mut bad = 0;
     // Every scene is checked even when its "ok" line cannot be printed
     // (`| head -1`): the exit status says whether all are valid.
@@ -316,14 +253,14 @@ fn validate_command(scenes: &[PathBuf]) -> Result<ExitCode> {
     printed.map(|()| ExitCode::SUCCESS)
 }
 
-fn report_command(dirs: &[PathBuf], out: Option<PathBuf>, options: &SummaryOptions) -> Result<ExitCode> {
+pub(crate) fn report_command(dirs: &[PathBuf], out: Option<PathBuf>, options: &SummaryOptions) -> Result<ExitCode> {
     let out = out.unwrap_or_else(|| dirs[0].clone());
     let summary = run::report(dirs, &out, options)?;
     out!("{}\n{}", summary.markdown(), summary.comparison_markdown())?;
     Ok(ExitCode::SUCCESS)
 }
 
-fn compare_command(before: &Path, after: &Path, json: bool) -> Result<ExitCode> {
+pub(crate) fn compare_command(before: &Path, after: &Path, json: bool) -> Result<ExitCode> {
     let rows = compare::compare_runs(before, after)?;
     if json {
         out!("{}", serde_json::to_string_pretty(&rows)?)?;
@@ -333,7 +270,7 @@ fn compare_command(before: &Path, after: &Path, json: bool) -> Result<ExitCode> 
     Ok(ExitCode::SUCCESS)
 }
 
-fn study_command(opts: &study::StudyOptions, json: bool) -> Result<ExitCode> {
+pub(crate) fn study_command(opts: &study::StudyOptions, json: bool) -> Result<ExitCode> {
     let rows = study::study(opts)?;
     if json {
         out!("{}", serde_json::to_string_pretty(&rows)?)?;
@@ -343,7 +280,7 @@ fn study_command(opts: &study::StudyOptions, json: bool) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn bench_command(what: BenchCommand) -> Result<ExitCode> {
+pub(crate) fn bench_command(what: BenchCommand) -> Result<ExitCode> {
     let (rows, json) = match what {
         BenchCommand::Lidar { scene, scans, json } => (bench::lidar(&scene, scans as usize)?, json),
         BenchCommand::Planner { samples, cycles, trace, json } => {
