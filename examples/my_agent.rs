@@ -16,21 +16,17 @@ use drbench::commands::run::{load_scenes, run_agents, RunOptions};
 use drbench::episode::roster::AgentChoice;
 
 /// Holds a fixed lateral offset with Stanley's steering.
-struct Hold {
-    stanley: Stanley,
-    offset_m: f64,
-}
+struct Hold(Stanley);
 
 impl Agent for Hold {
     fn name(&self) -> &str {
         "hold"
     }
     fn reset(&mut self) {
-        self.stanley.reset()
+        self.0.reset()
     }
     fn act(&mut self, obs: &Observation) -> Result<Action, AgentFault> {
-        self.stanley.target_d = Some(self.offset_m); // m, + left of the centre line
-        self.stanley.act(obs)
+        self.0.act(obs)
     }
 }
 
@@ -42,7 +38,7 @@ fn main() -> anyhow::Result<()> {
     let mut opts = RunOptions::new(scenes, "results/runs/my_agent".into());
     opts.seeds = 3;
     let hold = AgentChoice::custom("hold", "hold 1.25 m, v1", |_scene, _seed| {
-        Box::new(Hold { stanley: Stanley::default(), offset_m: 1.25 })
+        Box::new(Hold(Stanley::holding(1.25))) // m, + left of the centre line
     })?;
     let report = run_agents(&opts, &load_scenes(&opts.scenes)?, &[AgentChoice::BuiltIn(AgentKind::Vc), hold])?;
     println!("{}", report.summary.comparison_markdown());

@@ -102,13 +102,13 @@ def main():
     all_seeds = sorted({e["seed"] for e in json.loads((base_path.with_suffix(".runs") / "summary.json").read_text())["episodes"]})
     first = set(all_seeds[:2])
     a, b = per_seed(base_path, lambda k: k in first), per_seed(base_path, lambda k: k not in first)
-    key = f"default, seeds {min(first)}-{max(first)} against the other {len(all_seeds) - 2}"
+    yard = f"default, seeds {min(first)}-{max(first)} against the other {len(all_seeds) - len(first)}"
     for name in scenes:
-        rho, lo, hi, least_a, least_b = agreement(name, b[name], a[name], key)
-        rows[key] = rows.get(key, 0) + 1
-        moved[key] = moved.get(key, 0) + (least_a != least_b)
-        held[key] = held.get(key, 0) + (lo > 0)
-        print(f"| {name} | {key} | {least_b:+.2f} | {least_a:+.2f} | {rho:.2f} [{lo:.2f}, {hi:.2f}] |")
+        rho, lo, hi, least_a, least_b = agreement(name, b[name], a[name], yard)
+        rows[yard] = rows.get(yard, 0) + 1
+        moved[yard] = moved.get(yard, 0) + (least_a != least_b)
+        held[yard] = held.get(yard, 0) + (lo > 0)
+        print(f"| {name} | {yard} | {least_b:+.2f} | {least_a:+.2f} | {rho:.2f} [{lo:.2f}, {hi:.2f}] |")
     print()
     for key in rows:
         print(
@@ -116,7 +116,7 @@ def main():
             f"(Spearman's interval above 0) on {held[key]}."
         )
     print(
-        f"\nWith two seeds the default sensor itself moves the best offset on {moved[key]} of {rows[key]} scenes, so a "
+        f"\nWith {len(first)} seeds the default sensor itself moves the best offset on {moved[yard]} of {rows[yard]} scenes, so a "
         "variant's moved best offset alone does not show that the sensor moved it. "
         + (
             "The order of the offsets is reversed beyond the seeds' noise (Spearman's interval below 0) on "

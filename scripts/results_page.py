@@ -240,13 +240,10 @@ def main():
     if len(commits) == 1:
         built = f"one build on a clean tree (commit `{next(iter(commits))}`"
     else:
-        main = max(commits, key=lambda c: len(commits[c]))
-        others = "; ".join(f"`{c}` for {', '.join(d)}" for c, d in commits.items() if c != main)
-        built = (
-            f"builds on a clean tree: commit `{main}`, and {others}, whose simulation, odometry and agents are "
-            f"the same code (the episodes `{main}` drove again gave those of the other commit to the byte but "
-            "for `drbench_version`)"
-        )
+        most = max(commits, key=lambda c: len(commits[c]))
+        others = "; ".join(f"`{c}` for {', '.join(d)}" for c, d in commits.items() if c != most)
+        # `run` drives again any episode of another build, so each directory is one build's.
+        built = f"builds on a clean tree (commit `{most}`, and {others}"
     out.append(
         "Made by the commands of `scripts/regenerate_results.sh` (which runs them all, each resuming), from "
         + built

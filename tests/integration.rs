@@ -815,9 +815,7 @@ fn the_oracle_chooses_an_offset_that_a_reference_then_drives() {
 
 /// `vc` held 1 m left: a library user's own agent.
 fn held_left() -> Box<dyn Agent> {
-    let mut vc = agents::Stanley::default();
-    vc.target_d = Some(1.0);
-    Box::new(vc)
+    Box::new(agents::Stanley::holding(1.0))
 }
 
 #[test]

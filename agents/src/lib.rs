@@ -234,6 +234,15 @@ impl std::fmt::Display for AgentKind {
     }
 }
 
+/// Whether `name` can name an agent outside the built-ins (an external
+/// program, an oracle reference, a custom Rust agent): 1 to 40 letters,
+/// digits, `_` or `-`, starting with a letter, so that it is a plain
+/// directory name in a run's outputs.
+pub fn is_plain_name(name: &str) -> bool {
+    let plain = name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    !name.is_empty() && name.len() <= 40 && plain && name.starts_with(|c: char| c.is_ascii_alphabetic())
+}
+
 /// Builds an agent by its command-line name; `ours` runs `ranker`.
 pub fn by_name(name: &str, ranker: Option<&ranker::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
     name.parse::<AgentKind>()?.build(ranker)

@@ -11,7 +11,7 @@ use crate::commands::dataset::DatasetOptions;
 use crate::commands::oracle::OracleOptions;
 use crate::commands::run::{RunOptions, DEFAULT_SEEDS};
 use crate::commands::study::StudyOptions;
-use crate::measure::summary::SummaryOptions;
+use crate::measure::groups::SummaryOptions;
 
 /// The `drbench` command line.
 #[derive(Parser)]

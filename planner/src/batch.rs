@@ -85,6 +85,23 @@ impl Problem {
             obstacles,
         }
     }
+
+    /// The reference problem toward `y_feat` 4 m among five moving cars (in
+    /// both lanes of each direction, ahead, beside and behind): the problem
+    /// `drbench bench planner` times and the planner's regression tests use.
+    pub fn five_cars() -> Problem {
+        let car = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
+        Problem::reference(
+            4.0,
+            vec![
+                car(9.0, -1.75, 1.0),
+                car(-6.0, 1.75, 4.0),
+                car(20.0, 5.25, -3.0),
+                car(30.0, -5.25, 2.0),
+                car(4.0, 5.25, 3.0),
+            ],
+        )
+    }
 }
 
 /// Weights of the cost terms and penalties of the constraint groups.

@@ -184,11 +184,7 @@ fn a_wall_of_traffic_gives_the_braking_fallback_and_a_flag() {
 #[test]
 fn residuals_fall_with_the_inner_iterations() {
     // The bench's five moving cars; one CEM iteration from the straight line.
-    let ob = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
-    let pr = problem(
-        4.0,
-        vec![ob(9.0, -1.75, 1.0), ob(-6.0, 1.75, 4.0), ob(20.0, 5.25, -3.0), ob(30.0, -5.25, 2.0), ob(4.0, 5.25, 3.0)],
-    );
+    let pr = Problem::five_cars();
     let mut means = Vec::new();
     for inner in [1, 2, 4, 8, 16, 32] {
         let mut planner =
@@ -288,20 +284,7 @@ fn the_optimizer_is_no_worse_than_its_reference() {
     let cases = [
         ("free", problem(4.0, vec![]), [552.162, 0.0, 0.0, 0.126, 0.392]),
         ("head-on", problem(-1.75, vec![obstacle(25.0, -1.75, -3.0)]), [83.666, 0.0, 0.0, 0.0, 0.56]),
-        (
-            "bench",
-            problem(
-                4.0,
-                vec![
-                    obstacle(9.0, -1.75, 1.0),
-                    obstacle(-6.0, 1.75, 4.0),
-                    obstacle(20.0, 5.25, -3.0),
-                    obstacle(30.0, -5.25, 2.0),
-                    obstacle(4.0, 5.25, 3.0),
-                ],
-            ),
-            [631.277, 0.316, 0.0, 0.322, 0.101],
-        ),
+        ("bench", Problem::five_cars(), [631.277, 0.316, 0.0, 0.322, 0.101]),
     ];
     let planner = CemPlanner::new(PlannerConfig::default());
     let got: Vec<_> = cases.iter().map(|(name, pr, _)| (name, planner.trace(pr, 10)[9])).collect();

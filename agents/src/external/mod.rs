@@ -54,8 +54,7 @@ impl ExternalSpec {
             .split_once('=')
             .ok_or_else(|| format!("`{arg}`: expected NAME=COMMAND, e.g. mine=\"python3 my_agent.py\""))?;
         let name = name.trim();
-        let plain = name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-        if name.is_empty() || name.len() > 40 || !plain || !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        if !crate::is_plain_name(name) {
             return Err(format!(
                 "`{name}`: an agent's name is 1 to 40 letters, digits, `_` or `-`, starting with a letter"
             ));

@@ -12,6 +12,7 @@ use serde::Serialize;
 use serde_json::json;
 use sim::{Control, Scene, World};
 
+use crate::commands::cores;
 use crate::measure::drift::round;
 
 /// One row of `drbench bench`: what was timed, on how many threads, its
@@ -89,7 +90,7 @@ pub fn lidar(scene_path: &Path, scans: usize) -> Result<Vec<BenchRow>> {
     let path = [p, moved];
     let rays = world.lidar.config.rays() as f64;
     let mut rows = Vec::new();
-    for threads in [all_threads(), 1] {
+    for threads in [cores(), 1] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         let ours = pool.install(|| {
             wall_times_ms(3, scans, || {
@@ -149,18 +150,8 @@ pub fn odometry(scene_path: &Path, sweeps: usize) -> Result<Vec<BenchRow>> {
 /// One full CEM-MPC cycle (all CEM and optimizer iterations) with
 /// `samples` samples and 5 moving obstacles, on all cores and on one.
 pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Vec<BenchRow>> {
-    use planner::{CemPlanner, Obstacle, PlannerConfig, Problem};
-    let obstacle = |s: f64, d: f64, vs: f64| Obstacle { s, d, vs, vd: 0.0, a: 4.0, b: 2.1 };
-    let problem = Problem::reference(
-        4.0,
-        vec![
-            obstacle(9.0, -1.75, 1.0),
-            obstacle(-6.0, 1.75, 4.0),
-            obstacle(20.0, 5.25, -3.0),
-            obstacle(30.0, -5.25, 2.0),
-            obstacle(4.0, 5.25, 3.0),
-        ],
-    );
+    use planner::{CemPlanner, PlannerConfig, Problem};
+    let problem = Problem::five_cars();
     if let Some(iterations) = trace {
         // The medians over a first cycle's samples after each iteration.
         let planner = CemPlanner::new(PlannerConfig { samples, ..PlannerConfig::default() });
@@ -177,7 +168,7 @@ pub fn planner(samples: usize, cycles: usize, trace: Option<usize>) -> Result<Ve
             .collect());
     }
     let mut rows = Vec::new();
-    for threads in [all_threads(), 1] {
+    for threads in [cores(), 1] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         let config = PlannerConfig { samples, ..PlannerConfig::default() };
         let mut planner = CemPlanner::new(config);
@@ -214,17 +205,12 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
     let fresh = DriftRanker::untrained(other);
     let mut rows = Vec::new();
     for (ranker, model_name) in [(&given, "given"), (&fresh, "fresh")] {
-        for threads in [all_threads(), 1] {
+        for threads in [cores(), 1] {
             rows.push(perception_row(ranker, model_name, &scan, threads, runs)?);
         }
     }
     rows.extend(training_rows(&scan)?);
     Ok(rows)
-}
-
-/// The cores this machine has.
-fn all_threads() -> usize {
-    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
 }
 
 /// The sweep after 10 s of driving the scene's lane toward its speed.
@@ -324,7 +310,7 @@ fn training_rows(scan: &sim::Scan) -> Result<Vec<BenchRow>> {
         let config = TrainConfig { epochs: 1, loss, head, ..TrainConfig::default() };
         let items: usize =
             stations.iter().map(|s| if loss == LossKind::Paper { s.triplets.len() } else { s.pairs.len() }).sum();
-        for threads in [all_threads(), 1] {
+        for threads in [cores(), 1] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
             let ms = pool.install(|| {
                 median_ms(1, 3, || {
@@ -372,7 +358,7 @@ pub fn benchmark(scenes: Vec<std::path::PathBuf>, seeds: u64, out: &Path) -> Res
     let opts =
         crate::commands::run::RunOptions { seeds, ..crate::commands::run::RunOptions::new(scenes, out.to_path_buf()) };
     let report = crate::commands::run::run(&opts)?;
-    let run = BenchRow::new("default_benchmark", all_threads(), Some((report.wall_s * 1e3).round()));
+    let run = BenchRow::new("default_benchmark", cores(), Some((report.wall_s * 1e3).round()));
     let mut rows = vec![run.with(json!({
         "wall_s": round(report.wall_s, 1),
         "episodes_run": report.ran,

@@ -20,9 +20,9 @@ use crate::episode::lateral::check_lateral_offset;
 use crate::episode::reference::{ChoiceKind, OffsetDrift, OffsetReference, OneForAll, OracleFile, SceneOffsets};
 use crate::episode::roster::AgentChoice;
 use crate::io::output;
+use crate::measure::groups::SummaryOptions;
 use crate::measure::metrics::EpisodeMetrics;
 use crate::measure::stats::mean_ci95;
-use crate::measure::summary::SummaryOptions;
 use util::write_atomic;
 
 /// The offsets tried by default (m): -5 to +5 every 1.25 m.

@@ -19,8 +19,9 @@ use crate::io::kitti::KittiWriter;
 use crate::io::output::{self, EpisodeKey};
 use crate::io::plots;
 use crate::io::recording::Recorder;
+use crate::measure::groups::SummaryOptions;
 use crate::measure::metrics::{EpisodeMetrics, EpisodeTiming};
-use crate::measure::summary::{Summary, SummaryOptions};
+use crate::measure::summary::Summary;
 use util::write_atomic;
 
 /// Seeds per (scene, agent) of `drbench run` by default: enough for a 95%
@@ -373,18 +374,9 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)], out: &Path) 
     serde_json::json!({
         "command": std::env::args().collect::<Vec<_>>().join(" "),
         "commit": git(&["rev-parse", "HEAD"]),
-        // Changes outside the run's own outputs: a run that rewrites a
-        // committed results directory does not make its own tree unclean.
-        "uncommitted_changes": git(&["status", "--porcelain", "--untracked-files=no"]).map(|status| {
-            let top = git(&["rev-parse", "--show-toplevel"]).map(PathBuf::from);
-            let own = top.zip(out.canonicalize().ok()).and_then(|(t, o)| o.strip_prefix(t).ok().map(Path::to_path_buf));
-            // Porcelain lines are "XY path" (the output comes trimmed, so the
-            // first may have lost a blank of XY), the path from the tree's top.
-            let path = |l: &str| Path::new(l.split_whitespace().last().unwrap_or("")).to_path_buf();
-            status.lines().any(|l| own.as_ref().is_none_or(|own| !path(l).starts_with(own)))
-        }),
+        "uncommitted_changes": uncommitted_changes_outside(out, &git),
         "drbench_version": crate::VERSION,
-        "cores": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        "cores": crate::commands::cores(),
         "episodes_run": timings.len(),
         "wall_s": (wall_s * 10.0).round() / 10.0,
         "per_frame_ms_means": {
@@ -393,6 +385,22 @@ fn provenance(wall_s: f64, timings: &[(EpisodeKey, EpisodeTiming)], out: &Path) 
             "agent": mean.agent_ms_mean,
         },
     })
+}
+
+/// Whether the tree has uncommitted changes outside the run's own output
+/// directory `out` (none if git cannot say): a run that rewrites a committed
+/// results directory does not make its own tree unclean. git leaves `out`
+/// out itself, by an excluding pathspec from the tree's top.
+fn uncommitted_changes_outside(out: &Path, git: &dyn Fn(&[&str]) -> Option<String>) -> Option<bool> {
+    let top = PathBuf::from(git(&["rev-parse", "--show-toplevel"])?);
+    let own = out.canonicalize().ok().and_then(|o| o.strip_prefix(&top).ok().map(|p| p.display().to_string()));
+    let exclude = own.as_deref().map(|own| format!(":(top,exclude){own}"));
+    if own.as_deref() == Some("") {
+        return Some(false); // the run's outputs are the whole tree
+    }
+    let mut args = vec!["status", "--porcelain", "--untracked-files=no", "--", ":/"];
+    args.extend(exclude.as_deref());
+    git(&args).map(|s| !s.is_empty())
 }
 
 /// `drbench report`: merges the finished episodes of several run (or shard)

@@ -174,8 +174,7 @@ impl OffsetReference {
             .split_once('=')
             .with_context(|| format!("--reference `{arg}`: expected NAME=FILE, e.g. oracle-offset=oracle.json"))?;
         let name = name.trim();
-        let plain = name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-        if name.is_empty() || name.len() > 40 || !plain || !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        if !agents::is_plain_name(name) {
             bail!("--reference `{name}`: a name is 1 to 40 letters, digits, `_` or `-`, starting with a letter");
         }
         let file = PathBuf::from(file.trim());

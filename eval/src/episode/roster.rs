@@ -88,14 +88,16 @@ impl AgentChoice {
     }
 
     /// A custom agent in a run: `make` builds a fresh one for each episode.
-    /// Its name must not be a built-in agent's.
+    /// Its name is a plain one (`agents::is_plain_name`), not a built-in's.
     pub fn custom(
         name: &str,
         version: &str,
         make: impl Fn(&Scene, u64) -> Box<dyn Agent> + Send + Sync + 'static,
     ) -> Result<AgentChoice> {
-        if name.parse::<AgentKind>().is_ok() || name.is_empty() || name.contains(['/', '@']) {
-            bail!("custom agent `{name}`: the name is a built-in agent's, empty, or has a / or @ in it");
+        if !agents::is_plain_name(name) || name.parse::<AgentKind>().is_ok() {
+            bail!(
+                "custom agent `{name}`: a name is 1 to 40 letters, digits, `_` or `-`, starting with a letter, and not a built-in agent's"
+            );
         }
         Ok(AgentChoice::Custom(Arc::new(CustomAgent {
             name: name.into(),

@@ -1,5 +1,4 @@
-//! Files in and out: an episode's outputs, KITTI, rerun logs, plots, and
-//! the ranker's reports as text.
+//! Files in and out: an episode's outputs, KITTI, rerun logs, plots.
 
 pub mod kitti;
 pub mod output;

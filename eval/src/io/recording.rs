@@ -188,13 +188,7 @@ impl Recorder {
                     [w.x as f32, w.y as f32, w.z as f32]
                 })
                 .collect();
-            put(
-                rec,
-                format!("world/features/{name}"),
-                &rerun::Points3D::new(pts)
-                    .with_colors([rerun::Color::from_rgb(rgb[0], rgb[1], rgb[2])])
-                    .with_radii([0.08]),
-            )?;
+            put(rec, format!("world/features/{name}"), &coloured_points(pts, rgb, 0.08))?;
         }
         Ok(())
     }
@@ -243,11 +237,7 @@ impl Recorder {
         }
         for (name, pts) in &telemetry.points {
             let pts: Vec<[f32; 3]> = pts.iter().map(|p| p.map(|v| v as f32)).collect();
-            put(
-                rec,
-                format!("world/agent/{name}"),
-                &rerun::Points3D::new(pts).with_colors([rerun::Color::from_rgb(255, 160, 0)]).with_radii([0.12]),
-            )?;
+            put(rec, format!("world/agent/{name}"), &coloured_points(pts, [255, 160, 0], 0.12))?;
         }
         for (name, path) in &telemetry.paths {
             let strip: Vec<[f32; 3]> = path.iter().map(|p| p.map(|v| v as f32)).collect();
@@ -263,6 +253,11 @@ impl Recorder {
         }
         Ok(())
     }
+}
+
+/// Points of one colour and radius (m) for rerun.
+fn coloured_points(pts: Vec<[f32; 3]>, rgb: [u8; 3], radius: f32) -> rerun::Points3D {
+    rerun::Points3D::new(pts).with_colors([rerun::Color::from_rgb(rgb[0], rgb[1], rgb[2])]).with_radii([radius])
 }
 
 /// Upright boxes (centre, half extents, yaw about z, class) for rerun.

@@ -363,9 +363,9 @@ fn changes_table(
         }
     }
     let _ = writeln!(
-            s,
-            "\nChanges are of the means over seeds, with the 95% paired-bootstrap interval over the seeds; n.d.: the interval covers 0, not distinguishable."
-        );
+        s,
+        "\nChanges are of the means over seeds, with the 95% paired-bootstrap interval over the seeds; n.d.: the interval covers 0, not distinguishable."
+    );
 }
 
 /// The oracle's headroom against the first baseline, per scene.
@@ -383,9 +383,9 @@ fn headroom_table(s: &mut String, comparisons: &[SceneComparison], opts: &Summar
         }
     }
     let _ = writeln!(
-            s,
-            "\nThe share of the headroom is (APE of the baseline - APE of the agent) / (APE of the baseline - APE of the oracle), the means over the seeds all three ran, with a paired-bootstrap 95% interval; pooled, the gains are summed over the scenes with headroom. 100% is the oracle's gain, below 0 more drift than the baseline."
-        );
+        s,
+        "\nThe share of the headroom is (APE of the baseline - APE of the agent) / (APE of the baseline - APE of the oracle), the means over the seeds all three ran, with a paired-bootstrap 95% interval; pooled, the gains are summed over the scenes with headroom. 100% is the oracle's gain, below 0 more drift than the baseline."
+    );
 }
 
 /// The pooled changes over the static and the traffic scenes, one line per agent.

@@ -10,7 +10,7 @@ use anyhow::Result;
 use serde::Serialize;
 
 use crate::measure::comparison::{self, PooledComparison, SceneComparison};
-pub use crate::measure::groups::{GroupRow, Spread, SummaryOptions};
+use crate::measure::groups::{GroupRow, Spread, SummaryOptions};
 use crate::measure::metrics::EpisodeMetrics;
 use util::write_atomic;
 

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::{bail, Context, Result};
 use drbench::cli::{BenchCommand, TrainArgs};
 use drbench::commands::{bench, compare, dataset, model, model_text, oracle, run, study};
-use drbench::measure::summary::SummaryOptions;
+use drbench::measure::groups::SummaryOptions;
 use ranker::dataset::Dataset;
 use ranker::TrainConfig;
 use sim::scene::generate::Frontage;

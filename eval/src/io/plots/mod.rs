@@ -14,7 +14,8 @@ use plotters::style::FontStyle;
 use sim::Class;
 
 use crate::io::output;
-use crate::measure::summary::{GroupRow, Summary};
+use crate::measure::groups::GroupRow;
+use crate::measure::summary::Summary;
 
 mod headroom;
 
