@@ -125,6 +125,17 @@ fn cases() -> Vec<Case> {
             &["bad.yaml", "pole.radius"],
         ),
         case(
+            "ablation scene without one pole spacing",
+            scene(
+                String::from_utf8(scene_with("  - tree: {}", "  - pole: {}"))
+                    .unwrap()
+                    .replacen("seed:", "ablation: pole_spacing\nseed:", 1)
+                    .into_bytes(),
+            ),
+            &validate,
+            &["bad.yaml", "ablation", "[6.0, 7.0]"],
+        ),
+        case(
             "road of 1e9 m",
             scene(scene_with("straight: 60", "straight: 999999999")),
             &validate,

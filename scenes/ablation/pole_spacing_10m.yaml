@@ -2,6 +2,8 @@
 # 10 m on the left against dense trees on the right; only the pole density
 # changes between the five ablation scenes.
 seed: 210
+# Its pole rows' spacing is the variable of the report's APE-against-density figure.
+ablation: pole_spacing
 road:
   width: 14
   lanes: 4

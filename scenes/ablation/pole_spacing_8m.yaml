@@ -2,6 +2,8 @@
 # 8 m on the left against dense trees on the right; only the pole density
 # changes between the five ablation scenes.
 seed: 208
+# Its pole rows' spacing is the variable of the report's APE-against-density figure.
+ablation: pole_spacing
 road:
   width: 14
   lanes: 4

@@ -106,7 +106,7 @@ pub fn compare(before: &[EpisodeMetrics], after: &[EpisodeMetrics]) -> Vec<RunCh
     for agent in agents {
         for (group, traffic) in [("static (pooled)", false), ("traffic (pooled)", true)] {
             let of_group: Vec<&(String, String)> =
-                keys.iter().filter(|k| &k.1 == agent && has_traffic(&k.0) == traffic).collect();
+                keys.iter().filter(|k| &k.1 == agent && has_traffic(after, &k.0) == traffic).collect();
             out.extend(row(group, agent, &of_group, before, after));
         }
     }

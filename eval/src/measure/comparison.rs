@@ -45,7 +45,7 @@ pub struct Headroom {
 pub struct SceneComparison {
     /// The scene.
     pub scene: String,
-    /// Scenes named `traffic_*` have moving traffic.
+    /// The scene has moving traffic (its episodes measured a clearance to it).
     pub traffic: bool,
     /// (agent, APE mean over seeds, its spread, DRL mean, collisions).
     pub agents: Vec<(String, Spread, f64, u32)>,
@@ -71,9 +71,10 @@ pub(crate) fn drl(m: &EpisodeMetrics) -> f64 {
     m.drl_m
 }
 
-/// Scenes named `traffic_*` have moving traffic; the others are static.
-pub(crate) fn has_traffic(scene: &str) -> bool {
-    scene.starts_with("traffic_")
+/// `scene` has moving traffic: its episodes measured a clearance to a
+/// vehicle, which the world does whenever the scene has one.
+pub(crate) fn has_traffic(episodes: &[EpisodeMetrics], scene: &str) -> bool {
+    episodes.iter().any(|m| m.scene == scene && m.min_traffic_clearance_m.is_some())
 }
 
 /// The bootstrap's key: the comparison's name, so every interval is reproducible.
@@ -187,7 +188,7 @@ pub fn comparisons(
         };
         out.push(SceneComparison {
             scene: scene.to_string(),
-            traffic: has_traffic(scene),
+            traffic: has_traffic(episodes, scene),
             agents: chunk
                 .iter()
                 .filter(|g| present.contains(&g.agent.as_str()))

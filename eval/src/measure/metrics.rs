@@ -30,6 +30,10 @@ pub struct EpisodeMetrics {
     /// 0 with `run --exact-phase`.
     #[serde(default)]
     pub start_phase_m: f64,
+    /// The spacing of the scene's pole rows (m), where the scene is a point
+    /// of the pole-spacing ablation (`ablation: pole_spacing`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pole_spacing_m: Option<f64>,
     /// The run length was covered.
     pub finished: bool,
     /// The agent's fault that ended the episode early (an external agent
@@ -200,6 +204,7 @@ impl EpisodeMetrics {
             seed: trace.seed,
             scene_hash: format!("{:016x}", scene.content_hash),
             drbench_version: crate::VERSION.to_string(),
+            pole_spacing_m: scene.spec.pole_spacing_m(),
             finished: tally.time_to_finish_s.is_some(),
             frames: trace.frames,
             sim_time_s: round(sim_time, 3),

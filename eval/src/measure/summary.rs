@@ -212,7 +212,7 @@ impl Summary {
         if self.comparisons.iter().any(|c| c.headroom.is_some()) {
             let _ = writeln!(md, "![The headroom and each agent's gain](plots/headroom.png)\n");
         }
-        if self.groups.iter().any(|g| g.scene.starts_with("pole_spacing_")) {
+        if self.episodes.iter().any(|m| m.pole_spacing_m.is_some()) {
             let _ = writeln!(md, "![APE against pole density](plots/ape_vs_pole_density.png)\n");
         }
         for c in &self.comparisons {

@@ -27,6 +27,38 @@ pub struct SceneSpec {
     /// Overrides of the sensor model (none in the benchmark scenes).
     #[serde(default)]
     pub sensor: SensorOverrides,
+    /// The study the scene is a point of, for the report's figure of it.
+    #[serde(default)]
+    pub ablation: Option<Ablation>,
+}
+
+/// A study whose scenes differ in one variable, read from the scene itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ablation {
+    /// The paper's ablation (Table I, Fig. 8): drift against the density of
+    /// poles, the spacing of the scene's pole rows (all one spacing).
+    PoleSpacing,
+}
+
+impl SceneSpec {
+    /// The spacing of the pole rows (m) of a scene of the pole-spacing
+    /// ablation: its variable. `None` for other scenes, and for an ablation
+    /// scene without one spacing (which the validation refuses).
+    pub fn pole_spacing_m(&self) -> Option<f64> {
+        match self.ablation? {
+            Ablation::PoleSpacing => {
+                let mut spacings = self.pole_row_spacings();
+                let first = spacings.next()?;
+                spacings.all(|s| s == first).then_some(first)
+            }
+        }
+    }
+
+    /// The spacing of every row of poles (m).
+    pub(crate) fn pole_row_spacings(&self) -> impl Iterator<Item = f64> + '_ {
+        self.objects.iter().filter(|o| o.pole.is_some()).filter_map(|o| o.row.as_ref()).map(|r| r.spacing)
+    }
 }
 
 /// The road: cross-section and centreline.

@@ -241,14 +241,15 @@ fn ape_vs_drl(summary: &Summary, scenes: &[&str], path: &Path) -> Result<()> {
     root.present().map_err(draw_err)
 }
 
-/// (agent, pole density per m, APE mean, spread) of the ablation scenes,
-/// named `pole_spacing_<N>m`.
+/// (agent, pole density per m, APE mean, spread) of the scenes of the
+/// pole-spacing ablation, whose episodes record their spacing.
 fn density_points(summary: &Summary) -> Vec<(String, f64, f64, f64)> {
     summary
         .groups
         .iter()
         .filter_map(|g| {
-            let spacing: f64 = g.scene.strip_prefix("pole_spacing_")?.strip_suffix('m')?.parse().ok()?;
+            let of_group = summary.episodes.iter().filter(|m| m.scene == g.scene && m.agent == g.agent);
+            let spacing = of_group.filter_map(|m| m.pole_spacing_m).next()?;
             Some((g.agent.clone(), 1.0 / spacing, g.ape_xy_mean_m.mean, g.ape_xy_mean_m.std))
         })
         .collect()
