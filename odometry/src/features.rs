@@ -7,7 +7,7 @@
 use nalgebra::Vector3;
 
 use crate::silhouette;
-use crate::sweep::Sweep;
+use crate::sweep::{Sweep, SweepPoint};
 
 /// LOAM's feature selection (A-LOAM's values unless a field says otherwise).
 #[derive(Clone, Copy, Debug)]
@@ -146,18 +146,132 @@ pub fn level_surfaces(sweep: &Sweep, max_angle: f64) -> Vec<Vec<bool>> {
     level
 }
 
-fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg: &FeatureConfig, out: &mut Features) {
+/// One ring's features, LOAM's way: per sector, the sharpest edges and the
+/// flattest planes, then every other point of low curvature as less-flat,
+/// one per voxel.
+fn extract_ring(ring: u16, pts: &[SweepPoint], level: &[bool], cfg: &FeatureConfig, out: &mut Features) {
     let n = pts.len();
     if n < 2 * NEIGHBOURS + 1 + cfg.sectors {
         return;
     }
-    let p = |i: usize| pts[i].p;
-    // c_i = |sum of the 5 neighbours each side - 10 p_i|^2; 0 at the ends.
-    let mut curvature = vec![0.0; n];
+    let ring = Ring { ring, pts, level, curvature: curvatures(pts, cfg) };
+    // `picked` points are neither edges nor planes.
+    let mut picked = unreliable(pts);
+    let mut is_sharp = vec![false; n];
+    let mut order: Vec<usize> = Vec::new();
+    let (first, last) = (NEIGHBOURS, n - NEIGHBOURS); // last exclusive
+    for sector in 0..cfg.sectors {
+        let sp = first + (last - first) * sector / cfg.sectors;
+        let ep = first + (last - first) * (sector + 1) / cfg.sectors;
+        ring.pick_edges(sp..ep, cfg, &mut order, &mut picked, &mut is_sharp, out);
+        ring.pick_flats(sp..ep, cfg, &mut order, &mut picked, out);
+        // Everything that is not an edge is less-flat, the first per voxel.
+        let mut voxels = FirstPerVoxel::new(cfg.less_flat_voxel, ep - sp);
+        for i in sp..ep {
+            if !is_sharp[i] && ring.curvature[i] < cfg.flat_threshold && voxels.first(&pts[i].p) {
+                out.less_flat.push(ring.feature(i, pts[i].p));
+            }
+        }
+    }
+}
+
+/// One ring's points in column order, whether each lies level (ground),
+/// and their curvatures.
+struct Ring<'a> {
+    ring: u16,
+    pts: &'a [SweepPoint],
+    level: &'a [bool],
+    curvature: Vec<f64>,
+}
+
+impl Ring<'_> {
+    /// Point `i` as a feature at `p` (its own position, or an edge's).
+    fn feature(&self, i: usize, p: Vector3<f64>) -> FeaturePoint {
+        let pt = &self.pts[i];
+        FeaturePoint { p, time: pt.time, ring: self.ring, column: pt.column, level: self.level[i] }
+    }
+
+    /// Points `i` before `j` in curvature, ties by index.
+    fn by_curvature(&self, i: &usize, j: &usize) -> std::cmp::Ordering {
+        self.curvature[*i].total_cmp(&self.curvature[*j]).then(i.cmp(j))
+    }
+
+    /// The sector's edges, sharpest first: the sharpest few `sharp`, a few
+    /// more `less_sharp`, each suppressing its neighbours.
+    fn pick_edges(
+        &self,
+        sector: std::ops::Range<usize>,
+        cfg: &FeatureConfig,
+        order: &mut Vec<usize>,
+        picked: &mut [bool],
+        is_sharp: &mut [bool],
+        out: &mut Features,
+    ) {
+        order.clear();
+        order.extend(sector.filter(|&i| !self.level[i] && self.curvature[i] > cfg.edge_threshold));
+        order.sort_unstable_by(|a, b| self.by_curvature(b, a));
+        let mut sharp_count = 0;
+        for &i in order.iter() {
+            if picked[i] {
+                continue;
+            }
+            sharp_count += 1;
+            if sharp_count > cfg.less_sharp_per_sector {
+                break;
+            }
+            let fp = self.feature(i, silhouette::edge_position(self.pts, i, cfg.silhouette_shift));
+            if sharp_count <= cfg.sharp_per_sector {
+                out.sharp.push(fp);
+            }
+            out.less_sharp.push(fp);
+            is_sharp[i] = true;
+            suppress(picked, self.pts, i);
+        }
+    }
+
+    /// The sector's flattest few planes, each suppressing its neighbours;
+    /// only the first few unpicked candidates are taken, so they are sorted
+    /// a chunk at a time.
+    fn pick_flats(
+        &self,
+        sector: std::ops::Range<usize>,
+        cfg: &FeatureConfig,
+        order: &mut Vec<usize>,
+        picked: &mut [bool],
+        out: &mut Features,
+    ) {
+        order.clear();
+        order.extend(sector.filter(|&i| self.curvature[i] < cfg.flat_threshold));
+        let by_curvature = |a: &usize, b: &usize| self.by_curvature(a, b);
+        let (mut sorted, mut next, mut flat_count) = (0, 0, 0);
+        while flat_count < cfg.flat_per_sector && next < order.len() {
+            if next == sorted {
+                let end = (sorted + FLAT_CHUNK).min(order.len());
+                if end < order.len() {
+                    order[sorted..].select_nth_unstable_by(end - sorted - 1, by_curvature);
+                }
+                order[sorted..end].sort_unstable_by(by_curvature);
+                sorted = end;
+            }
+            let i = order[next];
+            next += 1;
+            if picked[i] {
+                continue;
+            }
+            out.flat.push(self.feature(i, self.pts[i].p));
+            flat_count += 1;
+            suppress(picked, self.pts, i);
+        }
+    }
+}
+
+/// c_i = |sum of the 5 neighbours each side - 10 p_i|^2 per point; 0 at the ends.
+fn curvatures(pts: &[SweepPoint], cfg: &FeatureConfig) -> Vec<f64> {
+    let mut curvature = vec![0.0; pts.len()];
     let m = NEIGHBOURS;
     for (w, c) in pts.windows(2 * m + 1).zip(&mut curvature[m..]) {
         // As an array, so that the window's indices need no checks.
-        let w: &[crate::sweep::SweepPoint; 2 * NEIGHBOURS + 1] = w.try_into().expect("windows of 2m + 1");
+        let w: &[SweepPoint; 2 * NEIGHBOURS + 1] = w.try_into().expect("windows of 2m + 1");
         let mut s = (1..=m).fold(-2.0 * m as f64 * w[m].p, |s, k| s + w[m - k].p + w[m + k].p);
         // The sum vanishes on a straight, evenly sampled line. Where a
         // few returns are missing in the window, a straight line sums
@@ -172,7 +286,15 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
         }
         *c = s.norm_squared();
     }
-    // `picked` points are neither edges nor planes.
+    curvature
+}
+
+/// The points that make unreliable features: either side of an occlusion
+/// boundary, the hidden side (LOAM's occluded points), and where the beam
+/// runs nearly parallel to the surface.
+fn unreliable(pts: &[SweepPoint]) -> Vec<bool> {
+    let n = pts.len();
+    let p = |i: usize| pts[i].p;
     let mut picked = vec![false; n];
     for i in NEIGHBOURS..n - NEIGHBOURS - 1 {
         let (a, b) = (p(i), p(i + 1));
@@ -191,80 +313,12 @@ fn extract_ring(ring: u16, pts: &[crate::sweep::SweepPoint], level: &[bool], cfg
             picked[i] = true;
         }
     }
-
-    let first = NEIGHBOURS;
-    let last = n - NEIGHBOURS; // exclusive
-    let mut is_sharp = vec![false; n];
-    let mut order: Vec<usize> = Vec::new();
-    for sector in 0..cfg.sectors {
-        let sp = first + (last - first) * sector / cfg.sectors;
-        let ep = first + (last - first) * (sector + 1) / cfg.sectors;
-        let by_curvature = |a: &usize, b: &usize| curvature[*a].total_cmp(&curvature[*b]).then(a.cmp(b));
-        // Edge candidates, sharpest first.
-        order.clear();
-        order.extend((sp..ep).filter(|&i| !level[i] && curvature[i] > cfg.edge_threshold));
-        order.sort_unstable_by(|a, b| by_curvature(b, a));
-        let mut sharp_count = 0;
-        for &i in &order {
-            if picked[i] {
-                continue;
-            }
-            sharp_count += 1;
-            if sharp_count > cfg.less_sharp_per_sector {
-                break;
-            }
-            let p = silhouette::edge_position(pts, i, cfg.silhouette_shift);
-            let fp = FeaturePoint { p, time: pts[i].time, ring, column: pts[i].column, level: level[i] };
-            if sharp_count <= cfg.sharp_per_sector {
-                out.sharp.push(fp);
-            }
-            out.less_sharp.push(fp);
-            is_sharp[i] = true;
-            suppress(&mut picked, pts, i);
-        }
-
-        // Flat candidates, flattest first; only the first few unpicked ones
-        // are taken, so they are sorted a chunk at a time.
-        order.clear();
-        order.extend((sp..ep).filter(|&i| curvature[i] < cfg.flat_threshold));
-        let (mut sorted, mut next, mut flat_count) = (0, 0, 0);
-        while flat_count < cfg.flat_per_sector && next < order.len() {
-            if next == sorted {
-                let end = (sorted + FLAT_CHUNK).min(order.len());
-                if end < order.len() {
-                    order[sorted..].select_nth_unstable_by(end - sorted - 1, by_curvature);
-                }
-                order[sorted..end].sort_unstable_by(by_curvature);
-                sorted = end;
-            }
-            let i = order[next];
-            next += 1;
-            if picked[i] {
-                continue;
-            }
-            out.flat.push(FeaturePoint { p: p(i), time: pts[i].time, ring, column: pts[i].column, level: level[i] });
-            flat_count += 1;
-            suppress(&mut picked, pts, i);
-        }
-        // Everything that is not an edge is less-flat, the first per voxel.
-        let mut voxels = FirstPerVoxel::new(cfg.less_flat_voxel, ep - sp);
-        for i in sp..ep {
-            if !is_sharp[i] && curvature[i] < cfg.flat_threshold && voxels.first(&p(i)) {
-                out.less_flat.push(FeaturePoint {
-                    p: p(i),
-                    time: pts[i].time,
-                    ring,
-                    column: pts[i].column,
-                    level: level[i],
-                });
-            }
-        }
-    }
+    picked
 }
 
 /// Marks the picked point and its neighbours, up to 5 each side, stopping
 /// where the ring jumps (squared gap > 0.05).
-fn suppress(picked: &mut [bool], pts: &[crate::sweep::SweepPoint], i: usize) {
+fn suppress(picked: &mut [bool], pts: &[SweepPoint], i: usize) {
     picked[i] = true;
     for k in 1..=NEIGHBOURS {
         if i + k >= pts.len() || (pts[i + k].p - pts[i + k - 1].p).norm_squared() > 0.05 {

@@ -201,81 +201,98 @@ impl Loam {
 
     /// Estimates the pose at the end of `sweep`.
     pub fn process(&mut self, sweep: &Sweep) -> SweepEstimate {
-        let cfg = self.config;
         let t_start = Instant::now();
         let mut diag = Diagnostics { points: sweep.len(), min_eigenvalue: f64::NAN, ..Diagnostics::default() };
         // A real driver can hand over NaNs; nothing downstream may see one.
-        let finite = |p: &SweepPoint| p.p.iter().all(|v| v.is_finite()) && p.time.is_finite();
-        let cleaned;
-        let sweep = if sweep.rings.iter().flatten().all(finite) {
-            sweep
-        } else {
-            cleaned = Sweep { rings: sweep.rings.iter().map(|r| r.iter().copied().filter(finite).collect()).collect() };
-            diag.dropped_points = sweep.len() - cleaned.len();
-            &cleaned
-        };
-        let raw = features::extract(sweep, &cfg.features);
-        diag.sharp = raw.sharp.len();
-        diag.less_sharp = raw.less_sharp.len();
-        diag.flat = raw.flat.len();
-        diag.less_flat = raw.less_flat.len();
+        let cleaned = finite_only(sweep);
+        let sweep = cleaned.as_ref().unwrap_or(sweep);
+        diag.dropped_points = diag.points - sweep.len();
+        // LOAM's features, ring by ring: edges and planes.
+        let mut feats = features::extract(sweep, &self.config.features);
+        (diag.sharp, diag.less_sharp, diag.flat, diag.less_flat) =
+            (feats.sharp.len(), feats.less_sharp.len(), feats.flat.len(), feats.less_flat.len());
         diag.features_ms = t_start.elapsed().as_secs_f64() * 1e3;
-
         // Deskew once, with the constant-velocity prediction (as KISS-ICP
         // does). Re-deskewing with each new estimate feeds a vertical-velocity
         // error back into the height: the ground fixes the height at
         // mid-sweep, not at the end, and the loop stops being damped.
-        let mut feats = raw;
         deskew([&mut feats.sharp, &mut feats.less_sharp, &mut feats.flat, &mut feats.less_flat], &self.motion);
-
-        // Scan-to-map, from the constant-velocity prediction.
+        // The map's resolution: the first feature per voxel.
         let t = Instant::now();
-        let mut pose = self.pose * self.motion;
-        let edges = features::first_per_voxel(&feats.less_sharp, cfg.edge_resolution);
-        let planes = features::first_per_voxel(&feats.less_flat, cfg.plane_resolution);
-        if self.edge_map.len() + self.plane_map.len() > 60 {
-            let solver = SolverConfig {
-                iterations: cfg.map_inner,
-                huber: cfg.huber,
-                degeneracy_threshold: cfg.map_degeneracy,
-                prior_weight: cfg.prior_weight,
-            };
-            let (edge_map, plane_map) = (&self.edge_map, &self.plane_map);
-            let reg = register(pose, cfg.map_outer, &solver, cfg.plane_gate, |p, corr| {
-                mapping::edge_correspondences(&edges, edge_map, p, cfg.line_max_dev, corr);
-                let n = corr.len();
-                mapping::plane_correspondences(&planes, plane_map, p, corr);
-                n
-            });
-            pose = reg.pose;
-            (diag.map_edge_matches, diag.map_plane_matches, diag.map_iterations, diag.map_status) =
-                (reg.edges, reg.planes, reg.iterations, reg.status);
-            if !reg.status.is_failure() {
-                diag.min_eigenvalue = reg.first.min_eigenvalue;
-                diag.min_eigenvector = reg.first.min_eigenvector;
-                diag.degenerate_directions = reg.first.degenerate_directions;
-            }
-        }
+        let edges = features::first_per_voxel(&feats.less_sharp, self.config.edge_resolution);
+        let planes = features::first_per_voxel(&feats.less_flat, self.config.plane_resolution);
+        // Scan-to-map, from the constant-velocity prediction.
+        let pose = self.register_to_map(self.pose * self.motion, &edges, &planes, &mut diag);
         let motion = if self.sweeps == 0 { Pose::identity() } else { self.pose.inverse() * pose };
-        let to_map = |v: &Vec<FeaturePoint>| v.iter().map(|f| (pose * Point3::from(f.p)).coords).collect::<Vec<_>>();
-        let origin = pose.translation.vector;
-        self.edge_map.insert(to_map(&edges), &origin);
-        self.plane_map.insert(to_map(&planes), &origin);
-        self.sweeps += 1;
-        if self.sweeps.is_multiple_of(10) {
-            let c = pose.translation.vector;
-            self.edge_map.crop(&c, cfg.map_radius);
-            self.plane_map.crop(&c, cfg.map_radius);
-        }
+        // This sweep's features join the map, cropped around the car now and then.
+        self.update_map(&pose, &edges, &planes);
         diag.map_points = self.edge_map.len() + self.plane_map.len();
         diag.mapping_ms = t.elapsed().as_secs_f64() * 1e3;
-
         // The next prediction: this sweep's refined motion.
         self.motion = motion;
         self.pose = pose;
         diag.total_ms = t_start.elapsed().as_secs_f64() * 1e3;
         SweepEstimate { pose, motion, features: feats, diagnostics: diag }
     }
+
+    /// `edges` and `planes` registered against the map from `predicted`;
+    /// the prediction itself while the map is nearly empty (the first sweep).
+    fn register_to_map(
+        &self,
+        predicted: Pose,
+        edges: &[FeaturePoint],
+        planes: &[FeaturePoint],
+        diag: &mut Diagnostics,
+    ) -> Pose {
+        let cfg = &self.config;
+        if self.edge_map.len() + self.plane_map.len() <= 60 {
+            return predicted;
+        }
+        let solver = SolverConfig {
+            iterations: cfg.map_inner,
+            huber: cfg.huber,
+            degeneracy_threshold: cfg.map_degeneracy,
+            prior_weight: cfg.prior_weight,
+        };
+        let (edge_map, plane_map) = (&self.edge_map, &self.plane_map);
+        let reg = register(predicted, cfg.map_outer, &solver, cfg.plane_gate, |p, corr| {
+            mapping::edge_correspondences(edges, edge_map, p, cfg.line_max_dev, corr);
+            let n = corr.len();
+            mapping::plane_correspondences(planes, plane_map, p, corr);
+            n
+        });
+        (diag.map_edge_matches, diag.map_plane_matches, diag.map_iterations, diag.map_status) =
+            (reg.edges, reg.planes, reg.iterations, reg.status);
+        if !reg.status.is_failure() {
+            diag.min_eigenvalue = reg.first.min_eigenvalue;
+            diag.min_eigenvector = reg.first.min_eigenvector;
+            diag.degenerate_directions = reg.first.degenerate_directions;
+        }
+        reg.pose
+    }
+
+    /// Adds the sweep's features, at `pose`, to the map; every tenth sweep
+    /// crops the map to `map_radius` around the car.
+    fn update_map(&mut self, pose: &Pose, edges: &[FeaturePoint], planes: &[FeaturePoint]) {
+        let to_map = |v: &[FeaturePoint]| v.iter().map(|f| (pose * Point3::from(f.p)).coords).collect::<Vec<_>>();
+        let origin = pose.translation.vector;
+        self.edge_map.insert(to_map(edges), &origin);
+        self.plane_map.insert(to_map(planes), &origin);
+        self.sweeps += 1;
+        if self.sweeps.is_multiple_of(10) {
+            self.edge_map.crop(&origin, self.config.map_radius);
+            self.plane_map.crop(&origin, self.config.map_radius);
+        }
+    }
+}
+
+/// `sweep` without its points that have a NaN or an infinity, if it has any.
+fn finite_only(sweep: &Sweep) -> Option<Sweep> {
+    let finite = |p: &SweepPoint| p.p.iter().all(|v| v.is_finite()) && p.time.is_finite();
+    if sweep.rings.iter().flatten().all(finite) {
+        return None;
+    }
+    Some(Sweep { rings: sweep.rings.iter().map(|r| r.iter().copied().filter(finite).collect()).collect() })
 }
 
 /// The registration's outcome.

@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use glam::Vec3;
 
 use crate::road::Road;
-use crate::scene::{At, ObjectSpec, Scene};
+use crate::scene::{At, HedgeSpec, ObjectSpec, PlatformSpec, Scene, SignSpec, TreeSpec, WallSpec};
 use crate::shapes::{Class, Primitive, Shape};
 use util::KeyedRng;
 
@@ -92,93 +92,111 @@ impl Builder<'_> {
     /// One object at `at`; `rng` draws what varies from one object of a
     /// kind to the next (a tree's crown height and radii).
     fn object(&mut self, o: &ObjectSpec, at: At, rng: &mut KeyedRng) {
+        // The side the object stands on: +1 left, -1 right.
         let side = if at.d >= 0.0 { 1.0 } else { -1.0 };
         if let Some(p) = &o.pole {
             self.cylinder(at.s, at.d, 0.0, p.radius, p.height, [0.0; 2], Class::Pole);
         } else if let Some(t) = &o.tree {
-            let base = t.trunk_height + rng.range(-t.trunk_height_jitter, t.trunk_height_jitter);
-            let mut radius = |mean: f64| mean * (1.0 + rng.range(-t.radius_jitter, t.radius_jitter));
-            let (trunk, crown) = (radius(t.trunk_radius), radius(t.canopy_radius));
-            // The trunk leans by up to `trunk_lean_deg` toward any side; the
-            // crown sits on its top.
-            let (tilt, toward) = (rng.range(0.0, t.trunk_lean_deg).to_radians().tan(), rng.range(0.0, TAU));
-            let lean = [tilt * toward.cos(), tilt * toward.sin()];
-            let height = base + crown;
-            self.cylinder(at.s, at.d, 0.0, trunk, height, lean, Class::Trunk);
-            let (x, y) = self.road.to_xy(at.s, at.d);
-            self.push(
-                Shape::Canopy {
-                    center: Vec3::new((x + lean[0] * height) as f32, (y + lean[1] * height) as f32, height as f32),
-                    radius: crown as f32,
-                    density: t.foliage_density as f32,
-                },
-                Class::Canopy,
-            );
+            self.tree(t, at, rng);
         } else if let Some(w) = &o.wall {
-            let (s0, s1) = (at.s, at.s + w.length);
-            let z = [0.0, w.height];
-            // Recesses: the face steps back by `depth` over `width`, at the
-            // middle of every spacing; the rest is solid wall.
-            let mut solid_from = s0;
-            if let Some(r) = w.recesses {
-                let mut c = s0 + r.spacing / 2.0;
-                while c + r.width / 2.0 <= s1 {
-                    self.road_box(solid_from, c - r.width / 2.0, at.d, w.thickness, z, Class::Wall);
-                    self.road_box(
-                        c - r.width / 2.0,
-                        c + r.width / 2.0,
-                        at.d + side * r.depth,
-                        w.thickness,
-                        z,
-                        Class::Wall,
-                    );
-                    solid_from = c + r.width / 2.0;
-                    c += r.spacing;
-                }
-            }
-            self.road_box(solid_from, s1, at.d, w.thickness, z, Class::Wall);
-            // Pillars stand out toward the road, between the recesses.
-            if let Some(p) = w.pillars {
-                let mut c = s0 + p.spacing;
-                while c + p.width / 2.0 <= s1 {
-                    self.road_box(c - p.width / 2.0, c + p.width / 2.0, at.d - side * p.depth, p.depth, z, Class::Wall);
-                    c += p.spacing;
-                }
-            }
+            self.wall(w, at, side);
         } else if let Some(b) = &o.building {
             self.road_box(at.s, at.s + b.length, at.d, b.depth, [0.0, b.height], Class::Building);
         } else if let Some(p) = &o.platform {
-            let (s0, s1) = (at.s, at.s + p.length);
-            let floor = 0.3;
-            self.road_box(s0, s1, at.d, p.depth, [0.0, floor], Class::Platform);
-            self.road_box(s0, s1, at.d + side * (p.depth - 0.1), 0.1, [floor, p.height - 0.1], Class::Platform);
-            self.road_box(s0, s1, at.d, p.depth, [p.height - 0.1, p.height], Class::Platform);
-            for s in [s0 + 0.2, s1 - 0.2] {
-                self.cylinder(s, at.d + side * 0.2, floor, 0.06, p.height - 0.1 - floor, [0.0; 2], Class::Platform);
-            }
+            self.platform(p, at, side);
         } else if let Some(h) = &o.hedge {
-            // The wall's boxes, made porous.
-            let first = self.out.len();
-            self.road_box(at.s, at.s + h.length, at.d, h.depth, [0.0, h.height], Class::Hedge);
-            for p in &mut self.out[first..] {
-                if let Shape::Cuboid { center, half, yaw } = p.shape {
-                    p.shape = Shape::Foliage { center, half, yaw, density: h.foliage_density as f32 };
-                }
-            }
+            self.hedge(h, at);
         } else if let Some(sg) = &o.sign {
-            self.cylinder(at.s, at.d, 0.0, 0.04, sg.height, [0.0; 2], Class::Sign);
-            // The panel faces the traffic: thin along the road.
-            let c = self.road.center(at.s);
-            let (x, y) = self.road.to_xy(at.s, at.d);
-            self.push(
-                Shape::Cuboid {
-                    center: Vec3::new(x as f32, y as f32, (sg.height - 0.35) as f32),
-                    half: Vec3::new(0.03, (sg.width / 2.0) as f32, 0.35),
-                    yaw: c.heading as f32,
-                },
-                Class::Sign,
-            );
+            self.sign(sg, at);
         }
+    }
+
+    /// A trunk of jittered height and radius, leaning, and its porous crown on top.
+    fn tree(&mut self, t: &TreeSpec, at: At, rng: &mut KeyedRng) {
+        let base = t.trunk_height + rng.range(-t.trunk_height_jitter, t.trunk_height_jitter);
+        let mut radius = |mean: f64| mean * (1.0 + rng.range(-t.radius_jitter, t.radius_jitter));
+        let (trunk, crown) = (radius(t.trunk_radius), radius(t.canopy_radius));
+        // The trunk leans by up to `trunk_lean_deg` toward any side; the
+        // crown sits on its top.
+        let (tilt, toward) = (rng.range(0.0, t.trunk_lean_deg).to_radians().tan(), rng.range(0.0, TAU));
+        let lean = [tilt * toward.cos(), tilt * toward.sin()];
+        let height = base + crown;
+        self.cylinder(at.s, at.d, 0.0, trunk, height, lean, Class::Trunk);
+        let (x, y) = self.road.to_xy(at.s, at.d);
+        self.push(
+            Shape::Canopy {
+                center: Vec3::new((x + lean[0] * height) as f32, (y + lean[1] * height) as f32, height as f32),
+                radius: crown as f32,
+                density: t.foliage_density as f32,
+            },
+            Class::Canopy,
+        );
+    }
+
+    /// A wall's face with its recesses, and its pillars.
+    fn wall(&mut self, w: &WallSpec, at: At, side: f64) {
+        let (s0, s1) = (at.s, at.s + w.length);
+        let z = [0.0, w.height];
+        // Recesses: the face steps back by `depth` over `width`, at the
+        // middle of every spacing; the rest is solid wall.
+        let mut solid_from = s0;
+        if let Some(r) = w.recesses {
+            let mut c = s0 + r.spacing / 2.0;
+            while c + r.width / 2.0 <= s1 {
+                self.road_box(solid_from, c - r.width / 2.0, at.d, w.thickness, z, Class::Wall);
+                self.road_box(c - r.width / 2.0, c + r.width / 2.0, at.d + side * r.depth, w.thickness, z, Class::Wall);
+                solid_from = c + r.width / 2.0;
+                c += r.spacing;
+            }
+        }
+        self.road_box(solid_from, s1, at.d, w.thickness, z, Class::Wall);
+        // Pillars stand out toward the road, between the recesses.
+        if let Some(p) = w.pillars {
+            let mut c = s0 + p.spacing;
+            while c + p.width / 2.0 <= s1 {
+                self.road_box(c - p.width / 2.0, c + p.width / 2.0, at.d - side * p.depth, p.depth, z, Class::Wall);
+                c += p.spacing;
+            }
+        }
+    }
+
+    /// A bus stop: floor, back panel, roof and two posts.
+    fn platform(&mut self, p: &PlatformSpec, at: At, side: f64) {
+        let (s0, s1) = (at.s, at.s + p.length);
+        let floor = 0.3;
+        self.road_box(s0, s1, at.d, p.depth, [0.0, floor], Class::Platform);
+        self.road_box(s0, s1, at.d + side * (p.depth - 0.1), 0.1, [floor, p.height - 0.1], Class::Platform);
+        self.road_box(s0, s1, at.d, p.depth, [p.height - 0.1, p.height], Class::Platform);
+        for s in [s0 + 0.2, s1 - 0.2] {
+            self.cylinder(s, at.d + side * 0.2, floor, 0.06, p.height - 0.1 - floor, [0.0; 2], Class::Platform);
+        }
+    }
+
+    /// A hedge: the wall's boxes, made porous.
+    fn hedge(&mut self, h: &HedgeSpec, at: At) {
+        let first = self.out.len();
+        self.road_box(at.s, at.s + h.length, at.d, h.depth, [0.0, h.height], Class::Hedge);
+        for p in &mut self.out[first..] {
+            if let Shape::Cuboid { center, half, yaw } = p.shape {
+                p.shape = Shape::Foliage { center, half, yaw, density: h.foliage_density as f32 };
+            }
+        }
+    }
+
+    /// A sign: a post and its panel.
+    fn sign(&mut self, sg: &SignSpec, at: At) {
+        self.cylinder(at.s, at.d, 0.0, 0.04, sg.height, [0.0; 2], Class::Sign);
+        // The panel faces the traffic: thin along the road.
+        let c = self.road.center(at.s);
+        let (x, y) = self.road.to_xy(at.s, at.d);
+        self.push(
+            Shape::Cuboid {
+                center: Vec3::new(x as f32, y as f32, (sg.height - 0.35) as f32),
+                half: Vec3::new(0.03, (sg.width / 2.0) as f32, 0.35),
+                yaw: c.heading as f32,
+            },
+            Class::Sign,
+        );
     }
 }
 

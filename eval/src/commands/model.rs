@@ -157,6 +157,23 @@ pub fn judge(
             versus: Some(versus_of(Some(s))),
         });
     }
+    let (feature_classes, deletions) = explanations(ranker, data, &scenes);
+    Ok(RankerReport {
+        dataset: dir.display().to_string(),
+        dataset_hash: hash.to_string(),
+        overall,
+        ceiling: ceiling_of(&|name| scenes.iter().any(|s| s == name)),
+        scenes: per_scene,
+        classes: feature_classes.shares(),
+        deletion: DeletionSummary::of(&deletions),
+        versus: Some(versus_of(None)),
+    })
+}
+
+/// What the explanation picks on the images of `scenes`: the classes of
+/// its feature pixels, and the deletion test once per station and offset
+/// (the seeds' images differ only by noise).
+fn explanations(ranker: &DriftRanker, data: &Dataset, scenes: &[String]) -> (FeatureClasses, Vec<Deletion>) {
     let mut feature_classes = FeatureClasses::default();
     let mut deletions = Vec::new();
     for i in (0..data.len()).filter(|&i| scenes.contains(&data.manifest.samples[i].scene)) {
@@ -164,22 +181,11 @@ pub fn judge(
         let (image, _, chosen) = features_of(ranker, data, i);
         let sample = &data.manifest.samples[i];
         feature_classes.add(&sample.scene, sample.station, chosen.pixels.iter().map(|&p| classes[p]), classes);
-        // One deletion test per station and offset: the seeds' images differ only by noise.
-        if data.manifest.samples[i].seed == 0 && !chosen.pixels.is_empty() {
+        if sample.seed == 0 && !chosen.pixels.is_empty() {
             deletions.push(deletion(ranker, &image, data.manifest.columns, &chosen, &[i as u64, 0xde1]));
         }
     }
-    let classes = feature_classes.shares();
-    Ok(RankerReport {
-        dataset: dir.display().to_string(),
-        dataset_hash: hash.to_string(),
-        overall,
-        ceiling: ceiling_of(&|name| scenes.iter().any(|s| s == name)),
-        scenes: per_scene,
-        classes,
-        deletion: DeletionSummary::of(&deletions),
-        versus: Some(versus_of(None)),
-    })
+    (feature_classes, deletions)
 }
 
 /// Image `i` of `data` (the network's input), its explanation, and the

@@ -40,7 +40,8 @@ pub struct PairedChange {
     /// scenes, the mean of the scenes' changes.
     pub change_pct: f64,
     /// 2.5% and 97.5% quantiles of the change over bootstrap resamples of
-    /// the seeds (within each scene when pooled).
+    /// the seeds (within each scene when pooled); NaN (null in JSON) when a
+    /// scene has one seed, whose spread no resample can show.
     pub ci95_pct: (f64, f64),
     /// Two-sided p-value of the Wilcoxon signed-rank test of the pairs'
     /// relative differences (ours - base) / base; 1 with no pairs.
@@ -48,7 +49,7 @@ pub struct PairedChange {
 }
 
 impl PairedChange {
-    /// Whether the interval excludes no change.
+    /// Whether the interval excludes no change (never without an interval).
     pub fn distinguishable(&self) -> bool {
         self.ci95_pct.0 > 0.0 || self.ci95_pct.1 < 0.0
     }
@@ -56,12 +57,15 @@ impl PairedChange {
     /// The change and its interval, e.g. `-12.3% [-20.1, -4.0]`.
     pub fn interval(&self) -> String {
         let (lo, hi) = self.ci95_pct;
+        if lo.is_nan() {
+            return format!("{:+.1}% [no interval: one seed]", self.change_pct);
+        }
         format!("{:+.1}% [{lo:+.1}, {hi:+.1}]", self.change_pct)
     }
 
     /// `interval`, with ` n.d.` when the interval covers 0.
     pub fn label(&self) -> String {
-        let nd = if self.distinguishable() { "" } else { " n.d." };
+        let nd = if self.distinguishable() || self.ci95_pct.0.is_nan() { "" } else { " n.d." };
         format!("{}{nd}", self.interval())
     }
 }
@@ -95,7 +99,9 @@ pub fn paired_change(strata: &[Vec<(f64, f64)>], key: u64) -> Option<PairedChang
         })
         .filter(|c| c.is_finite())
         .collect();
-    let ci95_pct = util::ci95_of_draws(&mut draws)?;
+    // One seed of a scene resamples to itself: no spread, no interval.
+    let ci95_pct =
+        if strata.iter().any(|s| s.len() < 2) { (f64::NAN, f64::NAN) } else { util::ci95_of_draws(&mut draws)? };
     let differences: Vec<f64> =
         strata.iter().flat_map(|s| s.iter()).filter(|p| p.1 > 0.0).map(|&(o, b)| (o - b) / b).collect();
     Some(PairedChange {
@@ -120,13 +126,17 @@ pub struct HeadroomShare {
     /// The share.
     pub share: f64,
     /// 2.5% and 97.5% quantiles of the share over bootstrap resamples of
-    /// the seeds within each stratum (the three values of a seed together).
+    /// the seeds within each stratum (the three values of a seed together);
+    /// NaN (null in JSON) when a stratum has one seed.
     pub ci95: (f64, f64),
 }
 
 impl HeadroomShare {
     /// The share and its interval in percent, e.g. `42% [10, 71]`.
     pub fn label(&self) -> String {
+        if self.ci95.0.is_nan() {
+            return format!("{:.0}% [no interval: one seed]", 100.0 * self.share);
+        }
         format!("{:.0}% [{:.0}, {:.0}]", 100.0 * self.share, 100.0 * self.ci95.0, 100.0 * self.ci95.1)
     }
 }
@@ -173,7 +183,7 @@ pub fn headroom_share(strata: &[Vec<(f64, f64, f64)>], key: u64) -> Option<Headr
         scenes: strata.len(),
         seeds: strata.iter().map(|s| s.len()).sum(),
         share: share(total),
-        ci95: util::ci95_of_draws(&mut draws)?,
+        ci95: if strata.iter().any(|s| s.len() < 2) { (f64::NAN, f64::NAN) } else { util::ci95_of_draws(&mut draws)? },
     })
 }
 
@@ -294,6 +304,20 @@ mod tests {
         // The same key gives the same interval.
         assert_eq!(paired_change(&noisy, 1), paired_change(&noisy, 1));
         assert!(paired_change(&[vec![]], 1).is_none());
+    }
+
+    #[test]
+    fn one_seed_of_a_scene_gives_no_interval() {
+        // 10% lower on the one seed of each of two scenes: a change, but no
+        // resample can show the seeds' spread, so no interval and no claim.
+        let one_each = vec![vec![(0.9, 1.0)], vec![(1.8, 2.0)]];
+        let c = paired_change(&one_each, 1).unwrap();
+        assert!((c.change_pct + 10.0).abs() < 1e-9 && !c.distinguishable(), "{c:?}");
+        assert_eq!(c.label(), "-10.0% [no interval: one seed]");
+        // One scene of one seed beside one of two: still none.
+        assert!(!paired_change(&[vec![(0.9, 1.0), (0.8, 1.0)], vec![(0.9, 1.0)]], 1).unwrap().distinguishable());
+        let share = headroom_share(&[vec![(0.8, 1.0, 0.6)]], 3).unwrap();
+        assert_eq!(share.label(), "50% [no interval: one seed]");
     }
 
     #[test]
