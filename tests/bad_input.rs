@@ -66,6 +66,7 @@ fn manifest(samples: usize, drift: f64) -> Vec<u8> {
         station_spacing_m: 10.0,
         offsets_m: vec![0.0],
         command: "test".into(),
+        shard: None,
         near_traffic_dropped: None,
         samples: (0..samples).map(sample).collect(),
     };
@@ -232,6 +233,24 @@ fn cases() -> Vec<Case> {
             vec![good()],
             &["dataset", "good.yaml", "--lateral-jitter", "3", "--out", "data"],
             &["--lateral-jitter 3 m", "off the road"],
+        ),
+        case(
+            "dataset of a billion seeds",
+            vec![good()],
+            &["dataset", "good.yaml", "--seeds", "1000000000", "--out", "data"],
+            &["--seeds 1000000000", "at most 1000000"],
+        ),
+        case(
+            "dataset --shard 5/4",
+            vec![good()],
+            &["dataset", "good.yaml", "--shard", "5/4", "--out", "data"],
+            &["5/4", "1 <= K <= N"],
+        ),
+        case(
+            "dataset seeds past 2^64",
+            vec![good()],
+            &["dataset", "good.yaml", "--first-seed", "18446744073709551615", "--seeds", "2", "--out", "data"],
+            &["--first-seed", "past 2^64"],
         ),
         case("model file missing", vec![good()], &run_ours, &["bad.bpk"]),
         case("model file empty", vec![good(), ("bad.bpk", vec![])], &run_ours, &["bad.bpk"]),

@@ -179,6 +179,64 @@ fn an_interrupted_dataset_resumes_with_its_finished_drives() {
     assert!(!resumed.join("drives").exists());
 }
 
+/// A dataset made in shards merges into the one run's dataset: the same
+/// images, classes and samples, whatever order the shards are given in; a
+/// shard missing or given twice is refused.
+#[test]
+fn dataset_shards_merge_into_the_one_runs_dataset() {
+    let dir = tmp_dir("dataset-shards");
+    let scene = test_scene("short_poles.yaml");
+    let make = |out: &Path, shard: Option<&str>| {
+        let mut v: Vec<String> = vec!["dataset".into(), scene.display().to_string()];
+        v.extend(["--offsets=-5,-3,-1", "--seeds", "2", "--first-seed", "100", "--jobs", "1"].map(String::from));
+        if let Some(k) = shard {
+            v.extend(["--shard".to_string(), k.to_string()]);
+        }
+        v.extend(["--out".to_string(), out.display().to_string()]);
+        ok(&Command::new(BIN).args(v).current_dir(root()).output().unwrap());
+    };
+    let whole = dir.join("whole");
+    make(&whole, None);
+    // Six drives in four shards: two of two drives, two of one.
+    let shards: Vec<PathBuf> = (1..=4).map(|k| dir.join(format!("shard{k}"))).collect();
+    for (k, out) in shards.iter().enumerate() {
+        make(out, Some(&format!("{}/4", k + 1)));
+    }
+    let manifest = |d: &Path| -> serde_json::Value {
+        serde_json::from_slice(&fs::read(d.join("manifest.json")).unwrap()).unwrap()
+    };
+    // Shard 1 holds drives 0 and 4: seed 100 and seed 101.
+    let seeds: std::collections::BTreeSet<u64> =
+        manifest(&shards[0])["samples"].as_array().unwrap().iter().map(|s| s["seed"].as_u64().unwrap()).collect();
+    assert_eq!(seeds, [100, 101].into());
+    let merged = dir.join("merged");
+    let order: Vec<&str> = [3, 0, 2, 1].iter().map(|&k| shards[k].to_str().unwrap()).collect();
+    let mut args = vec!["dataset-merge"];
+    args.extend(&order);
+    args.extend(["--out", merged.to_str().unwrap()]);
+    ok(&drbench(&args));
+    for file in ["images.bin", "classes.bin"] {
+        assert!(fs::read(whole.join(file)).unwrap() == fs::read(merged.join(file)).unwrap(), "{file} differs");
+    }
+    let (w, m) = (manifest(&whole), manifest(&merged));
+    assert!(w["samples"] == m["samples"] && w["near_traffic_dropped"] == m["near_traffic_dropped"]);
+    assert!(w["samples"].as_array().unwrap().iter().all(|s| s["seed"] == 100 || s["seed"] == 101));
+    assert!(m.get("shard").is_none() && m["command"].as_str().unwrap().contains("--shard 1/4"), "{m:#}");
+    // A shard missing, or one given twice.
+    let refused = |dirs: &[&Path], expect: &str| {
+        let mut args: Vec<&str> = vec!["dataset-merge"];
+        args.extend(dirs.iter().map(|d| d.to_str().unwrap()));
+        let out = dir.join("refused");
+        args.extend(["--out", out.to_str().unwrap()]);
+        let o = drbench(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(expect) && !out.exists(), "{err}");
+    };
+    refused(&[&shards[0], &shards[1], &shards[2]], "shards 4/4 are missing");
+    refused(&[&shards[0], &shards[1], &shards[2], &shards[2]], "is shard 3/4, as");
+    refused(&[&shards[0], &whole], "is not a shard");
+}
+
 /// An installed binary needs no file of the repository: `ours` runs from
 /// any directory on the model built into it; `--version` names the commit,
 /// and an episode another build finished is run again.

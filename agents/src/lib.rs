@@ -198,14 +198,9 @@ impl AgentKind {
 
     /// A fresh agent; `ours` runs `ranker`, or the built-in model if none.
     pub fn build(self, ranker: Option<&ranker::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
-        // Episodes are the unit of parallelism: a planner inside one stays
-        // on its thread. Nested in the episodes' pool, a planner waiting for
-        // its chunks could take up another episode's work, and its plan_ms
-        // counted it; now plan_ms is one cycle on one core.
-        let planner = || planner::PlannerConfig { parallel: false, ..planner::PlannerConfig::default() };
         Ok(match self {
             AgentKind::Vc => Box::new(Stanley::default()),
-            AgentKind::Ladfn => Box::new(planned::PlannerAgent::new(edge::EdgeCount::default(), planner())),
+            AgentKind::Ladfn => Box::new(planned::PlannerAgent::for_episodes(edge::EdgeCount::default())),
             AgentKind::Ours | AgentKind::OursLidar => {
                 let ranker = match ranker {
                     Some(r) => r.clone(),
@@ -215,7 +210,7 @@ impl AgentKind {
                     AgentKind::OursLidar => ours::TrafficMask::Lidar(Default::default()),
                     _ => ours::TrafficMask::Class,
                 };
-                Box::new(planned::PlannerAgent::new(ours::GradCamFeatures::new(ranker, traffic), planner()))
+                Box::new(planned::PlannerAgent::for_episodes(ours::GradCamFeatures::new(ranker, traffic)))
             }
         })
     }

@@ -58,6 +58,15 @@ impl<F: FeatureSource> PlannerAgent<F> {
         Self { source, planner: CemPlanner::new(config) }
     }
 
+    /// An agent with perception `source` and the planner of a run's
+    /// episodes. Episodes are the unit of parallelism: a planner inside one
+    /// stays on its thread. Nested in the episodes' pool, a planner waiting
+    /// for its chunks could take up another episode's work, and its plan_ms
+    /// counted it; this way plan_ms is one cycle on one core.
+    pub fn for_episodes(source: F) -> Self {
+        Self::new(source, PlannerConfig { parallel: false, ..PlannerConfig::default() })
+    }
+
     /// The planning problem of an observation: Frenet state, road edges and
     /// the nearest traffic, predicted at constant velocity. The plan is for
     /// the car's centre, with s measured from the rear axle (the Frenet s the

@@ -177,10 +177,7 @@ impl EnvCore {
     pub fn new(config: EnvConfig) -> EnvCore {
         let tracker = match config.action {
             ActionKind::OffsetStanley => Tracker::Stanley(Stanley::default()),
-            ActionKind::OffsetPlanner => {
-                let planner = planner::PlannerConfig { parallel: false, ..planner::PlannerConfig::default() };
-                Tracker::Planner(Box::new(PlannerAgent::new(Commanded { d: 0.0 }, planner)))
-            }
+            ActionKind::OffsetPlanner => Tracker::Planner(Box::new(PlannerAgent::for_episodes(Commanded { d: 0.0 }))),
             ActionKind::Control => Tracker::None,
         };
         EnvCore {

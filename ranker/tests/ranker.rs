@@ -176,6 +176,7 @@ fn synthetic(scenes: &[&str], stations: u32) -> Dataset {
         station_spacing_m: 2.0,
         offsets_m: vec![-2.0, -1.0, 0.0, 1.0, 2.0],
         command: "test".into(),
+        shard: None,
         near_traffic_dropped: None,
         samples: Vec::new(),
     });

@@ -1,7 +1,8 @@
 //! Small pieces every drbench crate may use without depending on another:
 //! a content hash and keyed random numbers, the two things that make runs
-//! reproducible byte for byte, the rounding of written numbers, and the one
-//! way files are written (whole or not at all).
+//! reproducible byte for byte, the rounding of written numbers, the one
+//! way files are written (whole or not at all), and the one way a run is
+//! split into shards (`K/N`).
 
 #![warn(missing_docs)]
 
@@ -28,4 +29,16 @@ pub fn ci95_of_draws(draws: &mut [f64]) -> Option<(f64, f64)> {
 pub fn round(v: f64, digits: i32) -> f64 {
     let k = 10f64.powi(digits);
     (v * k).round() / k
+}
+
+/// Parses a shard `K/N`, 1 <= K <= N: the K-th of N parts of a run
+/// (`drbench run --shard`, `drbench dataset --shard`).
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (k, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: expected K/N, e.g. 2/8"))?;
+    let k: usize = k.trim().parse().map_err(|_| format!("`{s}`: K is not a number"))?;
+    let n: usize = n.trim().parse().map_err(|_| format!("`{s}`: N is not a number"))?;
+    if n == 0 || k == 0 || k > n {
+        return Err(format!("`{s}`: need 1 <= K <= N"));
+    }
+    Ok((k, n))
 }

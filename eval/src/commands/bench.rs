@@ -275,6 +275,7 @@ fn copies_of(scan: &sim::Scan) -> Dataset {
         station_spacing_m: crate::commands::dataset::STATION_SPACING_M,
         offsets_m: vec![0.0; 5],
         command: "bench".into(),
+        shard: None,
         near_traffic_dropped: None,
         samples: Vec::new(),
     });

@@ -22,6 +22,7 @@ use agents::ours::range_image_of;
 use agents::Stanley;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
+use ranker::dataset::shard::{self, Shard};
 use ranker::dataset::{Dataset, Manifest, Sample, FORMAT};
 use ranker::inference::network::{COLUMNS, ROWS, R_MAX};
 use rayon::prelude::*;
@@ -50,6 +51,16 @@ pub struct DatasetOptions {
     /// Seeds per (scene, offset); an image's label is the mean drift over them.
     #[arg(long, default_value_t = SEEDS)]
     pub seeds: u64,
+    /// The first seed: the drives' seeds are this one and the next
+    /// `seeds - 1` (seeds the benchmark does not use: 100 and up).
+    #[arg(long, default_value_t = 0)]
+    pub first_seed: u64,
+    /// Make only shard K of N of the run's drives (e.g. `--shard 2/8`):
+    /// every N-th drive, each shard on a machine of its own;
+    /// `drbench dataset-merge` puts the N shards together into the run's
+    /// dataset, the same images, classes and samples as one run.
+    #[arg(long, value_name = "K/N", value_parser = util::parse_shard)]
+    pub shard: Option<(usize, usize)>,
     /// Road length over which the drift label is measured (m).
     #[arg(long = "horizon", default_value_t = HORIZON_M)]
     pub horizon_m: f64,
@@ -88,6 +99,8 @@ pub const HORIZON_M: f64 = 20.0;
 pub const SEEDS: u64 = 8;
 /// Distance between stations by default (m).
 pub const STATION_SPACING_M: f64 = 2.0;
+/// Most drives a dataset may take (scenes x offsets x seeds).
+pub const MAX_DRIVES: usize = 1_000_000;
 
 /// The closest a station's stretch may pass to a vehicle (m, body to
 /// body). Nearer than this the kinematic drive scrapes or passes through
@@ -271,6 +284,7 @@ fn manifest(opts: &DatasetOptions, near_traffic_dropped: usize) -> Manifest {
         offsets_m: opts.offsets_m.clone(),
         near_traffic_dropped: Some(near_traffic_dropped),
         command: opts.command.clone(),
+        shard: None,
         samples: Vec::new(),
     }
 }
@@ -279,17 +293,19 @@ fn manifest(opts: &DatasetOptions, near_traffic_dropped: usize) -> Manifest {
 /// offset, seed by seed) and its (scene, offset, seed).
 type Drive<'a, S> = (usize, (&'a S, f64, u64));
 
-/// The drives in the order they are made: seed by seed, so that a long run
-/// stopped early has finished its first seeds for every (scene, offset),
-/// and those drives (hard-linked into another directory's `DRIVES`) make a
-/// dataset of fewer seeds without driving again.
-fn drive_order<'a, S>(scenes: &'a [S], offsets_m: &[f64], seeds: u64) -> Vec<Drive<'a, S>> {
-    let (n_offsets, n_seeds) = (offsets_m.len(), seeds as usize);
-    let mut drives = Vec::with_capacity(scenes.len() * n_offsets * n_seeds);
-    for seed in 0..seeds {
+/// The drives in the order they are made, which is their number in the run
+/// (`shard::drive_number`): seed by seed, so that a long run stopped early
+/// has finished its first seeds for every (scene, offset), and those drives
+/// (hard-linked into another directory's `DRIVES`) make a dataset of fewer
+/// seeds without driving again.
+fn drive_order<'a, S>(scenes: &'a [S], offsets_m: &[f64], seeds: &[u64]) -> Vec<Drive<'a, S>> {
+    let (n_scenes, n_offsets, n_seeds) = (scenes.len(), offsets_m.len(), seeds.len());
+    let mut drives = Vec::with_capacity(n_scenes * n_offsets * n_seeds);
+    for (k, &seed) in seeds.iter().enumerate() {
         for (i, scene) in scenes.iter().enumerate() {
             for (j, &o) in offsets_m.iter().enumerate() {
-                drives.push(((i * n_offsets + j) * n_seeds + seed as usize, (scene, o, seed)));
+                debug_assert_eq!(drives.len(), shard::drive_number(k, i, j, n_scenes, n_offsets));
+                drives.push(((i * n_offsets + j) * n_seeds + k, (scene, o, seed)));
             }
         }
     }
@@ -324,7 +340,30 @@ pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
             }
         }
     }
-    let drives = drive_order(&scenes, &opts.offsets_m, opts.seeds);
+    let drives = scenes.len() as u128 * opts.offsets_m.len() as u128 * opts.seeds as u128;
+    if drives > MAX_DRIVES as u128 {
+        bail!(
+            "--seeds {} x {} offsets x {} scenes = {drives} drives; at most {MAX_DRIVES} (a 64-seed dataset of 30 scenes at 5 offsets is 9,600)",
+            opts.seeds,
+            opts.offsets_m.len(),
+            scenes.len()
+        );
+    }
+    let Some(last_seed) = opts.first_seed.checked_add(opts.seeds - 1) else {
+        bail!("--first-seed {} with --seeds {}: the seeds run past 2^64", opts.first_seed, opts.seeds);
+    };
+    let seeds: Vec<u64> = (opts.first_seed..=last_seed).collect();
+    let shard = match opts.shard {
+        None => None,
+        Some((index, count)) => {
+            let scenes = scenes.iter().map(|s| (s.name.clone(), format!("{:016x}", s.content_hash))).collect();
+            Some(Shard { index, count, scenes, seeds: seeds.clone(), drbench_version: crate::VERSION.to_string() })
+        }
+    };
+    let mut drives = drive_order(&scenes, &opts.offsets_m, &seeds);
+    if let Some(shard) = &shard {
+        drives = drives.into_iter().enumerate().filter(|(n, _)| shard.takes(*n)).map(|(_, d)| d).collect();
+    }
     let bar = ProgressBar::new(drives.len() as u64);
     if !opts.show_progress {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
@@ -348,7 +387,7 @@ pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
     bar.finish_and_clear();
     let reused = results.iter().filter(|r| r.1).count();
     let dropped = results.iter().map(|r| r.0.manifest.near_traffic_dropped.unwrap_or(0)).sum();
-    let mut data = Dataset::new(manifest(opts, dropped));
+    let mut data = Dataset::new(Manifest { shard, ..manifest(opts, dropped) });
     for (drive, _) in results {
         data.append(drive);
     }
@@ -363,7 +402,7 @@ mod tests {
 
     #[test]
     fn drives_are_made_seed_by_seed_and_kept_in_dataset_order() {
-        let order = drive_order(&["a", "b"], &[-1.0, 0.0, 1.0], 3);
+        let order = drive_order(&["a", "b"], &[-1.0, 0.0, 1.0], &[0, 1, 2]);
         // Made seed by seed: the first 6 drives are seed 0 of every (scene, offset).
         let seeds: Vec<u64> = order.iter().map(|d| d.1 .2).collect();
         assert_eq!(seeds, [[0; 6], [1; 6], [2; 6]].concat());
@@ -387,6 +426,8 @@ mod tests {
             out: PathBuf::new(),
             offsets_m: vec![-2.0, 0.0, 2.0],
             seeds: 2,
+            first_seed: 0,
+            shard: None,
             horizon_m: 5.0,
             station_spacing_m: 2.0,
             exact_phase,

@@ -176,12 +176,13 @@ pub fn judge(
 fn explanations(ranker: &DriftRanker, data: &Dataset, scenes: &[String]) -> (FeatureClasses, Vec<Deletion>) {
     let mut feature_classes = FeatureClasses::default();
     let mut deletions = Vec::new();
+    let first_seed = data.first_seed();
     for i in (0..data.len()).filter(|&i| scenes.contains(&data.manifest.samples[i].scene)) {
         let classes = data.classes(i);
         let (image, _, chosen) = features_of(ranker, data, i);
         let sample = &data.manifest.samples[i];
         feature_classes.add(&sample.scene, sample.station, chosen.pixels.iter().map(|&p| classes[p]), classes);
-        if sample.seed == 0 && !chosen.pixels.is_empty() {
+        if sample.seed == first_seed && !chosen.pixels.is_empty() {
             deletions.push(deletion(ranker, &image, data.manifest.columns, &chosen, &[i as u64, 0xde1]));
         }
     }
@@ -364,9 +365,10 @@ pub fn explain_pictures(ranker: &DriftRanker, data: &Dataset, out: &Path) -> Res
         HeadKind::Sectors => "each pixel's share of the rank (the sector head's exact map)",
     };
     let mut written = Vec::new();
+    let first_seed = data.first_seed();
     for scene in data.scenes() {
         let of_scene: Vec<usize> = (0..data.len())
-            .filter(|&i| data.manifest.samples[i].scene == scene && data.manifest.samples[i].seed == 0)
+            .filter(|&i| data.manifest.samples[i].scene == scene && data.manifest.samples[i].seed == first_seed)
             .collect();
         let max_station = of_scene.iter().map(|&i| data.manifest.samples[i].station).max().unwrap_or(0);
         let Some(&i) = of_scene.iter().min_by(|&&a, &&b| {

@@ -83,7 +83,7 @@ pub struct RunOptions {
     #[arg(long, default_value_t = 5)]
     pub rerun_scan_every: u64,
     /// Run only the K-th of N parts of the episode list (1-based).
-    #[arg(long, value_parser = parse_shard)]
+    #[arg(long, value_parser = util::parse_shard)]
     pub shard: Option<(usize, usize)>,
     /// Wall time (s) after which an episode is stopped and the run fails
     /// naming it; the longest committed episode took 38 s
@@ -170,17 +170,6 @@ pub fn parse_timeout(s: &str) -> Result<f64, String> {
     }
 }
 
-/// Parses `K/N` with 1 <= K <= N.
-pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let (k, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: expected K/N, e.g. 2/8"))?;
-    let k: usize = k.trim().parse().map_err(|_| format!("`{s}`: K is not a number"))?;
-    let n: usize = n.trim().parse().map_err(|_| format!("`{s}`: N is not a number"))?;
-    if n == 0 || k == 0 || k > n {
-        return Err(format!("`{s}`: need 1 <= K <= N"));
-    }
-    Ok((k, n))
-}
-
 /// One episode to run.
 pub struct Episode {
     /// The scene.
@@ -206,7 +195,7 @@ pub fn episode_list(
         for agent in agents {
             // A reference drives only the scenes it has an offset for.
             if let AgentChoice::Reference(r) = agent {
-                if !r.offsets.contains_key(&scene.name) {
+                if !r.targets.contains_key(&scene.name) {
                     continue;
                 }
             }

@@ -5,6 +5,7 @@
 //! the class each pixel saw (one byte, `sim::Class`), for the analysis of
 //! what GradCAM lights up (never an input of the network).
 
+pub mod shard;
 pub mod stations;
 
 use std::collections::BTreeMap;
@@ -83,6 +84,10 @@ pub struct Manifest {
     pub near_traffic_dropped: Option<usize>,
     /// The command that made it.
     pub command: String,
+    /// The part of a run this is, when made with `--shard K/N`; absent in
+    /// a whole run's dataset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<shard::Shard>,
     /// Every image's sample, in file order.
     pub samples: Vec<Sample>,
 }
@@ -286,12 +291,14 @@ impl Dataset {
     /// directory it was read from (for the errors). Their settings (range,
     /// horizon, station spacing, offsets) must agree, and no scene may be in
     /// two parts: a scene's name does not tell whether two parts drove the
-    /// same scene file. The manifest's command is `command`, followed by
-    /// each part's own, so the merged data keeps how every part was made.
+    /// same scene file; but the shards of one run (`shard`) are put back in
+    /// the run's order, whatever scenes they share. The manifest's command
+    /// is `command`, followed by each part's own, so the merged data keeps
+    /// how every part was made.
     pub fn merge(parts: Vec<(PathBuf, Dataset)>, command: &str) -> Result<Dataset, DatasetError> {
-        let mut parts = parts.into_iter();
-        let no_parts = || DatasetError::Invalid { path: PathBuf::new(), reason: "no datasets to merge".into() };
-        let (first_dir, first) = parts.next().ok_or_else(no_parts)?;
+        let Some((first_dir, first)) = parts.first() else {
+            return Err(DatasetError::Invalid { path: PathBuf::new(), reason: "no datasets to merge".into() });
+        };
         let settings = |m: &Manifest| {
             [
                 ("r_max_m", m.r_max_m.to_string()),
@@ -301,21 +308,33 @@ impl Dataset {
             ]
         };
         let expected = settings(&first.manifest);
+        for (dir, part) in &parts[1..] {
+            let differ = settings(&part.manifest).into_iter().zip(expected.clone()).find(|(a, b)| a != b);
+            if let Some(((field, ours), (_, theirs))) = differ {
+                return Err(DatasetError::Invalid {
+                    path: dir.join(MANIFEST),
+                    reason: format!(
+                        "{field} is {ours}, {}'s is {theirs}: labels of other stretches or offsets do not rank together",
+                        first_dir.display()
+                    ),
+                });
+            }
+        }
+        if parts.iter().any(|p| p.1.manifest.shard.is_some()) {
+            return shard::merge_shards(parts, command);
+        }
+        let mut parts = parts.into_iter();
+        let (first_dir, first) = parts.next().expect("one part at least");
         let mut commands = vec![format!("{}: {}", first_dir.display(), first.manifest.command)];
         let mut merged = first;
         let mut seen: BTreeMap<String, PathBuf> = merged.scenes().into_iter().map(|s| (s, first_dir.clone())).collect();
         for (dir, part) in parts {
-            let invalid = |reason: String| DatasetError::Invalid { path: dir.join(MANIFEST), reason };
-            let differ = settings(&part.manifest).into_iter().zip(expected.clone()).find(|(a, b)| a != b);
-            if let Some(((field, ours), (_, theirs))) = differ {
-                return Err(invalid(format!(
-                    "{field} is {ours}, {}'s is {theirs}: labels of other stretches or offsets do not rank together",
-                    first_dir.display()
-                )));
-            }
             for scene in part.scenes() {
                 if let Some(other) = seen.get(&scene) {
-                    return Err(invalid(format!("scene {scene} is in {} too", other.display())));
+                    return Err(DatasetError::Invalid {
+                        path: dir.join(MANIFEST),
+                        reason: format!("scene {scene} is in {} too", other.display()),
+                    });
                 }
                 seen.insert(scene, dir.clone());
             }
@@ -326,6 +345,12 @@ impl Dataset {
         }
         merged.manifest.command = format!("{command} (merging {})", commands.join("; "));
         Ok(merged)
+    }
+
+    /// The lowest seed of its samples: the one drive per (scene, offset)
+    /// that analyses of one seed take (0 unless made with `--first-seed`).
+    pub fn first_seed(&self) -> u64 {
+        self.manifest.samples.iter().map(|s| s.seed).min().unwrap_or(0)
     }
 
     /// Number of images.

@@ -162,6 +162,7 @@ mod tests {
             offsets_m: vec![-1.0, 0.0, 1.0],
             near_traffic_dropped: Some(0),
             command: "test".into(),
+            shard: None,
             samples: Vec::new(),
         });
         let (image, classes) = (vec![0.0; ROWS * COLUMNS], vec![sim::Class::None; ROWS * COLUMNS]);

@@ -1,7 +1,13 @@
 //! Reference drives: `vc` holding a fixed lateral offset, per scene or one
-//! for every scene, as `drbench oracle` chose it (its file). They are not
-//! agents that perceive anything: they say how much drift a car could save
-//! by where it drives (the headroom), against which every agent is read.
+//! for every scene, as `drbench oracle` chose it (its file); or the planner
+//! toward each station's offset of least drift by a dataset's labels
+//! (`stations`, the perception oracle). They are not agents that perceive
+//! anything: they say how much drift a car could save by where it drives
+//! (the headroom), against which every agent is read.
+
+mod stations;
+
+pub use stations::{StationOracle, StationTargets};
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -153,22 +159,35 @@ impl OracleFile {
     }
 }
 
-/// A reference of a run: `vc` holding the offsets an oracle file chose.
+/// A reference of a run: `vc` holding the offsets an oracle file chose,
+/// or the planner toward a dataset's stations' offsets.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OffsetReference {
     /// Its name in directories and summaries.
     pub name: String,
-    /// The oracle file.
+    /// The oracle file, or the dataset's directory.
     pub file: PathBuf,
-    /// Per scene name, the offset held (m).
-    pub offsets: BTreeMap<String, f64>,
-    /// FNV-1a of the file's bytes: a changed choice is driven again.
+    /// Per scene name, where it drives.
+    pub targets: BTreeMap<String, Target>,
+    /// FNV-1a of the file's bytes (the dataset's manifest's): a changed
+    /// choice is driven again.
     pub fingerprint: String,
+}
+
+/// Where a reference drives on one scene.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    /// `vc` holding this offset (m).
+    Hold(f64),
+    /// The planner toward each station's offset.
+    Stations(std::sync::Arc<StationTargets>),
 }
 
 impl OffsetReference {
     /// Parses `NAME=FILE` and takes each of `scenes`' offsets from FILE,
     /// refusing a scene it has no offset for or whose road the offset is off.
+    /// A directory FILE is a dataset (`drbench dataset`): the perception
+    /// oracle of its stations.
     pub fn parse(arg: &str, scenes: &[std::sync::Arc<Scene>]) -> Result<OffsetReference> {
         let (name, file) = arg
             .split_once('=')
@@ -178,29 +197,48 @@ impl OffsetReference {
             bail!("--reference `{name}`: a name is 1 to 40 letters, digits, `_` or `-`, starting with a letter");
         }
         let file = PathBuf::from(file.trim());
+        if file.is_dir() {
+            return Self::of_dataset(name, file, scenes);
+        }
         let (oracle, hash) = OracleFile::load(&file).with_context(|| format!("--reference {name}"))?;
-        let mut offsets = BTreeMap::new();
+        let mut targets = BTreeMap::new();
         for scene in scenes {
             let d =
                 oracle.offset_for(scene).map_err(|e| anyhow::anyhow!("--reference {name}: {} {e}", file.display()))?;
             check_lateral_offset(scene, d).with_context(|| format!("--reference {name}: {}", file.display()))?;
-            offsets.insert(scene.name.clone(), d);
+            targets.insert(scene.name.clone(), Target::Hold(d));
         }
-        Ok(OffsetReference { name: name.to_string(), file, offsets, fingerprint: format!("{hash:016x}") })
+        Ok(OffsetReference { name: name.to_string(), file, targets, fingerprint: format!("{hash:016x}") })
+    }
+
+    /// The perception oracle of the dataset in `dir` on `scenes`.
+    fn of_dataset(name: &str, dir: PathBuf, scenes: &[std::sync::Arc<Scene>]) -> Result<OffsetReference> {
+        let manifest = ranker::dataset::Manifest::load(&dir).with_context(|| format!("--reference {name}"))?;
+        let path = dir.join(ranker::dataset::MANIFEST);
+        let bytes =
+            std::fs::read(&path).with_context(|| format!("--reference {name}: cannot read {}", path.display()))?;
+        let targets = StationTargets::of_dataset(&manifest, scenes)
+            .with_context(|| format!("--reference {name}: {}", dir.display()))?
+            .into_iter()
+            .map(|(scene, t)| (scene, Target::Stations(std::sync::Arc::new(t))))
+            .collect();
+        let fingerprint = format!("stations {:016x}", util::fnv1a(&bytes));
+        Ok(OffsetReference { name: name.to_string(), file: dir, targets, fingerprint })
     }
 
     /// One offset for every scene (the oracle's own drives).
     pub fn fixed(name: String, offset_m: f64, scenes: &[std::sync::Arc<Scene>]) -> OffsetReference {
-        let offsets = scenes.iter().map(|s| (s.name.clone(), offset_m)).collect();
-        OffsetReference { name, file: PathBuf::new(), offsets, fingerprint: format!("{offset_m:+.4}") }
+        let targets = scenes.iter().map(|s| (s.name.clone(), Target::Hold(offset_m))).collect();
+        OffsetReference { name, file: PathBuf::new(), targets, fingerprint: format!("{offset_m:+.4}") }
     }
 
     /// A fresh drive of `scene`.
     pub fn build(&self, scene: &Scene) -> Result<Box<dyn Agent>> {
-        let Some(&d) = self.offsets.get(&scene.name) else {
-            bail!("reference {} has no offset for scene {}", self.name, scene.name)
-        };
-        Ok(Box::new(Holding { name: self.name.clone(), stanley: Stanley::holding(d) }))
+        Ok(match self.targets.get(&scene.name) {
+            Some(Target::Hold(d)) => Box::new(Holding { name: self.name.clone(), stanley: Stanley::holding(*d) }),
+            Some(Target::Stations(t)) => Box::new(StationOracle::new(self.name.clone(), t.clone())),
+            None => bail!("reference {} has no offset for scene {}", self.name, scene.name),
+        })
     }
 }
 
