@@ -7,7 +7,7 @@
 
 mod stations;
 
-pub use stations::{StationOracle, StationTargets};
+pub use stations::{station_oracle, StationTargets};
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -235,29 +235,30 @@ impl OffsetReference {
     /// A fresh drive of `scene`.
     pub fn build(&self, scene: &Scene) -> Result<Box<dyn Agent>> {
         Ok(match self.targets.get(&scene.name) {
-            Some(Target::Hold(d)) => Box::new(Holding { name: self.name.clone(), stanley: Stanley::holding(*d) }),
-            Some(Target::Stations(t)) => Box::new(StationOracle::new(self.name.clone(), t.clone())),
+            Some(Target::Hold(d)) => Box::new(Named { name: self.name.clone(), agent: Stanley::holding(*d) }),
+            Some(Target::Stations(t)) => Box::new(Named { name: self.name.clone(), agent: station_oracle(t.clone()) }),
             None => bail!("reference {} has no offset for scene {}", self.name, scene.name),
         })
     }
 }
 
-/// `vc` holding an offset, under the reference's name.
-struct Holding {
-    name: String,
-    stanley: Stanley,
+/// An agent under the reference's name: `vc` holding an offset, or the
+/// perception oracle.
+pub(crate) struct Named<A> {
+    pub(crate) name: String,
+    pub(crate) agent: A,
 }
 
-impl Agent for Holding {
+impl<A: Agent> Agent for Named<A> {
     fn name(&self) -> &str {
         &self.name
     }
 
     fn reset(&mut self) {
-        self.stanley.reset();
+        self.agent.reset();
     }
 
     fn act(&mut self, obs: &Observation) -> Result<Action, AgentFault> {
-        self.stanley.act(obs)
+        self.agent.act(obs)
     }
 }

@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 
 use agents::planned::{FeatureSource, PlannerAgent};
-use agents::{Action, Agent, AgentFault, Observation, Telemetry};
+use agents::{Observation, Telemetry};
 use anyhow::{bail, Result};
 use ranker::dataset::Manifest;
 use sim::Scene;
@@ -66,8 +66,8 @@ impl StationTargets {
     }
 }
 
-/// The planner toward the station's offset.
-struct StationSource(std::sync::Arc<StationTargets>);
+/// The perception of the oracle: the offset of the station reached.
+pub struct StationSource(std::sync::Arc<StationTargets>);
 
 impl FeatureSource for StationSource {
     fn name(&self) -> &'static str {
@@ -79,31 +79,9 @@ impl FeatureSource for StationSource {
     }
 }
 
-/// The perception oracle under the reference's name.
-pub struct StationOracle {
-    name: String,
-    agent: PlannerAgent<StationSource>,
-}
-
-impl StationOracle {
-    /// A fresh drive toward `targets`, named `name`.
-    pub fn new(name: String, targets: std::sync::Arc<StationTargets>) -> Self {
-        Self { name, agent: PlannerAgent::for_episodes(StationSource(targets)) }
-    }
-}
-
-impl Agent for StationOracle {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn reset(&mut self) {
-        self.agent.reset();
-    }
-
-    fn act(&mut self, obs: &Observation) -> Result<Action, AgentFault> {
-        self.agent.act(obs)
-    }
+/// The perception oracle: the episodes' planner toward `targets`.
+pub fn station_oracle(targets: std::sync::Arc<StationTargets>) -> PlannerAgent<StationSource> {
+    PlannerAgent::for_episodes(StationSource(targets))
 }
 
 #[cfg(test)]
