@@ -12,7 +12,7 @@ regret is the label of the nearest offset driven minus the station's least.
 The perception's regret is its target's; the planner adds what lies between the
 target and the offset reached. The drift itself is in the run's summary.
 
-    python3 scripts/perception_diagnosis.py DATASET RUN_DIR [--agents ours,perception-oracle,vc]
+    python3 scripts/perception_diagnosis.py DATASET RUN_DIR... [--agents ours,perception-oracle,vc]
 
 The static scenes are straight roads along +x from x = 0 with the centre
 line at y = 0 (the script checks the first): s is x and d is y.
@@ -67,7 +67,7 @@ def nearest(offsets, d):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dataset")
-    ap.add_argument("run")
+    ap.add_argument("runs", nargs="+", help="run directories (their episodes are looked up in each)")
     ap.add_argument("--agents", default="ours,perception-oracle,vc")
     args = ap.parse_args()
     table, offsets = labels(args.dataset)
@@ -79,11 +79,15 @@ def main():
         stations = sorted(table[scene].items(), key=lambda kv: kv[1][0])
         for agent in agents:
             rows = []
-            seeds = sorted(
-                d for d in os.listdir(os.path.join(args.run, scene)) if d.startswith(agent + "-seed")
-            ) if os.path.isdir(os.path.join(args.run, scene)) else []
-            for seed_dir in seeds:
-                poses, feat = read_drive(os.path.join(args.run, scene, seed_dir))
+            drives = sorted(
+                os.path.join(run, scene, d)
+                for run in args.runs
+                if os.path.isdir(os.path.join(run, scene))
+                for d in os.listdir(os.path.join(run, scene))
+                if d.startswith(agent + "-seed")
+            )
+            for drive in drives:
+                poses, feat = read_drive(drive)
                 if abs(poses[0][2]) > 6.0:
                     raise SystemExit(f"{scene}: the first pose is not near y = 0; is the road straight along x?")
                 k = 0

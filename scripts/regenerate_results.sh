@@ -53,6 +53,16 @@ step "6. what the explanation maps pick (claim C5): one seed of every offset on 
   echo "#   drbench explain data/bench_images --out results/ranker"; echo
   "$BIN" explain data/bench_images --out results/ranker; } > results/ranker/explain.txt
 
-step "7. the results page"
+step "7. where ours loses the headroom: the perception oracle on the static scenes"
+# The labels: the static scenes at the oracle's offsets on seeds 100-111 (3.5 GB, not committed).
+"$BIN" dataset "${STATIC[@]}" --offsets=-5,-3.75,-2.5,-1.25,0,1.25,2.5,3.75,5 --seeds 12 --first-seed 100 \
+    --out data/static12
+"$BIN" run "${STATIC[@]}" --agents perception-oracle --reference perception-oracle=data/static12 --seeds 10 \
+    --out results/perception_oracle
+"$BIN" report results/benchmark results/perception_oracle --out results/perception_oracle/with_benchmark
+python3 scripts/perception_diagnosis.py data/static12 results/benchmark results/perception_oracle \
+    --agents vc,ladfn,ours,oracle-offset,perception-oracle > results/perception_oracle/regret.csv
+
+step "8. the results page"
 python3 scripts/results_page.py --wall-s $(( $(date +%s) - start )) > results/README.md
 step "done"

@@ -61,12 +61,16 @@ def ci_text(c):
     if not c:
         return "-"
     lo, hi = c["ci95_pct"]
+    if lo is None:  # a scene of one seed: no interval
+        return f"{c['change_pct']:+.1f}% [no interval: one seed]"
     return f"{c['change_pct']:+.1f}% [{lo:+.1f}, {hi:+.1f}]"
 
 
 def share_text(s):
     if not s:
         return "-"
+    if s["ci95"][0] is None:
+        return f"{100 * s['share']:.0f}% [no interval: one seed]"
     return f"{100 * s['share']:.0f}% [{100 * s['ci95'][0]:.0f}, {100 * s['ci95'][1]:.0f}]"
 
 
@@ -76,6 +80,8 @@ def verdict(c, want_negative=True):
     if not c:
         return "not measured"
     lo, hi = c["ci95_pct"]
+    if lo is None:
+        return "not distinguishable (one seed)"
     if (hi < 0) if want_negative else (lo > 0):
         return "reproduced"
     if (lo > 0) if want_negative else (hi < 0):
@@ -177,8 +183,10 @@ def interval_widening(bench, exact, out):
 
 def table_i(ablation, out):
     """Table I beside ours: APE per spacing and agent, mean ± 95% half-width over seeds."""
-    spacing = lambda s: int(s.split("_")[2].rstrip("m"))
-    scenes = sorted({g["scene"] for g in ablation["groups"]}, key=spacing)
+    # Each ablation scene's pole spacing, as its episodes record it (`ablation: pole_spacing`).
+    spacings = {e["scene"]: e["pole_spacing_m"] for e in ablation["episodes"] if e.get("pole_spacing_m") is not None}
+    spacing = lambda s: int(spacings[s])
+    scenes = sorted({g["scene"] for g in ablation["groups"] if g["scene"] in spacings}, key=spacing)
     out.append("| pole spacing | " + " | ".join(f"{spacing(s)} m" for s in scenes) + " |")
     out.append("|---|" + "---:|" * len(scenes))
     for i, agent in enumerate(("ours", "ladfn", "vc")):
@@ -343,6 +351,18 @@ def main():
                 if c["baseline"] == "vc" and c["agent"] != "vc":
                     out.append(f"- {p['group']}: {c['agent']} against vc: APE {ci_text(c['ape'])}, DRL {ci_text(c['drl'])}")
         out.append("")
+        perception = load(r / "perception_oracle/with_benchmark/summary.json")
+        if perception:
+            c = pooled_change(perception, "static", "perception-oracle", "vc")
+            out.append("### Where ours loses the headroom\n")
+            out.append(
+                "The perception oracle is the planner of `ladfn` and `ours` given, at each station, the offset of least "
+                "drift by labels of the static scenes on seeds 100-111 (`results/perception_oracle/`, "
+                "[the note](../docs/notes/2026-12-24-where-ours-loses-the-headroom.md)). On the static scenes: APE "
+                f"against vc {ci_text(c['ape'] if c else None)}, DRL {ci_text(c['drl'] if c else None)}, share of the "
+                f"headroom {share_text(pooled_share(perception, 'static', 'perception-oracle'))}. Handed good targets "
+                "the planner takes the headroom: `ours` loses it in turning its explanation map into a target.\n"
+            )
 
     if ablation:
         out.append("## The ablation (Table I): APE (m) against pole spacing, mean ± 95% half-width over 10 seeds\n")
