@@ -688,10 +688,27 @@ fn dataset_train_and_run_with_the_trained_model() {
     // Against itself, on the same items, the model leads by exactly nothing.
     let pictures = dir.join("pictures");
     let m = model.to_str().unwrap();
-    let args = ["explain", data.to_str().unwrap(), "--model", m, "--against", m, "--out", pictures.to_str().unwrap()];
+    let own = dir.join("own.ranks");
+    let own_str = own.to_str().unwrap();
+    let args = [
+        "explain",
+        data.to_str().unwrap(),
+        "--model",
+        m,
+        "--against",
+        m,
+        "--ranks-out",
+        own_str,
+        "--out",
+        pictures.to_str().unwrap(),
+    ];
     let explained = ok(&drbench(&args));
     assert!(explained.contains("on every pair and triplet of each station"), "{explained}");
     assert!(explained.contains("pairs +0.000 [+0.000, +0.000] n.d."), "{explained}");
+    // Its own ranks, written out and read back, score as the model does.
+    let again = ["explain", data.to_str().unwrap(), "--model", m, "--against-ranks", own_str, "--out"];
+    let again = ok(&drbench(&[&again[..], &[pictures.to_str().unwrap()]].concat()));
+    assert!(again.contains("own.ranks pairs") && again.contains("pairs +0.000 [+0.000, +0.000] n.d."), "{again}");
     // Ranks from a file are scored on the same items: ranks that tie
     // everywhere get half of every pair and a sixth of every triplet. A
     // file of the wrong length, or with a rank that is not a number, is

@@ -70,6 +70,10 @@ pub enum Command {
         /// --ranks-out`; repeatable).
         #[arg(long, value_name = "FILE")]
         against_ranks: Vec<PathBuf>,
+        /// Also write the model's rank of every image to FILE, one per line
+        /// in manifest order (what `--against-ranks` reads).
+        #[arg(long, value_name = "FILE")]
+        ranks_out: Option<PathBuf>,
         /// Directory of the pictures.
         #[arg(long)]
         out: PathBuf,

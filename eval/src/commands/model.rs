@@ -106,6 +106,22 @@ pub fn read_ranks(path: &Path, images: usize) -> Result<Vec<f64>> {
     Ok(z)
 }
 
+/// Writes `ranker`'s rank of every image of `data` to `path`, one per line in
+/// manifest order: the format `read_ranks` reads.
+pub fn write_ranks(ranker: &DriftRanker, data: &Dataset, path: &Path) -> Result<()> {
+    let mut text = String::with_capacity(data.len() * 12);
+    let indices: Vec<usize> = (0..data.len()).collect();
+    for chunk in indices.chunks(32) {
+        let pixels: Vec<Vec<f32>> = chunk.iter().map(|&i| data.image(i)).collect();
+        let refs: Vec<&[f32]> = pixels.iter().map(|p| p.as_slice()).collect();
+        for z in ranker.rank(&refs) {
+            text.push_str(&format!("{z}\n"));
+        }
+    }
+    write_atomic(path, text.as_bytes())?;
+    Ok(())
+}
+
 /// Judges `ranker` on the scenes of `data` given (all if empty), against
 /// the trivial rules and the `rivals` (named) on the same items; `hash` is
 /// the dataset's.

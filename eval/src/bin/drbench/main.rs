@@ -48,8 +48,8 @@ fn main() -> ExitCode {
         Command::Run(opts) => run_command(opts),
         Command::Dataset(opts) => dataset_command(opts),
         Command::Train(args) => train_command(args),
-        Command::Explain { dataset, model, against, against_ranks, out } => {
-            explain_command(&dataset, model, &against, &against_ranks, &out)
+        Command::Explain { dataset, model, against, against_ranks, ranks_out, out } => {
+            explain_command(&dataset, model, &against, &against_ranks, ranks_out.as_deref(), &out)
         }
         Command::DatasetMerge { datasets, out } => dataset_merge_command(&datasets, &out),
         Command::DatasetStats { dataset, json } => dataset_stats_command(&dataset, json),

@@ -135,6 +135,7 @@ pub(crate) fn explain_command(
     model: Option<PathBuf>,
     against: &[PathBuf],
     against_ranks: &[PathBuf],
+    ranks_out: Option<&Path>,
     out: &Path,
 ) -> Result<ExitCode> {
     let ranker = ranker::DriftRanker::load_or_built_in(model.as_deref())?;
@@ -150,6 +151,10 @@ pub(crate) fn explain_command(
     }
     for p in model::explain_pictures(&ranker, &data, out)? {
         out!("{}", p.display())?;
+    }
+    if let Some(path) = ranks_out {
+        model::write_ranks(&ranker, &data, path)?;
+        out!("{}", path.display())?;
     }
     let report = model::judge(&ranker, &rivals, &data, dataset, &data.hash(), &[], &TrainConfig::default())?;
     print_report(&format!("{} ({:?} head)", dataset.display(), ranker.head_kind()), &report)?;
