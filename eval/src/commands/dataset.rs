@@ -312,10 +312,10 @@ fn drive_order<'a, S>(scenes: &'a [S], offsets_m: &[f64], seeds: &[u64]) -> Vec<
     drives
 }
 
-/// Drives every (scene, offset, seed) not finished by an interrupted run
-/// into `opts.out`, keeps the images and labels, and saves the dataset.
-pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
-    let scenes = load_scenes(&opts.scenes)?;
+/// Refuses options that cannot make a dataset of `scenes`: too few offsets,
+/// no seeds, a horizon or spacing that is not a length, a jitter or offset
+/// off the road, more drives than `MAX_DRIVES`.
+fn check_options(opts: &DatasetOptions, scenes: &[std::sync::Arc<Scene>]) -> Result<()> {
     if opts.offsets_m.len() < 3 {
         bail!("--offsets: need at least 3 lateral offsets to form a triplet, got {}", opts.offsets_m.len());
     }
@@ -331,7 +331,7 @@ pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
     if !(j.is_finite() && j >= 0.0) {
         bail!("--lateral-jitter must be a non-negative number of metres, got {j}");
     }
-    for scene in &scenes {
+    for scene in scenes {
         for &o in &opts.offsets_m {
             check_lateral_offset(scene, o)?;
             for held in [o - j, o + j] {
@@ -349,6 +349,14 @@ pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
             scenes.len()
         );
     }
+    Ok(())
+}
+
+/// Drives every (scene, offset, seed) not finished by an interrupted run
+/// into `opts.out`, keeps the images and labels, and saves the dataset.
+pub fn generate(opts: &DatasetOptions) -> Result<Generated> {
+    let scenes = load_scenes(&opts.scenes)?;
+    check_options(opts, &scenes)?;
     let Some(last_seed) = opts.first_seed.checked_add(opts.seeds - 1) else {
         bail!("--first-seed {} with --seeds {}: the seeds run past 2^64", opts.first_seed, opts.seeds);
     };
