@@ -12,6 +12,7 @@ pub mod ours;
 pub mod planned;
 pub mod stanley;
 pub mod tracking;
+pub mod view_ranker;
 
 use std::borrow::Cow;
 
@@ -163,13 +164,16 @@ pub enum AgentKind {
     /// `ours` with the traffic mask from the lidar alone (moving objects):
     /// run when named, not in the default roster.
     OursLidar,
+    /// The planner toward the candidate offset whose view of the sweep the
+    /// drift ranker scores best (`view_ranker.rs`): run when named.
+    ViewRanker,
 }
 
 impl AgentKind {
     /// The default roster, in the order reports list them.
     pub const ALL: [AgentKind; 3] = [AgentKind::Vc, AgentKind::Ladfn, AgentKind::Ours];
     /// Agents run only when named: variants of the roster's.
-    pub const VARIANTS: [AgentKind; 1] = [AgentKind::OursLidar];
+    pub const VARIANTS: [AgentKind; 2] = [AgentKind::OursLidar, AgentKind::ViewRanker];
 
     /// The command-line name, also the `agent` of its metrics.
     pub fn name(self) -> &'static str {
@@ -178,6 +182,7 @@ impl AgentKind {
             AgentKind::Ladfn => "ladfn",
             AgentKind::Ours => "ours",
             AgentKind::OursLidar => "ours-lidar",
+            AgentKind::ViewRanker => "view-ranker",
         }
     }
 
@@ -193,19 +198,25 @@ impl AgentKind {
 
     /// Whether the agent runs the drift ranker (and its model file).
     pub fn uses_ranker(self) -> bool {
-        matches!(self, AgentKind::Ours | AgentKind::OursLidar)
+        matches!(self, AgentKind::Ours | AgentKind::OursLidar | AgentKind::ViewRanker)
     }
 
     /// A fresh agent; `ours` runs `ranker`, or the built-in model if none.
     pub fn build(self, ranker: Option<&ranker::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
+        let the_ranker = || -> Result<ranker::DriftRanker, AgentError> {
+            Ok(match ranker {
+                Some(r) => r.clone(),
+                None => ranker::DriftRanker::load_or_built_in(None)?,
+            })
+        };
         Ok(match self {
             AgentKind::Vc => Box::new(Stanley::default()),
             AgentKind::Ladfn => Box::new(planned::PlannerAgent::for_episodes(edge::EdgeCount::default())),
+            AgentKind::ViewRanker => {
+                Box::new(planned::PlannerAgent::for_episodes(view_ranker::ViewRanker::new(the_ranker()?)))
+            }
             AgentKind::Ours | AgentKind::OursLidar => {
-                let ranker = match ranker {
-                    Some(r) => r.clone(),
-                    None => ranker::DriftRanker::load_or_built_in(None)?,
-                };
+                let ranker = the_ranker()?;
                 let traffic = match self {
                     AgentKind::OursLidar => ours::TrafficMask::Lidar(Default::default()),
                     _ => ours::TrafficMask::Class,
@@ -254,7 +265,8 @@ mod tests {
             assert_eq!(kind.to_string(), kind.name());
         }
         let err = "nope".parse::<AgentKind>().unwrap_err().to_string();
-        assert_eq!(err, "unknown agent `nope` (known: vc, ladfn, ours, ours-lidar)");
-        assert!(AgentKind::every().filter(|k| k.uses_ranker()).eq([AgentKind::Ours, AgentKind::OursLidar]));
+        assert_eq!(err, "unknown agent `nope` (known: vc, ladfn, ours, ours-lidar, view-ranker)");
+        let with_ranker = [AgentKind::Ours, AgentKind::OursLidar, AgentKind::ViewRanker];
+        assert!(AgentKind::every().filter(|k| k.uses_ranker()).eq(with_ranker));
     }
 }
