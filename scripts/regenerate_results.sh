@@ -69,6 +69,7 @@ step "8. view-ranker on the benchmark's seeds, and on ten scenes of a generator 
 "$BIN" scenes generate --n 10 --seed 2412 --out results/generated/scenes
 "$BIN" run results/generated/scenes/*.yaml --agents vc,view-ranker,rule-offset \
     --reference rule-offset=results/oracle/rule.json --seeds 10 --out results/generated
+"$BIN" report results/generated --baseline vc,rule-offset
 
 step "9. the results page"
 python3 scripts/results_page.py --wall-s $(( $(date +%s) - start )) > results/README.md
