@@ -84,13 +84,6 @@ impl ViewRanker {
             })
             .collect()
     }
-
-    /// The candidate of highest score, of those scored.
-    fn best(&self) -> Option<usize> {
-        (0..CANDIDATES_M.len()).filter(|&k| self.scores[k].is_some()).max_by(|&a, &b| {
-            self.scores[a].unwrap_or(f32::MIN).total_cmp(&self.scores[b].unwrap_or(f32::MIN)).then(b.cmp(&a))
-        })
-    }
 }
 
 impl FeatureSource for ViewRanker {
@@ -112,12 +105,13 @@ impl FeatureSource for ViewRanker {
         for (&k, z) in which.iter().zip(self.ranker.rank(&refs)) {
             self.scores[k] = Some(z);
         }
-        if self.scores.iter().all(Option::is_some) {
-            let best = self.best().expect("every candidate scored");
-            let score = |k: usize| self.scores[k].unwrap_or(f32::MIN);
-            self.target = match self.target {
-                Some(held) if score(best) <= score(held) + self.margin => Some(held),
-                _ => Some(best),
+        // Once every candidate has a score: the best (the first of equals),
+        // unless the one driven to is within the margin of it.
+        if let Some(scores) = self.scores.iter().copied().collect::<Option<Vec<f32>>>() {
+            let best = (0..scores.len()).max_by(|&a, &b| scores[a].total_cmp(&scores[b]).then(b.cmp(&a)));
+            self.target = match (self.target, best) {
+                (Some(held), Some(best)) if scores[best] <= scores[held] + self.margin => Some(held),
+                (_, best) => best,
             };
         }
         let y_feat = self.target.map_or(obs.lane_d, |k| CANDIDATES_M[k]);

@@ -305,7 +305,7 @@ fn drive_order<'a, S>(scenes: &'a [S], offsets_m: &[f64], seeds: &[u64]) -> Vec<
         for (i, scene) in scenes.iter().enumerate() {
             for (j, &o) in offsets_m.iter().enumerate() {
                 debug_assert_eq!(drives.len(), shard::drive_number(k, i, j, n_scenes, n_offsets));
-                drives.push(((i * n_offsets + j) * n_seeds + k, (scene, o, seed)));
+                drives.push((shard::place(k, i, j, n_offsets, n_seeds), (scene, o, seed)));
             }
         }
     }

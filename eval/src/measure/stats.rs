@@ -86,22 +86,25 @@ pub fn paired_change(strata: &[Vec<(f64, f64)>], key: u64) -> Option<PairedChang
         100.0 * (o - b) / b
     };
     let change_pct = strata.iter().map(|s| change(&mut s.iter().copied())).sum::<f64>() / strata.len() as f64;
-    // Resamples of the seeds, with replacement, within each stratum.
-    let mut rng = util::KeyedRng::new(&[key, 0xB007]);
-    let mut draws: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
-        .map(|_| {
-            let mut sum = 0.0;
-            for s in &strata {
-                let n = s.len() as u64;
-                sum += change(&mut (0..n).map(|_| s[(rng.next_u64() % n) as usize]));
-            }
-            sum / strata.len() as f64
-        })
-        .filter(|c| c.is_finite())
-        .collect();
-    // One seed of a scene resamples to itself: no spread, no interval.
-    let ci95_pct =
-        if strata.iter().any(|s| s.len() < 2) { (f64::NAN, f64::NAN) } else { util::ci95_of_draws(&mut draws)? };
+    // Resamples of the seeds, with replacement, within each stratum; one
+    // seed of a scene resamples to itself: no spread, no interval.
+    let ci95_pct = if has_one_seed(&strata) {
+        (f64::NAN, f64::NAN)
+    } else {
+        let mut rng = util::KeyedRng::new(&[key, 0xB007]);
+        let mut draws: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+            .map(|_| {
+                let mut sum = 0.0;
+                for s in &strata {
+                    let n = s.len() as u64;
+                    sum += change(&mut (0..n).map(|_| s[(rng.next_u64() % n) as usize]));
+                }
+                sum / strata.len() as f64
+            })
+            .filter(|c| c.is_finite())
+            .collect();
+        util::ci95_of_draws(&mut draws)?
+    };
     let differences: Vec<f64> =
         strata.iter().flat_map(|s| s.iter()).filter(|p| p.1 > 0.0).map(|&(o, b)| (o - b) / b).collect();
     Some(PairedChange {
@@ -161,30 +164,36 @@ pub fn headroom_share(strata: &[Vec<(f64, f64, f64)>], key: u64) -> Option<Headr
     if strata.is_empty() || total.1 <= 0.0 {
         return None;
     }
-    let mut rng = util::KeyedRng::new(&[key, 0x5_4A2E]);
-    let mut draws: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
-        .map(|_| {
-            let mut sums = (0.0, 0.0);
-            for s in &strata {
-                let n = s.len() as u64;
-                let g = gains(&mut (0..n).map(|_| s[(rng.next_u64() % n) as usize]));
-                sums = (sums.0 + g.0, sums.1 + g.1);
-            }
-            // A resample without headroom has no share to speak of.
-            if sums.1 > 0.0 {
-                share(sums)
-            } else {
-                f64::NAN
-            }
-        })
-        .filter(|c| c.is_finite())
-        .collect();
-    Some(HeadroomShare {
-        scenes: strata.len(),
-        seeds: strata.iter().map(|s| s.len()).sum(),
-        share: share(total),
-        ci95: if strata.iter().any(|s| s.len() < 2) { (f64::NAN, f64::NAN) } else { util::ci95_of_draws(&mut draws)? },
-    })
+    let ci95 = if has_one_seed(&strata) {
+        (f64::NAN, f64::NAN)
+    } else {
+        let mut rng = util::KeyedRng::new(&[key, 0x5_4A2E]);
+        let mut draws: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+            .map(|_| {
+                let mut sums = (0.0, 0.0);
+                for s in &strata {
+                    let n = s.len() as u64;
+                    let g = gains(&mut (0..n).map(|_| s[(rng.next_u64() % n) as usize]));
+                    sums = (sums.0 + g.0, sums.1 + g.1);
+                }
+                // A resample without headroom has no share to speak of.
+                if sums.1 > 0.0 {
+                    share(sums)
+                } else {
+                    f64::NAN
+                }
+            })
+            .filter(|c| c.is_finite())
+            .collect();
+        util::ci95_of_draws(&mut draws)?
+    };
+    Some(HeadroomShare { scenes: strata.len(), seeds: strata.iter().map(|s| s.len()).sum(), share: share(total), ci95 })
+}
+
+/// Whether a stratum has a single seed: its resamples are all itself, so
+/// a bootstrap over the strata shows none of the seeds' spread.
+fn has_one_seed<T>(strata: &[&Vec<T>]) -> bool {
+    strata.iter().any(|s| s.len() < 2)
 }
 
 /// Two-sided p-value of the Wilcoxon signed-rank test that `differences`

@@ -239,6 +239,12 @@ impl Manifest {
     /// The manifest of the dataset in `dir`, checked, without its images
     /// (what `drbench dataset-stats` needs).
     pub fn load(dir: &Path) -> Result<Manifest, DatasetError> {
+        Self::load_hashed(dir).map(|(manifest, _)| manifest)
+    }
+
+    /// `load`, and the FNV-1a of the file's bytes (a reference's
+    /// fingerprint), from one read.
+    pub fn load_hashed(dir: &Path) -> Result<(Manifest, u64), DatasetError> {
         let path = dir.join(MANIFEST);
         let invalid = |reason: String| DatasetError::Invalid { path: path.clone(), reason };
         let text = std::fs::read(&path).map_err(|error| DatasetError::Io { path: path.clone(), error })?;
@@ -259,7 +265,7 @@ impl Manifest {
         if let Some((i, s)) = manifest.samples.iter().enumerate().find(|(_, s)| bad_rate(s)) {
             return Err(invalid(format!("samples[{i}].drift_rate is {:?} (scene {})", s.drift_rate, s.scene)));
         }
-        Ok(manifest)
+        Ok((manifest, fnv1a(&text)))
     }
 }
 

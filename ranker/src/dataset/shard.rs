@@ -37,18 +37,31 @@ pub fn drive_number(seed: usize, scene: usize, offset: usize, scenes: usize, off
     (seed * scenes + scene) * offsets + offset
 }
 
+/// Where a drive's images stand in the run's dataset: scene by scene, then
+/// offset by offset, then seed by seed (each a position in the run's lists).
+pub fn place(seed: usize, scene: usize, offset: usize, offsets: usize, seeds: usize) -> usize {
+    (scene * offsets + offset) * seeds + seed
+}
+
 impl Shard {
     /// Whether drive `number` of the run is this shard's.
     pub fn takes(&self, number: usize) -> bool {
         number % self.count == self.index - 1
     }
 
-    /// The run's drive number of `sample`, if the sample is of the run.
-    fn drive_of(&self, sample: &Sample, offsets_m: &[f64]) -> Option<usize> {
+    /// The positions (seed, scene, offset) in the run's lists of `sample`'s
+    /// drive, if the sample is of the run.
+    fn drive_of(&self, sample: &Sample, offsets_m: &[f64]) -> Option<(usize, usize, usize)> {
         let scene = self.scenes.iter().position(|s| s.0 == sample.scene)?;
         let offset = offsets_m.iter().position(|&o| o == sample.offset_m)?;
         let seed = self.seeds.iter().position(|&s| s == sample.seed)?;
-        Some(drive_number(seed, scene, offset, self.scenes.len(), offsets_m.len()))
+        Some((seed, scene, offset))
+    }
+
+    /// Whether `sample`'s drive is of the run and this shard's.
+    fn holds(&self, sample: &Sample, offsets_m: &[f64]) -> bool {
+        let number = |(seed, scene, offset)| drive_number(seed, scene, offset, self.scenes.len(), offsets_m.len());
+        self.drive_of(sample, offsets_m).is_some_and(|d| self.takes(number(d)))
     }
 }
 
@@ -78,9 +91,7 @@ pub(super) fn merge_shards(parts: Vec<(PathBuf, Dataset)>, command: &str) -> Res
             return Err(invalid(dir, format!("is shard {}/{}, as {} is", shard.index, shard.count, other.display())));
         }
         let offsets = &part.manifest.offsets_m;
-        if let Some(s) =
-            part.manifest.samples.iter().find(|s| shard.drive_of(s, offsets).is_none_or(|d| !shard.takes(d)))
-        {
+        if let Some(s) = part.manifest.samples.iter().find(|s| !shard.holds(s, offsets)) {
             return Err(invalid(
                 dir,
                 format!(
@@ -100,10 +111,8 @@ pub(super) fn merge_shards(parts: Vec<(PathBuf, Dataset)>, command: &str) -> Res
     let mut order: Vec<(usize, u32, usize, usize)> = Vec::new();
     for (p, (_, part)) in parts.iter().enumerate() {
         for (i, s) in part.manifest.samples.iter().enumerate() {
-            let d = run.drive_of(s, &offsets).expect("checked above");
-            // The run writes scene by scene, offset by offset, seed by seed.
-            let (seed, rest) = (d / (run.scenes.len() * offsets.len()), d % (run.scenes.len() * offsets.len()));
-            order.push((rest * run.seeds.len() + seed, s.station, p, i));
+            let (seed, scene, offset) = run.drive_of(s, &offsets).expect("checked above");
+            order.push((place(seed, scene, offset, offsets.len(), run.seeds.len()), s.station, p, i));
         }
     }
     order.sort_unstable();

@@ -213,16 +213,14 @@ impl OffsetReference {
 
     /// The perception oracle of the dataset in `dir` on `scenes`.
     fn of_dataset(name: &str, dir: PathBuf, scenes: &[std::sync::Arc<Scene>]) -> Result<OffsetReference> {
-        let manifest = ranker::dataset::Manifest::load(&dir).with_context(|| format!("--reference {name}"))?;
-        let path = dir.join(ranker::dataset::MANIFEST);
-        let bytes =
-            std::fs::read(&path).with_context(|| format!("--reference {name}: cannot read {}", path.display()))?;
+        let (manifest, hash) =
+            ranker::dataset::Manifest::load_hashed(&dir).with_context(|| format!("--reference {name}"))?;
         let targets = StationTargets::of_dataset(&manifest, scenes)
             .with_context(|| format!("--reference {name}: {}", dir.display()))?
             .into_iter()
             .map(|(scene, t)| (scene, Target::Stations(std::sync::Arc::new(t))))
             .collect();
-        let fingerprint = format!("stations {:016x}", util::fnv1a(&bytes));
+        let fingerprint = format!("stations {hash:016x}");
         Ok(OffsetReference { name: name.to_string(), file: dir, targets, fingerprint })
     }
 
