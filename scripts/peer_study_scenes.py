@@ -22,13 +22,16 @@ def base_head():
     return "\n".join(line for line in head.split("\n") if not line.startswith("#")).rstrip()
 
 
-def building(length, height, s, d):
-    return f"  - building: {{ length: {length:.1f}, depth: 10, height: {height:.1f} }}\n    at: {{ s: {s:.1f}, d: {d:.1f} }}"
+def building(length, height, s, d, facade=False):
+    extra = ", facade: {}" if facade else ""
+    return f"  - building: {{ length: {length:.1f}, depth: 10, height: {height:.1f}{extra} }}\n    at: {{ s: {s:.1f}, d: {d:.1f} }}"
 
 
-def regular():
-    """The backdrop as it is: 20 m blocks every 25 m, 10 m high, faces at 20 m."""
-    return [building(20, 10, s, d) for d in (20, -20) for s in range(0, 175, 25)]
+def regular(facade=False):
+    """The backdrop as it is: 20 m blocks every 25 m, 10 m high, faces at
+    20 m; with `facade`, each face in storeys of windows and balconies
+    (the schema's default façade)."""
+    return [building(20, 10, s, d, facade) for d in (20, -20) for s in range(0, 175, 25)]
 
 
 def irregular(rng, setbacks):
@@ -101,6 +104,7 @@ def main():
     write("b1_irregular", "blocks of irregular length and gap", irregular(random.Random(4401), False))
     write("b2_irregular_setbacks", "blocks of irregular length, gap, setback and height", irregular(random.Random(4401), True))
     write("b3_relief", "pillars and recesses on every face", relief())
+    write("b8_facades", "storeys of windows and balconies on every face (the default façade)", regular(True))
     write("b4_parked", "cars parked at both curbs", regular(), parked(random.Random(4402)))
     write("b5_furniture", "lamps, bollards, bushes and bins on the bare side", regular() + furniture(random.Random(4403)))
     jittered = base_head().replace("spacing: 6, jitter: 0.6", "spacing: 6, jitter: 2.5")

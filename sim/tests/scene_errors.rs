@@ -194,3 +194,27 @@ fn absurd_sizes_are_refused_at_once_with_the_limit() {
     );
     assert_mentions(&error_of(&long), &["objects: the rows expand to 37802 objects", "at most 20000"]);
 }
+
+#[test]
+fn facades_are_checked_field_by_field() {
+    let building = |facade: &str| {
+        GOOD.replace(
+            "pole: { radius: 0.15 }",
+            &format!("building: {{ length: 20, depth: 10, height: 9, facade: {facade} }}"),
+        )
+        .replace("d: 7.8", "d: 8")
+    };
+    assert_mentions(
+        &error_of(&building("{ window_width: 3, window_height: .nan, balconies: 2 }")),
+        &[
+            "objects[0].building.facade.window_width",
+            "must be smaller than window_spacing",
+            "objects[0].building.facade.window_height",
+            "objects[0].building.facade.balconies",
+        ],
+    );
+    // Balconies 1.2 m deep in front of a face at 8 m reach onto a 14 m road
+    // from 7 m; without balconies the building stands clear.
+    assert_mentions(&error_of(&building("{ balcony_depth: 1.5 }").replace("d: 8", "d: 8.2")), &["stands on the road"]);
+    assert!(Scene::from_yaml(&building("{ balconies: 0, balcony_depth: 1.5 }"), Path::new("ok.yaml")).is_ok());
+}

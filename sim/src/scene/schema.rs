@@ -391,12 +391,53 @@ pub struct BuildingSpec {
     /// Height (m).
     #[serde(default = "d_bld_h")]
     pub height: f64,
+    /// Storeys of windows set into the face, some with balconies; without
+    /// it the face is one plain plane.
+    #[serde(default)]
+    pub facade: Option<FacadeSpec>,
 }
 fn d_bld_depth() -> f64 {
     10.0
 }
 fn d_bld_h() -> f64 {
     9.0
+}
+
+/// A building's face in storeys: on each, a row of windows set into the
+/// face; above the ground storey, balconies in front of some of them. The
+/// defaults are a residential block's (docs/world.md, "Street structure").
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FacadeSpec {
+    /// Floor-to-floor height (m).
+    pub storey_height: f64,
+    /// Distance between window centres along the face (m).
+    pub window_spacing: f64,
+    /// Width of a window (m).
+    pub window_width: f64,
+    /// Height of a window, centred in its storey (m).
+    pub window_height: f64,
+    /// How deep a window is set into the face (m).
+    pub window_depth: f64,
+    /// Share of the windows above the ground storey with a balcony, each
+    /// drawn from the scene seed.
+    pub balconies: f64,
+    /// How far a balcony stands out of the face (m).
+    pub balcony_depth: f64,
+}
+
+impl Default for FacadeSpec {
+    fn default() -> Self {
+        Self {
+            storey_height: 3.0,
+            window_spacing: 2.5,
+            window_width: 1.2,
+            window_height: 1.5,
+            window_depth: 0.2,
+            balconies: 0.3,
+            balcony_depth: 1.2,
+        }
+    }
 }
 
 /// A bus stop: raised floor, posts, back panel and roof.

@@ -15,7 +15,7 @@ pub(super) fn check_objects(c: &mut Checker, objects: &[ObjectSpec], half_width:
         c.fail(
             "objects",
             format!(
-                "the rows expand to {count:.0} objects (a wall's pillars and recesses counted); at most {MAX_OBJECTS}"
+                "the rows expand to {count:.0} objects (a wall's pillars and recesses and a façade's windows and balconies counted); at most {MAX_OBJECTS}"
             ),
         );
     }
@@ -74,10 +74,15 @@ fn check_extent(c: &mut Checker, f: &str, o: &ObjectSpec, road_length: f64) -> f
         }
         (None, None) => return 0.0,
     };
-    // A wall is a piece per pillar and per recess besides its own.
-    let parts = o.wall.map_or(1.0, |w| {
-        1.0 + [w.pillars, w.recesses].iter().flatten().map(|r| (w.length / r.spacing).ceil()).sum::<f64>()
-    });
+    // A wall is a piece per pillar and per recess besides its own; a
+    // building with a façade a piece per window and balcony.
+    let parts = match o {
+        ObjectSpec { wall: Some(w), .. } => {
+            1.0 + [w.pillars, w.recesses].iter().flatten().map(|r| (w.length / r.spacing).ceil()).sum::<f64>()
+        }
+        ObjectSpec { building: Some(b), .. } => building_parts(b),
+        _ => 1.0,
+    };
     if let Some(kind) = length_field.filter(|_| first.is_finite() && beyond(last + along)) {
         c.fail(
             format!("{f}.{kind}.length"),
@@ -132,7 +137,7 @@ fn check_shape(c: &mut Checker, f: &str, o: &ObjectSpec) -> Option<f64> {
         check_wall(c, f, w)
     } else if let Some(b) = &o.building {
         sizes("building", &[("length", b.length, M), ("depth", b.depth, M), ("height", b.height, M)]);
-        0.0
+        b.facade.map_or(0.0, |facade| check_facade(c, f, b, &facade))
     } else if let Some(p) = &o.platform {
         sizes("platform", &[("length", p.length, M), ("depth", p.depth, M), ("height", p.height, M)]);
         0.0
@@ -191,6 +196,45 @@ fn check_wall(c: &mut Checker, f: &str, w: &WallSpec) -> f64 {
         }
     }
     w.pillars.map_or(0.0, |p| p.depth)
+}
+
+/// A building's façade; returns how far its balconies stand out toward
+/// the road (m).
+fn check_facade(c: &mut Checker, f: &str, b: &BuildingSpec, facade: &FacadeSpec) -> f64 {
+    let field = |name: &str| format!("{f}.building.facade.{name}");
+    c.size(field("storey_height"), facade.storey_height, MAX_OBJECT_SIZE);
+    c.size(field("window_spacing"), facade.window_spacing, MAX_OBJECT_SIZE);
+    c.size(field("window_width"), facade.window_width, MAX_OBJECT_SIZE);
+    c.size(field("window_height"), facade.window_height, MAX_OBJECT_SIZE);
+    c.size(field("window_depth"), facade.window_depth, MAX_OBJECT_SIZE);
+    c.within(field("balconies"), facade.balconies, 0.0, 1.0);
+    c.size(field("balcony_depth"), facade.balcony_depth, MAX_OBJECT_SIZE);
+    let smaller = [
+        ("window_width", facade.window_width, "window_spacing", facade.window_spacing),
+        ("window_height", facade.window_height, "storey_height", facade.storey_height),
+        ("window_depth", facade.window_depth, "the building's depth", b.depth),
+    ];
+    for (name, v, other, bound) in smaller {
+        if v >= bound {
+            c.fail(field(name), format!("must be smaller than {other} ({bound} m), got {v}"));
+        }
+    }
+    if facade.balconies > 0.0 {
+        facade.balcony_depth
+    } else {
+        0.0
+    }
+}
+
+/// The pieces a building with a façade is made of, at most: per storey the
+/// layer below and above its windows and the piers between them, and a
+/// balcony's two pieces at every window; a plain one is one piece.
+fn building_parts(b: &BuildingSpec) -> f64 {
+    b.facade.map_or(1.0, |f| {
+        let storeys = (b.height / f.storey_height).floor();
+        let windows = (b.length / f.window_spacing).floor();
+        2.0 + storeys * (3.0 + windows) + storeys * windows * 2.0
+    })
 }
 
 /// The object's one placement, `at` or `row`; returns the distance of its

@@ -5,6 +5,8 @@ use std::f64::consts::TAU;
 
 use glam::Vec3;
 
+mod facade;
+
 use crate::road::Road;
 use crate::scene::{At, HedgeSpec, ObjectSpec, PlatformSpec, Scene, SignSpec, TreeSpec, WallSpec};
 use crate::shapes::{Class, Primitive, Shape};
@@ -90,7 +92,8 @@ impl Builder<'_> {
     }
 
     /// One object at `at`; `rng` draws what varies from one object of a
-    /// kind to the next (a tree's crown height and radii).
+    /// kind to the next (a tree's crown height and radii, which windows
+    /// have balconies).
     fn object(&mut self, o: &ObjectSpec, at: At, rng: &mut KeyedRng) {
         // The side the object stands on: +1 left, -1 right.
         let side = if at.d >= 0.0 { 1.0 } else { -1.0 };
@@ -101,7 +104,7 @@ impl Builder<'_> {
         } else if let Some(w) = &o.wall {
             self.wall(w, at, side);
         } else if let Some(b) = &o.building {
-            self.road_box(at.s, at.s + b.length, at.d, b.depth, [0.0, b.height], Class::Building);
+            self.building(b, at, side, rng);
         } else if let Some(p) = &o.platform {
             self.platform(p, at, side);
         } else if let Some(h) = &o.hedge {
