@@ -181,6 +181,15 @@ fn cases() -> Vec<Case> {
             &["objects[0]", "stands on the road"],
         ),
         case("pole 1e6 m tall", scene(scene_with("pole: {}", "pole: { height: 1e6 }")), &validate, &["pole.height"]),
+        case(
+            "façade's windows wider than their bay",
+            scene(scene_with(
+                "  - pole: {}\n    row: { side: left, offset: 7.8, start: 2, end: 58, spacing: 6, jitter: 0.5 }",
+                "  - building: { length: 20, facade: { window_width: 3, window_spacing: 2.5 } }\n    at: { s: 5, d: 9 }",
+            )),
+            &validate,
+            &["building.facade.window_width"],
+        ),
         case("name with a path", scene(scene_with("seed:", "name: ../../etc\nseed:")), &validate, &["name"]),
         case(
             "sensor range 1e9 m",
