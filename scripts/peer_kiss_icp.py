@@ -123,6 +123,12 @@ def main():
         help="KISS-ICP's most points kept per map voxel (a full voxel takes no more) [default: its own, 20]",
     )
     parser.add_argument("--json", type=Path, default=None, help="also write every episode's figures to this file")
+    parser.add_argument(
+        "--save-poses",
+        action="store_true",
+        help="also write KISS-ICP's poses beside the truth, as kitti/kiss_icp_poses.txt (KITTI format, the first "
+        "sweep's frame), for evo",
+    )
     args = parser.parse_args()
     episodes = sorted(p.parent.parent for p in args.run_dir.glob("*/*/kitti/poses.txt"))
     if args.agent:
@@ -149,6 +155,9 @@ def main():
             args.keep_below,
             args.points_per_voxel,
         )
+        if args.save_poses:
+            rows_3x4 = [" ".join(f"{v:.9e}" for v in p[:3, :4].reshape(-1)) for p in peer]
+            (ep / "kitti" / "kiss_icp_poses.txt").write_text("\n".join(rows_3x4) + "\n")
         o, k = errors(truth, ours[: len(peer)]), errors(truth, peer)
         name = f"{ep.parent.name}/{ep.name}"
         pairs = " | ".join(f"{a:+.3f} | {b:+.3f}" for a, b in zip(o[1:4], k[1:4]))
