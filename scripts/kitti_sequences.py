@@ -27,6 +27,8 @@ import shutil
 import sys
 from pathlib import Path
 
+from peer_kiss_icp import exported_episodes
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -35,11 +37,7 @@ def main():
     ap.add_argument("--agent", default=None, help="only this agent's episodes")
     ap.add_argument("--copy", action="store_true", help="copy the sweeps instead of linking them")
     args = ap.parse_args()
-    episodes = sorted(p.parent.parent for p in args.run_dir.glob("*/*/kitti/poses.txt"))
-    if args.agent:
-        episodes = [e for e in episodes if e.name.startswith(args.agent + "-seed")]
-    if not episodes:
-        sys.exit(f"{args.run_dir}: no episode with a kitti/ export (run with --save-scans)")
+    episodes = exported_episodes(args.run_dir, args.agent)
     if len(episodes) > 100:
         sys.exit(f"{args.run_dir}: {len(episodes)} episodes; KITTI numbers sequences 00-99")
     if (args.out_dir / "sequences").exists():

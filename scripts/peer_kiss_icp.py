@@ -80,6 +80,17 @@ def kiss_icp_poses(velodyne, max_frames, drop_below=None, voxel_size=None, keep_
     return np.array(poses)
 
 
+def exported_episodes(run_dir, agent=None):
+    """The episode directories of a run with a kitti/ export, by name (only
+    `agent`'s if given); exits with a message if there is none."""
+    episodes = sorted(p.parent.parent for p in Path(run_dir).glob("*/*/kitti/poses.txt"))
+    if agent:
+        episodes = [e for e in episodes if e.name.startswith(agent + "-seed")]
+    if not episodes:
+        sys.exit(f"{run_dir}: no episode with a kitti/ export (run with --save-scans)")
+    return episodes
+
+
 def errors(truth, estimate):
     """APE in the ground plane, the end error along the direction of travel
     and to its left (in the true end pose's frame) and in height, and the
@@ -130,11 +141,7 @@ def main():
         "sweep's frame), for evo",
     )
     args = parser.parse_args()
-    episodes = sorted(p.parent.parent for p in args.run_dir.glob("*/*/kitti/poses.txt"))
-    if args.agent:
-        episodes = [e for e in episodes if e.name.startswith(args.agent + "-seed")]
-    if not episodes:
-        sys.exit(f"{args.run_dir}: no episode with a kitti/ export (run with --save-scans)")
+    episodes = exported_episodes(args.run_dir, args.agent)
     print(
         "| episode | APE xy drbench (m) | KISS-ICP | end along drbench (m) | KISS-ICP | end lateral drbench (m) "
         "| KISS-ICP | end height drbench (m) | KISS-ICP | KISS-ICP path / true path |"
