@@ -86,25 +86,8 @@ pub fn paired_change(strata: &[Vec<(f64, f64)>], key: u64) -> Option<PairedChang
         100.0 * (o - b) / b
     };
     let change_pct = strata.iter().map(|s| change(&mut s.iter().copied())).sum::<f64>() / strata.len() as f64;
-    // Resamples of the seeds, with replacement, within each stratum; one
-    // seed of a scene resamples to itself: no spread, no interval.
-    let ci95_pct = if has_one_seed(&strata) {
-        (f64::NAN, f64::NAN)
-    } else {
-        let mut rng = util::KeyedRng::new(&[key, 0xB007]);
-        let mut draws: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
-            .map(|_| {
-                let mut sum = 0.0;
-                for s in &strata {
-                    let n = s.len() as u64;
-                    sum += change(&mut (0..n).map(|_| s[(rng.next_u64() % n) as usize]));
-                }
-                sum / strata.len() as f64
-            })
-            .filter(|c| c.is_finite())
-            .collect();
-        util::ci95_of_draws(&mut draws)?
-    };
+    let mean = |changes: &[f64]| changes.iter().fold(0.0, |sum, c| sum + c) / changes.len() as f64;
+    let ci95_pct = stratified_ci95(&strata, [key, 0xB007], change, mean)?;
     let differences: Vec<f64> =
         strata.iter().flat_map(|s| s.iter()).filter(|p| p.1 > 0.0).map(|&(o, b)| (o - b) / b).collect();
     Some(PairedChange {
@@ -164,36 +147,49 @@ pub fn headroom_share(strata: &[Vec<(f64, f64, f64)>], key: u64) -> Option<Headr
     if strata.is_empty() || total.1 <= 0.0 {
         return None;
     }
-    let ci95 = if has_one_seed(&strata) {
-        (f64::NAN, f64::NAN)
-    } else {
-        let mut rng = util::KeyedRng::new(&[key, 0x5_4A2E]);
-        let mut draws: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
-            .map(|_| {
-                let mut sums = (0.0, 0.0);
-                for s in &strata {
-                    let n = s.len() as u64;
-                    let g = gains(&mut (0..n).map(|_| s[(rng.next_u64() % n) as usize]));
-                    sums = (sums.0 + g.0, sums.1 + g.1);
-                }
-                // A resample without headroom has no share to speak of.
-                if sums.1 > 0.0 {
-                    share(sums)
-                } else {
-                    f64::NAN
-                }
-            })
-            .filter(|c| c.is_finite())
-            .collect();
-        util::ci95_of_draws(&mut draws)?
+    // A resample without headroom has no share to speak of.
+    let pooled_share = |gains: &[(f64, f64)]| {
+        let sums = gains.iter().fold((0.0, 0.0), |t, g| (t.0 + g.0, t.1 + g.1));
+        if sums.1 > 0.0 {
+            share(sums)
+        } else {
+            f64::NAN
+        }
     };
+    let ci95 = stratified_ci95(&strata, [key, 0x5_4A2E], gains, pooled_share)?;
     Some(HeadroomShare { scenes: strata.len(), seeds: strata.iter().map(|s| s.len()).sum(), share: share(total), ci95 })
 }
 
-/// Whether a stratum has a single seed: its resamples are all itself, so
-/// a bootstrap over the strata shows none of the seeds' spread.
-fn has_one_seed<T>(strata: &[&Vec<T>]) -> bool {
-    strata.iter().any(|s| s.len() < 2)
+/// The 95% bootstrap interval of a statistic of seeds in strata (scenes):
+/// each resample draws every stratum's seeds again, with replacement,
+/// within the stratum; `per_stratum` reduces a stratum's draws and `pooled`
+/// the strata's reductions to the statistic, whose non-finite values are
+/// left out. NaN where a stratum has one seed (it resamples to itself: no
+/// spread); `None` when no resample gives a finite statistic. `key` seeds
+/// the draws, so the interval is reproducible.
+fn stratified_ci95<T: Copy, S>(
+    strata: &[&Vec<T>],
+    key: [u64; 2],
+    per_stratum: impl Fn(&mut dyn Iterator<Item = T>) -> S,
+    pooled: impl Fn(&[S]) -> f64,
+) -> Option<(f64, f64)> {
+    if strata.iter().any(|s| s.len() < 2) {
+        return Some((f64::NAN, f64::NAN));
+    }
+    let mut rng = util::KeyedRng::new(&key);
+    let mut reduced = Vec::with_capacity(strata.len());
+    let mut draws: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+        .map(|_| {
+            reduced.clear();
+            for s in strata {
+                let n = s.len() as u64;
+                reduced.push(per_stratum(&mut (0..n).map(|_| s[(rng.next_u64() % n) as usize])));
+            }
+            pooled(&reduced)
+        })
+        .filter(|c| c.is_finite())
+        .collect();
+    util::ci95_of_draws(&mut draws)
 }
 
 /// Two-sided p-value of the Wilcoxon signed-rank test that `differences`
