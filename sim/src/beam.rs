@@ -31,7 +31,8 @@ pub const MERGE_SEPARATION: f32 = 1.0;
 /// Typical values from spectral libraries (ECOSTRESS, USGS splib07):
 /// asphalt 0.08-0.15, concrete 0.25-0.4, bark 0.3-0.4, green leaves
 /// 0.45-0.55 (the near-infrared plateau); painted metal and car paint vary
-/// widely and take the middle, 0.3; retro-reflective sign sheeting is
+/// widely and take the middle, 0.3 (traffic, parked cars, fences and
+/// railings, bins and bollards); retro-reflective sign sheeting is
 /// brighter than any diffuse surface, here 0.8.
 pub fn reflectivity(class: Class) -> f32 {
     match class {
@@ -40,7 +41,15 @@ pub fn reflectivity(class: Class) -> f32 {
         Class::Trunk => 0.35,
         Class::Canopy | Class::Hedge => 0.45 * 0.5,
         Class::Sign => 0.8,
-        Class::Sidewalk | Class::Pole | Class::Wall | Class::Building | Class::Platform | Class::Vehicle => 0.3,
+        Class::Sidewalk
+        | Class::Pole
+        | Class::Wall
+        | Class::Building
+        | Class::Platform
+        | Class::Vehicle
+        | Class::ParkedCar
+        | Class::Fence
+        | Class::Furniture => 0.3,
     }
 }
 

@@ -33,13 +33,19 @@ pub enum Class {
     Sign = 9,
     /// Traffic vehicles.
     Vehicle = 10,
-    /// Porous hedges and shrubs.
+    /// Porous hedges and bushes.
     Hedge = 11,
+    /// Cars parked beyond the curb: structure, not traffic.
+    ParkedCar = 12,
+    /// Fences and railings.
+    Fence = 13,
+    /// Litter bins and bollards.
+    Furniture = 14,
 }
 
 impl Class {
     /// Every class, in the order of their numbers.
-    pub const ALL: [Class; 12] = [
+    pub const ALL: [Class; 15] = [
         Class::None,
         Class::Ground,
         Class::Sidewalk,
@@ -52,6 +58,9 @@ impl Class {
         Class::Sign,
         Class::Vehicle,
         Class::Hedge,
+        Class::ParkedCar,
+        Class::Fence,
+        Class::Furniture,
     ];
     /// The class's lower-case name, as in outputs and rerun.
     pub fn name(self) -> &'static str {
@@ -68,6 +77,9 @@ impl Class {
             Class::Sign => "sign",
             Class::Vehicle => "vehicle",
             Class::Hedge => "hedge",
+            Class::ParkedCar => "parked_car",
+            Class::Fence => "fence",
+            Class::Furniture => "furniture",
         }
     }
 }

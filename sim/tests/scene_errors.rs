@@ -218,3 +218,37 @@ fn facades_are_checked_field_by_field() {
     assert_mentions(&error_of(&building("{ balcony_depth: 1.5 }").replace("d: 8", "d: 8.2")), &["stands on the road"]);
     assert!(Scene::from_yaml(&building("{ balconies: 0, balcony_depth: 1.5 }"), Path::new("ok.yaml")).is_ok());
 }
+
+#[test]
+fn street_clutter_is_checked_field_by_field() {
+    let object = |yaml: &str| GOOD.replace("pole: { radius: 0.15 }", yaml).replace("d: 7.8", "d: 8.5");
+    assert_mentions(
+        &error_of(&object("parked_car: { width: -1, occupancy: 1.5 }")),
+        &["objects[0].parked_car.width", "objects[0].parked_car.occupancy", "must be in [0, 1]"],
+    );
+    assert_mentions(
+        &error_of(&object("fence: { length: 10, rails: 0, picket_spacing: 0.03 }")),
+        &["objects[0].fence.rails", "must be from 1 to 10", "objects[0].fence.picket_spacing", "at least 0.04 m"],
+    );
+    assert_mentions(&error_of(&object("fence: { height: 2 }")), &["missing field `length`"]);
+    assert_mentions(&error_of(&object("lamp: { height: 3 }")), &["objects[0].lamp.height", "at least 4.5 m"]);
+    assert_mentions(
+        &error_of(&object("bin: { radius: .nan }\n    bollard: {}")),
+        &["give exactly one of", "parked_car, fence, lamp, bin, bollard, bush"],
+    );
+    assert_mentions(&error_of(&object("bush: { foliage_density: -2 }")), &["objects[0].bush.foliage_density"]);
+    // A car 1.8 m wide centred 7.5 m out reaches onto the 14 m road.
+    assert_mentions(&error_of(&object("parked_car: {}").replace("d: 8.5", "d: 7.5")), &["stands on the road"]);
+    for ok in [
+        "parked_car: {}",
+        "fence: { length: 10, picket_spacing: 0.12 }",
+        "lamp: {}",
+        "bin: {}",
+        "bollard: {}",
+        "bush: {}",
+    ] {
+        if let Err(e) = Scene::from_yaml(&object(ok), Path::new("ok.yaml")) {
+            panic!("{ok}: {e}");
+        }
+    }
+}

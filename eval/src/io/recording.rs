@@ -27,6 +27,9 @@ fn class_color(c: Class) -> [u8; 3] {
         Class::Sign => [240, 60, 60],
         Class::Vehicle => [40, 220, 220],
         Class::Hedge => [30, 120, 60],
+        Class::ParkedCar => [20, 150, 170],
+        Class::Fence => [170, 120, 90],
+        Class::Furniture => [220, 100, 170],
     }
 }
 

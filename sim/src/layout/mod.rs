@@ -6,6 +6,7 @@ use std::f64::consts::TAU;
 use glam::Vec3;
 
 mod facade;
+mod street;
 
 use crate::road::Road;
 use crate::scene::{At, HedgeSpec, ObjectSpec, PlatformSpec, Scene, SignSpec, TreeSpec, WallSpec};
@@ -111,6 +112,26 @@ impl Builder<'_> {
             self.hedge(h, at);
         } else if let Some(sg) = &o.sign {
             self.sign(sg, at);
+        } else if let Some(c) = &o.parked_car {
+            // A place of a row holds a car or is a gap.
+            if rng.uniform() < c.occupancy {
+                self.parked_car(c, at);
+            }
+        } else if let Some(f) = &o.fence {
+            self.fence(f, at);
+        } else if let Some(l) = &o.lamp {
+            self.lamp(l, at);
+        } else if let Some(b) = &o.bin {
+            self.cylinder(at.s, at.d, 0.0, b.radius, b.height, [0.0; 2], Class::Furniture);
+        } else if let Some(b) = &o.bollard {
+            self.cylinder(at.s, at.d, 0.0, b.radius, b.height, [0.0; 2], Class::Furniture);
+        } else if let Some(b) = &o.bush {
+            let (x, y) = self.road.to_xy(at.s, at.d);
+            let center = Vec3::new(x as f32, y as f32, b.radius as f32);
+            self.push(
+                Shape::Canopy { center, radius: b.radius as f32, density: b.foliage_density as f32 },
+                Class::Hedge,
+            );
         }
     }
 
@@ -186,20 +207,10 @@ impl Builder<'_> {
         }
     }
 
-    /// A sign: a post and its panel.
+    /// A sign: a post and its panel, which faces the traffic.
     fn sign(&mut self, sg: &SignSpec, at: At) {
         self.cylinder(at.s, at.d, 0.0, 0.04, sg.height, [0.0; 2], Class::Sign);
-        // The panel faces the traffic: thin along the road.
-        let c = self.road.center(at.s);
-        let (x, y) = self.road.to_xy(at.s, at.d);
-        self.push(
-            Shape::Cuboid {
-                center: Vec3::new(x as f32, y as f32, (sg.height - 0.35) as f32),
-                half: Vec3::new(0.03, (sg.width / 2.0) as f32, 0.35),
-                yaw: c.heading as f32,
-            },
-            Class::Sign,
-        );
+        self.aligned_box(at.s, at.d, sg.height - 0.35, [0.03, sg.width / 2.0, 0.35], Class::Sign);
     }
 }
 

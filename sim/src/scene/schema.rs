@@ -219,15 +219,28 @@ pub struct ObjectSpec {
     pub sign: Option<SignSpec>,
     /// A low porous hedge along the road.
     pub hedge: Option<HedgeSpec>,
+    /// A car parked beyond the curb: structure the agents drive past.
+    pub parked_car: Option<ParkedCarSpec>,
+    /// A fence or railing along the road: posts, rails and pickets.
+    pub fence: Option<FenceSpec>,
+    /// A street lamp: a pole, an arm over the road and its head.
+    pub lamp: Option<LampSpec>,
+    /// A litter bin.
+    pub bin: Option<BinSpec>,
+    /// A bollard.
+    pub bollard: Option<BollardSpec>,
+    /// A bush: a porous crown on the ground.
+    pub bush: Option<BushSpec>,
     /// One object at (s, d).
     pub at: Option<At>,
     /// A row of objects along the road.
     pub row: Option<RowSpec>,
 }
 
-/// Where one object stands. For poles, trees and signs `d` is the centre;
-/// for walls, buildings and platforms it is the face nearest the road, and
-/// `s` is where the object starts along the road.
+/// Where one object stands. For poles, trees, signs, parked cars, lamps,
+/// bins, bollards and bushes `d` is the centre (a lamp's pole's); for
+/// walls, buildings, platforms, hedges and fences it is the face nearest
+/// the road, and `s` is where the object starts along the road.
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct At {
@@ -494,6 +507,131 @@ pub struct SignSpec {
 impl Default for SignSpec {
     fn default() -> Self {
         Self { height: 2.6, width: 0.8 }
+    }
+}
+
+/// A car parked beyond the curb, in a bay of the sidewalk (the carriageway
+/// stays free for every agent's offsets): a body on four wheels and a
+/// cabin, along the road. The defaults are a compact car's (docs/world.md,
+/// "Street structure").
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ParkedCarSpec {
+    /// Length (m).
+    pub length: f64,
+    /// Width (m).
+    pub width: f64,
+    /// Height of the roof (m).
+    pub height: f64,
+    /// Share of the places (of a row, or the one `at`) that hold a car,
+    /// each drawn from the scene seed: a row with gaps.
+    pub occupancy: f64,
+}
+
+impl Default for ParkedCarSpec {
+    fn default() -> Self {
+        Self { length: 4.3, width: 1.8, height: 1.45, occupancy: 1.0 }
+    }
+}
+
+/// A fence or railing: posts, rails between them and, for a picket fence,
+/// vertical bars; `d` its line and `s` where it starts, like a wall.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FenceSpec {
+    /// Length along the road (m).
+    pub length: f64,
+    /// Height of the top rail (m).
+    #[serde(default = "d_fence_h")]
+    pub height: f64,
+    /// Distance between posts (m).
+    #[serde(default = "d_post_spacing")]
+    pub post_spacing: f64,
+    /// Horizontal rails, the top one included.
+    #[serde(default = "d_rails")]
+    pub rails: u32,
+    /// Distance between pickets (m); none when absent: a railing.
+    #[serde(default)]
+    pub picket_spacing: Option<f64>,
+}
+impl FenceSpec {
+    /// The square section of a picket (m).
+    pub const PICKET_M: f64 = 0.02;
+}
+fn d_fence_h() -> f64 {
+    1.1
+}
+fn d_post_spacing() -> f64 {
+    2.5
+}
+fn d_rails() -> u32 {
+    2
+}
+
+/// A street lamp: a pole with an arm reaching over the road at its top and
+/// the lamp's head at the arm's end.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LampSpec {
+    /// Height of the arm (m).
+    pub height: f64,
+    /// Radius of the pole (m).
+    pub radius: f64,
+    /// How far the arm reaches toward the road's centre (m).
+    pub arm: f64,
+}
+
+impl Default for LampSpec {
+    fn default() -> Self {
+        Self { height: 8.0, radius: 0.1, arm: 1.5 }
+    }
+}
+
+/// A litter bin: an upright cylinder.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BinSpec {
+    /// Radius (m).
+    pub radius: f64,
+    /// Height (m).
+    pub height: f64,
+}
+
+impl Default for BinSpec {
+    fn default() -> Self {
+        Self { radius: 0.3, height: 1.0 }
+    }
+}
+
+/// A bollard: a short post.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BollardSpec {
+    /// Radius (m).
+    pub radius: f64,
+    /// Height (m).
+    pub height: f64,
+}
+
+impl Default for BollardSpec {
+    fn default() -> Self {
+        Self { radius: 0.1, height: 0.9 }
+    }
+}
+
+/// A bush: a porous sphere resting on the ground.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BushSpec {
+    /// Radius (m).
+    pub radius: f64,
+    /// Beer-Lambert extinction coefficient of the foliage (1/m), a hedge's.
+    pub foliage_density: f64,
+}
+
+impl Default for BushSpec {
+    fn default() -> Self {
+        Self { radius: 0.8, foliage_density: 2.0 }
     }
 }
 

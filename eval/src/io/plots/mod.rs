@@ -302,6 +302,9 @@ fn class_color(class: Class) -> RGBColor {
         Class::Sign => RGBColor(250, 160, 0),
         Class::Vehicle => RGBColor(0, 220, 220),
         Class::Hedge => RGBColor(30, 120, 60),
+        Class::ParkedCar => RGBColor(0, 140, 160),
+        Class::Fence => RGBColor(170, 120, 90),
+        Class::Furniture => RGBColor(200, 90, 150),
         Class::None => RGBColor(0, 0, 0),
     }
 }

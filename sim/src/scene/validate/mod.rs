@@ -37,6 +37,11 @@ pub const MAX_TRAFFIC_SPEED: f64 = 50.0;
 /// Densest foliage (Beer-Lambert extinction, 1/m): clipped hedges are
 /// 1-2.5; the studies' "solid" canopies are 1000 (a beam goes 5 mm).
 pub const MAX_FOLIAGE_DENSITY: f64 = 10_000.0;
+/// Most rails of a fence.
+pub const MAX_RAILS: u32 = 10;
+/// Lowest a street lamp's arm may hang over the road (m): the usual
+/// headroom over a carriageway.
+pub const LAMP_CLEARANCE_M: f64 = 4.5;
 /// Most points of a traffic vehicle's speed profile.
 pub const MAX_PROFILE_POINTS: usize = 10_000;
 /// Longest scene name (characters).

@@ -40,6 +40,12 @@ fn check_extent(c: &mut Checker, f: &str, o: &ObjectSpec, road_length: f64) -> f
         ObjectSpec { building: Some(b), .. } => (b.length, Some("building")),
         ObjectSpec { platform: Some(p), .. } => (p.length, Some("platform")),
         ObjectSpec { hedge: Some(h), .. } => (h.length, Some("hedge")),
+        ObjectSpec { parked_car: Some(p), .. } => (p.length, None),
+        ObjectSpec { fence: Some(f), .. } => (f.length, Some("fence")),
+        ObjectSpec { lamp: Some(l), .. } => (2.0 * l.radius, None),
+        ObjectSpec { bin: Some(b), .. } => (2.0 * b.radius, None),
+        ObjectSpec { bollard: Some(b), .. } => (2.0 * b.radius, None),
+        ObjectSpec { bush: Some(b), .. } => (2.0 * b.radius, None),
         _ => (0.0, None),
     };
     let (first, last, count) = match (&o.at, &o.row) {
@@ -75,12 +81,20 @@ fn check_extent(c: &mut Checker, f: &str, o: &ObjectSpec, road_length: f64) -> f
         (None, None) => return 0.0,
     };
     // A wall is a piece per pillar and per recess besides its own; a
-    // building with a façade a piece per window and balcony.
+    // building with a façade a piece per window and balcony; a fence a
+    // piece per post and picket and per rail's chord; a parked car six
+    // and a lamp three.
     let parts = match o {
         ObjectSpec { wall: Some(w), .. } => {
             1.0 + [w.pillars, w.recesses].iter().flatten().map(|r| (w.length / r.spacing).ceil()).sum::<f64>()
         }
         ObjectSpec { building: Some(b), .. } => building_parts(b),
+        ObjectSpec { fence: Some(f), .. } => {
+            let pickets = f.picket_spacing.map_or(0.0, |p| (f.length / p).ceil());
+            (f.length / f.post_spacing).ceil() + 1.0 + pickets + f.rails as f64 * (f.length / 1.5).ceil()
+        }
+        ObjectSpec { parked_car: Some(_), .. } => 6.0,
+        ObjectSpec { lamp: Some(_), .. } => 3.0,
         _ => 1.0,
     };
     if let Some(kind) = length_field.filter(|_| first.is_finite() && beyond(last + along)) {
@@ -117,9 +131,18 @@ fn check_shape(c: &mut Checker, f: &str, o: &ObjectSpec) -> Option<f64> {
         o.platform.is_some(),
         o.sign.is_some(),
         o.hedge.is_some(),
+        o.parked_car.is_some(),
+        o.fence.is_some(),
+        o.lamp.is_some(),
+        o.bin.is_some(),
+        o.bollard.is_some(),
+        o.bush.is_some(),
     ];
     if shapes.iter().filter(|&&b| b).count() != 1 {
-        c.fail(f, "give exactly one of pole, tree, wall, building, platform, sign, hedge");
+        c.fail(
+            f,
+            "give exactly one of pole, tree, wall, building, platform, sign, hedge, parked_car, fence, lamp, bin, bollard, bush",
+        );
         return None;
     }
     let mut sizes = |shape: &str, fields: &[(&str, f64, f64)]| {
@@ -148,6 +171,24 @@ fn check_shape(c: &mut Checker, f: &str, o: &ObjectSpec) -> Option<f64> {
         let density = ("foliage_density", h.foliage_density, MAX_FOLIAGE_DENSITY);
         sizes("hedge", &[("length", h.length, M), ("height", h.height, M), ("depth", h.depth, M), density]);
         0.0
+    } else if let Some(p) = &o.parked_car {
+        sizes("parked_car", &[("length", p.length, M), ("width", p.width, M), ("height", p.height, M)]);
+        c.within(format!("{f}.parked_car.occupancy"), p.occupancy, 0.0, 1.0);
+        p.width / 2.0
+    } else if let Some(fence) = &o.fence {
+        check_fence(c, f, fence);
+        0.0
+    } else if let Some(l) = &o.lamp {
+        check_lamp(c, f, l)
+    } else if let Some(b) = &o.bin {
+        sizes("bin", &[("radius", b.radius, M), ("height", b.height, M)]);
+        b.radius
+    } else if let Some(b) = &o.bollard {
+        sizes("bollard", &[("radius", b.radius, M), ("height", b.height, M)]);
+        b.radius
+    } else if let Some(b) = &o.bush {
+        sizes("bush", &[("radius", b.radius, M), ("foliage_density", b.foliage_density, MAX_FOLIAGE_DENSITY)]);
+        b.radius
     } else {
         unreachable!()
     })
@@ -224,6 +265,55 @@ fn check_facade(c: &mut Checker, f: &str, b: &BuildingSpec, facade: &FacadeSpec)
     } else {
         0.0
     }
+}
+
+/// A fence's sizes: posts apart, rails counted, pickets apart.
+fn check_fence(c: &mut Checker, f: &str, fence: &FenceSpec) {
+    let field = |name: &str| format!("{f}.fence.{name}");
+    c.size(field("length"), fence.length, MAX_OBJECT_SIZE);
+    c.size(field("height"), fence.height, MAX_OBJECT_SIZE);
+    c.size(field("post_spacing"), fence.post_spacing, MAX_OBJECT_SIZE);
+    if !(1..=MAX_RAILS).contains(&fence.rails) {
+        c.fail(field("rails"), format!("must be from 1 to {MAX_RAILS}, got {}", fence.rails));
+    }
+    if let Some(p) = fence.picket_spacing {
+        c.size(field("picket_spacing"), p, MAX_OBJECT_SIZE);
+        if p.is_finite() && p < 2.0 * FenceSpec::PICKET_M {
+            c.fail(
+                field("picket_spacing"),
+                format!(
+                    "must leave a gap between pickets {} m wide: at least {} m, got {p}",
+                    FenceSpec::PICKET_M,
+                    2.0 * FenceSpec::PICKET_M
+                ),
+            );
+        }
+    }
+    // The lowest rail (0.15 m up) and the top one must both fit.
+    if fence.rails > 1 && fence.height.is_finite() && fence.height < 0.2 + 0.05 * fence.rails as f64 {
+        c.fail(
+            field("height"),
+            format!("too low for {} rails: at least {} m", fence.rails, 0.2 + 0.05 * fence.rails as f64),
+        );
+    }
+}
+
+/// A lamp's sizes; returns its pole's radius: its arm reaches over the
+/// road above the traffic.
+fn check_lamp(c: &mut Checker, f: &str, l: &LampSpec) -> f64 {
+    c.size(format!("{f}.lamp.radius"), l.radius, MAX_OBJECT_SIZE);
+    c.size(format!("{f}.lamp.arm"), l.arm, MAX_OBJECT_SIZE);
+    c.size(format!("{f}.lamp.height"), l.height, MAX_OBJECT_SIZE);
+    if l.height.is_finite() && l.height < LAMP_CLEARANCE_M {
+        c.fail(
+            format!("{f}.lamp.height"),
+            format!(
+                "its arm must clear the road: at least {LAMP_CLEARANCE_M} m (a carriageway's usual headroom), got {}",
+                l.height
+            ),
+        );
+    }
+    l.radius
 }
 
 /// The pieces a building with a façade is made of, at most: per storey the
