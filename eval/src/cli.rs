@@ -156,6 +156,11 @@ pub enum ScenesCommand {
         /// their relative weights.
         #[arg(long, value_delimiter = ',', num_args = 1)]
         frontages: Vec<sim::scene::generate::Frontage>,
+        /// Urban streets instead (scenes/urban/): parked cars, lamps, bins,
+        /// bollards, fences, bushes and façades behind one near-roadside
+        /// contrast of the benchmark's kind, traffic in every other scene.
+        #[arg(long, conflicts_with = "frontages")]
+        urban: bool,
         /// Directory of the scene files (created if missing).
         #[arg(long)]
         out: PathBuf,

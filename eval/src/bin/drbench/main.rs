@@ -53,8 +53,8 @@ fn main() -> ExitCode {
         }
         Command::DatasetMerge { datasets, out } => dataset_merge_command(&datasets, &out),
         Command::DatasetStats { dataset, json } => dataset_stats_command(&dataset, json),
-        Command::Scenes { what: ScenesCommand::Generate { n, seed, frontages, out } } => {
-            generate_scenes_command(n, seed, &frontages, &out)
+        Command::Scenes { what: ScenesCommand::Generate { n, seed, frontages, urban, out } } => {
+            generate_scenes_command(n, seed, &frontages, urban, &out)
         }
         Command::Validate { scenes } => validate_command(&scenes),
         Command::Report { dirs, out, summary } => report_command(&dirs, out, &summary),

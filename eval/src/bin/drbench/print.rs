@@ -216,9 +216,20 @@ pub(crate) fn dataset_stats_command(dataset: &Path, json: bool) -> Result<ExitCo
     Ok(ExitCode::SUCCESS)
 }
 
-pub(crate) fn generate_scenes_command(n: u64, seed: u64, frontages: &[Frontage], out: &Path) -> Result<ExitCode> {
+pub(crate) fn generate_scenes_command(
+    n: u64,
+    seed: u64,
+    frontages: &[Frontage],
+    urban: bool,
+    out: &Path,
+) -> Result<ExitCode> {
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the directory", out.display()))?;
-    for g in sim::scene::generate::generate(n as usize, seed, frontages) {
+    let scenes = if urban {
+        sim::scene::generate::generate_urban(n as usize, seed)
+    } else {
+        sim::scene::generate::generate(n as usize, seed, frontages)
+    };
+    for g in scenes {
         let path = out.join(format!("{}.yaml", g.name));
         // Checked before it is written: a generated scene is always valid.
         sim::Scene::from_yaml(&g.yaml, &path)?;

@@ -14,10 +14,16 @@
 //! trees at h + 1.5-2.3 m, platforms from h + 1.0 m, hedges from h + 2.2 m,
 //! walls and buildings behind the sidewalk; a block has one frontage, and a
 //! sign or a platform only where it has no pole row and no trees.
+//!
+//! `urban` writes streets instead: the same road with a street's clutter
+//! in front of façades (`--urban`).
 
 use std::fmt::Write;
 
 use util::{round, KeyedRng};
+
+mod urban;
+pub use urban::generate_urban;
 
 /// The carriageway (m) and lanes, as the benchmark's scenes: the ranker's
 /// offsets of +-5 m need a 14 m road.
@@ -227,22 +233,31 @@ fn traffic(rng: &mut KeyedRng, road_m: f64, summary: &mut Vec<String>) -> String
     let mut traffic = String::new();
     if rng.uniform() < 0.6 {
         let vehicles = 1 + (rng.uniform() * 3.0) as usize;
-        for _ in 0..vehicles {
-            let speed = round(rng.range(2.0, 6.0), 2);
-            if rng.uniform() < 0.3 {
-                let lane = if rng.uniform() < 0.5 { 2 } else { 3 };
-                let start = round(rng.range(100.0, road_m), 1);
-                let _ = writeln!(
-                    traffic,
-                    "  - {{ lane: {lane}, start_s: {start}, speed: {speed}, start_jitter: 4, oncoming: true }}"
-                );
-            } else {
-                let lane = [0, 2, 3][(rng.uniform() * 3.0) as usize];
-                let start = round(rng.range(10.0, 80.0), 1);
-                let _ = writeln!(traffic, "  - {{ lane: {lane}, start_s: {start}, speed: {speed}, start_jitter: 4 }}");
-            }
-        }
+        traffic = vehicles_yaml(rng, vehicles, road_m);
         summary.push(format!("{vehicles} vehicles"));
+    }
+    traffic
+}
+
+/// `vehicles` vehicles at 2-6 m/s, three in ten oncoming in the left lanes,
+/// the rest in the ego's direction in the lanes beside and behind it; as
+/// YAML lines.
+fn vehicles_yaml(rng: &mut KeyedRng, vehicles: usize, road_m: f64) -> String {
+    let mut traffic = String::new();
+    for _ in 0..vehicles {
+        let speed = round(rng.range(2.0, 6.0), 2);
+        if rng.uniform() < 0.3 {
+            let lane = if rng.uniform() < 0.5 { 2 } else { 3 };
+            let start = round(rng.range(100.0, road_m), 1);
+            let _ = writeln!(
+                traffic,
+                "  - {{ lane: {lane}, start_s: {start}, speed: {speed}, start_jitter: 4, oncoming: true }}"
+            );
+        } else {
+            let lane = [0, 2, 3][(rng.uniform() * 3.0) as usize];
+            let start = round(rng.range(10.0, 80.0), 1);
+            let _ = writeln!(traffic, "  - {{ lane: {lane}, start_s: {start}, speed: {speed}, start_jitter: 4 }}");
+        }
     }
     traffic
 }
