@@ -374,7 +374,7 @@ fn save_scans_writes_the_kitti_odometry_layout() {
         "vc",
         "--save-scans",
         "--seeds",
-        "1",
+        "2",
         "--out",
         out.to_str().unwrap(),
     ]));
@@ -396,6 +396,22 @@ fn save_scans_writes_the_kitti_odometry_layout() {
     let f: Vec<f32> = bin.chunks(4).map(|c| f32::from_le_bytes(c.try_into().unwrap())).collect();
     assert!(f.chunks(4).all(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() <= 100.0 && p[3] == 0.0));
     assert!(kitti.join("calib.txt").is_file() && kitti.join("times.txt").is_file());
+    // The run's exports gathered as one KITTI dataset, a sequence per episode.
+    let dataset = out.join("kitti");
+    let index = fs::read_to_string(dataset.join("sequences.txt")).unwrap();
+    assert_eq!(index, "00 short_poles vc 0\n01 short_poles vc 1\n");
+    for (n, seed) in [("00", 0), ("01", 1)] {
+        let episode = out.join(format!("short_poles/vc-seed{seed}/kitti"));
+        let sequence = dataset.join(format!("sequences/{n}"));
+        for file in ["poses.txt", "times.txt", "calib.txt", "velodyne/000010.bin"] {
+            assert_eq!(fs::read(sequence.join(file)).unwrap(), fs::read(episode.join(file)).unwrap(), "{n}/{file}");
+        }
+        let poses = fs::read(dataset.join(format!("poses/{n}.txt"))).unwrap();
+        assert_eq!(poses, fs::read(episode.join("poses.txt")).unwrap());
+        let sweeps = |dir: &std::path::Path| fs::read_dir(dir.join("velodyne")).unwrap().count();
+        assert_eq!(sweeps(&sequence), sweeps(&episode));
+    }
+    assert!(!out.join(".kitti.partial").exists());
 }
 
 #[test]

@@ -252,3 +252,11 @@ fn street_clutter_is_checked_field_by_field() {
         }
     }
 }
+
+#[test]
+fn a_name_a_run_writes_beside_the_scenes_is_refused() {
+    for name in ["kitti", "plots"] {
+        assert_mentions(&error_of(&format!("name: {name}\n{GOOD}")), &["name:", "names a directory a run writes"]);
+    }
+    assert!(Scene::from_yaml(&format!("name: kitti2\n{GOOD}"), Path::new("ok.yaml")).is_ok());
+}

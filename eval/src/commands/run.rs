@@ -15,7 +15,7 @@ use crate::episode::reference::OffsetReference;
 use crate::episode::repeat;
 use crate::episode::roster::{self, AgentChoice};
 use crate::episode::{run_observed, EpisodeObserver, OnScan, Timeout};
-use crate::io::kitti::KittiWriter;
+use crate::io::kitti::{self, KittiWriter};
 use crate::io::output::{self, EpisodeKey};
 use crate::io::plots;
 use crate::io::recording::Recorder;
@@ -93,7 +93,9 @@ pub struct RunOptions {
     /// Draw progress bars on the terminal.
     #[arg(skip = true)]
     pub show_progress: bool,
-    /// Also write each episode's sweeps in the KITTI odometry layout (kitti/).
+    /// Also write each episode's sweeps in the KITTI odometry layout
+    /// (<scene>/<agent>-seed<N>/kitti/), and all of the run's gathered as
+    /// one KITTI odometry dataset (kitti/sequences/NN/, kitti/poses/NN.txt).
     #[arg(long)]
     pub save_scans: bool,
     /// The ranker model of `ours` [default: the built-in models/ranker.bpk].
@@ -337,7 +339,12 @@ pub fn run_agents(opts: &RunOptions, scenes: &[Arc<Scene>], agents: &[AgentChoic
     episodes.finish_and_clear();
     frames.finish_and_clear();
 
-    let summary = Summary::new(output::collect_metrics(&opts.out)?, &opts.summary);
+    let metrics = output::collect_metrics(&opts.out)?;
+    if opts.save_scans {
+        let episodes: Vec<_> = metrics.iter().map(|m| (m.scene.clone(), m.agent.clone(), m.seed)).collect();
+        kitti::gather_sequences(&opts.out, &episodes)?;
+    }
+    let summary = Summary::new(metrics, &opts.summary);
     summary.write(&opts.out)?;
     plots::write_all(&summary, std::slice::from_ref(&opts.out), &opts.out)?;
     let wall_s = start.elapsed().as_secs_f64();

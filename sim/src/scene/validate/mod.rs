@@ -44,6 +44,8 @@ pub const MAX_RAILS: u32 = 10;
 pub const LAMP_CLEARANCE_M: f64 = 4.5;
 /// Most points of a traffic vehicle's speed profile.
 pub const MAX_PROFILE_POINTS: usize = 10_000;
+/// Names a scene may not have: a run's own directories beside the scenes'.
+pub const RESERVED_NAMES: [&str; 2] = ["kitti", "plots"];
 /// Longest scene name (characters).
 pub const MAX_NAME: usize = 100;
 
@@ -122,6 +124,8 @@ fn check_name(c: &mut Checker, name: &str) {
             "name",
             format!("{name:?} must be 1 to {MAX_NAME} letters, digits, spaces and `_-.+`, not starting with `.` (it names a directory)"),
         );
+    } else if RESERVED_NAMES.contains(&name) {
+        c.fail("name", format!("{name:?} names a directory a run writes beside its scenes' ({})", RESERVED_NAMES.join(", ")));
     }
 }
 
