@@ -190,6 +190,16 @@ fn cases() -> Vec<Case> {
             &validate,
             &["building.facade.window_width"],
         ),
+        case(
+            "parked cars filling 150% of their places",
+            scene(scene_with(
+                "  - pole: {}\n    row: { side: left, offset: 7.8, start: 2, end: 58, spacing: 6, jitter: 0.5 }",
+                "  - parked_car: { occupancy: 1.5 }\n    row: { side: left, offset: 8.1, start: 2, end: 58, spacing: 6 }",
+            )),
+            &validate,
+            &["parked_car.occupancy"],
+        ),
+        case("a scene named as a run's own directory", scene(scene_with("seed:", "name: plots\nseed:")), &validate, &["name"]),
         case("name with a path", scene(scene_with("seed:", "name: ../../etc\nseed:")), &validate, &["name"]),
         case(
             "sensor range 1e9 m",

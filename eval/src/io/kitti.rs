@@ -104,7 +104,8 @@ pub fn gather_sequences(run: &Path, episodes: &[(String, String, u64)]) -> Resul
             }
         }
         for file in ["calib.txt", "times.txt", "poses.txt"] {
-            std::fs::copy(from.join(file), to.join(file)).with_context(|| format!("cannot copy {}", from.join(file).display()))?;
+            std::fs::copy(from.join(file), to.join(file))
+                .with_context(|| format!("cannot copy {}", from.join(file).display()))?;
         }
         std::fs::create_dir_all(partial.join("poses"))?;
         std::fs::copy(from.join("poses.txt"), partial.join(format!("poses/{n:02}.txt")))?;

@@ -318,7 +318,8 @@ mod tests {
                 assert!(g.yaml.contains(key), "{key} missing from {}", g.name);
             }
         }
-        let keys = ["bin:", "fence:", "picket_spacing", "lamp:", "bollard:", "bush:", "hedge:", "platform:", "tree:", "wall:"];
+        let keys =
+            ["bin:", "fence:", "picket_spacing", "lamp:", "bollard:", "bush:", "hedge:", "platform:", "tree:", "wall:"];
         for key in keys.into_iter().chain(["arc:", "grade:", "sign:"]) {
             let n = scenes.iter().filter(|g| g.yaml.contains(key)).count();
             assert!(n >= 3, "{key} in {n} of 40 scenes");

@@ -125,7 +125,10 @@ fn check_name(c: &mut Checker, name: &str) {
             format!("{name:?} must be 1 to {MAX_NAME} letters, digits, spaces and `_-.+`, not starting with `.` (it names a directory)"),
         );
     } else if RESERVED_NAMES.contains(&name) {
-        c.fail("name", format!("{name:?} names a directory a run writes beside its scenes' ({})", RESERVED_NAMES.join(", ")));
+        c.fail(
+            "name",
+            format!("{name:?} names a directory a run writes beside its scenes' ({})", RESERVED_NAMES.join(", ")),
+        );
     }
 }
 

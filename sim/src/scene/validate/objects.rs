@@ -15,7 +15,7 @@ pub(super) fn check_objects(c: &mut Checker, objects: &[ObjectSpec], half_width:
         c.fail(
             "objects",
             format!(
-                "the rows expand to {count:.0} objects (a wall's pillars and recesses and a façade's windows and balconies counted); at most {MAX_OBJECTS}"
+                "the rows expand to {count:.0} objects (the pieces of walls, façades, fences, parked cars and lamps counted); at most {MAX_OBJECTS}"
             ),
         );
     }
