@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates all of results/ from one build, on a clean tree (each run.json
-# says whether it was): the oracles, the three suites, the exact-path
+# says whether it was): the oracles, the four suites, the exact-path
 # comparison, the sensor check, the peer odometry, and the results page.
 #
 #   cargo build --release && scripts/regenerate_results.sh
@@ -45,6 +45,9 @@ step "5. a peer odometry: KISS-ICP on vc's sweeps, 3 seeds per scene"
 "$BIN" run "${BENCH[@]}" scenes/backdrop/*.yaml --agents vc --seeds 3 --save-scans --out results/peer/runs
 python3 scripts/peer_kiss_icp.py results/peer/runs --agent vc --json results/peer/kiss_icp.json \
     > results/peer/kiss_icp.md
+"$BIN" run scenes/urban/*.yaml --agents vc --seeds 3 --save-scans --out results/peer/urban_runs
+python3 scripts/peer_kiss_icp.py results/peer/urban_runs --agent vc --json results/peer/urban_kiss_icp.json \
+    > results/peer/urban_kiss_icp.md
 
 step "6. what the explanation maps pick (claim C5): one seed of every offset on the benchmark scenes"
 "$BIN" dataset "${BENCH[@]}" --seeds 1 --out data/bench_images
@@ -71,6 +74,11 @@ step "8. view-ranker on the benchmark's seeds, and on ten scenes of a generator 
     --reference rule-offset=results/oracle/rule.json --seeds 10 --out results/generated
 "$BIN" report results/generated --baseline vc,rule-offset
 
-step "9. the results page"
+step "9. the urban suite: the oracle on seeds 100-104 and its headroom on seeds 0-9"
+"$BIN" oracle scenes/urban/*.yaml --out results/oracle/urban.json
+"$BIN" run scenes/urban/*.yaml --agents vc,oracle-offset --reference oracle-offset=results/oracle/urban.json \
+    --seeds 10 --out results/urban
+
+step "10. the results page"
 python3 scripts/results_page.py --wall-s $(( $(date +%s) - start )) > results/README.md
 step "done"

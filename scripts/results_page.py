@@ -4,8 +4,8 @@
 Usage:
     scripts/results_page.py [--results results] [--wall-s S] > results/README.md
 
-Reads results/{benchmark,ablation,backdrop,exact_phase}/summary.json,
-results/oracle/*.json, results/oracle/sensitivity.md and results/peer/kiss_icp.md
+Reads results/{benchmark,ablation,backdrop,urban,exact_phase}/summary.json,
+results/oracle/*.json, results/oracle/sensitivity.md and results/peer/{,urban_}kiss_icp.md
 (whichever exist: a part not yet run says so), and prints the page: the
 figures, the paper's claims with a verdict each, the headroom and each
 agent's share of it, and how the page was made. Every number is read from
@@ -149,6 +149,29 @@ def headroom_section(summary, oracle, name, out):
             f"pooled share of it: {'; '.join(parts)}."
         )
     out.append("")
+
+
+def offset_spread(oracle, out):
+    """Per scene, from an oracle file (its own seeds): vc's APE in its lane and at
+    the offsets of least and most drift: does where the car drives matter?"""
+    out.append("| scene | APE in vc's lane (m) | least: offset (m), APE (m) | most: offset (m), APE (m) | most / least |")
+    out.append("|---|---:|---:|---:|---:|")
+    ratios = []
+    for s in oracle["scenes"]:
+        offs = sorted(s["offsets"], key=lambda o: o["ape_xy_m"])
+        lo, hi = offs[0], offs[-1]
+        ratios.append(hi["ape_xy_m"] / lo["ape_xy_m"])
+        out.append(
+            f"| {s['scene']} | {s['lane']['ape_xy_m']:.3f} | {lo['offset_m']:+.2f}, {lo['ape_xy_m']:.3f} "
+            f"| {hi['offset_m']:+.2f}, {hi['ape_xy_m']:.3f} | {ratios[-1]:.1f} |"
+        )
+    ratios.sort()
+    out.append("")
+    out.append(
+        f"The most drifting offset against the least: median {ratios[len(ratios) // 2]:.1f}x over the scenes "
+        f"({ratios[0]:.1f}-{ratios[-1]:.1f}x), means of seeds {oracle['seeds'][0]}-{oracle['seeds'][-1]}: the same seeds "
+        "that choose the offsets, so the spread is optimistic; the headroom above is scored on seeds 0-9.\n"
+    )
 
 
 def differing_scenes(summary, k=3):
@@ -344,6 +367,18 @@ def main():
         if backdrop:
             out.append("### The backdrop suite (the static scenes in front of buildings)\n")
             headroom_section(backdrop, oracle_back, "backdrop", out)
+        urban, oracle_urban = load(r / "urban/summary.json"), load(r / "oracle/urban.json")
+        if urban and oracle_urban:
+            out.append("### The urban suite (streets of parked cars, clutter and façades)\n")
+            out.append(
+                "`scenes/urban/`, twelve streets each keeping one of the benchmark's near-roadside contrasts behind "
+                "parked cars and in front of façades ([the note](../docs/notes/2026-12-24-urban-suite.md)); the "
+                f"oracle chosen on seeds {oracle_urban['seeds'][0]}-{oracle_urban['seeds'][-1]} "
+                "(`results/oracle/urban.json`) and driven on seeds 0-9 (`results/urban/`):\n"
+            )
+            headroom_section(urban, oracle_urban, "urban", out)
+            out.append("Where the car drives, on the oracle's own seeds (the offset study):\n")
+            offset_spread(oracle_urban, out)
         out.append("### Every agent against vc and ladfn\n")
         out.append("`benchmark/summary.md` has every scene's table; pooled:\n")
         for p in bench["pooled"]:
@@ -412,6 +447,10 @@ def main():
     peer = r / "peer/kiss_icp.md"
     out.append("## A peer odometry: KISS-ICP on the same sweeps\n")
     out.append(peer.read_text() if peer.is_file() else "Not run yet (step 5 of the regeneration).\n")
+    urban_peer = r / "peer/urban_kiss_icp.md"
+    if urban_peer.is_file():
+        out.append("### On the urban suite\n")
+        out.append(urban_peer.read_text())
 
     out.append("## Decisions taken\n")
     out.append(
