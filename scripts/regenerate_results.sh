@@ -74,10 +74,10 @@ step "8. view-ranker on the benchmark's seeds, and on ten scenes of a generator 
     --reference rule-offset=results/oracle/rule.json --seeds 10 --out results/generated
 "$BIN" report results/generated --baseline vc,rule-offset
 
-step "9. the urban suite: the oracle on seeds 100-104 and its headroom on seeds 0-9"
+step "9. the urban suite: the oracle on seeds 100-104 and its headroom on seeds 0-4"
 "$BIN" oracle scenes/urban/*.yaml --out results/oracle/urban.json
 "$BIN" run scenes/urban/*.yaml --agents vc,oracle-offset --reference oracle-offset=results/oracle/urban.json \
-    --seeds 10 --out results/urban
+    --seeds 5 --out results/urban
 
 step "10. the results page"
 python3 scripts/results_page.py --wall-s $(( $(date +%s) - start )) > results/README.md

@@ -170,7 +170,7 @@ def offset_spread(oracle, out):
     out.append(
         f"The most drifting offset against the least: median {ratios[len(ratios) // 2]:.1f}x over the scenes "
         f"({ratios[0]:.1f}-{ratios[-1]:.1f}x), means of seeds {oracle['seeds'][0]}-{oracle['seeds'][-1]}: the same seeds "
-        "that choose the offsets, so the spread is optimistic; the headroom above is scored on seeds 0-9.\n"
+        "that choose the offsets, so the spread is optimistic; the headroom above is scored on other seeds.\n"
     )
 
 
@@ -374,7 +374,7 @@ def main():
                 "`scenes/urban/`, twelve streets each keeping one of the benchmark's near-roadside contrasts behind "
                 "parked cars and in front of façades ([the note](../docs/notes/2026-12-24-urban-suite.md)); the "
                 f"oracle chosen on seeds {oracle_urban['seeds'][0]}-{oracle_urban['seeds'][-1]} "
-                "(`results/oracle/urban.json`) and driven on seeds 0-9 (`results/urban/`):\n"
+                "(`results/oracle/urban.json`) and driven on seeds 0-4 (`results/urban/`):\n"
             )
             headroom_section(urban, oracle_urban, "urban", out)
             out.append("Where the car drives, on the oracle's own seeds (the offset study):\n")

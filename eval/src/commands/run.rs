@@ -94,7 +94,7 @@ pub struct RunOptions {
     #[arg(skip = true)]
     pub show_progress: bool,
     /// Also write each episode's sweeps in the KITTI odometry layout
-    /// (<scene>/<agent>-seed<N>/kitti/), and all of the run's gathered as
+    /// (`<scene>/<agent>-seed<N>/kitti/`), and all of the run's gathered as
     /// one KITTI odometry dataset (kitti/sequences/NN/, kitti/poses/NN.txt).
     #[arg(long)]
     pub save_scans: bool,
