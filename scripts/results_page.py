@@ -144,9 +144,12 @@ def headroom_section(summary, oracle, name, out):
             out.append(f"- {name}, {p['group']} scenes: no scene with headroom, so no pooled share.")
             continue
         parts = [f"{a} {share_text(s)}" for a, s in p["shares"]]
+        oracle_change = [c for c in p["changes"] if c["agent"] == "oracle-offset" and c["baseline"] == "vc"]
+        pooled = f"pooled share of it: {'; '.join(parts)}" if parts else "no agent but the oracle ran"
+        if oracle_change:
+            pooled += f"; the oracle against vc, pooled: APE {ci_text(oracle_change[0]['ape'])}"
         out.append(
-            f"- {name}, {p['group']} scenes: headroom on {len(scenes)} of {p['scenes']} ({', '.join(scenes)}); "
-            f"pooled share of it: {'; '.join(parts)}."
+            f"- {name}, {p['group']} scenes: headroom on {len(scenes)} of {p['scenes']} ({', '.join(scenes)}); {pooled}."
         )
     out.append("")
 
@@ -275,6 +278,9 @@ def main():
         others = "; ".join(f"`{c}` for {', '.join(d)}" for c, d in commits.items() if c != most)
         # `run` drives again any episode of another build, so each directory is one build's.
         built = f"builds on a clean tree (commit `{most}`, and {others}"
+    dirty = sorted(p.parent.relative_to(r).as_posix() for p in runs if load(p).get("uncommitted_changes"))
+    if dirty:
+        built = built.replace(" on a clean tree", "", 1)
     out.append(
         "Made by the commands of `scripts/regenerate_results.sh` (which runs them all, each resuming), from "
         + built
@@ -285,12 +291,11 @@ def main():
         + ". This page is written by `scripts/results_page.py` from the summaries; every number on it is read "
         "from them, and every interval is a 95% bootstrap interval over seeds (paired by seed between agents)."
     )
-    dirty = sorted(p.parent.relative_to(r).as_posix() for p in runs if load(p).get("uncommitted_changes"))
     if dirty:
         out.append(
-            f" The `run.json` of {', '.join(dirty)} says `uncommitted_changes: true`: those runs rewrote the committed "
-            "files of the results they replaced, in their own output directory; the code was the commit's (its "
-            "`drbench_version`), and `run` now leaves its own output directory out of that check."
+            f" The `run.json` of {', '.join(dirty)} says `uncommitted_changes: true`: the tree held uncommitted "
+            "changes when those runs ended (`commit` is the tree's then, `drbench_version` the build's); what their "
+            "builds held is in [the urban suite's note](../docs/notes/2026-12-24-urban-suite.md), \"Provenance\"."
         )
     out.append("")
     out.append("## Figures\n")
