@@ -89,6 +89,10 @@ pub fn gather_sequences(run: &Path, episodes: &[(String, String, u64)]) -> Resul
         if !from.join("poses.txt").is_file() {
             continue;
         }
+        if n == 0 {
+            let poses = partial.join("poses");
+            std::fs::create_dir_all(&poses).with_context(|| format!("cannot create {}", poses.display()))?;
+        }
         let to = partial.join(format!("sequences/{n:02}"));
         std::fs::create_dir_all(to.join("velodyne")).with_context(|| format!("cannot create {}", to.display()))?;
         let mut sweeps: Vec<PathBuf> = std::fs::read_dir(from.join("velodyne"))
@@ -107,7 +111,6 @@ pub fn gather_sequences(run: &Path, episodes: &[(String, String, u64)]) -> Resul
             std::fs::copy(from.join(file), to.join(file))
                 .with_context(|| format!("cannot copy {}", from.join(file).display()))?;
         }
-        std::fs::create_dir_all(partial.join("poses"))?;
         std::fs::copy(from.join("poses.txt"), partial.join(format!("poses/{n:02}.txt")))?;
         let _ = writeln!(index, "{n:02} {scene} {agent} {seed}");
         n += 1;

@@ -18,11 +18,8 @@ const CABIN: f64 = 0.55;
 const WHEEL: f64 = 0.63;
 const WHEEL_WIDTH: f64 = 0.2;
 const AXLE_INSET: f64 = 0.85;
-/// A fence's posts and rails: their square sections (m), and the
-/// height of the lowest rail (m).
+/// A fence's posts: their square section (m).
 const POST: f64 = 0.06;
-const RAIL: f64 = 0.05;
-const LOWEST_RAIL: f64 = 0.15;
 /// A lamp's arm (thickness, m) and head (across, along and high, m).
 const ARM: f64 = 0.08;
 const HEAD: [f64; 3] = [0.6, 0.3, 0.15];
@@ -76,12 +73,15 @@ impl Builder<'_> {
         for k in 0..=posts {
             self.standing_box(s0 + k as f64 * f.post_spacing, line, [POST / 2.0; 2], [0.0, f.height], Class::Fence);
         }
+        const RAIL: f64 = FenceSpec::RAIL_M;
         let inset = (POST - RAIL) / 2.0;
         for k in 0..f.rails {
             let top = if f.rails == 1 {
                 f.height
             } else {
-                LOWEST_RAIL + RAIL + (f.height - LOWEST_RAIL - RAIL) * k as f64 / (f.rails - 1) as f64
+                FenceSpec::LOWEST_RAIL_M
+                    + RAIL
+                    + (f.height - FenceSpec::LOWEST_RAIL_M - RAIL) * k as f64 / (f.rails - 1) as f64
             };
             self.road_box(s0, s1, at.d + side * inset, RAIL, [top - RAIL, top], Class::Fence);
         }

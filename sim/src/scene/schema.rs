@@ -557,6 +557,16 @@ pub struct FenceSpec {
 impl FenceSpec {
     /// The square section of a picket (m).
     pub const PICKET_M: f64 = 0.02;
+    /// The square section of a rail (m).
+    pub const RAIL_M: f64 = 0.05;
+    /// How high the lowest rail's underside is (m).
+    pub const LOWEST_RAIL_M: f64 = 0.15;
+
+    /// The lowest fence its rails fit in: the lowest rail, and each rail's
+    /// section once more above it (m).
+    pub fn min_height(&self) -> f64 {
+        Self::LOWEST_RAIL_M + Self::RAIL_M * (self.rails as f64 + 1.0)
+    }
 }
 fn d_fence_h() -> f64 {
     1.1

@@ -289,12 +289,9 @@ fn check_fence(c: &mut Checker, f: &str, fence: &FenceSpec) {
             );
         }
     }
-    // The lowest rail (0.15 m up) and the top one must both fit.
-    if fence.rails > 1 && fence.height.is_finite() && fence.height < 0.2 + 0.05 * fence.rails as f64 {
-        c.fail(
-            field("height"),
-            format!("too low for {} rails: at least {} m", fence.rails, 0.2 + 0.05 * fence.rails as f64),
-        );
+    // The lowest rail and the top one must both fit.
+    if fence.rails > 1 && fence.height.is_finite() && fence.height < fence.min_height() {
+        c.fail(field("height"), format!("too low for {} rails: at least {} m", fence.rails, fence.min_height()));
     }
 }
 
