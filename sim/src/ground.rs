@@ -231,6 +231,14 @@ impl Ground {
         p.z - self.height_at(p.x, p.y)
     }
 
+    /// Where the ray `o + t dir` (`dir` unit) has passed below the ground's
+    /// lowest node (m along it): it meets the ground no farther. `None` for
+    /// rays at or above level.
+    #[inline]
+    pub fn passed_below(&self, o: Vec3, dir: Vec3) -> Option<f32> {
+        (dir.z < 0.0).then(|| (self.range.0 - o.z) / dir.z)
+    }
+
     /// The first intersection of the ray `o + t dir` (`dir` unit) with the
     /// ground for t in (0, t_max). The crossing lies where the ray passes
     /// between the heights of the highest and the lowest node; that span is
@@ -239,11 +247,9 @@ impl Ground {
     /// falsi to a tenth of a millimetre. The ground rises nowhere as steeply
     /// as a level ray, so rays at or above level never meet it.
     pub fn cast(&self, o: Vec3, dir: Vec3, t_max: f32) -> Option<f32> {
-        if dir.z >= 0.0 {
-            return None;
-        }
+        let below = self.passed_below(o, dir)?;
         let t_top = ((self.range.1 - o.z) / dir.z).max(0.0);
-        let t_end = ((self.range.0 - o.z) / dir.z).min(t_max);
+        let t_end = below.min(t_max);
         if t_top >= t_end {
             // A flat ground's span is one height, crossed where the ray reaches it.
             return (self.range.0 == self.range.1 && t_top == t_end && t_top > 0.0).then_some(t_top);

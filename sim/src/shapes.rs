@@ -187,9 +187,39 @@ impl Shape {
     /// on the ray's direction, computed once for every ray from there.
     #[inline]
     pub fn seen_from(&self, o: Vec3) -> SeenFrom {
+        self.seen_turned(o, self.yaw().sin_cos())
+    }
+
+    /// A box's footprint corners (x, y), in order around it; `None` for
+    /// round shapes, whose bounding circle is their footprint.
+    pub fn footprint(&self) -> Option<[[f32; 2]; 4]> {
         match *self {
-            Shape::Cuboid { center, half, yaw } => SeenFrom::boxed(center, half, yaw, o, None),
-            Shape::Foliage { center, half, yaw, density } => SeenFrom::boxed(center, half, yaw, o, Some(density)),
+            Shape::Cuboid { center, half, yaw } | Shape::Foliage { center, half, yaw, .. } => {
+                let (s, c) = yaw.sin_cos();
+                let corner = |u: f32, v: f32| {
+                    let (x, y) = (u * half.x, v * half.y);
+                    [center.x + c * x - s * y, center.y + s * x + c * y]
+                };
+                Some([corner(1.0, 1.0), corner(-1.0, 1.0), corner(-1.0, -1.0), corner(1.0, -1.0)])
+            }
+            Shape::Cylinder { .. } | Shape::Canopy { .. } => None,
+        }
+    }
+
+    /// Its yaw (rad; 0 for shapes without one).
+    fn yaw(&self) -> f32 {
+        match *self {
+            Shape::Cuboid { yaw, .. } | Shape::Foliage { yaw, .. } => yaw,
+            Shape::Cylinder { .. } | Shape::Canopy { .. } => 0.0,
+        }
+    }
+
+    /// `seen_from`, given the sine and cosine of the shape's yaw.
+    #[inline]
+    fn seen_turned(&self, o: Vec3, sin_cos: (f32, f32)) -> SeenFrom {
+        match *self {
+            Shape::Cuboid { center, half, .. } => SeenFrom::boxed(center, half, sin_cos, o, None),
+            Shape::Foliage { center, half, density, .. } => SeenFrom::boxed(center, half, sin_cos, o, Some(density)),
             Shape::Cylinder { base, radius, height, lean } => {
                 // The origin relative to the axis where the axis is at the origin's height.
                 let (px, py) = (o.x - base.x - lean[0] * (o.z - base.z), o.y - base.y - lean[1] * (o.z - base.z));
@@ -254,6 +284,33 @@ impl Shape {
     }
 }
 
+/// A shape with what its view from any origin needs that does not depend
+/// on the origin, computed once for the many origins of a sweep's columns:
+/// its bounds and its yaw's sine and cosine.
+#[derive(Clone, Copy, Debug)]
+pub struct Prepared {
+    /// The shape.
+    pub shape: Shape,
+    /// `Shape::bounds`.
+    pub bounds: ([f32; 2], f32, [f32; 2]),
+    /// `Shape::footprint`.
+    pub footprint: Option<[[f32; 2]; 4]>,
+    sin_cos: (f32, f32),
+}
+
+impl Prepared {
+    /// `shape`, prepared.
+    pub fn new(shape: Shape) -> Self {
+        Prepared { shape, bounds: shape.bounds(), footprint: shape.footprint(), sin_cos: shape.yaw().sin_cos() }
+    }
+
+    /// `Shape::seen_from`, the same to the bit.
+    #[inline]
+    pub fn seen_from(&self, o: Vec3) -> SeenFrom {
+        self.shape.seen_turned(o, self.sin_cos)
+    }
+}
+
 /// A cylinder's axis as a rigid pose, for colliders and the viewer: its
 /// midpoint, and the rotation that turns +z onto the axis (a leaning
 /// cylinder drawn tilted; its shear is within 0.4% of a tilt up to 5 deg).
@@ -305,11 +362,32 @@ pub enum SeenFrom {
 }
 
 impl SeenFrom {
-    fn boxed(center: Vec3, half: Vec3, yaw: f32, o: Vec3, density: Option<f32>) -> SeenFrom {
-        let (s, c) = yaw.sin_cos();
+    fn boxed(center: Vec3, half: Vec3, (s, c): (f32, f32), o: Vec3, density: Option<f32>) -> SeenFrom {
         let p = o - center;
         // Into the box frame: rotate by -yaw.
         SeenFrom::Box { o: Vec3::new(c * p.x + s * p.y, -s * p.x + c * p.y, p.z), half, sin_cos: (s, c), density }
+    }
+
+    /// A lower bound on the horizontal distance from the origin to the
+    /// shape (m; 0 from within its footprint): a ray, whose horizontal
+    /// travel is at most its range, meets it no nearer.
+    #[inline]
+    pub fn horizontal_distance(&self) -> f32 {
+        match *self {
+            SeenFrom::Box { o, half, .. } => {
+                let (dx, dy) = ((o.x.abs() - half.x).max(0.0), (o.y.abs() - half.y).max(0.0));
+                (dx * dx + dy * dy).sqrt()
+            }
+            SeenFrom::Cylinder { px, py, lean, radius_sq, below, above, .. } => {
+                // A leaning axis moves away from where it is at the origin's height.
+                let drift = lean[0].hypot(lean[1]) * below.abs().max(above.abs());
+                ((px * px + py * py).sqrt() - radius_sq.sqrt() - drift).max(0.0)
+            }
+            SeenFrom::Sphere { p, cc, .. } => {
+                let radius = (p.length_squared() - cc).max(0.0).sqrt();
+                ((p.x * p.x + p.y * p.y).sqrt() - radius).max(0.0)
+            }
+        }
     }
 
     /// The first intersection of the ray along `dir` (unit) from the origin

@@ -358,3 +358,78 @@ fn ground_returns_thin_out_with_range() {
     assert!(rate.windows(2).all(|w| w[0] <= w[1] + 0.02), "{rate:?}");
     assert!(rate[0] < 0.05 && rate[7] > 0.9, "{rate:?}");
 }
+
+/// Every ray of a moving, turning, rolling sensor among hundreds of boxes
+/// (long ones seen along their length among them) and poles returns
+/// exactly the nearest surface of all of them and the ground: the sweep's
+/// culling (columns' bins, rings' slopes, nearest first with an early
+/// stop) leaves out nothing that a ray meets.
+#[test]
+fn every_ray_meets_the_nearest_surface_of_all_primitives() {
+    let cfg = noiseless();
+    let lidar = Lidar::new(cfg);
+    let mut rng = util::KeyedRng::new(&[44, 7]);
+    let statics: Vec<Primitive> = (0..400)
+        .map(|i| {
+            let (x, y) = (rng.range(-60.0, 60.0) as f32, rng.range(-30.0, 30.0) as f32);
+            let shape = if i % 3 == 0 {
+                Shape::Cylinder {
+                    base: glam::Vec3::new(x, y, 0.0),
+                    radius: rng.range(0.05, 0.6) as f32,
+                    height: rng.range(0.5, 9.0) as f32,
+                    lean: [rng.range(-0.08, 0.08) as f32, rng.range(-0.08, 0.08) as f32],
+                }
+            } else {
+                let half = glam::Vec3::new(
+                    rng.range(0.05, 12.0) as f32,
+                    rng.range(0.05, 1.5) as f32,
+                    rng.range(0.2, 6.0) as f32,
+                );
+                let z = half.z + rng.range(0.0, 3.0) as f32;
+                Shape::Cuboid { center: glam::Vec3::new(x, y, z), half, yaw: rng.range(-3.2, 3.2) as f32 }
+            };
+            Primitive { shape, class: if i % 3 == 0 { Class::Pole } else { Class::Building } }
+        })
+        .filter(|p| p.shape.cast(glam::Vec3::new(0.0, 0.0, 1.0), glam::Vec3::Z, 10.0).is_none())
+        .collect();
+    // 1.5 m in the sweep while turning 0.1 rad, rolling and pitching.
+    let path = [
+        Pose3 { roll: 0.02, pitch: -0.03, ..Pose3::default() },
+        Pose3 { x: 0.8, y: 0.1, roll: -0.01, pitch: 0.0, yaw: 0.05, ..Pose3::default() },
+        Pose3 { x: 1.5, y: 0.3, roll: 0.03, pitch: 0.02, yaw: 0.1, ..Pose3::default() },
+    ];
+    let scan = sweep(&lidar, &statics, &straight_road(), &path, 1);
+    let ground = Ground::flat();
+    let t_max = cfg.max_range as f32 * 1.2;
+    let (mut returns, mut solids) = (0, 0);
+    for col in 0..cfg.columns {
+        let pose = scan.column_pose[col];
+        let rot = pose.rotation().map(|row| glam::Vec3::new(row[0] as f32, row[1] as f32, row[2] as f32));
+        let o = glam::Vec3::new(pose.x as f32, pose.y as f32, pose.z as f32);
+        let a = cfg.azimuth(col) as f32;
+        for ring in 0..cfg.rings {
+            let e = cfg.elevation(ring) as f32;
+            let d = glam::Vec3::new(e.cos() * a.cos(), e.cos() * a.sin(), e.sin());
+            let dir = glam::Vec3::new(rot[0].dot(d), rot[1].dot(d), rot[2].dot(d));
+            // All of them, in order: the first of equally near surfaces is seen.
+            let mut nearest = (t_max, Class::None);
+            for p in &statics {
+                if let Some(sim::shapes::RayHit::Solid(t)) = p.shape.cast(o, dir, nearest.0) {
+                    nearest = (t, p.class);
+                }
+            }
+            if let Some(t) = ground.cast(o, dir, nearest.0) {
+                nearest = (t, Class::Ground);
+            }
+            let i = scan.index(ring, col);
+            if (cfg.min_range..=cfg.max_range).contains(&(nearest.0 as f64)) && nearest.1 != Class::None {
+                assert_eq!((scan.range[i], scan.class[i]), nearest, "ring {ring} col {col}");
+                returns += 1;
+                solids += (nearest.1 != Class::Ground) as usize;
+            } else {
+                assert_eq!(scan.range[i], 0.0, "ring {ring} col {col}: {nearest:?}");
+            }
+        }
+    }
+    assert!(solids > 5_000 && returns > 15_000, "{solids} solid returns of {returns}");
+}

@@ -9,7 +9,7 @@ use crate::ground::Ground;
 use crate::road::Road;
 use crate::scan::{Scan, SensorPose};
 use crate::sensor::LidarConfig;
-use crate::shapes::{Primitive, Shape};
+use crate::shapes::{Prepared, Primitive, Shape};
 use crate::traffic::TrafficVehicle;
 use crate::vehicle::Pose3;
 use rayon::prelude::*;
@@ -17,9 +17,10 @@ use util::KeyedRng;
 
 mod bins;
 mod column;
+mod ray;
 
 use bins::ColumnBins;
-use column::{Candidate, Ray};
+use column::{ColumnBuffer, Ray};
 
 /// What a sweep needs from the world.
 pub struct SweepInput<'a> {
@@ -108,9 +109,11 @@ impl Lidar {
             .iter()
             .map(|v| (v.shape(input.road, t_mid), (v.max_speed() * cfg.period / 2.0 + 0.05) as f32))
             .collect();
+        let statics: Vec<Prepared> = input.statics.iter().map(|p| Prepared::new(p.shape)).collect();
         let sweep = SweepShared {
             input,
-            bins: self.bin(input, &movers),
+            bins: self.bin(&statics, &movers, input.ego_path),
+            statics,
             // One band per ring for the whole sweep, for the largest tilt on
             // the path: a column's own tilt, between its poses', is no larger
             // (the sum of two linear functions' magnitudes peaks at an end).
@@ -119,7 +122,7 @@ impl Lidar {
         };
         let columns: Vec<(SensorPose, [Ray; 16])> = (0..cfg.columns)
             .into_par_iter()
-            .map_init(Vec::new, |local: &mut Vec<Candidate>, c| self.column(&sweep, c, local))
+            .map_init(ColumnBuffer::default, |local, c| self.column(&sweep, c, local))
             .collect();
         self.scan_of(input, &columns)
     }
@@ -159,6 +162,8 @@ struct SweepShared<'a> {
     input: &'a SweepInput<'a>,
     /// The primitives each column may see.
     bins: ColumnBins,
+    /// The static primitives' shapes, prepared.
+    statics: Vec<Prepared>,
     /// Per ring, the slopes its rays may take.
     rings: bins::RingSlopes,
     /// The sweep's noise key; each ray draws from its own.
