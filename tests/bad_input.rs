@@ -191,6 +191,15 @@ fn cases() -> Vec<Case> {
             &["building.facade.window_width"],
         ),
         case(
+            "door taller than the ground storey's windows",
+            scene(scene_with(
+                "  - pole: {}\n    row: { side: left, offset: 7.8, start: 2, end: 58, spacing: 6, jitter: 0.5 }",
+                "  - building: { length: 20, facade: { door_height: 2.6 } }\n    at: { s: 5, d: 9 }",
+            )),
+            &validate,
+            &["building.facade.door_height", "window heads (2.25 m)"],
+        ),
+        case(
             "parked cars filling 150% of their places",
             scene(scene_with(
                 "  - pole: {}\n    row: { side: left, offset: 7.8, start: 2, end: 58, spacing: 6, jitter: 0.5 }",

@@ -213,6 +213,19 @@ fn facades_are_checked_field_by_field() {
             "objects[0].building.facade.balconies",
         ],
     );
+    assert_mentions(
+        &error_of(&building("{ door_width: 2.5, door_height: 2.3, door_every: -1 }")),
+        &["objects[0].building.facade.door_every"],
+    );
+    assert_mentions(
+        &error_of(&building("{ door_width: 2.5, door_height: 2.3 }")),
+        &[
+            "objects[0].building.facade.door_width",
+            "must be smaller than window_spacing (2.5 m)",
+            "objects[0].building.facade.door_height",
+            "at most the ground storey's window heads (2.25 m), got 2.3",
+        ],
+    );
     // Balconies 1.2 m deep in front of a face at 8 m reach onto a 14 m road
     // from 7 m; without balconies the building stands clear.
     assert_mentions(&error_of(&building("{ balcony_depth: 1.5 }").replace("d: 8", "d: 8.2")), &["stands on the road"]);

@@ -1,5 +1,6 @@
 //! A building: a plain block, or a block whose face is laid out in storeys
-//! of windows set into it, with balconies in front of some.
+//! of windows set into it, with doors in the ground storey and balconies
+//! in front of some windows above.
 
 use super::Builder;
 use crate::scene::{At, BuildingSpec, FacadeSpec};
@@ -27,18 +28,33 @@ impl Builder<'_> {
         let layer = f.window_depth;
         self.road_box(s0, s1, at.d + side * layer, b.depth - layer, [0.0, b.height], Class::Building);
         let centres = window_centres(s0, s1, &f);
+        let doors = door_centres(&centres, f.door_every);
         let storeys = (b.height / f.storey_height).floor() as usize;
         for k in 0..storeys {
             let z0 = k as f64 * f.storey_height;
             let sill = z0 + (f.storey_height - f.window_height) / 2.0;
             let head = sill + f.window_height;
-            // The layer below and above the windows, then the piers between them.
-            self.road_box(s0, s1, at.d, layer, [z0, sill], Class::Building);
+            // The ground storey's doors in place of some of its windows.
+            let doors: &[f64] = if k == 0 { &doors } else { &[] };
+            let opening = |c: f64| if doors.contains(&c) { f.door_width } else { f.window_width } / 2.0;
+            // The layer below the windows, broken by the doors (the layer over
+            // a door up to the windows' heads), and the layer above them.
+            let mut from = s0;
+            for &c in doors {
+                self.road_box(from, c - f.door_width / 2.0, at.d, layer, [z0, sill], Class::Building);
+                if f.door_height < head {
+                    let (a, b) = (c - f.door_width / 2.0, c + f.door_width / 2.0);
+                    self.road_box(a, b, at.d, layer, [f.door_height, head], Class::Building);
+                }
+                from = c + f.door_width / 2.0;
+            }
+            self.road_box(from, s1, at.d, layer, [z0, sill], Class::Building);
             self.road_box(s0, s1, at.d, layer, [head, z0 + f.storey_height], Class::Building);
+            // The piers between the openings.
             let mut from = s0;
             for &c in &centres {
-                self.road_box(from, c - f.window_width / 2.0, at.d, layer, [sill, head], Class::Building);
-                from = c + f.window_width / 2.0;
+                self.road_box(from, c - opening(c), at.d, layer, [sill, head], Class::Building);
+                from = c + opening(c);
             }
             self.road_box(from, s1, at.d, layer, [sill, head], Class::Building);
             if k > 0 {
@@ -65,6 +81,16 @@ impl Builder<'_> {
         let rail = [z0 + SLAB_THICKNESS, z0 + SLAB_THICKNESS + PARAPET_HEIGHT];
         self.road_box(a, b, front, PARAPET_THICKNESS, rail, Class::Building);
     }
+}
+
+/// Which of the windows' `centres` are doors: the middle one and every
+/// `every`-th either side of it (none for 0).
+fn door_centres(centres: &[f64], every: u32) -> Vec<f64> {
+    if every == 0 {
+        return Vec::new();
+    }
+    let middle = centres.len() / 2;
+    centres.iter().enumerate().filter(|(i, _)| i.abs_diff(middle) % every as usize == 0).map(|(_, &c)| c).collect()
 }
 
 /// The windows' centres along a face from `s0` to `s1`: one per spacing

@@ -437,6 +437,14 @@ pub struct FacadeSpec {
     pub balconies: f64,
     /// How far a balcony stands out of the face (m).
     pub balcony_depth: f64,
+    /// A door in place of the ground storey's middle window and of every
+    /// `door_every`-th window either side of it (0: none).
+    pub door_every: u32,
+    /// Width of a door (m), set in as deep as the windows.
+    pub door_width: f64,
+    /// Height of a door from the ground (m), at most the ground storey's
+    /// window heads.
+    pub door_height: f64,
 }
 
 impl Default for FacadeSpec {
@@ -449,7 +457,18 @@ impl Default for FacadeSpec {
             window_depth: 0.2,
             balconies: 0.3,
             balcony_depth: 1.2,
+            door_every: 8,
+            door_width: 1.0,
+            door_height: 2.1,
         }
+    }
+}
+
+impl FacadeSpec {
+    /// Height of the ground storey's window heads (m): the windows are
+    /// centred in their storeys.
+    pub fn window_head(&self) -> f64 {
+        (self.storey_height + self.window_height) / 2.0
     }
 }
 

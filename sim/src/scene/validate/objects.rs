@@ -250,8 +250,18 @@ fn check_facade(c: &mut Checker, f: &str, b: &BuildingSpec, facade: &FacadeSpec)
     c.size(field("window_depth"), facade.window_depth, MAX_OBJECT_SIZE);
     c.within(field("balconies"), facade.balconies, 0.0, 1.0);
     c.size(field("balcony_depth"), facade.balcony_depth, MAX_OBJECT_SIZE);
+    c.size(field("door_width"), facade.door_width, MAX_OBJECT_SIZE);
+    c.size(field("door_height"), facade.door_height, MAX_OBJECT_SIZE);
+    let head = facade.window_head();
+    if facade.door_height > head {
+        c.fail(
+            field("door_height"),
+            format!("must be at most the ground storey's window heads ({head} m), got {}", facade.door_height),
+        );
+    }
     let smaller = [
         ("window_width", facade.window_width, "window_spacing", facade.window_spacing),
+        ("door_width", facade.door_width, "window_spacing", facade.window_spacing),
         ("window_height", facade.window_height, "storey_height", facade.storey_height),
         ("window_depth", facade.window_depth, "the building's depth", b.depth),
     ];
@@ -315,12 +325,14 @@ fn check_lamp(c: &mut Checker, f: &str, l: &LampSpec) -> f64 {
 
 /// The pieces a building with a façade is made of, at most: per storey the
 /// layer below and above its windows and the piers between them, and a
-/// balcony's two pieces at every window; a plain one is one piece.
+/// balcony's two pieces at every window; at a door, the layer below the
+/// windows broken once more and the piece over it; a plain one is one
+/// piece.
 fn building_parts(b: &BuildingSpec) -> f64 {
     b.facade.map_or(1.0, |f| {
         let storeys = (b.height / f.storey_height).floor();
         let windows = (b.length / f.window_spacing).floor();
-        2.0 + storeys * (3.0 + windows) + storeys * windows * 2.0
+        2.0 + storeys * (3.0 + windows) + storeys * windows * 2.0 + 2.0 * windows
     })
 }
 
