@@ -377,7 +377,8 @@ def main():
             out.append("### The urban suite (streets of parked cars, clutter and façades)\n")
             out.append(
                 "`scenes/urban/`, twelve streets each keeping one of the benchmark's near-roadside contrasts behind "
-                "parked cars and in front of façades ([the note](../docs/notes/2026-12-24-urban-suite.md)); the "
+                "parked cars and in front of façades ([the note](../docs/notes/2026-12-24-urban-suite.md); doors "
+                "since [2026-12-25](../docs/notes/2026-12-25-street-sweeps-and-doors.md)); the "
                 f"oracle chosen on seeds {oracle_urban['seeds'][0]}-{oracle_urban['seeds'][-1]} "
                 "(`results/oracle/urban.json`) and driven on seeds 0-4 (`results/urban/`):\n"
             )
