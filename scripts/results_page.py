@@ -294,8 +294,9 @@ def main():
     if dirty:
         out.append(
             f" The `run.json` of {', '.join(dirty)} says `uncommitted_changes: true`: the tree held uncommitted "
-            "changes when those runs ended (`commit` is the tree's then, `drbench_version` the build's); what their "
-            "builds held is in [the urban suite's note](../docs/notes/2026-12-24-urban-suite.md), \"Provenance\"."
+            "changes when those runs ended (`commit` is the tree's then, `drbench_version` the build's); what the "
+            "trees and builds held is in the urban notes' \"Provenance\" ([the suite]"
+            "(../docs/notes/2026-12-24-urban-suite.md), [with doors](../docs/notes/2026-12-25-street-sweeps-and-doors.md))."
         )
     out.append("")
     out.append("## Figures\n")
