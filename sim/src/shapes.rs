@@ -193,9 +193,13 @@ impl Shape {
     /// A box's footprint corners (x, y), in order around it; `None` for
     /// round shapes, whose bounding circle is their footprint.
     pub fn footprint(&self) -> Option<[[f32; 2]; 4]> {
+        self.footprint_turned(self.yaw().sin_cos())
+    }
+
+    /// `footprint`, given the sine and cosine of the shape's yaw.
+    fn footprint_turned(&self, (s, c): (f32, f32)) -> Option<[[f32; 2]; 4]> {
         match *self {
-            Shape::Cuboid { center, half, yaw } | Shape::Foliage { center, half, yaw, .. } => {
-                let (s, c) = yaw.sin_cos();
+            Shape::Cuboid { center, half, .. } | Shape::Foliage { center, half, .. } => {
                 let corner = |u: f32, v: f32| {
                     let (x, y) = (u * half.x, v * half.y);
                     [center.x + c * x - s * y, center.y + s * x + c * y]
@@ -301,7 +305,8 @@ pub struct Prepared {
 impl Prepared {
     /// `shape`, prepared.
     pub fn new(shape: Shape) -> Self {
-        Prepared { shape, bounds: shape.bounds(), footprint: shape.footprint(), sin_cos: shape.yaw().sin_cos() }
+        let sin_cos = shape.yaw().sin_cos();
+        Prepared { shape, bounds: shape.bounds(), footprint: shape.footprint_turned(sin_cos), sin_cos }
     }
 
     /// `Shape::seen_from`, the same to the bit.

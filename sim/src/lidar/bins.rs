@@ -103,7 +103,8 @@ impl Lidar {
                     (az - half, az + half)
                 }
             };
-            let (first, last) = (wrap_angle(first - o.yaw) - widen, wrap_angle(first - o.yaw) + (last - first) + widen);
+            let start = wrap_angle(first - o.yaw);
+            let (first, last) = (start - widen, start + (last - first) + widen);
             if last - first >= 2.0 * PI {
                 spans.push((i as u32, 0, w as i64 - 1));
                 continue;
