@@ -190,13 +190,9 @@ impl Shape {
         self.seen_turned(o, self.yaw().sin_cos())
     }
 
-    /// A box's footprint corners (x, y), in order around it; `None` for
-    /// round shapes, whose bounding circle is their footprint.
-    pub fn footprint(&self) -> Option<[[f32; 2]; 4]> {
-        self.footprint_turned(self.yaw().sin_cos())
-    }
-
-    /// `footprint`, given the sine and cosine of the shape's yaw.
+    /// A box's footprint corners (x, y), in order around it, given the sine
+    /// and cosine of its yaw; `None` for round shapes, whose bounding circle
+    /// is their footprint.
     fn footprint_turned(&self, (s, c): (f32, f32)) -> Option<[[f32; 2]; 4]> {
         match *self {
             Shape::Cuboid { center, half, .. } | Shape::Foliage { center, half, .. } => {
@@ -297,7 +293,8 @@ pub struct Prepared {
     pub shape: Shape,
     /// `Shape::bounds`.
     pub bounds: ([f32; 2], f32, [f32; 2]),
-    /// `Shape::footprint`.
+    /// A box's footprint corners (x, y), in order around it; `None` for
+    /// round shapes.
     pub footprint: Option<[[f32; 2]; 4]>,
     sin_cos: (f32, f32),
 }
