@@ -8,6 +8,7 @@ pub mod edge;
 pub mod external;
 pub mod lidar_input;
 pub mod moving_traffic;
+pub mod offset_ranker;
 pub mod ours;
 pub mod planned;
 pub mod stanley;
@@ -167,13 +168,16 @@ pub enum AgentKind {
     /// The planner toward the candidate offset whose view of the sweep the
     /// drift ranker scores best (`view_ranker.rs`): run when named.
     ViewRanker,
+    /// The planner toward the candidate offset a network scores best from
+    /// the sweep as it is (`offset_ranker.rs`): run when named.
+    OffsetRanker,
 }
 
 impl AgentKind {
     /// The default roster, in the order reports list them.
     pub const ALL: [AgentKind; 3] = [AgentKind::Vc, AgentKind::Ladfn, AgentKind::Ours];
     /// Agents run only when named: variants of the roster's.
-    pub const VARIANTS: [AgentKind; 2] = [AgentKind::OursLidar, AgentKind::ViewRanker];
+    pub const VARIANTS: [AgentKind; 3] = [AgentKind::OursLidar, AgentKind::ViewRanker, AgentKind::OffsetRanker];
 
     /// The command-line name, also the `agent` of its metrics.
     pub fn name(self) -> &'static str {
@@ -183,6 +187,7 @@ impl AgentKind {
             AgentKind::Ours => "ours",
             AgentKind::OursLidar => "ours-lidar",
             AgentKind::ViewRanker => "view-ranker",
+            AgentKind::OffsetRanker => "offset-ranker",
         }
     }
 
@@ -201,7 +206,8 @@ impl AgentKind {
         matches!(self, AgentKind::Ours | AgentKind::OursLidar | AgentKind::ViewRanker)
     }
 
-    /// A fresh agent; `ours` runs `ranker`, or the built-in model if none.
+    /// A fresh agent; `ours` runs `ranker`, or the built-in model if none;
+    /// `offset-ranker` its own built-in model.
     pub fn build(self, ranker: Option<&ranker::DriftRanker>) -> Result<Box<dyn Agent>, AgentError> {
         let the_ranker = || -> Result<ranker::DriftRanker, AgentError> {
             Ok(match ranker {
@@ -212,6 +218,10 @@ impl AgentKind {
         Ok(match self {
             AgentKind::Vc => Box::new(Stanley::default()),
             AgentKind::Ladfn => Box::new(planned::PlannerAgent::for_episodes(edge::EdgeCount::default())),
+            AgentKind::OffsetRanker => {
+                let ranker = ranker::OffsetRanker::load_or_built_in(None)?;
+                Box::new(planned::PlannerAgent::for_episodes(offset_ranker::OffsetChoice::new(ranker)))
+            }
             AgentKind::ViewRanker => {
                 Box::new(planned::PlannerAgent::for_episodes(view_ranker::ViewRanker::new(the_ranker()?)))
             }
@@ -265,7 +275,7 @@ mod tests {
             assert_eq!(kind.to_string(), kind.name());
         }
         let err = "nope".parse::<AgentKind>().unwrap_err().to_string();
-        assert_eq!(err, "unknown agent `nope` (known: vc, ladfn, ours, ours-lidar, view-ranker)");
+        assert_eq!(err, "unknown agent `nope` (known: vc, ladfn, ours, ours-lidar, view-ranker, offset-ranker)");
         let with_ranker = [AgentKind::Ours, AgentKind::OursLidar, AgentKind::ViewRanker];
         assert!(AgentKind::every().filter(|k| k.uses_ranker()).eq(with_ranker));
     }

@@ -185,7 +185,9 @@ pub struct TrainArgs {
     #[arg(long, default_value = "ranking")]
     pub loss: ranker::training::LossKind,
     /// The network's head: `sectors` (pooled over azimuth sectors, exactly
-    /// explained) or `dense` (the paper's fully connected layers, GradCAM).
+    /// explained), `dense` (the paper's fully connected layers, GradCAM), or
+    /// `offsets` (an offset ranker for `offset-ranker`: a score for each of
+    /// the dataset's default offsets from every image).
     #[arg(long, default_value = "sectors")]
     pub head: ranker::HeadKind,
     /// The label the offsets are ordered by: `drift` (over the stretch

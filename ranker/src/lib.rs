@@ -24,6 +24,8 @@ pub use inference::features::{select, PixelFacts, Selection, SelectionConfig};
 pub use inference::gradcam::{explain, explain_activations, grad_cam, Explained};
 pub use inference::model_file::{DriftRanker, ModelError};
 pub use inference::network::{HeadKind, Ranker};
+pub use inference::offset_head::OFFSET_CANDIDATES_M;
+pub use inference::offset_ranker::{OffsetRanker, OffsetScores};
 pub use inference::range_image::RangeImage;
 #[cfg(feature = "training")]
 pub use training::{train, EpochReport, TrainConfig, Trained};

@@ -200,7 +200,7 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
     // The other head, fresh: the same arithmetic as a trained one.
     let other = match given.head_kind() {
         HeadKind::Dense => HeadKind::Sectors,
-        HeadKind::Sectors => HeadKind::Dense,
+        HeadKind::Sectors | HeadKind::Offsets => HeadKind::Dense,
     };
     let fresh = DriftRanker::untrained(other);
     let mut rows = Vec::new();
@@ -210,16 +210,18 @@ pub fn ranker(scene_path: &Path, model: Option<&Path>, runs: usize) -> Result<Ve
         }
     }
     rows.extend(training_rows(&scan)?);
-    rows.push(view_ranker_row(&given, &scene, 200)?);
+    for kind in [agents::AgentKind::ViewRanker, agents::AgentKind::OffsetRanker] {
+        rows.push(agent_frame_row(kind, &given, &scene, 200)?);
+    }
     Ok(rows)
 }
 
-/// `view-ranker` on one core: a frame's perception and plan (`act`), the
-/// median over `frames` frames of a drive of `scene`, and the medians of
-/// its first and second halves (flat with run length, or not).
-fn view_ranker_row(ranker: &DriftRanker, scene: &Scene, frames: usize) -> Result<BenchRow> {
+/// `kind` on one core: a frame's perception and plan (`act`), the median
+/// over `frames` frames of a drive of `scene`, and the medians of its first
+/// and second halves (flat with run length, or not).
+fn agent_frame_row(kind: agents::AgentKind, ranker: &DriftRanker, scene: &Scene, frames: usize) -> Result<BenchRow> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
-    let mut agent = agents::AgentKind::ViewRanker.build(Some(ranker))?;
+    let mut agent = kind.build(Some(ranker))?;
     let mut world = World::new(scene, 0);
     let mut scan = world.initial_scan();
     let mut times = Vec::with_capacity(frames);
@@ -227,17 +229,21 @@ fn view_ranker_row(ranker: &DriftRanker, scene: &Scene, frames: usize) -> Result
         let traffic = world.traffic_states();
         let obs = agents::Observation::of_world(&world, &scan, &traffic);
         let t = Instant::now();
-        let action = pool.install(|| agent.act(&obs)).map_err(|e| anyhow::anyhow!("view-ranker: {e}"))?;
+        let action = pool.install(|| agent.act(&obs)).map_err(|e| anyhow::anyhow!("{kind}: {e}"))?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
         scan = world.step(action.control).0;
     }
     let half = frames / 2;
-    Ok(BenchRow::new("view_ranker_frame", 1, Some(round(median(times.clone()), 3))).with(json!({
+    let name = format!("{}_frame", kind.name().replace('-', "_"));
+    let mut extra = json!({
         "frames": frames,
         "first_half_ms": round(median(times[..half].to_vec()), 3),
         "second_half_ms": round(median(times[half..].to_vec()), 3),
-        "views_per_frame": agents::view_ranker::VIEWS_PER_FRAME,
-    })))
+    });
+    if kind == agents::AgentKind::ViewRanker {
+        extra["views_per_frame"] = json!(agents::view_ranker::VIEWS_PER_FRAME);
+    }
+    Ok(BenchRow::new(&name, 1, Some(round(median(times.clone()), 3))).with(extra))
 }
 
 /// The sweep after 10 s of driving the scene's lane toward its speed.

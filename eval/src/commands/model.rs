@@ -9,14 +9,15 @@ use anyhow::{bail, Context, Result};
 use ranker::dataset::Dataset;
 use ranker::evaluation::by_place::{versus, Ranks, Versus};
 use ranker::evaluation::ceiling::{split_half, Accuracy};
+use ranker::evaluation::choice::{choices, ChoiceReport};
 use ranker::evaluation::deletion::{deletion, Deletion};
 use ranker::inference::features::vehicle_pixels;
 use ranker::inference::ground::heights_above_ground;
 use ranker::inference::network::R_MAX;
-use ranker::training::{ranks, score, split_by_scene, EpochReport, Evaluation, TrainConfig};
+use ranker::training::{offsets, ranks, score, split_by_scene, EpochReport, Evaluation, TrainConfig};
 use ranker::{
-    select, train, DriftRanker, Explained, HeadKind, PixelFacts, RangeImage, Selection, SelectionConfig, Station,
-    Trained,
+    select, train, DriftRanker, Explained, HeadKind, OffsetRanker, PixelFacts, RangeImage, Selection, SelectionConfig,
+    Station, Trained,
 };
 use serde::{Deserialize, Serialize};
 
@@ -287,10 +288,28 @@ pub struct Provenance {
     pub epochs: Vec<EpochReport>,
     /// The epoch whose model was kept.
     pub best_epoch: usize,
-    /// How the kept model does on the validation scenes.
-    pub validation: RankerReport,
+    /// How the kept model does on the validation scenes (a drift ranker's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<RankerReport>,
     /// Scenes of their own, never trained on (the benchmark's, for the default model).
     pub test: Option<RankerReport>,
+    /// An offset ranker's choices on the validation scenes, and on the test
+    /// set's (`ranker::evaluation::choice`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub choices: Option<OffsetChoices>,
+}
+
+/// An offset ranker's accuracy and choices on its validation scenes and on
+/// a test set.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct OffsetChoices {
+    /// On the validation scenes: each image's outputs against its station's
+    /// pairs and triplets.
+    pub validation: Evaluation,
+    /// The drift at the chosen candidates on the validation scenes.
+    pub validation_choices: ChoiceReport,
+    /// The same on the test set, if one was given.
+    pub test: Option<(Evaluation, ChoiceReport)>,
 }
 
 /// Where the provenance of `model` is written: beside it, `.json`.
@@ -323,6 +342,18 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
     let (train_scenes, validation_scenes) = split_by_scene(&data.scenes(), c.seed, c.validation_share);
     let of =
         |scenes: &[String]| data.stations(scenes, &c.stations()).with_context(|| opts.dataset.display().to_string());
+    if c.head == HeadKind::Offsets {
+        let candidates = &ranker::OFFSET_CANDIDATES_M;
+        if let Some(s) =
+            data.manifest.samples.iter().find(|s| ranker::inference::offset_head::candidate_index(s.offset_m).is_none())
+        {
+            bail!(
+                "{}: the offset head learns the offsets {candidates:?}; this dataset has images at {} m (make it with the default --offsets)",
+                opts.dataset.display(),
+                s.offset_m
+            );
+        }
+    }
     let (train_st, val_st) = (of(&train_scenes)?, of(&validation_scenes)?);
     let triplets = |s: &[Station]| s.iter().map(|s| s.triplets.len()).sum::<usize>();
     let pairs = |s: &[Station]| s.iter().map(|s| s.pairs.len()).sum::<usize>();
@@ -343,12 +374,25 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     DriftRanker::save(&model, &opts.out)?;
-    let ranker = DriftRanker::load(&opts.out)?;
     let dataset_hash = data.hash();
-    let validation = judge(&ranker, &[], &data, &opts.dataset, &dataset_hash, &validation_scenes, c)?;
     // The test set is judged on every seed's images.
     let every_image = TrainConfig { image_seeds: None, ..c.clone() };
-    let test = test.map(|(dir, t)| judge(&ranker, &[], &t, dir, &t.hash(), &[], &every_image)).transpose()?;
+    let (validation, test, choices) = if c.head == HeadKind::Offsets {
+        let ranker = OffsetRanker::load(&opts.out)?;
+        let judge = |data: &Dataset, dir: &Path, scenes: &[String], config: &TrainConfig| -> Result<_> {
+            let stations = data.stations(scenes, &config.stations()).with_context(|| dir.display().to_string())?;
+            let z = offsets::scores(&ranker, data, &stations);
+            Ok((offsets::score(&z, &offsets::candidates_of(data), &stations), choices(data, &z, config.label)))
+        };
+        let (validation, validation_choices) = judge(&data, &opts.dataset, &validation_scenes, c)?;
+        let test = test.map(|(dir, t)| judge(&t, dir, &t.scenes(), &every_image)).transpose()?;
+        (None, None, Some(OffsetChoices { validation, validation_choices, test }))
+    } else {
+        let ranker = DriftRanker::load(&opts.out)?;
+        let validation = judge(&ranker, &[], &data, &opts.dataset, &dataset_hash, &validation_scenes, c)?;
+        let test = test.map(|(dir, t)| judge(&ranker, &[], &t, dir, &t.hash(), &[], &every_image)).transpose()?;
+        (Some(validation), test, None)
+    };
     let provenance = Provenance {
         drbench_version: env!("CARGO_PKG_VERSION").to_string(),
         command: opts.command.clone(),
@@ -366,6 +410,7 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
         best_epoch,
         validation,
         test,
+        choices,
     };
     write_atomic(&provenance_path(&opts.out), serde_json::to_string_pretty(&provenance)?.as_bytes())?;
     Ok(provenance)
@@ -379,6 +424,7 @@ pub fn explain_pictures(ranker: &DriftRanker, data: &Dataset, out: &Path) -> Res
     let map_name = match ranker.head_kind() {
         HeadKind::Dense => "GradCAM map",
         HeadKind::Sectors => "each pixel's share of the rank (the sector head's exact map)",
+        HeadKind::Offsets => "GradCAM map of the best candidate's score",
     };
     let mut written = Vec::new();
     let first_seed = data.first_seed();

@@ -108,3 +108,30 @@ pub fn report(what: &str, r: &RankerReport) -> String {
     }
     t
 }
+
+/// An offset ranker's accuracy and choices on a dataset, as `drbench train
+/// --head offsets` prints them.
+pub fn choices(what: &str, e: &ranker::training::Evaluation, c: &ranker::evaluation::choice::ChoiceReport) -> String {
+    let share: Vec<String> = ranker::OFFSET_CANDIDATES_M
+        .iter()
+        .zip(&c.chosen_share)
+        .map(|(o, s)| format!("{o:+.1} m {:.0}%", 100.0 * s))
+        .collect();
+    format!(
+        "{what}: pair accuracy {:.3} ({} pairs), triplet accuracy {:.3} ({} triplets)\n\
+         {what}: drift over the stretch ahead, mean of {} images: chosen {:.4}, centre {:.4}, best single offset ({:+.1} m) {:.4}, each station's best {:.4}; {:.0}% of the headroom over the centre\n\
+         {what}: chosen {}\n",
+        e.pair_accuracy,
+        e.pairs,
+        e.accuracy,
+        e.triplets,
+        c.images,
+        c.chosen,
+        c.centre,
+        c.best_fixed_offset_m,
+        c.best_fixed,
+        c.oracle,
+        100.0 * c.headroom_share,
+        share.join(", ")
+    )
+}

@@ -205,7 +205,7 @@ mod tests {
             resolve(&names, &cmds, 1.0, &[]).unwrap_err().to_string()
         };
         assert!(err(&["nope"], &["mine=true"])
-            .contains("unknown agent `nope` (known: vc, ladfn, ours, ours-lidar, view-ranker, mine"));
+            .contains("unknown agent `nope` (known: vc, ladfn, ours, ours-lidar, view-ranker, offset-ranker, mine"));
         assert!(err(&["vc", "vc"], &[]).contains("named twice"));
         assert!(err(&[], &["mine=true", "mine=false"]).contains("two agents are named `mine`"));
         assert!(err(&[], &["vc=true"]).contains("built-in agent's name"));

@@ -2,4 +2,5 @@
 
 pub mod by_place;
 pub mod ceiling;
+pub mod choice;
 pub mod deletion;

@@ -6,5 +6,7 @@ pub mod gradcam;
 pub mod ground;
 pub mod model_file;
 pub mod network;
+pub mod offset_head;
+pub mod offset_ranker;
 pub mod range_image;
 pub mod sector_head;

@@ -90,25 +90,14 @@ impl DriftRanker {
 
     /// Checks and loads a model file's bytes; `path` names it in errors.
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, ModelError> {
-        let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
-        let device = Device::flex();
-        // Not a model file at all: one reason. Otherwise the file does not
-        // say its head: the one whose parameters it holds exactly is it (a
-        // load refuses missing and unused tensors).
-        let record =
-            unpanicking(|| burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes.to_vec())))
-                .map_err(invalid)?;
-        let load = |head: HeadKind| unpanicking(|| Ranker::new(head, &device).try_load_record(record.clone()));
-        let loaded = match load(HeadKind::Sectors) {
-            Ok(model) => model,
-            Err(sectors) => load(HeadKind::Dense).map_err(|dense| {
-                invalid(format!("as a sector-head ranker: {sectors}; as a dense-head ranker: {dense}"))
-            })?,
-        };
+        let loaded = network_from_bytes(bytes, path, &[HeadKind::Sectors, HeadKind::Dense])?;
         let ranker = Self { file_hash: format!("{:016x}", util::fnv1a(bytes)), ..Self::new(&loaded) };
         let z = ranker.rank(&[&vec![0.5; ROWS * COLUMNS]]);
         if !z[0].is_finite() {
-            return Err(invalid("its weights give a non-finite rank".into()));
+            return Err(ModelError::Invalid {
+                path: path.to_path_buf(),
+                reason: "its weights give a non-finite rank".into(),
+            });
         }
         Ok(ranker)
     }
@@ -138,6 +127,11 @@ impl DriftRanker {
         without_ids().map_err(|e| e.to_string())
     }
 
+    /// The network it runs.
+    pub(crate) fn network(&self) -> &Ranker {
+        &self.model
+    }
+
     /// Network inputs (each 16 x 1800, eq. 3 values) as one batch.
     pub fn input(&self, images: &[&[f32]]) -> Tensor<4> {
         let mut data = Vec::with_capacity(images.len() * ROWS * COLUMNS);
@@ -150,7 +144,7 @@ impl DriftRanker {
 
     /// The explained layer's activations of each image (16 x 1800, eq. 3
     /// values) as one batch, by the folded stack; the images in parallel.
-    fn activations(&self, images: &[&[f32]]) -> Tensor<4> {
+    pub(crate) fn activations(&self, images: &[&[f32]]) -> Tensor<4> {
         let features: Vec<(Vec<f32>, [usize; 3])> = images.par_iter().map(|im| self.stack.features(im)).collect();
         let [c, h, w] = features.first().map_or([0; 3], |f| f.1);
         let data: Vec<f32> = features.into_iter().flat_map(|f| f.0).collect();
@@ -171,6 +165,26 @@ impl DriftRanker {
     pub fn head_kind(&self) -> HeadKind {
         self.model.head_kind()
     }
+}
+
+/// The network of a model file's bytes with one of `heads`; `path` names it
+/// in errors. The file does not say its head: the one whose parameters it
+/// holds exactly is it (a load refuses missing and unused tensors).
+pub(crate) fn network_from_bytes(bytes: &[u8], path: &Path, heads: &[HeadKind]) -> Result<Ranker, ModelError> {
+    let invalid = |reason: String| ModelError::Invalid { path: path.to_path_buf(), reason };
+    let device = Device::flex();
+    // Not a model file at all: one reason.
+    let record =
+        unpanicking(|| burn::store::ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes.to_vec())))
+            .map_err(invalid)?;
+    let mut refusals = Vec::new();
+    for &head in heads {
+        match unpanicking(|| Ranker::new(head, &device).try_load_record(record.clone())) {
+            Ok(model) => return Ok(model),
+            Err(e) => refusals.push(format!("as a {} head network: {e}", format!("{head:?}").to_lowercase())),
+        }
+    }
+    Err(invalid(refusals.join("; ")))
 }
 
 /// `f`'s result, its error as text; a panic inside it (burn's on some

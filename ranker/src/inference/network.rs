@@ -3,7 +3,8 @@
 //! image is a full turn) and zero padding along the height, then max-pooling,
 //! one of two heads to one scalar rank z (higher z, lower drift): the
 //! paper's max-pool, flatten and fully connected layers, or a head pooled
-//! over azimuth sectors.
+//! over azimuth sectors; or, instead of one rank, a score for each candidate
+//! offset across the road (the offset head).
 //!
 //! Sized for a 2-core CPU (docs/ranker.md, "The parts"): the first block strides
 //! the full 16 x 1800 image by 4 along the width, the second by 2, so the
@@ -16,6 +17,7 @@ use burn::nn::{BatchNorm, BatchNormConfig, LeakyRelu, LeakyReluConfig, Linear, L
 use burn::prelude::*;
 use std::sync::{Mutex, MutexGuard};
 
+pub use crate::inference::offset_head::OffsetHead;
 pub use crate::inference::sector_head::SectorHead;
 
 /// Image size the ranker takes: the VLP-16 range image.
@@ -81,6 +83,10 @@ pub enum HeadKind {
     /// contributions, which are its exact explanation.
     #[default]
     Sectors,
+    /// The offset head (`offset_head.rs`): not one rank of the image but a
+    /// score for each candidate offset across the road, read from the image
+    /// at wherever the car is. An `OffsetRanker`'s, not a `DriftRanker`'s.
+    Offsets,
 }
 
 impl std::str::FromStr for HeadKind {
@@ -89,15 +95,17 @@ impl std::str::FromStr for HeadKind {
         match s {
             "dense" => Ok(HeadKind::Dense),
             "sectors" => Ok(HeadKind::Sectors),
-            _ => Err(format!("`{s}`: the heads are `sectors` and `dense`")),
+            "offsets" => Ok(HeadKind::Offsets),
+            _ => Err(format!("`{s}`: the heads are `sectors`, `dense` and `offsets`")),
         }
     }
 }
 
 /// The drift ranker (paper Fig. 2): five conv blocks, then one of two heads
-/// to one rank. The dense head's layers sit at the top level (`fc1`..`fc3`),
-/// where the first shipped models have them, so those still load; exactly
-/// one head is present.
+/// to one rank, or the offset head to a score per candidate offset. The
+/// dense head's layers sit at the top level (`fc1`..`fc3`), where the first
+/// shipped models have them, so those still load; exactly one head is
+/// present.
 #[derive(Module, Debug)]
 pub struct Ranker {
     blocks: Vec<ConvBlock>,
@@ -106,6 +114,7 @@ pub struct Ranker {
     fc2: Option<Linear>,
     fc3: Option<Linear>,
     sectors: Option<SectorHead>,
+    offsets: Option<OffsetHead>,
     act: LeakyRelu,
 }
 
@@ -183,7 +192,8 @@ impl Ranker {
             fc1: dense.then(|| LinearConfig::new(FLAT, 64).init(device)),
             fc2: dense.then(|| LinearConfig::new(64, 16).init(device)),
             fc3: dense.then(|| LinearConfig::new(16, 1).init(device)),
-            sectors: (!dense).then(|| SectorHead::new(c[4], device)),
+            sectors: (head == HeadKind::Sectors).then(|| SectorHead::new(c[4], device)),
+            offsets: (head == HeadKind::Offsets).then(|| OffsetHead::new(c[4], device)),
             act: LeakyReluConfig::new().with_negative_slope(0.1).init(),
         }
     }
@@ -192,6 +202,8 @@ impl Ranker {
     pub fn head_kind(&self) -> HeadKind {
         if self.sectors.is_some() {
             HeadKind::Sectors
+        } else if self.offsets.is_some() {
+            HeadKind::Offsets
         } else {
             HeadKind::Dense
         }
@@ -218,16 +230,32 @@ impl Ranker {
         self.blocks.iter().fold(x, |x, b| b.forward(x))
     }
 
-    /// The head: activations -> rank z, shape \[B\].
+    /// The offset head, if this network has it.
+    pub fn offset_head(&self) -> Option<&OffsetHead> {
+        self.offsets.as_ref()
+    }
+
+    /// The head: activations -> rank z, shape \[B\]. For the offset head,
+    /// the best candidate's score: how little drift the best place in view
+    /// promises.
     pub fn head(&self, a: Tensor<4>) -> Tensor<1> {
         if let Some(sectors) = &self.sectors {
             return sectors.forward(a);
+        }
+        if let Some(offsets) = &self.offsets {
+            return offsets.forward(a).max_dim(1).flatten::<1>(0, 1);
         }
         let layers = [&self.fc1, &self.fc2, &self.fc3].map(|l| l.as_ref().expect("a ranker has one head"));
         let x = self.pool.forward(a).flatten::<2>(1, 3);
         let x = self.act.forward(layers[0].forward(x));
         let x = self.act.forward(layers[1].forward(x));
         layers[2].forward(x).flatten::<1>(0, 1)
+    }
+
+    /// The offset head's scores of each activation map, \[B, CANDIDATES\];
+    /// `None` for a network with another head.
+    pub fn offset_scores(&self, a: Tensor<4>) -> Option<Tensor<2>> {
+        self.offsets.as_ref().map(|head| head.forward(a))
     }
 
     /// The rank of each image of `x` (batch x 1 x rows x columns).

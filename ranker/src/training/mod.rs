@@ -8,6 +8,7 @@
 //! of 96.
 
 pub mod loss;
+pub mod offsets;
 
 use std::time::Instant;
 
@@ -20,6 +21,7 @@ use crate::dataset::stations::{Station, StationConfig, Triplet};
 use crate::dataset::{Dataset, Label};
 use crate::inference::model_file::DriftRanker;
 use crate::inference::network::{HeadKind, Ranker, COLUMNS, ROWS};
+use crate::inference::offset_ranker::OffsetRanker;
 use crate::inference::range_image::RangeImage;
 use crate::training::loss::{ordered, pair_loss, pair_loss_value, triplet_loss, triplet_loss_value, BETA, CENTRING};
 
@@ -162,7 +164,7 @@ pub fn split_by_scene(scenes: &[String], seed: u64, validation_share: f64) -> (V
 }
 
 /// The images the stations' items use under `loss`, each once, in index order.
-fn images_of<'a>(stations: impl IntoIterator<Item = &'a Station>, loss: LossKind) -> Vec<usize> {
+pub(crate) fn images_of<'a>(stations: impl IntoIterator<Item = &'a Station>, loss: LossKind) -> Vec<usize> {
     let mut images: Vec<usize> = Vec::new();
     for st in stations {
         match loss {
@@ -175,9 +177,13 @@ fn images_of<'a>(stations: impl IntoIterator<Item = &'a Station>, loss: LossKind
     images
 }
 
-/// The items a station gives `loss`.
-fn items(station: &Station, loss: LossKind) -> usize {
-    match loss {
+/// The items a station gives training under `config`: the offset head's
+/// are the station's images, the others' its triplets or pairs.
+fn items(station: &Station, config: &TrainConfig) -> usize {
+    if config.head == HeadKind::Offsets {
+        return offsets::items(station);
+    }
+    match config.loss {
         LossKind::Paper => station.triplets.len(),
         LossKind::Ranking => station.pairs.len(),
     }
@@ -266,6 +272,7 @@ pub fn train(
     let mut model = Ranker::seeded(config.head, config.seed, &device);
     let mut optimizer: ModuleOptimizer = AdamConfig::new().init();
     let checked = if validation_stations.is_empty() { train_stations } else { validation_stations };
+    let candidates = offsets::candidates_of(data);
     let mut best: Option<(Ranker, Evaluation, usize)> = None;
     let mut reports = Vec::new();
     for epoch in 1..=config.epochs {
@@ -279,14 +286,14 @@ pub fn train(
         for (k, &st) in order.iter().enumerate() {
             let station = &train_stations[st];
             let mirrored = config.mirror && coin.uniform() < 0.5;
-            if items(station, config.loss) > 0 {
+            if items(station, config) > 0 {
                 batch.push((station, mirrored));
-                batch_items += items(station, config.loss);
+                batch_items += items(station, config);
             }
             if batch_items == 0 || (batch_items < config.batch_items && k + 1 < order.len()) {
                 continue;
             }
-            let (next, loss) = step(model, &mut optimizer, data, &batch, config, &device);
+            let (next, loss) = step(model, &mut optimizer, data, &candidates, &batch, config, &device);
             model = next;
             loss_sum += loss * batch_items as f64;
             seen += batch_items;
@@ -294,7 +301,10 @@ pub fn train(
             batch_items = 0;
         }
         let seconds = start.elapsed().as_secs_f64();
-        let validation = evaluate(&DriftRanker::new(&model), data, checked, config);
+        let validation = match config.head {
+            HeadKind::Offsets => offsets::evaluate(&OffsetRanker::new(&model), data, checked),
+            _ => evaluate(&DriftRanker::new(&model), data, checked, config),
+        };
         let report = EpochReport {
             epoch,
             train_loss: loss_sum / seen.max(1) as f64,
@@ -324,10 +334,15 @@ fn step(
     model: Ranker,
     optimizer: &mut ModuleOptimizer,
     data: &Dataset,
+    candidates: &[Option<usize>],
     batch: &[(&Station, bool)],
     config: &TrainConfig,
     device: &Device,
 ) -> (Ranker, f64) {
+    if config.head == HeadKind::Offsets {
+        let loss = offsets::batch_loss(&model, data, candidates, batch, config, device);
+        return apply(model, optimizer, loss, config);
+    }
     // Each image once per orientation: key 2 i + mirrored.
     let mut keys: Vec<usize> = Vec::new();
     for &(station, mirrored) in batch {
@@ -365,6 +380,11 @@ fn step(
             pair_loss(zl, zm, target).mean() + centring
         }
     };
+    apply(model, optimizer, loss, config)
+}
+
+/// Adam's step on `loss`; the model after it and the loss's value.
+fn apply(model: Ranker, optimizer: &mut ModuleOptimizer, loss: Tensor<1>, config: &TrainConfig) -> (Ranker, f64) {
     let value: f32 = loss.clone().into_scalar::<f32>();
     let grads = GradientsParams::from_grads(loss.backward(), &model);
     (optimizer.step(config.learning_rate, model, grads), value as f64)

@@ -117,9 +117,15 @@ pub(crate) fn train_command(args: TrainArgs) -> Result<ExitCode> {
         opts.out.display(),
         model::provenance_path(&opts.out).display()
     )?;
-    for (what, r) in [("validation", Some(&p.validation)), ("test", p.test.as_ref())] {
+    for (what, r) in [("validation", p.validation.as_ref()), ("test", p.test.as_ref())] {
         if let Some(r) = r {
             print_report(what, r)?;
+        }
+    }
+    if let Some(c) = &p.choices {
+        let test = c.test.as_ref().map(|(e, r)| ("test", e, r));
+        for (what, e, r) in [("validation", &c.validation, &c.validation_choices)].into_iter().chain(test) {
+            out!("{}", model_text::choices(what, e, r).trim_end())?;
         }
     }
     Ok(ExitCode::SUCCESS)

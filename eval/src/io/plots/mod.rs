@@ -35,6 +35,7 @@ fn agent_color(agent: &str) -> RGBColor {
         Ok(agents::AgentKind::Ours) => RGBColor(44, 160, 44),
         Ok(agents::AgentKind::OursLidar) => RGBColor(148, 103, 189),
         Ok(agents::AgentKind::ViewRanker) => RGBColor(214, 39, 40),
+        Ok(agents::AgentKind::OffsetRanker) => RGBColor(23, 190, 207),
         // Other agents (external ones): the rest of the tab10 palette, by name.
         Err(_) => {
             const OTHERS: [RGBColor; 6] = [
