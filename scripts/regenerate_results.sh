@@ -66,11 +66,14 @@ step "7. where ours loses the headroom: the perception oracle on the static scen
 python3 scripts/perception_diagnosis.py data/static12 results/benchmark results/perception_oracle \
     --agents vc,ladfn,ours,oracle-offset,perception-oracle > results/perception_oracle/regret.csv
 
-step "8. view-ranker on the benchmark's seeds, and on ten scenes of a generator seed used nowhere before"
-"$BIN" run "${BENCH[@]}" --agents view-ranker --seeds 10 --out results/view_ranker
-"$BIN" report results/benchmark results/view_ranker --baseline vc,rule-offset --out results/view_ranker/with_benchmark
+step "8. the drift-aware agents on the benchmark's seeds, and on ten scenes of a generator seed used nowhere before"
+for agent in view-ranker offset-ranker; do
+    dir="results/${agent//-/_}"
+    "$BIN" run "${BENCH[@]}" --agents "$agent" --seeds 10 --out "$dir"
+    "$BIN" report results/benchmark "$dir" --baseline vc,rule-offset --out "$dir/with_benchmark"
+done
 "$BIN" scenes generate --n 10 --seed 2412 --out results/generated/scenes
-"$BIN" run results/generated/scenes/*.yaml --agents vc,view-ranker,rule-offset \
+"$BIN" run results/generated/scenes/*.yaml --agents vc,view-ranker,offset-ranker,rule-offset \
     --reference rule-offset=results/oracle/rule.json --seeds 10 --out results/generated
 "$BIN" report results/generated --baseline vc,rule-offset
 

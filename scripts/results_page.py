@@ -393,34 +393,49 @@ def main():
                 if c["baseline"] == "vc" and c["agent"] != "vc":
                     out.append(f"- {p['group']}: {c['agent']} against vc: APE {ci_text(c['ape'])}, DRL {ci_text(c['drl'])}")
         out.append("")
-        views = load(r / "view_ranker/with_benchmark/summary.json")
-        if views:
-            out.append("### A drift-aware agent: view-ranker\n")
+        drift_aware = [
+            (
+                "view-ranker",
+                "view_ranker",
+                "scores the sweep seen from each of nine candidate offsets with the drift ranker",
+                "2026-12-24-view-ranker.md",
+            ),
+            (
+                "offset-ranker",
+                "offset_ranker",
+                "scores five candidate offsets from the sweep as it is, by a network trained on every offset's labels",
+                "2026-12-25-offset-ranker.md",
+            ),
+        ]
+        generated = load(r / "generated/summary.json")
+        for agent, directory, what, note in drift_aware:
+            runs = load(r / directory / "with_benchmark/summary.json")
+            if not runs:
+                continue
+            out.append(f"### A drift-aware agent: {agent}\n")
             out.append(
-                "`view-ranker` scores the sweep seen from each of nine candidate offsets with the drift ranker and "
-                "drives to the best, holding it until another scores better by a margin chosen on training scenes "
-                "(`results/view_ranker/`, [the note](../docs/notes/2026-12-24-view-ranker.md)). On the benchmark's seeds:\n"
+                f"`{agent}` {what} and drives to the best, holding it until another scores better by a margin "
+                f"chosen on training scenes (`results/{directory}/`, [the note](../docs/notes/{note})). On the "
+                "benchmark's seeds:\n"
             )
             for group in ("static", "traffic"):
-                vc = pooled_change(views, group, "view-ranker", "vc")
-                rule = pooled_change(views, group, "view-ranker", "rule-offset")
+                vc = pooled_change(runs, group, agent, "vc")
+                rule = pooled_change(runs, group, agent, "rule-offset")
                 out.append(
                     f"- {group} scenes: APE against vc {ci_text(vc['ape'] if vc else None)}, DRL "
                     f"{ci_text(vc['drl'] if vc else None)}; against the rule {ci_text(rule['ape'] if rule else None)}; "
-                    f"share of the headroom {share_text(pooled_share(views, group, 'view-ranker'))}."
+                    f"share of the headroom {share_text(pooled_share(runs, group, agent))}."
                 )
-            generated = load(r / "generated/summary.json")
-            if generated:
-                for group in ("static", "traffic"):
-                    vc = pooled_change(generated, group, "view-ranker", "vc")
-                    rule = pooled_change(generated, group, "view-ranker", "rule-offset")
-                    if vc:
-                        n = next(p["scenes"] for p in generated["pooled"] if p["group"] == group)
-                        out.append(
-                            f"- {n} generated {group} scenes (`results/generated/`, a generator seed used nowhere "
-                            f"before): APE against vc {ci_text(vc['ape'])}, DRL {ci_text(vc['drl'])}; against the rule "
-                            f"{ci_text(rule['ape'] if rule else None)}."
-                        )
+            for group in ("static", "traffic") if generated else ():
+                vc = pooled_change(generated, group, agent, "vc")
+                rule = pooled_change(generated, group, agent, "rule-offset")
+                if vc:
+                    n = next(p["scenes"] for p in generated["pooled"] if p["group"] == group)
+                    out.append(
+                        f"- {n} generated {group} scenes (`results/generated/`, a generator seed used nowhere "
+                        f"before): APE against vc {ci_text(vc['ape'])}, DRL {ci_text(vc['drl'])}; against the rule "
+                        f"{ci_text(rule['ape'] if rule else None)}."
+                    )
             out.append("")
         perception = load(r / "perception_oracle/with_benchmark/summary.json")
         if perception:

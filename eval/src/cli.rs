@@ -57,7 +57,9 @@ pub enum Command {
     Explain {
         /// The dataset's directory.
         dataset: PathBuf,
-        /// The ranker model [default: the built-in models/ranker.bpk].
+        /// The ranker model [default: the built-in models/ranker.bpk]; an
+        /// offset ranker's (`train --head offsets`) prints what its choices
+        /// are worth on each scene instead.
         #[arg(long)]
         model: Option<PathBuf>,
         /// Other models to score on the same items, each with the model's

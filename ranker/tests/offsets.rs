@@ -72,9 +72,9 @@ fn the_offset_head_scores_each_candidate_as_a_sum_of_contributions() {
     let (c, h, w) = (8, ROWS, COLUMNS / 8);
     let a: Vec<f32> = (0..c * h * w).map(|i| ((i * 2654435761usize) % 1000) as f32 / 500.0 - 1.0).collect();
     let activations = Tensor::<4>::from_data(TensorData::new(a, [1, c, h, w]), &device);
-    let z: Vec<f32> = head.forward(activations.clone()).into_data().to_vec().unwrap();
+    let z: Vec<f32> = head.forward(activations.clone()).into_data().try_to_vec::<f32>().unwrap();
     assert_eq!(z.len(), CANDIDATES);
-    let parts: Vec<f32> = head.contributions(activations).into_data().to_vec().unwrap();
+    let parts: Vec<f32> = head.contributions(activations).into_data().try_to_vec::<f32>().unwrap();
     for (k, zk) in z.iter().enumerate() {
         let sum: f32 = parts[k * h * w..(k + 1) * h * w].iter().sum();
         assert!((zk - sum).abs() < 1e-4 * (1.0 + zk.abs()), "candidate {k}: z {zk}, sum {sum}");

@@ -331,6 +331,21 @@ pub struct TrainOptions {
     pub command: String,
 }
 
+/// An offset ranker on the `scenes` of `data` (in `dir`): each image's
+/// outputs against its station's pairs and triplets, and what its choices
+/// are worth.
+pub fn judge_offsets(
+    ranker: &OffsetRanker,
+    data: &Dataset,
+    dir: &Path,
+    scenes: &[String],
+    config: &TrainConfig,
+) -> Result<(Evaluation, ChoiceReport)> {
+    let stations = data.stations(scenes, &config.stations()).with_context(|| dir.display().to_string())?;
+    let z = offsets::scores(ranker, data, &stations);
+    Ok((offsets::score(&z, &offsets::candidates_of(data), &stations), choices(data, &z, config.label)))
+}
+
 /// Trains, keeps the best epoch's model, and writes it with its provenance.
 pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport)) -> Result<Provenance> {
     let data = Dataset::load(&opts.dataset)?;
@@ -379,13 +394,8 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
     let every_image = TrainConfig { image_seeds: None, ..c.clone() };
     let (validation, test, choices) = if c.head == HeadKind::Offsets {
         let ranker = OffsetRanker::load(&opts.out)?;
-        let judge = |data: &Dataset, dir: &Path, scenes: &[String], config: &TrainConfig| -> Result<_> {
-            let stations = data.stations(scenes, &config.stations()).with_context(|| dir.display().to_string())?;
-            let z = offsets::scores(&ranker, data, &stations);
-            Ok((offsets::score(&z, &offsets::candidates_of(data), &stations), choices(data, &z, config.label)))
-        };
-        let (validation, validation_choices) = judge(&data, &opts.dataset, &validation_scenes, c)?;
-        let test = test.map(|(dir, t)| judge(&t, dir, &t.scenes(), &every_image)).transpose()?;
+        let (validation, validation_choices) = judge_offsets(&ranker, &data, &opts.dataset, &validation_scenes, c)?;
+        let test = test.map(|(dir, t)| judge_offsets(&ranker, &t, dir, &t.scenes(), &every_image)).transpose()?;
         (None, None, Some(OffsetChoices { validation, validation_choices, test }))
     } else {
         let ranker = DriftRanker::load(&opts.out)?;

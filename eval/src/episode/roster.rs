@@ -16,6 +16,12 @@ use sim::Scene;
 
 use crate::episode::reference::OffsetReference;
 
+/// The FNV-1a hash of the offset ranker built into the binary.
+fn built_in_offset_model_hash() -> &'static str {
+    static HASH: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    HASH.get_or_init(|| format!("{:016x}", util::fnv1a(ranker::inference::offset_ranker::BUILT_IN_OFFSET_MODEL)))
+}
+
 /// The stderr of an external agent, in its episode's directory.
 pub const AGENT_LOG: &str = "agent.log";
 
@@ -77,9 +83,13 @@ impl AgentChoice {
     }
 
     /// An external agent's fingerprint (its command and the files it
-    /// names), a reference's (its oracle file), or a custom agent's version.
+    /// names), a reference's (its oracle file), a custom agent's version, or
+    /// the offset ranker's built-in model's hash.
     pub fn fingerprint(&self) -> Option<&str> {
         match self {
+            // The offset ranker's model is its own, built in: a build with
+            // another drives its episodes again.
+            AgentChoice::BuiltIn(AgentKind::OffsetRanker) => Some(built_in_offset_model_hash()),
             AgentChoice::BuiltIn(_) => None,
             AgentChoice::External(spec) => Some(&spec.fingerprint),
             AgentChoice::Reference(r) => Some(&r.fingerprint),

@@ -1,16 +1,22 @@
 //! What an offset ranker's choices are worth on a dataset: at each image,
-//! the candidate it scores best, and the station's label (over the seeds)
-//! there, against the centre line's, the best single offset's and the
-//! station's best offset's. This is the drift a car would meet choosing
-//! from that image alone, before any planner or hysteresis.
+//! the candidate it scores best, and the station's label there, against the
+//! centre line's, the best single offset's and the station's best offset's.
+//! This is the drift a car would meet choosing from that image alone, before
+//! any planner or hysteresis. An image of seed k is priced in the labels
+//! over the other seeds, so that no choice is scored on its own drive's
+//! noise (`scripts/choose_by_rank.py` prices the drift ranker's choices
+//! alike).
 
 use serde::{Deserialize, Serialize};
 
-use crate::dataset::{station_labels, Dataset, Label};
+use std::collections::BTreeMap;
+
+use crate::dataset::{Dataset, Label, Sample};
 use crate::inference::offset_head::{candidate_index, CANDIDATES, OFFSET_CANDIDATES_M};
 use crate::inference::offset_ranker::OffsetScores;
 
-/// Mean labels over the images that have every candidate's label.
+/// Mean labels over the images that have every candidate's label over
+/// other seeds than their own.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ChoiceReport {
     /// Images scored.
@@ -36,16 +42,24 @@ pub struct ChoiceReport {
 /// The report of scores `z` (by image; `None` for images not scored) on
 /// `data` under `label`.
 pub fn choices(data: &Dataset, z: &[Option<OffsetScores>], label: Label) -> ChoiceReport {
-    let stats = station_labels(data.manifest.samples.iter(), label);
+    // The samples of each (scene, station), by candidate.
+    let mut at: BTreeMap<(&str, u32), [Vec<&Sample>; CANDIDATES]> = BTreeMap::new();
+    for s in &data.manifest.samples {
+        if let Some(k) = candidate_index(s.offset_m) {
+            at.entry((s.scene.as_str(), s.station)).or_default()[k].push(s);
+        }
+    }
     let centre = candidate_index(0.0).expect("the centre line is a candidate");
     let (mut chosen, mut at_centre, mut oracle, mut fixed) = (0.0, 0.0, 0.0, [0.0; CANDIDATES]);
     let mut counts = [0usize; CANDIDATES];
     let mut images = 0usize;
     for (sample, scores) in data.manifest.samples.iter().zip(z) {
         let Some(scores) = scores else { continue };
-        let station = &stats[&(sample.scene.as_str(), sample.station)];
-        let labels: Option<Vec<f64>> =
-            OFFSET_CANDIDATES_M.iter().map(|o| station.get(&o.to_bits()).map(|l| l.0)).collect();
+        let station = &at[&(sample.scene.as_str(), sample.station)];
+        let others = |k: usize| -> Vec<&Sample> { station[k].iter().copied().filter(|s| s.seed != sample.seed).collect() };
+        let labels: Option<Vec<f64>> = (0..CANDIDATES)
+            .map(|k| Some(label.over_seeds(&Some(others(k)).filter(|o| !o.is_empty())?)?.0))
+            .collect();
         let Some(labels) = labels else { continue };
         let best = (0..CANDIDATES).max_by(|&a, &b| scores[a].total_cmp(&scores[b]).then(b.cmp(&a))).unwrap_or(centre);
         chosen += labels[best];

@@ -144,6 +144,18 @@ pub(crate) fn explain_command(
     ranks_out: Option<&Path>,
     out: &Path,
 ) -> Result<ExitCode> {
+    // An offset ranker's file: its choices, scene by scene and overall.
+    if let Some(offsets) = model.as_deref().and_then(|p| ranker::OffsetRanker::load(p).ok()) {
+        let data = ranker::Dataset::load(dataset)?;
+        let config = TrainConfig::default();
+        let scenes = data.scenes();
+        for scene in scenes.iter().map(std::slice::from_ref).chain([scenes.as_slice()]) {
+            let (e, c) = model::judge_offsets(&offsets, &data, dataset, scene, &config)?;
+            let what = if scene.len() == 1 { scene[0].clone() } else { "all scenes".into() };
+            out!("{}", model_text::choices(&what, &e, &c).trim_end())?;
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     let ranker = ranker::DriftRanker::load_or_built_in(model.as_deref())?;
     let models = against
         .iter()
