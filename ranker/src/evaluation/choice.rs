@@ -56,10 +56,10 @@ pub fn choices(data: &Dataset, z: &[Option<OffsetScores>], label: Label) -> Choi
     for (sample, scores) in data.manifest.samples.iter().zip(z) {
         let Some(scores) = scores else { continue };
         let station = &at[&(sample.scene.as_str(), sample.station)];
-        let others = |k: usize| -> Vec<&Sample> { station[k].iter().copied().filter(|s| s.seed != sample.seed).collect() };
-        let labels: Option<Vec<f64>> = (0..CANDIDATES)
-            .map(|k| Some(label.over_seeds(&Some(others(k)).filter(|o| !o.is_empty())?)?.0))
-            .collect();
+        let others =
+            |k: usize| -> Vec<&Sample> { station[k].iter().copied().filter(|s| s.seed != sample.seed).collect() };
+        let labels: Option<Vec<f64>> =
+            (0..CANDIDATES).map(|k| Some(label.over_seeds(&Some(others(k)).filter(|o| !o.is_empty())?)?.0)).collect();
         let Some(labels) = labels else { continue };
         let best = (0..CANDIDATES).max_by(|&a, &b| scores[a].total_cmp(&scores[b]).then(b.cmp(&a))).unwrap_or(centre);
         chosen += labels[best];
