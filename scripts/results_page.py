@@ -403,7 +403,7 @@ def main():
             (
                 "offset-ranker",
                 "offset_ranker",
-                "scores five candidate offsets from the sweep as it is, by a network trained on every offset's labels",
+                "scores five candidate offsets from the sweep as it is (a network trained on every offset's labels)",
                 "2026-12-25-offset-ranker.md",
             ),
         ]
