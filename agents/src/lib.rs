@@ -4,6 +4,7 @@
 
 #![warn(missing_docs)]
 
+pub mod candidates;
 pub mod edge;
 pub mod external;
 pub mod lidar_input;

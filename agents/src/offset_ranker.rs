@@ -13,6 +13,7 @@ use std::time::Instant;
 use ranker::inference::network::R_MAX;
 use ranker::{OffsetRanker, OffsetScores, OFFSET_CANDIDATES_M};
 
+use crate::candidates::{choice_telemetry, held_or_best};
 use crate::planned::FeatureSource;
 use crate::{Observation, Telemetry};
 
@@ -68,22 +69,10 @@ impl FeatureSource for OffsetChoice {
             None => now,
         };
         self.smoothed = Some((scores, obs.time));
-        // The best (the first of equals), unless the one driven to is within
-        // the margin of it.
-        let best = (0..scores.len()).max_by(|&a, &b| scores[a].total_cmp(&scores[b]).then(b.cmp(&a)));
-        self.target = match (self.target, best) {
-            (Some(held), Some(best)) if scores[best] <= scores[held] + self.margin => Some(held),
-            (_, best) => best,
-        };
+        // The best, unless the one driven to is within the margin of it.
+        self.target = held_or_best(self.target, &scores, self.margin);
         let y_feat = self.target.map_or(obs.lane_d, |k| OFFSET_CANDIDATES_M[k]);
-        let mut scalars: Vec<(std::borrow::Cow<'static, str>, f64)> = OFFSET_CANDIDATES_M
-            .iter()
-            .zip(scores)
-            .map(|(c, z)| (format!("offset_score_{c:+.2}").into(), z as f64))
-            .collect();
-        scalars.push(("offset_target_m".into(), y_feat));
-        let perception_ms = t.elapsed().as_secs_f64() * 1e3;
-        (y_feat, Telemetry { scalars, timings: vec![("perception_ms", perception_ms)], ..Telemetry::default() })
+        (y_feat, choice_telemetry("offset", &OFFSET_CANDIDATES_M, &scores.map(Some), y_feat, t))
     }
 }
 

@@ -16,6 +16,7 @@ use std::time::Instant;
 use ranker::inference::network::R_MAX;
 use ranker::{DriftRanker, RangeImage};
 
+use crate::candidates::{choice_telemetry, held_or_best};
 use crate::planned::FeatureSource;
 use crate::{Observation, Telemetry};
 
@@ -105,24 +106,13 @@ impl FeatureSource for ViewRanker {
         for (&k, z) in which.iter().zip(self.ranker.rank(&refs)) {
             self.scores[k] = Some(z);
         }
-        // Once every candidate has a score: the best (the first of equals),
-        // unless the one driven to is within the margin of it.
+        // Once every candidate has a score: the best, unless the one driven
+        // to is within the margin of it.
         if let Some(scores) = self.scores.iter().copied().collect::<Option<Vec<f32>>>() {
-            let best = (0..scores.len()).max_by(|&a, &b| scores[a].total_cmp(&scores[b]).then(b.cmp(&a)));
-            self.target = match (self.target, best) {
-                (Some(held), Some(best)) if scores[best] <= scores[held] + self.margin => Some(held),
-                (_, best) => best,
-            };
+            self.target = held_or_best(self.target, &scores, self.margin);
         }
         let y_feat = self.target.map_or(obs.lane_d, |k| CANDIDATES_M[k]);
-        let mut scalars: Vec<(std::borrow::Cow<'static, str>, f64)> = CANDIDATES_M
-            .iter()
-            .zip(&self.scores)
-            .map(|(c, z)| (format!("view_score_{c:+.2}").into(), z.map_or(f64::NAN, f64::from)))
-            .collect();
-        scalars.push(("view_target_m".into(), y_feat));
-        let perception_ms = t.elapsed().as_secs_f64() * 1e3;
-        (y_feat, Telemetry { scalars, timings: vec![("perception_ms", perception_ms)], ..Telemetry::default() })
+        (y_feat, choice_telemetry("view", &CANDIDATES_M, &self.scores, y_feat, t))
     }
 }
 

@@ -76,8 +76,7 @@ impl DriftRanker {
 
     /// Loads and checks the model at `path`.
     pub fn load(path: &Path) -> Result<Self, ModelError> {
-        let bytes = std::fs::read(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;
-        Self::from_bytes(&bytes, path)
+        Self::from_bytes(&read_model_file(path)?, path)
     }
 
     /// The model at `path`, or the one built into the binary if none.
@@ -165,6 +164,11 @@ impl DriftRanker {
     pub fn head_kind(&self) -> HeadKind {
         self.model.head_kind()
     }
+}
+
+/// The bytes of the model file at `path`.
+pub(crate) fn read_model_file(path: &Path) -> Result<Vec<u8>, ModelError> {
+    std::fs::read(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })
 }
 
 /// The network of a model file's bytes with one of `heads`; `path` names it

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use crate::inference::model_file::{network_from_bytes, DriftRanker, ModelError};
+use crate::inference::model_file::{network_from_bytes, read_model_file, DriftRanker, ModelError};
 use crate::inference::network::{HeadKind, Ranker, COLUMNS, ROWS};
 use crate::inference::offset_head::CANDIDATES;
 
@@ -42,8 +42,7 @@ impl OffsetRanker {
 
     /// Loads and checks the model at `path`.
     pub fn load(path: &Path) -> Result<Self, ModelError> {
-        let bytes = std::fs::read(path).map_err(|error| ModelError::Missing { path: path.to_path_buf(), error })?;
-        Self::from_bytes(&bytes, path)
+        Self::from_bytes(&read_model_file(path)?, path)
     }
 
     /// The model at `path`, or the one built into the binary if none.

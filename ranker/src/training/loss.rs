@@ -25,6 +25,18 @@ pub fn ordered(za: f64, zp: f64, zn: f64) -> bool {
     zp > za && za > zn
 }
 
+/// The credit of ordering a pair by its ranks: 1 if the one with less drift
+/// ranks higher, 1/2 for a tie, 0 otherwise.
+pub fn order_credit(z_less: f64, z_more: f64) -> f64 {
+    if z_less > z_more {
+        1.0
+    } else if z_less == z_more {
+        0.5
+    } else {
+        0.0
+    }
+}
+
 /// The weight of the ranking loss's centring term.
 pub const CENTRING: f64 = 0.01;
 

@@ -23,7 +23,9 @@ use crate::inference::model_file::DriftRanker;
 use crate::inference::network::{HeadKind, Ranker, COLUMNS, ROWS};
 use crate::inference::offset_ranker::OffsetRanker;
 use crate::inference::range_image::RangeImage;
-use crate::training::loss::{ordered, pair_loss, pair_loss_value, triplet_loss, triplet_loss_value, BETA, CENTRING};
+use crate::training::loss::{
+    order_credit, ordered, pair_loss, pair_loss_value, triplet_loss, triplet_loss_value, BETA, CENTRING,
+};
 
 /// Which loss training minimises.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -227,13 +229,7 @@ pub fn score(z: &[f64], stations: &[Station], config: &TrainConfig) -> Evaluatio
         pairs += 1;
         if p.target > 0.5 {
             ordered_pairs += 1;
-            pairs_right += if zl > zm {
-                1.0
-            } else if zl == zm {
-                0.5
-            } else {
-                0.0
-            };
+            pairs_right += order_credit(zl, zm);
         }
     }
     Evaluation {

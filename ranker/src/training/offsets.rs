@@ -14,7 +14,7 @@ use crate::inference::network::{Ranker, COLUMNS, ROWS};
 use crate::inference::offset_head::{candidate_index, mirrored_candidate, CANDIDATES};
 use crate::inference::offset_ranker::{OffsetRanker, OffsetScores};
 use crate::inference::range_image::RangeImage;
-use crate::training::loss::{ordered, pair_loss, pair_loss_value};
+use crate::training::loss::{order_credit, ordered, pair_loss, pair_loss_value};
 use crate::training::{images_of, Evaluation, LossKind, TrainConfig};
 
 /// The candidate index of each image's offset, `None` where it is not a
@@ -110,13 +110,7 @@ pub fn score(z: &[Option<OffsetScores>], candidates: &[Option<usize>], stations:
                 pairs += 1;
                 if t > 0.5 {
                     ordered_pairs += 1;
-                    right += if zl > zm {
-                        1.0
-                    } else if zl == zm {
-                        0.5
-                    } else {
-                        0.0
-                    };
+                    right += order_credit(zl, zm);
                 }
             }
             for &[a, p, n] in &station_triplets {
