@@ -4,7 +4,8 @@
 //! offset at the dataset's stations. No view from elsewhere is synthesised:
 //! the network learns what a roadside seen from here says about driving
 //! there. The scores are smoothed over about a second (the label is the
-//! drift over the 20 m ahead, about two seconds of road), and the planner
+//! drift over the 20 m ahead, several seconds of road at the benchmark's
+//! speeds), and the planner
 //! of `ladfn` and `ours` takes the car to the best candidate, held until
 //! another scores better by a margin (no weaving on the scores' noise).
 

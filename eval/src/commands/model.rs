@@ -331,19 +331,30 @@ pub struct TrainOptions {
     pub command: String,
 }
 
-/// An offset ranker on the `scenes` of `data` (in `dir`): each image's
-/// outputs against its station's pairs and triplets, and what its choices
-/// are worth.
+/// An offset ranker on each group of scenes of `data` (in `dir`): each
+/// image's outputs against its station's pairs and triplets, and what its
+/// choices are worth. Every image is scored once, whatever groups it is in.
 pub fn judge_offsets(
     ranker: &OffsetRanker,
     data: &Dataset,
     dir: &Path,
-    scenes: &[String],
+    groups: &[&[String]],
     config: &TrainConfig,
-) -> Result<(Evaluation, ChoiceReport)> {
-    let stations = data.stations(scenes, &config.stations()).with_context(|| dir.display().to_string())?;
-    let z = offsets::scores(ranker, data, &stations);
-    Ok((offsets::score(&z, &offsets::candidates_of(data), &stations), choices(data, &z, config.label)))
+) -> Result<Vec<(Evaluation, ChoiceReport)>> {
+    let stations =
+        |scenes: &[String]| data.stations(scenes, &config.stations()).with_context(|| dir.display().to_string());
+    let every: Vec<String> =
+        groups.iter().flat_map(|g| g.iter().cloned()).collect::<BTreeSet<_>>().into_iter().collect();
+    let z = offsets::scores(ranker, data, &stations(&every)?);
+    let candidates = offsets::candidates_of(data);
+    groups
+        .iter()
+        .map(|group| {
+            let in_group: Vec<_> =
+                z.iter().zip(&data.manifest.samples).map(|(z, s)| z.filter(|_| group.contains(&s.scene))).collect();
+            Ok((offsets::score(&in_group, &candidates, &stations(group)?), choices(data, &in_group, config.label)))
+        })
+        .collect()
 }
 
 /// Trains, keeps the best epoch's model, and writes it with its provenance.
@@ -394,8 +405,13 @@ pub fn run_training(opts: &TrainOptions, on_epoch: &mut dyn FnMut(&EpochReport))
     let every_image = TrainConfig { image_seeds: None, ..c.clone() };
     let (validation, test, choices) = if c.head == HeadKind::Offsets {
         let ranker = OffsetRanker::load(&opts.out)?;
-        let (validation, validation_choices) = judge_offsets(&ranker, &data, &opts.dataset, &validation_scenes, c)?;
-        let test = test.map(|(dir, t)| judge_offsets(&ranker, &t, dir, &t.scenes(), &every_image)).transpose()?;
+        let (validation, validation_choices) =
+            judge_offsets(&ranker, &data, &opts.dataset, &[&validation_scenes], c)?.remove(0);
+        let test = test
+            .map(|(dir, t)| {
+                Ok::<_, anyhow::Error>(judge_offsets(&ranker, &t, dir, &[&t.scenes()], &every_image)?.remove(0))
+            })
+            .transpose()?;
         (None, None, Some(OffsetChoices { validation, validation_choices, test }))
     } else {
         let ranker = DriftRanker::load(&opts.out)?;

@@ -230,11 +230,6 @@ impl Ranker {
         self.blocks.iter().fold(x, |x, b| b.forward(x))
     }
 
-    /// The offset head, if this network has it.
-    pub fn offset_head(&self) -> Option<&OffsetHead> {
-        self.offsets.as_ref()
-    }
-
     /// The head: activations -> rank z, shape \[B\]. For the offset head,
     /// the best candidate's score: how little drift the best place in view
     /// promises.

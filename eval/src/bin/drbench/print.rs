@@ -149,9 +149,9 @@ pub(crate) fn explain_command(
         let data = ranker::Dataset::load(dataset)?;
         let config = TrainConfig::default();
         let scenes = data.scenes();
-        for scene in scenes.iter().map(std::slice::from_ref).chain([scenes.as_slice()]) {
-            let (e, c) = model::judge_offsets(&offsets, &data, dataset, scene, &config)?;
-            let what = if scene.len() == 1 { scene[0].clone() } else { "all scenes".into() };
+        let groups: Vec<&[String]> = scenes.iter().map(std::slice::from_ref).chain([scenes.as_slice()]).collect();
+        for (group, (e, c)) in groups.iter().zip(model::judge_offsets(&offsets, &data, dataset, &groups, &config)?) {
+            let what = if group.len() == 1 { group[0].clone() } else { "all scenes".into() };
             out!("{}", model_text::choices(&what, &e, &c).trim_end())?;
         }
         return Ok(ExitCode::SUCCESS);
